@@ -1,0 +1,58 @@
+cmake_minimum_required(VERSION 3.25)
+project(funcvol VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(FUNCVOL_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(FUNCVOL_BUILD_BENCH "Build the benchmarks in bench/" ON)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(PNG REQUIRED)
+find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML IOLegacy)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
+find_path(CERES_TINY_SOLVER_DIR ceres/tiny_solver.h REQUIRED)
+find_package(nanoflann QUIET)
+find_path(NANOFLANN_INCLUDE_DIR nanoflann.hpp REQUIRED)
+
+set(FUNCVOL_WARNINGS -Wall -Wextra -Wpedantic)
+
+# The library: one static archive per DESIGN.md box would be tidy, but the boxes are small;
+# one library with globbed module folders keeps the build simple. Only io/ sees VTK.
+file(GLOB FUNCVOL_CORE_SOURCES CONFIGURE_DEPENDS
+  src/funcvol/core/*.cpp src/funcvol/data/*.cpp src/funcvol/fit/*.cpp
+  src/funcvol/codec/*.cpp src/funcvol/spatial/*.cpp)
+file(GLOB FUNCVOL_IO_SOURCES CONFIGURE_DEPENDS src/funcvol/io/*.cpp)
+
+add_library(funcvol STATIC ${FUNCVOL_CORE_SOURCES} ${FUNCVOL_IO_SOURCES})
+target_include_directories(funcvol PUBLIC src)
+target_include_directories(funcvol SYSTEM PRIVATE ${CERES_TINY_SOLVER_DIR} ${NANOFLANN_INCLUDE_DIR})
+target_compile_options(funcvol PRIVATE ${FUNCVOL_WARNINGS})
+target_compile_definitions(funcvol PUBLIC FUNCVOL_VERSION="${PROJECT_VERSION}")
+target_link_libraries(funcvol
+  PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
+  PRIVATE nlohmann_json::nlohmann_json fmt::fmt PNG::PNG PkgConfig::XXHASH
+          VTK::CommonCore VTK::CommonDataModel VTK::IOXML VTK::IOLegacy)
+
+file(GLOB FUNCVOL_CLI_SOURCES CONFIGURE_DEPENDS apps/funcvol/*.cpp)
+add_executable(funcvol_cli ${FUNCVOL_CLI_SOURCES})
+set_target_properties(funcvol_cli PROPERTIES OUTPUT_NAME funcvol)
+target_compile_options(funcvol_cli PRIVATE ${FUNCVOL_WARNINGS})
+target_link_libraries(funcvol_cli PRIVATE funcvol CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+
+if(FUNCVOL_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(FUNCVOL_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,7 @@
+file(GLOB FUNCVOL_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+foreach(src ${FUNCVOL_BENCH_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_compile_options(${name} PRIVATE ${FUNCVOL_WARNINGS})
+  target_link_libraries(${name} PRIVATE funcvol fmt::fmt)
+endforeach()

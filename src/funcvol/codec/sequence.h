@@ -1,0 +1,74 @@
+// codec/sequence: an encoded series — metadata plus frames — with random access to f(t, x)
+// (paper Eq. 2: the sum of the frames from the I-frame T_I(t) up to t). Knows nothing of files.
+#pragma once
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "funcvol/codec/frame.h"
+#include "funcvol/core/gaussian.h"
+#include "funcvol/data/samples.h"
+
+namespace funcvol {
+
+enum class Normalize : std::uint8_t { Max = 0, Range = 1 };
+enum class Norm : std::uint8_t { H1 = 0, L2 = 1 };
+const char* to_string(Normalize n);
+const char* to_string(Norm n);
+
+// Fitting happens in the unit frame: unit = (world − origin) / scale (one scale for all axes,
+// so the domain's aspect ratio and the ellipsoids' shapes are kept).
+struct Domain {
+  Vec3 origin;
+  double scale = 1;
+
+  Vec3 unit_from_world(Vec3 w) const { return (1.0 / scale) * (w - origin); }
+  Vec3 world_from_unit(Vec3 u) const { return origin + scale * u; }
+  static Domain fit(const Box3& world_bounds);
+};
+
+// What produced the file; stored in the container's metadata.
+struct EncoderSettings {
+  double e_th = 0.05;
+  Normalize normalize = Normalize::Range;
+  Norm norm = Norm::H1;
+  double alpha = 0.6;
+  int gof = 16;
+  std::string temporal = "ie";
+  double cutoff = kDefaultCutoff;
+  std::uint32_t max_functions = 0;
+};
+
+struct SequenceInfo {
+  Domain domain;
+  Box3 world_bounds;
+  EncoderSettings settings;
+  std::string source;              // description of the input
+  std::string field;               // name of the scalar field
+  std::uint64_t input_bytes = 0;   // Σ_t N_t · 4 (float32 values of the input)
+  std::uint64_t points_per_step = 0;  // N of the first step
+  std::vector<Grid> grids;         // the input's grid, if it had one (0 or 1 entries)
+  std::string program_version;
+};
+
+class Sequence {
+ public:
+  SequenceInfo info;
+  std::vector<Frame> frames;
+
+  std::size_t size() const { return frames.size(); }
+  // Index of the I-frame T_I(t) that step t builds on.
+  std::size_t iframe_of(std::size_t t) const;
+  // Functions needed to evaluate step t, in evaluation order (I-frame first).
+  std::vector<Gaussian> functions_for(std::size_t t) const;
+  // f(t, x) in the data's units at a world point (paper Eq. 2). Throws Error on bad t.
+  double evaluate(std::size_t t, Vec3 world) const;
+  // Values of step t at many world points (threads; deterministic).
+  std::vector<double> evaluate(std::size_t t, std::span<const Vec3f> world) const;
+  // Values on a grid (world coordinates), x fastest; cost ∝ Σ points inside each support.
+  std::vector<double> evaluate_grid(std::size_t t, const Grid& grid) const;
+  std::uint64_t total_functions() const;
+};
+
+}  // namespace funcvol

@@ -1,0 +1,26 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One test executable per module folder (tests/core, tests/io, …), so a module's tests link only
+# what they need and a broken test file in one module does not hide the others.
+set(FUNCVOL_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
+file(GLOB FUNCVOL_TEST_MODULES LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(dir ${FUNCVOL_TEST_MODULES})
+  if(IS_DIRECTORY ${dir})
+    get_filename_component(module ${dir} NAME)
+    file(GLOB sources CONFIGURE_DEPENDS ${dir}/*_test.cpp)
+    if(sources)
+      add_executable(test_${module} ${sources})
+      target_compile_options(test_${module} PRIVATE ${FUNCVOL_WARNINGS})
+      target_include_directories(test_${module} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+      target_compile_definitions(test_${module} PRIVATE
+        FUNCVOL_CLI="$<TARGET_FILE:funcvol_cli>"
+        FUNCVOL_PYTHON="/usr/bin/python3"
+        FUNCVOL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+      target_link_libraries(test_${module} PRIVATE funcvol GTest::gtest_main fmt::fmt
+        nlohmann_json::nlohmann_json VTK::CommonCore VTK::CommonDataModel VTK::IOXML VTK::IOLegacy)
+      add_dependencies(test_${module} funcvol_cli)
+      gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+    endif()
+  endif()
+endforeach()
