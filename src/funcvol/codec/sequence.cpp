@@ -5,6 +5,7 @@
 
 #include "funcvol/core/error.h"
 #include "funcvol/core/parallel.h"
+#include "funcvol/spatial/function_grid.h"
 
 namespace funcvol {
 
@@ -51,23 +52,22 @@ double Sequence::evaluate(std::size_t t, Vec3 world) const {
                                                  info.settings.cutoff);
 }
 
-std::vector<double> Sequence::evaluate(std::size_t t, std::span<const Vec3f> world) const {
-  const Frame& base = frames[iframe_of(t)];
-  const auto functions = functions_for(t);
-  std::vector<Box3> supports;
-  supports.reserve(functions.size());
-  for (const Gaussian& g : functions) supports.push_back(g.support(info.settings.cutoff));
+std::vector<double> decode_points(std::span<const Gaussian> functions, double offset, double scale,
+                                  const Domain& domain, double cutoff,
+                                  std::span<const Vec3f> world) {
+  const FunctionGrid grid(functions, cutoff);
   std::vector<double> out(world.size());
   parallel_blocks(world.size(), [&](std::size_t b0, std::size_t b1, std::size_t) {
-    for (std::size_t i = b0; i < b1; ++i) {
-      Vec3 u = info.domain.unit_from_world(to_double(world[i]));
-      double sum = 0;
-      for (std::size_t j = 0; j < functions.size(); ++j)
-        if (supports[j].contains(u)) sum += functions[j].value(u);
-      out[i] = base.offset + base.scale * sum;
-    }
+    for (std::size_t i = b0; i < b1; ++i)
+      out[i] = offset + scale * grid.evaluate(domain.unit_from_world(to_double(world[i])));
   });
   return out;
+}
+
+std::vector<double> Sequence::evaluate(std::size_t t, std::span<const Vec3f> world) const {
+  const Frame& base = frames[iframe_of(t)];
+  return decode_points(functions_for(t), base.offset, base.scale, info.domain,
+                       info.settings.cutoff, world);
 }
 
 std::vector<double> Sequence::evaluate_grid(std::size_t t, const Grid& grid) const {

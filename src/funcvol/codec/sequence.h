@@ -52,6 +52,13 @@ struct SequenceInfo {
   std::string program_version;
 };
 
+// f at world points for one step: offset + scale · Σ φ_j(unit_from_world(x)) over `functions` in
+// order (truncated, paper Eq. 1–2). The one decoding path: Sequence, the encoder's own error
+// measurement and verify all call it. Threads; deterministic.
+std::vector<double> decode_points(std::span<const Gaussian> functions, double offset, double scale,
+                                  const Domain& domain, double cutoff,
+                                  std::span<const Vec3f> world);
+
 class Sequence {
  public:
   SequenceInfo info;

@@ -1,0 +1,179 @@
+#include "funcvol/codec/encoder.h"
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "funcvol/core/error.h"
+#include "funcvol/core/parallel.h"
+
+namespace funcvol {
+
+void EncodeOptions::validate() const {
+  fit_options().validate();
+  if (settings.max_functions > 100'000'000u)
+    throw Error("--max-functions " + std::to_string(settings.max_functions) + " is absurd (> 10^8)");
+  if (gradients.neighbours < 4 || gradients.neighbours > 256)
+    throw Error("gradient neighbours must be in 4..256, got " + std::to_string(gradients.neighbours));
+}
+
+FitOptions EncodeOptions::fit_options() const {
+  FitOptions f = fit_extra;
+  f.e_th = settings.e_th;
+  f.norm = settings.norm;
+  f.cutoff = settings.cutoff;
+  f.max_functions = settings.max_functions;
+  return f;
+}
+
+Normalisation normalisation_of(std::span<const float> values, Normalize mode) {
+  float lo = values.empty() ? 0.f : values[0], hi = lo;
+  for (float v : values) {
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+  }
+  Normalisation n;
+  if (mode == Normalize::Max) {
+    // Paper §3.1: errors relative to Y_max. Data that is never positive falls back to max |Y|.
+    n.offset = 0;
+    n.scale = hi > 0 ? hi : std::max(std::abs(lo), std::abs(hi));
+  } else {
+    n.offset = lo;
+    n.scale = double(hi) - double(lo);
+  }
+  if (!(n.scale > 0)) n.scale = 1;  // constant field: nothing to fit, any scale will do
+  return n;
+}
+
+ErrorMeasure measure_errors(std::span<const float> values, std::span<const double> decoded,
+                            double scale) {
+  struct Acc {
+    double max = 0, sum = 0;
+  };
+  Acc acc = parallel_reduce(
+      values.size(), Acc{},
+      [&](std::size_t b0, std::size_t b1) {
+        Acc a;
+        for (std::size_t i = b0; i < b1; ++i) {
+          const double e = double(values[i]) - decoded[i];
+          a.max = std::max(a.max, std::abs(e));
+          a.sum += e * e;
+        }
+        return a;
+      },
+      [](Acc a, Acc b) { return Acc{std::max(a.max, b.max), a.sum + b.sum}; });
+  ErrorMeasure m;
+  m.e_max = acc.max / scale;
+  m.e_rms = values.empty() ? 0 : std::sqrt(acc.sum / double(values.size())) / scale;
+  m.sum_sq_data = acc.sum;
+  return m;
+}
+
+Frame encode_independent(Samples samples, const Domain& domain, const EncodeOptions& options,
+                         StepReport* report) {
+  const auto t0 = std::chrono::steady_clock::now();
+  samples.validate();
+  const FitOptions fit = options.fit_options();
+  if (fit.norm == Norm::H1 && samples.gradients.empty())
+    estimate_gradients(samples, options.gradients);
+  const Normalisation norm = normalisation_of(samples.values, options.settings.normalize);
+  const std::size_t n = samples.size();
+  const auto& world = samples.points->positions;
+  std::vector<Vec3> unit(n);
+  std::vector<double> target(n);
+  std::vector<Vec3f> target_gradient(fit.norm == Norm::H1 ? n : 0);
+  // ∇ in unit coordinates of the normalised value: ∂(y/scale)/∂(x/domain.scale).
+  const double gradient_factor = domain.scale / norm.scale;
+  parallel_blocks(n, [&](std::size_t b0, std::size_t b1, std::size_t) {
+    for (std::size_t i = b0; i < b1; ++i) {
+      unit[i] = domain.unit_from_world(to_double(world[i]));
+      target[i] = (double(samples.values[i]) - norm.offset) / norm.scale;
+      if (!target_gradient.empty()) {
+        const Vec3f g = samples.gradients[i];
+        target_gradient[i] = {float(g.x * gradient_factor), float(g.y * gradient_factor),
+                              float(g.z * gradient_factor)};
+      }
+    }
+  });
+  Frame frame;
+  frame.type = FrameType::I;
+  frame.mode = Mode::Independent;
+  frame.time = samples.time;
+  frame.offset = norm.offset;
+  frame.scale = norm.scale;
+  Fitter fitter(unit, target, target_gradient, fit);
+  const FitReport fit_report = fitter.run(frame.functions);
+  // Free the fitter's O(N) arrays before decoding.
+  { Fitter discard = std::move(fitter); }
+  const auto decoded =
+      decode_points(frame.functions, norm.offset, norm.scale, domain, fit.cutoff, world);
+  const ErrorMeasure m = measure_errors(samples.values, decoded, norm.scale);
+  frame.stats.e_max_curr = m.e_max;
+  frame.stats.e_rms_curr = m.e_rms;
+  frame.stats.points = n;
+  frame.stats.evaluated = std::uint32_t(frame.functions.size());
+  frame.stats.met_threshold = m.e_max < options.settings.e_th;
+  frame.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (report) report->fit = fit_report;
+  return frame;
+}
+
+std::string EncodeSummary::brief(std::uint64_t file_bytes) const {
+  std::ostringstream s;
+  s.precision(4);
+  s << "steps=" << steps << " functions=" << functions << " bytes=" << file_bytes
+    << " ratio=" << (file_bytes ? double(input_bytes) / double(file_bytes) : 0.0)
+    << " emax=" << e_max << " rms=" << e_rms << " psnr=" << psnr << " s=" << seconds;
+  return s.str();
+}
+
+EncodeSummary encode_series(Series& series, const EncodeOptions& options,
+                            const EncodeCallbacks& callbacks) {
+  options.validate();
+  const auto t0 = std::chrono::steady_clock::now();
+  EncodeSummary summary;
+  const std::size_t steps = series.step_count();
+  if (steps == 0) throw Error(series.description() + ": the series has no steps");
+  Domain domain;
+  double sum_sq_unit = 0, sum_sq_data = 0, lo = 1e300, hi = -1e300;
+  for (std::size_t t = 0; t < steps; ++t) {
+    Samples samples = series.read_step(t);
+    samples.validate();
+    if (t == 0) {
+      SequenceInfo info;
+      info.world_bounds = samples.points->bounds();
+      info.domain = domain = Domain::fit(info.world_bounds);
+      info.settings = options.settings;
+      info.source = series.description();
+      info.points_per_step = samples.size();
+      if (samples.points->grid) info.grids.push_back(*samples.points->grid);
+      info.program_version = FUNCVOL_VERSION;
+      info.input_bytes = std::uint64_t(samples.size()) * 4 * steps;
+      if (callbacks.begin) callbacks.begin(info);
+    }
+    for (float v : samples.values) {
+      lo = std::min<double>(lo, v);
+      hi = std::max<double>(hi, v);
+    }
+    StepReport report;
+    report.step = t;
+    const std::size_t n = samples.size();
+    Frame frame = encode_independent(std::move(samples), domain, options, &report);
+    summary.functions += frame.functions.size();
+    summary.points += n;
+    summary.input_bytes += std::uint64_t(n) * 4;
+    summary.e_max = std::max(summary.e_max, frame.stats.e_max_curr);
+    sum_sq_unit += frame.stats.e_rms_curr * frame.stats.e_rms_curr * double(n);
+    sum_sq_data += frame.stats.e_rms_curr * frame.scale * frame.stats.e_rms_curr * frame.scale * double(n);
+    if (!frame.stats.met_threshold) ++summary.steps_over_threshold;
+    ++summary.steps;
+    if (callbacks.frame) callbacks.frame(frame, report);
+  }
+  summary.e_rms = std::sqrt(sum_sq_unit / double(summary.points));
+  const double rms_data = std::sqrt(sum_sq_data / double(summary.points));
+  summary.psnr = rms_data > 0 ? 20 * std::log10((hi - lo) / rms_data) : 999;
+  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return summary;
+}
+
+}  // namespace funcvol

@@ -1,0 +1,73 @@
+// codec/encoder: encodes a series step by step (streaming: one step in memory at a time) into
+// frames, handing each frame on as soon as it is made. This scope: every step an
+// independent I-frame (mode 3); the temporal modes 1–2 of paper §3.2 plug in here.
+// Knows nothing of files: the caller writes the frames.
+#pragma once
+#include <functional>
+#include <string>
+
+#include "funcvol/codec/sequence.h"
+#include "funcvol/data/gradients.h"
+#include "funcvol/data/series.h"
+#include "funcvol/fit/fitter.h"
+
+namespace funcvol {
+
+struct EncodeOptions {
+  EncoderSettings settings;     // e_th, normalisation, norm, cutoff, cap (stored in the file)
+  FitOptions fit_extra;         // window scale and LM iterations; e_th/norm/cutoff/cap come from settings
+  GradientOptions gradients;
+  void validate() const;
+  FitOptions fit_options() const;
+};
+
+// y_unit = (y − offset) / scale for one step (paper: divide by Y_max; "range": by max − min).
+struct Normalisation {
+  double offset = 0;
+  double scale = 1;
+};
+Normalisation normalisation_of(std::span<const float> values, Normalize mode);
+
+struct StepReport {
+  std::size_t step = 0;
+  FitReport fit;
+};
+
+struct ErrorMeasure {
+  double e_max = 0;  // normalised (Eq. 6)
+  double e_rms = 0;  // normalised (Eq. 7)
+  double sum_sq_data = 0;  // Σ (y − f)² in data units, for PSNR over a series
+};
+// Errors of decoded values against the samples, normalised by `scale`.
+ErrorMeasure measure_errors(std::span<const float> values, std::span<const double> decoded,
+                            double scale);
+
+// Encodes one step independently (mode 3, I-frame). Fills the frame's stats from an
+// independent decode of its functions at every input point.
+Frame encode_independent(Samples samples, const Domain& domain, const EncodeOptions& options,
+                         StepReport* report = nullptr);
+
+struct EncodeSummary {
+  std::size_t steps = 0;
+  std::uint64_t functions = 0;
+  std::uint64_t points = 0;        // Σ_t N_t
+  std::uint64_t input_bytes = 0;   // Σ_t N_t · 4
+  double e_max = 0;                // max over steps (normalised)
+  double e_rms = 0;                // RMS over all points of all steps (normalised)
+  double psnr = 0;                 // 20 log10(data range / RMS error in data units)
+  double seconds = 0;
+  std::size_t steps_over_threshold = 0;
+  // zfp-style one line: steps= functions= bytes= ratio= emax= rms= psnr= s=
+  std::string brief(std::uint64_t file_bytes) const;
+};
+
+struct EncodeCallbacks {
+  // Called once, after the first step is read, with the metadata the container needs first.
+  std::function<void(const SequenceInfo&)> begin;
+  std::function<void(const Frame&, const StepReport&)> frame;
+};
+
+EncodeSummary encode_series(Series& series, const EncodeOptions& options,
+                            const EncodeCallbacks& callbacks);
+
+}  // namespace funcvol

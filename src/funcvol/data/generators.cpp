@@ -1,0 +1,112 @@
+#include "funcvol/data/generators.h"
+
+#include <cmath>
+#include <string>
+
+#include "funcvol/core/error.h"
+#include "funcvol/core/parallel.h"
+
+namespace funcvol {
+
+Grid unit_grid(int n) {
+  if (n < 2) throw Error("grid size must be at least 2, got " + std::to_string(n));
+  Grid g;
+  g.dims = {n, n, n};
+  g.origin = {0, 0, 0};
+  double h = 1.0 / (n - 1);
+  g.spacing = {h, h, h};
+  return g;
+}
+
+double tornado_magnitude_at(Vec3 p, int t) {
+  const double x = p.x, y = p.y, z = p.z;
+  const double xc = 0.5 + 0.1 * std::sin(0.04 * t + 10.0 * z);
+  const double yc = 0.5 + 0.1 * std::cos(0.03 * t + 3.0 * z);
+  const double r = 0.1 + 0.4 * z * z + 0.1 * z * std::sin(8.0 * z);
+  const double r2 = 0.2 + 0.1 * z;
+  const double d = std::sqrt((x - xc) * (x - xc) + (y - yc) * (y - yc));
+  double s = std::abs(r - d);
+  s = s > r2 ? 0.8 - s : 1.0;
+  const double z0 = std::max(0.0, 0.1 * (0.1 - d * z));
+  const double dp = std::sqrt(d * d + z0 * z0);
+  s = s * (r + r2 - dp) / (dp + 1e-11) / (1.0 + z);
+  const double u = s * (y - yc) + 0.1 * (x - xc);
+  const double v = -s * (x - xc) + 0.1 * (y - yc);
+  const double w = s * z0;
+  return std::sqrt(u * u + v * v + w * w);
+}
+
+std::vector<float> tornado_magnitude(int n, int t) {
+  const Grid g = unit_grid(n);
+  std::vector<float> out(g.point_count());
+  parallel_blocks(std::size_t(n), [&](std::size_t k0, std::size_t k1, std::size_t) {
+    for (int k = int(k0); k < int(k1); ++k)
+      for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i)
+          out[g.index(i, j, k)] = static_cast<float>(tornado_magnitude_at(g.position(i, j, k), t));
+  }, 1);
+  return out;
+}
+
+std::vector<Gaussian> moving_gaussians(int t) {
+  const float s = static_cast<float>(t);
+  return {
+      {1.0f, {0.30f + 0.004f * s, 0.40f, 0.50f}, {0.10f + 0.001f * s, 0.07f, 0.12f}},
+      {0.6f, {0.70f, 0.60f - 0.003f * s, 0.40f}, {0.06f, 0.09f + 0.0008f * s, 0.05f}},
+      {-0.4f, {0.50f, 0.30f, 0.70f + 0.002f * s}, {0.08f, 0.05f, 0.07f + 0.0005f * s}},
+  };
+}
+
+std::vector<float> gaussians_field(const PointSet& points, int t) {
+  const auto gs = moving_gaussians(t);
+  std::vector<float> out(points.size());
+  parallel_blocks(points.size(), [&](std::size_t b0, std::size_t b1, std::size_t) {
+    for (std::size_t i = b0; i < b1; ++i) {
+      double v = 0;
+      for (const Gaussian& g : gs) v += g.value(to_double(points.positions[i]));
+      out[i] = static_cast<float>(v);
+    }
+  });
+  return out;
+}
+
+namespace {
+
+class GeneratedSeries final : public Series {
+ public:
+  GeneratedSeries(Generator which, int size, int steps) : which_(which), size_(size), steps_(steps) {
+    if (size < 2 || size > 2048)
+      throw Error("--size " + std::to_string(size) + " is out of range (2..2048)");
+    if (steps < 1 || steps > 100000)
+      throw Error("--steps " + std::to_string(steps) + " is out of range (1..100000)");
+    points_ = std::make_shared<const PointSet>(PointSet::from_grid(unit_grid(size)));
+  }
+  std::size_t step_count() const override { return std::size_t(steps_); }
+  Samples read_step(std::size_t i) override {
+    if (i >= step_count()) throw Error("generated series: step " + std::to_string(i) + " out of range");
+    Samples s;
+    s.points = points_;
+    s.values = which_ == Generator::Tornado ? tornado_magnitude(size_, int(i))
+                                            : gaussians_field(*points_, int(i));
+    s.time = double(i);
+    s.source = description() + " step " + std::to_string(i);
+    return s;
+  }
+  std::string description() const override {
+    return std::string(which_ == Generator::Tornado ? "tornado" : "gaussians") + " " +
+           std::to_string(size_) + "^3 x " + std::to_string(steps_) + " (generated)";
+  }
+
+ private:
+  Generator which_;
+  int size_, steps_;
+  std::shared_ptr<const PointSet> points_;
+};
+
+}  // namespace
+
+std::unique_ptr<Series> generated_series(Generator which, int size, int steps) {
+  return std::make_unique<GeneratedSeries>(which, size, steps);
+}
+
+}  // namespace funcvol

@@ -1,0 +1,32 @@
+// data/generators: the built-in data sets — R. Crawfis's procedural tornado (the paper's §5 test
+// data) and analytic fields with known answers (moving, growing Gaussians) for tests. Pure
+// functions of (size, step); they know nothing of files or encoding.
+#pragma once
+#include <memory>
+#include <vector>
+
+#include "funcvol/core/gaussian.h"
+#include "funcvol/data/samples.h"
+#include "funcvol/data/series.h"
+
+namespace funcvol {
+
+// The n³ grid on [0,1]³: x = i/(n−1), …, x fastest.
+Grid unit_grid(int n);
+
+// Velocity magnitude of the tornado at integer step t on unit_grid(n) (formula in issue 2 and
+// ../shared/reference/tornado.py), computed in double and stored as float32.
+std::vector<float> tornado_magnitude(int n, int t);
+double tornado_magnitude_at(Vec3 p, int t);
+
+// Three ellipsoidal Gaussians whose centres move and whose σ grow linearly with t, in world
+// coordinates of [0,1]³; value = their untruncated sum.
+std::vector<Gaussian> moving_gaussians(int t);
+std::vector<float> gaussians_field(const PointSet& points, int t);
+
+enum class Generator { Tornado, Gaussians };
+
+// A generated series, computed step by step on demand (streaming).
+std::unique_ptr<Series> generated_series(Generator which, int size, int steps);
+
+}  // namespace funcvol

@@ -1,0 +1,269 @@
+#include "funcvol/fit/fitter.h"
+
+#include <ceres/tiny_solver.h>
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "funcvol/core/error.h"
+#include "funcvol/core/parallel.h"
+#include "funcvol/fit/gaussian_cost.h"
+
+namespace funcvol {
+
+void FitOptions::validate() const {
+  if (!(e_th > 0 && e_th < 1)) throw Error("--error must be in (0, 1), got " + std::to_string(e_th));
+  if (!(cutoff > 0 && cutoff < e_th))
+    throw Error("cutoff must be in (0, e_th), got " + std::to_string(cutoff));
+  if (!(window_scale >= 1 && window_scale <= 8))
+    throw Error("window scale must be in [1, 8], got " + std::to_string(window_scale));
+  if (!(gradient_length >= 0 && gradient_length <= 10))
+    throw Error("gradient length must be in [0, 10], got " + std::to_string(gradient_length));
+  if (lm_iterations < 1 || lm_iterations > 10000)
+    throw Error("LM iterations must be in 1..10000, got " + std::to_string(lm_iterations));
+}
+
+std::string FitReport::brief() const {
+  std::ostringstream s;
+  s << (status == FitStatus::Converged ? "converged" : "FUNCTION CAP HIT, e_th not met") << ": "
+    << functions << " functions (" << spikes << " one-point), e_max " << residual_max << ", "
+    << seconds << " s";
+  return s.str();
+}
+
+Fitter::Fitter(std::span<const Vec3> unit_positions, std::span<const double> targets,
+               std::span<const Vec3f> target_gradients, const FitOptions& options)
+    : options_(options) {
+  options_.validate();
+  const std::size_t n = unit_positions.size();
+  if (targets.size() != n) throw Error("fitter: positions and values differ in count");
+  const bool h1 = options_.norm == Norm::H1;
+  if (h1 && target_gradients.size() != n) throw Error("fitter: the H1 norm needs gradients");
+  std::vector<Vec3f> as_float(n);
+  for (std::size_t i = 0; i < n; ++i) as_float[i] = to_float(unit_positions[i]);
+  index_ = PointIndex(as_float, 8.0);
+  x_.resize(n);
+  r_.resize(n);
+  if (h1) gr_.resize(n);
+  const auto& order = index_.order();
+  parallel_blocks(n, [&](std::size_t b0, std::size_t b1, std::size_t) {
+    for (std::size_t k = b0; k < b1; ++k) {
+      x_[k] = unit_positions[order[k]];
+      r_[k] = targets[order[k]];
+      if (h1) gr_[k] = target_gradients[order[k]];
+    }
+  });
+  tracker_ = MaxTracker(index_.bucket_count());
+  for (std::size_t b = 0; b < index_.bucket_count(); ++b) refresh_bucket(b);
+  // A hair under e_th so that round-off between this residual and a decoder's sum cannot push a
+  // point that passed here over e_th there.
+  threshold_ = options_.e_th * (1 - 1e-6);
+}
+
+void Fitter::refresh_bucket(std::size_t b) {
+  MaxTracker::Entry e;
+  for (std::size_t k = index_.bucket_begin(b); k < index_.bucket_end(b); ++k) {
+    double v = std::abs(r_[k]);
+    if (v > e.value) e = {v, std::uint32_t(k)};
+  }
+  tracker_.set(b, e);
+}
+
+double Fitter::residual_rms() const {
+  double sum = parallel_reduce(
+      r_.size(), 0.0,
+      [&](std::size_t b0, std::size_t b1) {
+        double s = 0;
+        for (std::size_t k = b0; k < b1; ++k) s += r_[k] * r_[k];
+        return s;
+      },
+      [](double a, double b) { return a + b; });
+  return r_.empty() ? 0 : std::sqrt(sum / double(r_.size()));
+}
+
+void Fitter::add(const Gaussian& g) {
+  const Box3 support = g.support(options_.cutoff);
+  if (support.empty()) return;
+  std::vector<std::size_t> buckets;
+  std::size_t points = 0;
+  index_.for_each_bucket(support, [&](std::size_t b) {
+    buckets.push_back(b);
+    points += index_.bucket_end(b) - index_.bucket_begin(b);
+  });
+  const bool h1 = !gr_.empty();
+  auto update = [&](std::size_t i0, std::size_t i1, std::size_t) {
+    for (std::size_t i = i0; i < i1; ++i) {
+      const std::size_t b = buckets[i];
+      for (std::size_t k = index_.bucket_begin(b); k < index_.bucket_end(b); ++k) {
+        if (!support.contains(x_[k])) continue;
+        r_[k] -= g.value(x_[k]);
+        if (h1) {
+          const Vec3 d = g.gradient(x_[k]);
+          gr_[k] = {float(gr_[k].x - d.x), float(gr_[k].y - d.y), float(gr_[k].z - d.z)};
+        }
+      }
+    }
+  };
+  // Small supports are not worth waking threads for.
+  if (points > 20000) parallel_blocks(buckets.size(), update, 64);
+  else update(0, buckets.size(), 0);
+  for (std::size_t b : buckets) refresh_bucket(b);
+}
+
+double Fitter::half_width(std::size_t k, int axis, int dir) const {
+  // Walk from point k along ±axis through a thin prism of neighbours until the residual (same
+  // sign as at k) falls below half its value there; interpolate the crossing (paper §3.3: σ from
+  // the residual's local extent).
+  const Vec3 p = x_[k];
+  const double r0 = std::abs(r_[k]), sign = r_[k] >= 0 ? 1.0 : -1.0, half = 0.5 * r0;
+  const double h = index_.spacing(), tol = 0.5 * h, step = index_.bucket_size(axis);
+  const Box3& bounds = index_.bounds();
+  double prev_d = 0, prev_v = r0;
+  std::vector<std::pair<double, double>> line;  // (distance, signed value)
+  for (double t = 0; t <= 1.0 + step; t += step) {
+    Box3 slab;
+    for (int b = 0; b < 3; ++b) {
+      slab.lo[b] = p[b] - tol;
+      slab.hi[b] = p[b] + tol;
+    }
+    slab.lo[axis] = dir > 0 ? p[axis] + t : p[axis] - t - step;
+    slab.hi[axis] = dir > 0 ? p[axis] + t + step : p[axis] - t;
+    if (slab.lo[axis] > bounds.hi[axis] || slab.hi[axis] < bounds.lo[axis]) break;
+    line.clear();
+    index_.for_each_bucket(slab, [&](std::size_t b) {
+      for (std::size_t q = index_.bucket_begin(b); q < index_.bucket_end(b); ++q) {
+        const double d = dir * (x_[q][axis] - p[axis]);
+        if (d <= t || d > t + step || !slab.contains(x_[q])) continue;
+        line.emplace_back(d, sign * r_[q]);
+      }
+    });
+    std::sort(line.begin(), line.end());
+    for (const auto& [d, v] : line) {
+      if (v < half) return std::max(0.25 * h, prev_d + (d - prev_d) * (prev_v - half) / (prev_v - v));
+      prev_d = d;
+      prev_v = v;
+    }
+  }
+  return std::max(prev_d, 0.5 * h);  // reached the domain's edge still above half
+}
+
+Fitter::Guess Fitter::initial_guess(std::size_t k) const {
+  Guess guess;
+  const double r0 = r_[k];
+  guess.g.weight = float(r0);
+  guess.g.center = to_float(x_[k]);
+  constexpr double kHalfWidthPerSigma = 1.1774100225154747;  // √(2 ln 2)
+  for (int a = 0; a < 3; ++a) {
+    const double hw = 0.5 * (half_width(k, a, +1) + half_width(k, a, -1));
+    guess.g.sigma[a] = float(hw / kHalfWidthPerSigma);
+  }
+  const double reach = std::sqrt(2.0 * std::log(std::max(std::abs(r0) / options_.cutoff, 2.0)));
+  for (int a = 0; a < 3; ++a) {
+    const double w = options_.window_scale * reach * guess.g.sigma[a];
+    guess.window.lo[a] = x_[k][a] - w;
+    guess.window.hi[a] = x_[k][a] + w;
+  }
+  return guess;
+}
+
+Gaussian Fitter::optimise(const Guess& guess, double* cost_before, double* cost_after) {
+  std::vector<WindowPoint> points;
+  double r_window_max = 0;
+  index_.for_each_bucket(guess.window, [&](std::size_t b) {
+    for (std::size_t q = index_.bucket_begin(b); q < index_.bucket_end(b); ++q) {
+      if (!guess.window.contains(x_[q])) continue;
+      points.push_back({x_[q], r_[q], gr_.empty() ? Vec3{} : to_double(gr_[q])});
+      r_window_max = std::max(r_window_max, std::abs(r_[q]));
+    }
+  });
+  const double h = index_.spacing();
+  GaussianBounds bounds;
+  bounds.lambda_max = std::max(2.0 * r_window_max, 1e-12);
+  bounds.centre = to_double(guess.g.center);
+  for (int a = 0; a < 3; ++a) {
+    const double half = 0.5 * (guess.window.hi[a] - guess.window.lo[a]);
+    bounds.centre_range[a] = std::max(half, h);
+    bounds.sigma_lo[a] = 0.25 * h;
+    bounds.sigma_hi[a] = std::max(half, 2 * bounds.sigma_lo[a]);
+  }
+  const double theta0[7] = {guess.g.weight,   guess.g.center.x, guess.g.center.y, guess.g.center.z,
+                            std::clamp<double>(guess.g.sigma.x, bounds.sigma_lo.x, bounds.sigma_hi.x),
+                            std::clamp<double>(guess.g.sigma.y, bounds.sigma_lo.y, bounds.sigma_hi.y),
+                            std::clamp<double>(guess.g.sigma.z, bounds.sigma_lo.z, bounds.sigma_hi.z)};
+  const double gradient_weight = options_.gradient_length > 0 ? options_.gradient_length : h;
+  GaussianCost cost(points, bounds, options_.norm == Norm::H1, gradient_weight);
+  *cost_before = cost.cost_without_function();
+  using Solver = ceres::TinySolver<GaussianCost>;
+  Solver solver;
+  solver.options.max_num_iterations = options_.lm_iterations;
+  Solver::Parameters p;
+  bounds.free(theta0, p.data());
+  solver.Solve(cost, &p);
+  *cost_after = solver.summary.final_cost;
+  double theta[7];
+  bounds.natural(p.data(), theta);
+  Gaussian g;
+  g.weight = float(theta[0]);
+  g.center = {float(theta[1]), float(theta[2]), float(theta[3])};
+  g.sigma = {float(theta[4]), float(theta[5]), float(theta[6])};
+  return g;
+}
+
+Gaussian Fitter::spike(std::size_t k) const {
+  // A function that fixes point k alone: σ small enough that its neighbours (≈ h away) see
+  // exp(−0.5/0.3²) ≈ 0.4 % of it.
+  const float s = float(0.3 * index_.spacing());
+  return {float(r_[k]), to_float(x_[k]), {s, s, s}};
+}
+
+Gaussian Fitter::refine(const Gaussian& start) {
+  Guess guess;
+  guess.g = start;
+  const double reach = std::sqrt(2.0 * std::log(std::max(std::abs(start.weight) / options_.cutoff, 2.0)));
+  for (int a = 0; a < 3; ++a) {
+    const double w = options_.window_scale * reach * start.sigma[a];
+    guess.window.lo[a] = start.center[a] - w;
+    guess.window.hi[a] = start.center[a] + w;
+  }
+  double before = 0, after = 0;
+  return optimise(guess, &before, &after);
+}
+
+FitReport Fitter::run(std::vector<Gaussian>& out) {
+  const auto t0 = std::chrono::steady_clock::now();
+  FitReport report;
+  const std::uint64_t cap = options_.max_functions ? options_.max_functions : r_.size();
+  while (residual_max() >= threshold_) {
+    if (report.functions >= cap) {
+      report.status = FitStatus::FunctionCap;
+      break;
+    }
+    const std::size_t k = tracker_.top().point;
+    const double r0 = std::abs(r_[k]);
+    double before = 0, after = 0;
+    Gaussian g = optimise(initial_guess(k), &before, &after);
+    bool use_spike = !(after < before) || !std::isfinite(after);
+    if (!use_spike) {
+      add(g);
+      out.push_back(g);
+      ++report.functions;
+      // LM may trade the peak for the gradients; if the peak barely moved, fix it directly so
+      // every insertion makes progress.
+      use_spike = std::abs(r_[k]) > 0.9 * r0 && std::abs(r_[k]) >= threshold_ &&
+                  report.functions < cap;
+    }
+    if (use_spike) {
+      Gaussian s = spike(k);
+      add(s);
+      out.push_back(s);
+      ++report.functions;
+      ++report.spikes;
+    }
+  }
+  report.residual_max = residual_max();
+  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return report;
+}
+
+}  // namespace funcvol

@@ -1,0 +1,83 @@
+// fit/fitter: encodes one field as a sum of ellipsoidal Gaussians (paper §3.3). Greedy: insert a
+// function at the point of largest |residual|, λ from the residual there and σ from its local
+// half-widths, then Levenberg–Marquardt on the 7 parameters with the H1 cost (Eq. 8) over the
+// points of a fit window; repeat until e_max^curr (Eq. 6) < e_th on every point. The residual is
+// updated only where a new function reaches. Works in unit coordinates and normalised values;
+// knows nothing of files, frames or time (codec/ does that).
+#pragma once
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "funcvol/codec/sequence.h"
+#include "funcvol/core/gaussian.h"
+#include "funcvol/fit/max_tracker.h"
+#include "funcvol/fit/point_index.h"
+
+namespace funcvol {
+
+struct FitOptions {
+  double e_th = 0.05;              // stop when every |residual| < e_th (normalised units)
+  Norm norm = Norm::H1;            // LM cost: H1 (paper Eq. 8) or L2
+  double cutoff = kDefaultCutoff;  // support of a function: |φ| ≥ cutoff
+  std::uint32_t max_functions = 0; // cap per fit; 0 = number of points. Hitting it is reported.
+  double window_scale = 1.5;       // fit window = window_scale × the initial support
+  int lm_iterations = 50;
+  // H1 derivatives are taken per this length (0 = the points' spacing h, so the cost does not
+  // change with the grid's resolution; 1 = per unit-cube edge).
+  double gradient_length = 0;
+  // Throws Error naming the option when a value is absurd.
+  void validate() const;
+};
+
+enum class FitStatus { Converged, FunctionCap };
+
+struct FitReport {
+  FitStatus status = FitStatus::Converged;
+  std::uint32_t functions = 0;  // inserted by this run
+  std::uint32_t spikes = 0;     // of which one-point functions (LM could not reduce the peak)
+  double residual_max = 0;      // max |r| after the run (normalised)
+  double seconds = 0;
+  std::string brief() const;
+};
+
+class Fitter {
+ public:
+  // unit_positions: points in unit coordinates; targets: normalised values to fit;
+  // target_gradients: their gradients in unit coordinates (may be empty for L2).
+  Fitter(std::span<const Vec3> unit_positions, std::span<const double> targets,
+         std::span<const Vec3f> target_gradients, const FitOptions& options);
+
+  // Subtract φ from the residual at the points inside its support (truncated sum, see gaussian.h).
+  void add(const Gaussian& g);
+  double residual_max() const { return tracker_.top().value; }
+  // Root mean square of the residual over all points (one pass; for reports).
+  double residual_rms() const;
+  // Greedy insertion until residual_max() < e_th or the cap; appends the new functions to out.
+  FitReport run(std::vector<Gaussian>& out);
+  // LM-refine `start` against the current residual (does not add it).
+  Gaussian refine(const Gaussian& start);
+  std::size_t size() const { return r_.size(); }
+
+ private:
+  struct Guess {
+    Gaussian g;
+    Box3 window;
+  };
+  Guess initial_guess(std::size_t k) const;
+  Gaussian optimise(const Guess& guess, double* cost_before, double* cost_after);
+  Gaussian spike(std::size_t k) const;
+  double half_width(std::size_t k, int axis, int dir) const;
+  void refresh_bucket(std::size_t bucket);
+
+  FitOptions options_;
+  PointIndex index_;
+  std::vector<Vec3> x_;      // unit positions, bucket order
+  std::vector<double> r_;    // residual r = target − Σφ, bucket order
+  std::vector<Vec3f> gr_;    // ∇r (H1 only)
+  MaxTracker tracker_;
+  double threshold_ = 0.05;
+};
+
+}  // namespace funcvol

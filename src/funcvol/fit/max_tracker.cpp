@@ -1,0 +1,16 @@
+#include "funcvol/fit/max_tracker.h"
+
+namespace funcvol {
+
+MaxTracker::MaxTracker(std::size_t buckets) {
+  while (leaves_ < buckets) leaves_ *= 2;
+  tree_.assign(2 * leaves_, Entry{});
+}
+
+void MaxTracker::set(std::size_t bucket, Entry e) {
+  std::size_t i = leaves_ + bucket;
+  tree_[i] = e;
+  for (i /= 2; i >= 1; i /= 2) tree_[i] = better(tree_[2 * i], tree_[2 * i + 1]);
+}
+
+}  // namespace funcvol

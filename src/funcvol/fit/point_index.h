@@ -1,0 +1,55 @@
+// fit/point_index: a uniform bucket grid over the points of one step, in unit coordinates. The
+// fitter keeps its per-point arrays in bucket order, so the points of any box are a few
+// contiguous ranges and a query costs O(points in the box + buckets it touches), never O(N).
+#pragma once
+#include <array>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "funcvol/core/vec3.h"
+
+namespace funcvol {
+
+class PointIndex {
+ public:
+  PointIndex() = default;
+  // Buckets of about `per_bucket` points on average.
+  PointIndex(std::span<const Vec3f> points, double per_bucket = 8.0);
+
+  // order()[k] is the input index of the k-th point in bucket order.
+  const std::vector<std::uint32_t>& order() const { return order_; }
+  std::size_t bucket_count() const { return start_.size() - 1; }
+  std::size_t bucket_begin(std::size_t b) const { return start_[b]; }
+  std::size_t bucket_end(std::size_t b) const { return start_[b + 1]; }
+  // Typical distance between neighbouring points (grid spacing, or (volume/N)^(1/dim)).
+  double spacing() const { return spacing_; }
+  const Box3& bounds() const { return bounds_; }
+
+  // Buckets overlapping a box, as inclusive index ranges per axis; false if none.
+  bool bucket_range(const Box3& box, std::array<int, 3>& lo, std::array<int, 3>& hi) const;
+  std::size_t bucket_id(int i, int j, int k) const {
+    return std::size_t(i) + std::size_t(dims_[0]) * (std::size_t(j) + std::size_t(dims_[1]) * k);
+  }
+  // Calls fn(bucket) for every bucket overlapping the box.
+  template <class Fn>
+  void for_each_bucket(const Box3& box, Fn&& fn) const {
+    std::array<int, 3> lo, hi;
+    if (!bucket_range(box, lo, hi)) return;
+    for (int k = lo[2]; k <= hi[2]; ++k)
+      for (int j = lo[1]; j <= hi[1]; ++j)
+        for (int i = lo[0]; i <= hi[0]; ++i) fn(bucket_id(i, j, k));
+  }
+  const std::array<int, 3>& dims() const { return dims_; }
+  double bucket_size(int axis) const { return size_[axis]; }
+
+ private:
+  Box3 bounds_;
+  std::array<int, 3> dims_{1, 1, 1};
+  std::array<double, 3> size_{1, 1, 1};
+  double spacing_ = 1;
+  std::vector<std::uint32_t> start_;  // bucket b holds positions [start_[b], start_[b+1])
+  std::vector<std::uint32_t> order_;
+};
+
+}  // namespace funcvol
