@@ -1,0 +1,98 @@
+// funcvol encode INPUT -o OUT.fvol [--error 0.05] [--normalize max|range] [--norm h1|l2]
+//                      [--stats FILE.csv|FILE.json]
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "funcvol/codec/encoder.h"
+#include "funcvol/core/error.h"
+#include "funcvol/io/point_files.h"
+#include "funcvol/io/container.h"
+#include "funcvol/io/series_reader.h"
+#include "progress.h"
+#include "stats_table.h"
+
+namespace funcvol::cli {
+
+void add_encode(CLI::App& app) {
+  struct Args {
+    std::string input, out, stats, field, normalize = "range", norm = "h1", temporal = "ie";
+    double error = 0.05;
+    std::uint32_t max_functions = 0;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* sub = app.add_subcommand("encode", "encode a series as Gaussian basis functions");
+  sub->add_option("input", args->input,
+                  ".pvd, series.json, a directory, a glob ('out_*.vtu') or one file")
+      ->required();
+  sub->add_option("-o,--output", args->out, "output .fvol file")->required();
+  sub->add_option("--field", args->field, "array to encode; NAME:magnitude for a vector field");
+  sub->add_option("-e,--error", args->error, "e_th: max error allowed on every point, relative")
+      ->capture_default_str();
+  sub->add_option("--normalize", args->normalize,
+                  "errors relative to: max (paper: the step's max value) or range (max − min, "
+                  "with a per-frame offset)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"max", "range"}));
+  sub->add_option("--norm", args->norm, "LM cost: h1 (paper Eq. 8) or l2")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"h1", "l2"}));
+  sub->add_option("--temporal", args->temporal, "ie: every step independently (mode 3)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"ie"}));
+  sub->add_option("--max-functions", args->max_functions,
+                  "cap per step (0 = number of points); hitting it fails the step loudly");
+  sub->add_option("--stats", args->stats, "write per-step statistics (.csv or .json)");
+  sub->add_flag("-f,--force", common().force, "overwrite existing outputs");
+  sub->callback([args] {
+    EncodeOptions options;
+    options.settings.e_th = args->error;
+    options.settings.normalize = args->normalize == "max" ? Normalize::Max : Normalize::Range;
+    options.settings.norm = args->norm == "h1" ? Norm::H1 : Norm::L2;
+    options.settings.temporal = args->temporal;
+    options.settings.max_functions = args->max_functions;
+    options.validate();
+    if (!args->stats.empty() && !stats_format_known(args->stats))
+      throw Error(args->stats + ": --stats must end in .csv or .json");
+    // Refuse before any work if an output exists.
+    for (const std::string& path : {args->out, args->stats})
+      if (!path.empty() && !common().force && std::filesystem::exists(path))
+        throw Error(path + ": exists; use --force to overwrite");
+    auto series = open_series(args->input, ReadOptions{args->field});
+    std::unique_ptr<ContainerWriter> writer;
+    std::vector<StatsRow> rows;
+    Progress progress("encode", series->step_count());
+    EncodeCallbacks callbacks;
+    callbacks.begin = [&](const SequenceInfo& info) {
+      SequenceInfo i = info;
+      i.field = args->field;
+      writer = std::make_unique<ContainerWriter>(args->out, i, common().force);
+    };
+    std::size_t done = 0;
+    callbacks.frame = [&](const Frame& frame, const StepReport& report) {
+      writer->write_frame(frame);
+      rows.push_back(StatsRow{report.step, frame, report.fit});
+      if (!frame.stats.met_threshold)
+        std::fprintf(stderr, "\rfuncvol: warning: step %zu: e_max %.4g ≥ e_th %.4g (%s)\n",
+                     report.step, frame.stats.e_max_curr, args->error, report.fit.brief().c_str());
+      progress.update(++done, fmt::format("{} functions", frame.functions.size()));
+    };
+    const EncodeSummary summary = encode_series(*series, options, callbacks);
+    writer->finish();
+    progress.done();
+    const std::string line = summary.brief(writer->bytes_written());
+    if (!args->stats.empty()) write_stats(args->stats, rows, line, common().force);
+    std::printf("%s\n", line.c_str());
+    if (summary.steps_over_threshold > 0)
+      throw Error(fmt::format("{}: {} of {} steps did not meet e_th = {} (function cap {}); the "
+                              "file is written, see the warnings above",
+                              args->out, summary.steps_over_threshold, summary.steps, args->error,
+                              args->max_functions));
+  });
+}
+
+}  // namespace funcvol::cli

@@ -1,0 +1,45 @@
+// funcvol eval FILE --step T --points P.f32|P.csv -o OUT.f32|OUT.csv: values of f(t, x) in the
+// data's own units at arbitrary points (world coordinates).
+#include <fmt/format.h>
+
+#include <memory>
+
+#include "commands.h"
+#include "funcvol/core/error.h"
+#include "funcvol/io/container.h"
+#include "funcvol/io/point_files.h"
+
+namespace funcvol::cli {
+
+void add_eval(CLI::App& app) {
+  struct Args {
+    std::string file, points, out;
+    std::size_t step = 0;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* sub = app.add_subcommand("eval", "evaluate an encoding at arbitrary points");
+  sub->add_option("file", args->file, ".fvol file")->required();
+  sub->add_option("--step", args->step, "time step index")->required();
+  sub->add_option("--points", args->points,
+                  "points: N×3 float32 (.f32) or CSV with header x,y,z (.csv)")
+      ->required();
+  sub->add_option("-o,--output", args->out, "values: N float32 (.f32) or CSV x,y,z,value (.csv)")
+      ->required();
+  sub->add_flag("-f,--force", common().force, "overwrite an existing output");
+  sub->callback([args] {
+    if (!common().force && std::filesystem::exists(args->out))
+      throw Error(args->out + ": exists; use --force to overwrite");
+    ContainerReader reader(args->file);
+    if (args->step >= reader.frame_count())
+      throw Error(fmt::format("{}: --step {} out of range (the file has steps 0..{})", args->file,
+                              args->step, reader.frame_count() - 1));
+    Sequence sequence;
+    sequence.info = reader.info();
+    for (std::size_t t = 0; t <= args->step; ++t) sequence.frames.push_back(reader.read_frame(t));
+    const std::vector<Vec3f> points = read_points(args->points);
+    const std::vector<double> values = sequence.evaluate(args->step, points);
+    write_point_values(args->out, points, values, common().force);
+  });
+}
+
+}  // namespace funcvol::cli

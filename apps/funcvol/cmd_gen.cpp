@@ -1,0 +1,62 @@
+// funcvol gen tornado|gaussians --size N --steps T -o DIR [--format raw|vti]
+#include <memory>
+
+#include "commands.h"
+#include "funcvol/data/generators.h"
+#include "funcvol/io/raw_series.h"
+#include "funcvol/io/vtk_writer.h"
+#include "progress.h"
+
+namespace funcvol::cli {
+
+void add_gen(CLI::App& app) {
+  struct Args {
+    std::string which, out, format = "raw";
+    int size = 32, steps = 100;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* sub = app.add_subcommand(
+      "gen", "write a built-in data set: the paper's tornado, or moving Gaussians with known "
+             "parameters");
+  sub->add_option("dataset", args->which, "tornado | gaussians")
+      ->required()
+      ->check(CLI::IsMember({"tornado", "gaussians"}));
+  sub->add_option("--size", args->size, "grid points per axis (n³ points on [0,1]³)")
+      ->capture_default_str()
+      ->check(CLI::Range(2, 2048));
+  sub->add_option("--steps", args->steps, "time steps t = 0 … steps−1")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100000));
+  sub->add_option("-o,--output", args->out, "output directory")->required();
+  sub->add_option("--format", args->format, "raw (series.json + float32) or vti (.vti + .pvd)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"raw", "vti"}));
+  sub->add_flag("-f,--force", common().force, "overwrite an existing output");
+  sub->callback([args] {
+    const Generator which = args->which == "tornado" ? Generator::Tornado : Generator::Gaussians;
+    const std::string field = which == Generator::Tornado ? "magnitude" : "value";
+    auto series = generated_series(which, args->size, args->steps);
+    Progress progress("gen", series->step_count());
+    if (args->format == "raw") {
+      Samples first = series->read_step(0);
+      RawSeriesWriter writer(args->out, field, first.points, common().force);
+      for (std::size_t t = 0; t < series->step_count(); ++t) {
+        Samples s = t == 0 ? first : series->read_step(t);
+        writer.write_step(s.time, s.values);
+        progress.update(t + 1);
+      }
+      writer.finish();
+    } else {
+      const std::filesystem::path dir(args->out);
+      PvdExport writer(dir / (args->which + ".pvd"), common().force);
+      for (std::size_t t = 0; t < series->step_count(); ++t) {
+        Samples s = series->read_step(t);
+        writer.add_step(s.time, *s.points->grid, s.values, field);
+        progress.update(t + 1);
+      }
+      writer.finish();
+    }
+  });
+}
+
+}  // namespace funcvol::cli

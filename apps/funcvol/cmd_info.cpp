@@ -1,0 +1,79 @@
+// funcvol info FILE [--json]: per-frame table and totals (functions, bytes, ratio).
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "funcvol/io/container.h"
+
+namespace funcvol::cli {
+
+void add_info(CLI::App& app) {
+  struct Args {
+    std::string file;
+    bool json = false;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* sub = app.add_subcommand("info", "describe an .fvol file: frames, functions, errors");
+  sub->add_option("file", args->file, ".fvol file")->required();
+  sub->add_flag("--json", args->json, "one JSON object instead of a table");
+  sub->callback([args] {
+    ContainerReader reader(args->file);
+    const SequenceInfo& info = reader.info();
+    const std::uint64_t bytes = reader.file_size();
+    const double ratio = bytes ? double(info.input_bytes) / double(bytes) : 0;
+    std::uint64_t functions = 0;
+    double e_max = 0;
+    nlohmann::json frames = nlohmann::json::array();
+    std::string table = fmt::format("{:>5} {:>10} {:>2} {:>4} {:>9} {:>9} {:>9} {:>9} {:>8}\n",
+                                    "step", "time", "", "mode", "functions", "bytes", "e_max",
+                                    "e_rms", "seconds");
+    for (std::size_t t = 0; t < reader.frame_count(); ++t) {
+      const Frame f = reader.read_frame(t);
+      functions += f.functions.size();
+      e_max = std::max(e_max, f.stats.e_max_curr);
+      const std::uint64_t fbytes = 28 * f.functions.size();
+      table += fmt::format("{:>5} {:>10.4g} {:>2} {:>4} {:>9} {:>9} {:>9.5f} {:>9.5f} {:>8.3f}{}\n", t,
+                           f.time, f.type == FrameType::I ? "I" : "P", int(f.mode),
+                           f.functions.size(), fbytes, f.stats.e_max_curr, f.stats.e_rms_curr,
+                           f.stats.seconds, f.stats.met_threshold ? "" : "  over e_th");
+      frames.push_back({{"step", t}, {"time", f.time}, {"frame", f.type == FrameType::I ? "I" : "P"},
+                        {"mode", int(f.mode)}, {"functions", f.functions.size()},
+                        {"function_bytes", fbytes}, {"e_max", f.stats.e_max_curr},
+                        {"e_rms", f.stats.e_rms_curr}, {"seconds", f.stats.seconds},
+                        {"met_threshold", f.stats.met_threshold}});
+    }
+    if (args->json) {
+      nlohmann::json j = {{"file", args->file},
+                          {"source", info.source},
+                          {"field", info.field},
+                          {"steps", reader.frame_count()},
+                          {"functions", functions},
+                          {"bytes", bytes},
+                          {"input_bytes", info.input_bytes},
+                          {"ratio", ratio},
+                          {"e_th", info.settings.e_th},
+                          {"normalize", to_string(info.settings.normalize)},
+                          {"norm", to_string(info.settings.norm)},
+                          {"e_max", e_max},
+                          {"points_per_step", info.points_per_step},
+                          {"frames", frames}};
+      std::printf("%s\n", j.dump(1).c_str());
+      return;
+    }
+    std::printf("%s: %s\n", args->file.c_str(), info.source.c_str());
+    std::printf("e_th %g (normalize %s), norm %s, cutoff %g, %llu points per step\n",
+                info.settings.e_th, to_string(info.settings.normalize),
+                to_string(info.settings.norm), info.settings.cutoff,
+                static_cast<unsigned long long>(info.points_per_step));
+    std::printf("%s", table.c_str());
+    std::printf("steps=%zu functions=%llu bytes=%llu input_bytes=%llu ratio=%.4g emax=%.5g\n",
+                reader.frame_count(), static_cast<unsigned long long>(functions),
+                static_cast<unsigned long long>(bytes),
+                static_cast<unsigned long long>(info.input_bytes), ratio, e_max);
+  });
+}
+
+}  // namespace funcvol::cli

@@ -1,0 +1,131 @@
+// funcvol slice FILE --step T [--input INPUT] -o OUT.png: a picture of one axis-aligned slice of
+// the decoded field; with the gridded input beside it, also the original and |error| (scaled so
+// that white-hot = e_th). Until the volume renderer lands, this is how a person looks at a file.
+#include <fmt/format.h>
+
+#include <cmath>
+#include <memory>
+
+#include "commands.h"
+#include "funcvol/codec/encoder.h"
+#include "funcvol/core/error.h"
+#include "funcvol/io/container.h"
+#include "funcvol/io/png_writer.h"
+#include "funcvol/io/series_reader.h"
+#include "funcvol/render/colormap.h"
+
+namespace funcvol::cli {
+
+Grid export_grid(const SequenceInfo& info, int points_longest_axis);
+
+namespace {
+
+// The 2D grid of plane `index` across `axis` (u = first other axis, v = second), and the image of
+// a grid-ordered value array on it (v grows upwards).
+ScalarImage plane_image(const Grid& plane, int axis, std::span<const double> values, int scale) {
+  const int u = axis == 0 ? 1 : 0, v = axis == 2 ? 1 : 2;
+  const int nu = plane.dims[u], nv = plane.dims[v];
+  ScalarImage img;
+  img.width = nu * scale;
+  img.height = nv * scale;
+  img.values.resize(std::size_t(img.width) * img.height);
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x) {
+      int ijk[3] = {0, 0, 0};
+      ijk[u] = x / scale;
+      ijk[v] = nv - 1 - y / scale;
+      img.values[std::size_t(y) * img.width + x] = values[plane.index(ijk[0], ijk[1], ijk[2])];
+    }
+  return img;
+}
+
+}  // namespace
+
+void add_slice(CLI::App& app) {
+  struct Args {
+    std::string file, input, out, axis = "z", field;
+    std::size_t step = 0;
+    double position = 0.5;
+    int grid = 0;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* sub = app.add_subcommand(
+      "slice", "PNG of an axis-aligned slice: [original | decoded | |error|] with --input");
+  sub->add_option("file", args->file, ".fvol file")->required();
+  sub->add_option("--step", args->step, "time step index")->capture_default_str();
+  sub->add_option("--input", args->input, "the gridded series it was encoded from, to compare");
+  sub->add_option("--field", args->field, "array of the input (default: the file's)");
+  sub->add_option("--axis", args->axis, "slice across x, y or z")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"x", "y", "z"}));
+  sub->add_option("--position", args->position, "where along the axis, 0..1")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
+  sub->add_option("--grid", args->grid, "points along the longest axis (default: input grid)")
+      ->check(CLI::Range(2, 2048));
+  sub->add_option("-o,--output", args->out, "output .png")->required();
+  sub->add_flag("-f,--force", common().force, "overwrite an existing output");
+  sub->callback([args] {
+    if (!common().force && std::filesystem::exists(args->out))
+      throw Error(args->out + ": exists; use --force to overwrite");
+    ContainerReader reader(args->file);
+    if (args->step >= reader.frame_count())
+      throw Error(fmt::format("{}: --step {} out of range (the file has steps 0..{})", args->file,
+                              args->step, reader.frame_count() - 1));
+    Sequence sequence;
+    sequence.info = reader.info();
+    for (std::size_t t = 0; t <= args->step; ++t) sequence.frames.push_back(reader.read_frame(t));
+    const int axis = args->axis[0] - 'x';
+    const Grid volume = export_grid(sequence.info, args->grid);
+    Grid plane = volume;
+    const int k = int(std::lround(args->position * (volume.dims[axis] - 1)));
+    plane.origin[axis] = volume.origin[axis] + k * volume.spacing[axis];
+    plane.dims[axis] = 1;
+    const int longest = std::max({plane.dims[0], plane.dims[1], plane.dims[2]});
+    const int scale = std::max(1, 384 / longest);
+    const std::vector<double> decoded = sequence.evaluate_grid(args->step, plane);
+    std::vector<ScalarImage> panels;
+    ScalarImage dec = plane_image(plane, axis, decoded, scale);
+    double lo = *std::min_element(decoded.begin(), decoded.end());
+    double hi = *std::max_element(decoded.begin(), decoded.end());
+    if (!args->input.empty()) {
+      auto series = open_series(args->input, ReadOptions{args->field.empty() ? sequence.info.field
+                                                                             : args->field});
+      Samples s = series->read_step(args->step);
+      if (!s.points->grid || s.points->grid->dims != volume.dims)
+        throw Error(args->input + ": --input must be the gridded series the file was encoded "
+                                  "from (same grid) to show the original beside");
+      std::vector<double> original(plane.point_count()), error(plane.point_count());
+      const Normalisation norm = normalisation_of(s.values, sequence.info.settings.normalize);
+      for (int j = 0; j < plane.dims[1]; ++j)
+        for (int i = 0; i < plane.dims[0]; ++i)
+          for (int kk = 0; kk < plane.dims[2]; ++kk) {
+            int ijk[3] = {i, j, kk};
+            ijk[axis] = k;
+            const std::size_t p = plane.index(i, j, kk);
+            original[p] = s.values[volume.index(ijk[0], ijk[1], ijk[2])];
+            error[p] = std::abs(original[p] - decoded[p]) / norm.scale;
+          }
+      lo = std::min(lo, *std::min_element(original.begin(), original.end()));
+      hi = std::max(hi, *std::max_element(original.begin(), original.end()));
+      panels.push_back(plane_image(plane, axis, original, scale));
+      panels.push_back(dec);
+      ScalarImage err = plane_image(plane, axis, error, scale);
+      err.lo = 0;
+      err.hi = sequence.info.settings.e_th;
+      err.map = Colormap::Magma;
+      panels.push_back(err);
+      panels[0].lo = panels[1].lo = lo;
+      panels[0].hi = panels[1].hi = hi;
+    } else {
+      dec.lo = lo;
+      dec.hi = hi;
+      panels.push_back(dec);
+    }
+    int w = 0, h = 0;
+    const auto rgb = compose_panels(panels, 4, &w, &h);
+    write_png(args->out, w, h, rgb);
+  });
+}
+
+}  // namespace funcvol::cli

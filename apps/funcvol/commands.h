@@ -1,0 +1,23 @@
+// The funcvol CLI: one file per subcommand; each registers itself on the app and calls only the
+// library's public headers. Errors are funcvol::Error, caught in main.cpp.
+#pragma once
+#include <CLI/CLI.hpp>
+
+namespace funcvol::cli {
+
+void add_gen(CLI::App& app);
+void add_encode(CLI::App& app);
+void add_info(CLI::App& app);
+void add_eval(CLI::App& app);
+void add_export(CLI::App& app);
+void add_verify(CLI::App& app);
+void add_slice(CLI::App& app);
+
+// Options shared by subcommands that write: refuse to overwrite unless --force.
+struct Common {
+  bool force = false;
+  int threads = 0;
+};
+Common& common();
+
+}  // namespace funcvol::cli

@@ -1,0 +1,62 @@
+#include "stats_table.h"
+
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "funcvol/core/error.h"
+#include "funcvol/io/point_files.h"
+
+namespace funcvol::cli {
+
+namespace {
+bool ends_with(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+}  // namespace
+
+bool stats_format_known(const std::string& path) {
+  return ends_with(path, ".csv") || ends_with(path, ".json");
+}
+
+void write_stats(const std::string& path, const std::vector<StatsRow>& rows,
+                 const std::string& summary, bool overwrite) {
+  std::string text;
+  if (ends_with(path, ".json")) {
+    nlohmann::json j;
+    j["summary"] = summary;
+    for (const StatsRow& r : rows) {
+      const FrameStats& s = r.frame.stats;
+      j["steps"].push_back({{"step", r.step},
+                            {"time", r.frame.time},
+                            {"frame", r.frame.type == FrameType::I ? "I" : "P"},
+                            {"mode", int(r.frame.mode)},
+                            {"new_functions", r.frame.functions.size()},
+                            {"evaluated_functions", s.evaluated},
+                            {"one_point_functions", r.fit.spikes},
+                            {"e_max_prev", s.e_max_prev},
+                            {"e_rms_prev", s.e_rms_prev},
+                            {"e_max_curr", s.e_max_curr},
+                            {"e_rms_curr", s.e_rms_curr},
+                            {"points", s.points},
+                            {"met_threshold", s.met_threshold},
+                            {"seconds", s.seconds}});
+    }
+    text = j.dump(1) + "\n";
+  } else {
+    text = "step,time,frame,mode,new_functions,evaluated_functions,one_point_functions,"
+           "e_max_prev,e_rms_prev,e_max_curr,e_rms_curr,points,met_threshold,seconds\n";
+    for (const StatsRow& r : rows) {
+      const FrameStats& s = r.frame.stats;
+      text += fmt::format("{},{},{},{},{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{},{},{:.4f}\n", r.step,
+                          r.frame.time, r.frame.type == FrameType::I ? "I" : "P", int(r.frame.mode),
+                          r.frame.functions.size(), s.evaluated, r.fit.spikes, s.e_max_prev,
+                          s.e_rms_prev, s.e_max_curr, s.e_rms_curr, s.points,
+                          s.met_threshold ? 1 : 0, s.seconds);
+    }
+  }
+  write_text_file(path, text, overwrite);
+}
+
+}  // namespace funcvol::cli

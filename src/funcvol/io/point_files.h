@@ -1,0 +1,19 @@
+// io/point_files: the small point and value files of `funcvol eval` — N×3 float32 (.f32) or CSV
+// with a header x,y,z (.csv) in; N float32 (.f32) or CSV x,y,z,value (.csv) out — and a text
+// file writer. Writes are atomic; errors name the file and the line.
+#pragma once
+#include <filesystem>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "funcvol/core/vec3.h"
+
+namespace funcvol {
+
+std::vector<Vec3f> read_points(const std::filesystem::path& file);
+void write_point_values(const std::filesystem::path& file, std::span<const Vec3f> points,
+                        std::span<const double> values, bool overwrite);
+void write_text_file(const std::filesystem::path& file, const std::string& text, bool overwrite);
+
+}  // namespace funcvol

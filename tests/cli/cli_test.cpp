@@ -1,0 +1,235 @@
+// End-to-end tests of the funcvol binary: exit codes, one-line errors naming the file, no partial
+// output, and numbers checked against independent computations (the generator's formula, VTK's
+// own reader).
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <vtkImageData.h>
+#include <vtkPointData.h>
+#include <vtkSmartPointer.h>
+#include <vtkXMLImageDataReader.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "funcvol/data/generators.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int code = -1;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("funcvol_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  Result run(const std::string& args) {
+    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
+    const std::string cmd = std::string(FUNCVOL_CLI) + " " + args + " >" + out.string() + " 2>" +
+                            err.string() + " </dev/null";
+    const int status = std::system(cmd.c_str());
+    Result r;
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = slurp(out);
+    r.err = slurp(err);
+    fs::remove(out);
+    fs::remove(err);
+    return r;
+  }
+  std::string p(const std::string& name) const { return (dir_ / name).string(); }
+  // Files in dir_ other than the ones a test made on purpose.
+  std::size_t entries() const {
+    return std::size_t(std::distance(fs::directory_iterator(dir_), fs::directory_iterator{}));
+  }
+  fs::path dir_;
+};
+
+TEST_F(Cli, HelpAndVersionExitZero) {
+  EXPECT_EQ(run("--help").code, 0);
+  EXPECT_EQ(run("encode --help").code, 0);
+  EXPECT_NE(run("--help").out.find("encode"), std::string::npos);
+  EXPECT_EQ(run("--version").code, 0);
+  EXPECT_NE(run("").code, 0);  // a subcommand is required
+}
+
+TEST_F(Cli, GenEncodeInfoVerifyEvalExportOnTheTornado) {
+  ASSERT_EQ(run("gen tornado --size 12 --steps 3 -o " + p("t")).code, 0);
+  Result enc = run("encode " + p("t") + " -o " + p("t.fvol") + " --normalize max --stats " + p("s.csv"));
+  ASSERT_EQ(enc.code, 0) << enc.err;
+  EXPECT_NE(enc.out.find("steps=3 functions="), std::string::npos) << enc.out;
+  EXPECT_NE(enc.out.find("psnr="), std::string::npos);
+
+  Result info = run("info --json " + p("t.fvol"));
+  ASSERT_EQ(info.code, 0) << info.err;
+  const auto j = nlohmann::json::parse(info.out);
+  EXPECT_EQ(j["steps"], 3);
+  std::uint64_t sum = 0;
+  for (const auto& f : j["frames"]) sum += f["functions"].get<std::uint64_t>();
+  EXPECT_EQ(j["functions"].get<std::uint64_t>(), sum);
+  EXPECT_EQ(j["input_bytes"].get<std::uint64_t>(), 3u * 12 * 12 * 12 * 4);
+  EXPECT_EQ(j["bytes"].get<std::uint64_t>(), fs::file_size(p("t.fvol")));
+
+  // The stats file lists the same per-step counts.
+  std::ifstream stats(p("s.csv"));
+  std::string line;
+  std::getline(stats, line);
+  EXPECT_EQ(line.rfind("step,time,frame,mode,new_functions", 0), 0u);
+  int rows = 0;
+  while (std::getline(stats, line)) {
+    std::stringstream ss(line);
+    std::string cell;
+    for (int c = 0; c < 5; ++c) std::getline(ss, cell, ',');
+    EXPECT_EQ(std::stoul(cell), j["frames"][rows]["functions"].get<std::size_t>());
+    ++rows;
+  }
+  EXPECT_EQ(rows, 3);
+
+  Result ver = run("verify " + p("t.fvol") + " " + p("t"));
+  EXPECT_EQ(ver.code, 0) << ver.out << ver.err;
+  EXPECT_NE(ver.out.find("ok"), std::string::npos);
+
+  // eval at off-grid points, checked against the formula: within e_th of the max, plus the
+  // interpolation error of the data between grid points — use grid points to avoid that.
+  {
+    std::ofstream pts(p("pts.csv"));
+    pts << "x,y,z\n";
+    for (int i = 0; i < 12; i += 3)
+      for (int k = 0; k < 12; k += 4) pts << i / 11.0 << "," << 5 / 11.0 << "," << k / 11.0 << "\n";
+  }
+  Result ev = run("eval " + p("t.fvol") + " --step 2 --points " + p("pts.csv") + " -o " + p("v.csv"));
+  ASSERT_EQ(ev.code, 0) << ev.err;
+  const auto truth = funcvol::tornado_magnitude(12, 2);
+  const double ymax = *std::max_element(truth.begin(), truth.end());
+  std::ifstream vals(p("v.csv"));
+  std::getline(vals, line);
+  int checked = 0;
+  while (std::getline(vals, line)) {
+    float x, y, z, v;
+    ASSERT_EQ(std::sscanf(line.c_str(), "%f,%f,%f,%f", &x, &y, &z, &v), 4) << line;
+    const double t = funcvol::tornado_magnitude_at({x, y, z}, 2);
+    EXPECT_LT(std::abs(v - t) / ymax, 0.05) << line;
+    ++checked;
+  }
+  EXPECT_EQ(checked, 12);
+
+  // export on the input grid, read back by VTK's own reader.
+  Result ex = run("export " + p("t.fvol") + " -o " + p("e.pvd"));
+  ASSERT_EQ(ex.code, 0) << ex.err;
+  EXPECT_NE(slurp(p("e.pvd")).find("timestep"), std::string::npos);
+  fs::path vti;
+  for (const auto& e : fs::recursive_directory_iterator(dir_))
+    if (e.path().extension() == ".vti" && e.path().string().find("e") != std::string::npos &&
+        e.path().parent_path() != fs::path(p("t")))
+      vti = e.path();
+  ASSERT_FALSE(vti.empty());
+  auto reader = vtkSmartPointer<vtkXMLImageDataReader>::New();
+  reader->SetFileName(vti.c_str());
+  reader->Update();
+  vtkImageData* img = reader->GetOutput();
+  int dims[3];
+  img->GetDimensions(dims);
+  EXPECT_EQ(dims[0], 12);
+  EXPECT_EQ(dims[2], 12);
+  ASSERT_GT(img->GetPointData()->GetNumberOfArrays(), 0);
+}
+
+TEST_F(Cli, MissingInputFailsWithOneLineNamingItAndLeavesNoOutput) {
+  Result r = run("encode " + p("nope.vti") + " -o " + p("x.fvol"));
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find("nope.vti"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_FALSE(fs::exists(p("x.fvol")));
+  EXPECT_EQ(entries(), 0u);
+}
+
+TEST_F(Cli, NaNInRawSeriesIsRejectedWithTheFileName) {
+  ASSERT_EQ(run("gen gaussians --size 6 --steps 2 -o " + p("g")).code, 0);
+  fs::path values;
+  for (const auto& e : fs::directory_iterator(p("g")))
+    if (e.path().extension() == ".f32" && e.path().filename().string().find("0001") != std::string::npos)
+      values = e.path();
+  ASSERT_FALSE(values.empty());
+  {
+    std::fstream f(values, std::ios::in | std::ios::out | std::ios::binary);
+    const float nan = std::nanf("");
+    f.seekp(40);
+    f.write(reinterpret_cast<const char*>(&nan), 4);
+  }
+  Result r = run("encode " + p("g") + " -o " + p("g.fvol"));
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find("NaN"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(values.filename().string()), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(p("g.fvol")));
+}
+
+TEST_F(Cli, AbsurdOptionsAndExistingOutputsAreRefused) {
+  ASSERT_EQ(run("gen gaussians --size 6 --steps 1 -o " + p("g")).code, 0);
+  EXPECT_NE(run("encode " + p("g") + " -o " + p("a.fvol") + " --error 2").code, 0);
+  EXPECT_NE(run("encode " + p("g") + " -o " + p("a.fvol") + " --error -1").code, 0);
+  EXPECT_NE(run("encode " + p("g") + " -o " + p("a.fvol") + " --normalize median").code, 0);
+  EXPECT_NE(run("gen tornado --size 1 -o " + p("t")).code, 0);
+  EXPECT_FALSE(fs::exists(p("a.fvol")));
+  // gen again onto the same directory without --force.
+  Result again = run("gen gaussians --size 6 --steps 1 -o " + p("g"));
+  EXPECT_NE(again.code, 0);
+  EXPECT_NE(again.err.find("--force"), std::string::npos) << again.err;
+  ASSERT_EQ(run("encode " + p("g") + " -o " + p("a.fvol")).code, 0);
+  const auto before = fs::file_size(p("a.fvol"));
+  Result over = run("encode " + p("g") + " -o " + p("a.fvol") + " --error 0.2");
+  EXPECT_NE(over.code, 0);
+  EXPECT_EQ(fs::file_size(p("a.fvol")), before);
+  EXPECT_EQ(run("encode " + p("g") + " -o " + p("a.fvol") + " --error 0.2 --force").code, 0);
+}
+
+TEST_F(Cli, CorruptContainerIsACleanError) {
+  ASSERT_EQ(run("gen gaussians --size 6 --steps 2 -o " + p("g")).code, 0);
+  ASSERT_EQ(run("encode " + p("g") + " -o " + p("a.fvol")).code, 0);
+  const auto size = fs::file_size(p("a.fvol"));
+  fs::resize_file(p("a.fvol"), size / 2);
+  Result r = run("info " + p("a.fvol"));
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find("a.fvol"), std::string::npos) << r.err;
+  EXPECT_NE(run("verify " + p("a.fvol") + " " + p("g")).code, 0);
+  EXPECT_NE(run("eval " + p("a.fvol") + " --step 0 --points x.csv -o " + p("o.csv")).code, 0);
+  EXPECT_FALSE(fs::exists(p("o.csv")));
+}
+
+TEST_F(Cli, VerifyFailsWhenTheFileDoesNotMatchTheData) {
+  ASSERT_EQ(run("gen tornado --size 10 --steps 1 -o " + p("t")).code, 0);
+  ASSERT_EQ(run("gen gaussians --size 10 --steps 1 -o " + p("g")).code, 0);
+  ASSERT_EQ(run("encode " + p("g") + " -o " + p("g.fvol")).code, 0);
+  Result r = run("verify " + p("g.fvol") + " " + p("t"));
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.out.find("OVER"), std::string::npos) << r.out;
+}
+
+TEST_F(Cli, SlicePictureIsAPng) {
+  ASSERT_EQ(run("gen tornado --size 10 --steps 1 -o " + p("t")).code, 0);
+  ASSERT_EQ(run("encode " + p("t") + " -o " + p("t.fvol")).code, 0);
+  ASSERT_EQ(run("slice " + p("t.fvol") + " --input " + p("t") + " -o " + p("s.png")).code, 0);
+  const std::string png = slurp(p("s.png"));
+  ASSERT_GT(png.size(), 8u);
+  EXPECT_EQ(png.substr(1, 3), "PNG");
+  EXPECT_NE(run("slice " + p("t.fvol") + " --step 5 -o " + p("s2.png")).code, 0);
+  EXPECT_FALSE(fs::exists(p("s2.png")));
+}
+
+}  // namespace
