@@ -1,0 +1,98 @@
+// io/container: the .fvol file — an encoded Sequence on disk (layout byte by byte in
+// docs/FORMAT.md). The writer streams: it holds one frame at a time plus 8 bytes per frame of
+// index, writes to a temporary beside the target and renames it into place on finish(), so no
+// partial file ever appears under the target name. The reader checks magic, format version, every
+// checksum, and every count and length against the file's size before allocating; anything wrong
+// is a funcvol::Error of one line naming the file. This module must not encode, evaluate or
+// render, must not trust any number read from a file before checking it, and must not include VTK.
+#pragma once
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "funcvol/codec/frame.h"
+#include "funcvol/codec/sequence.h"
+#include "funcvol/io/atomic_file.h"
+
+namespace funcvol {
+
+// The container layout's own version, independent of the program version (as in zfp): it
+// changes only when the bytes on disk change meaning. A reader refuses newer versions by name.
+inline constexpr std::uint32_t kContainerFormatVersion = 1;
+
+class ContainerWriter {
+ public:
+  // Creates the temporary and writes the header and the META section. Throws Error when `out`
+  // exists and `overwrite` is false ("OUT.fvol: exists; use --force to overwrite"), or when
+  // `info` holds a value the format cannot store (NaN, domain scale ≤ 0). An empty
+  // info.program_version is stored as this program's FUNCVOL_VERSION.
+  ContainerWriter(std::filesystem::path out, const SequenceInfo& info, bool overwrite);
+  // Without finish(), removes the temporary: an encoder that throws leaves nothing behind.
+  ~ContainerWriter() = default;
+  ContainerWriter(ContainerWriter&&) noexcept = default;
+  ContainerWriter& operator=(ContainerWriter&&) = delete;
+
+  // Appends the next step. Throws Error, writing nothing, for a frame a reader would reject
+  // (non-finite values, σ ≤ 0, a P-frame first, a type/mode mismatch); the writer stays usable.
+  void write_frame(const Frame& frame);
+  // Writes the index and footer, fsyncs and renames the file into place. Call once.
+  void finish();
+
+  std::size_t frames_written() const { return frame_offsets_.size(); }
+  std::uint64_t bytes_written() const { return file_.size(); }
+
+ private:
+  void write_section(std::uint32_t tag, const std::vector<std::uint8_t>& payload);
+
+  AtomicFile file_;
+  std::vector<std::uint64_t> frame_offsets_;
+  bool finished_ = false;
+};
+
+class ContainerReader {
+ public:
+  // Opens the file and validates its whole structure: header, META (checksum and content), the
+  // chain of section headers, INDX and footer. Frame payloads are checksummed when read, so
+  // opening costs one small read per frame, not the whole file.
+  explicit ContainerReader(std::filesystem::path file);
+
+  const SequenceInfo& info() const { return info_; }
+  std::size_t frame_count() const { return frames_.size(); }
+  std::uint64_t file_size() const { return file_size_; }
+  // From the section length, without reading the frame (for `funcvol info`).
+  std::uint64_t function_count(std::size_t i) const;
+  // Reads, checksums and validates frame i; throws Error naming the file and the frame.
+  Frame read_frame(std::size_t i);
+
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  struct SectionHeader {
+    std::uint32_t tag = 0;
+    std::uint64_t offset = 0;  // of the tag
+    std::uint64_t length = 0;  // of the payload
+  };
+  [[noreturn]] void fail(const std::string& problem) const;
+  void require(std::uint64_t position, std::uint64_t needed, const std::string& what) const;
+  std::vector<std::uint8_t> read_at(std::uint64_t offset, std::uint64_t size);
+  SectionHeader read_section_header(std::uint64_t position, const std::string& what);
+  std::vector<std::uint8_t> read_payload(const SectionHeader& section, const std::string& what);
+  void read_header();
+  void read_sections();
+  void read_index(const SectionHeader& index);
+
+  std::filesystem::path path_;
+  std::string name_;  // path as the user gave it, for messages
+  std::ifstream in_;
+  std::uint64_t file_size_ = 0;
+  SequenceInfo info_;
+  std::vector<SectionHeader> frames_;
+};
+
+// One-call forms for tools and tests; write_sequence is all-or-nothing like ContainerWriter.
+void write_sequence(const std::filesystem::path& out, const Sequence& sequence, bool overwrite);
+Sequence read_sequence(const std::filesystem::path& file);
+
+}  // namespace funcvol

@@ -1,0 +1,210 @@
+// The META section: SequenceInfo as JSON (docs/FORMAT.md, "META"). JSON because the metadata is
+// small, grows new fields, and should be readable with `strings x.fvol`; nlohmann's number output
+// round-trips doubles exactly, so the binary sections are not needed for exactness here.
+#include <fmt/format.h>
+
+#include <cmath>
+#include <limits>
+#include <nlohmann/json.hpp>
+
+#include "funcvol/core/error.h"
+#include "funcvol/io/container_format.h"
+
+namespace funcvol::container {
+namespace {
+
+using nlohmann::json;
+
+json to_json(Vec3 v) { return json::array({v.x, v.y, v.z}); }
+
+// Reads fields with the path of each ("settings.gof") in its message. Unknown keys are ignored so
+// that a later writer may add fields without a format version bump; missing ones are errors.
+class Fields {
+ public:
+  explicit Fields(const std::string& context) : context_(context) {}
+
+  [[noreturn]] void fail(const std::string& path, const std::string& problem) const {
+    throw Error(fmt::format("{}: {} {}", context_, path, problem));
+  }
+  const json& member(const json& object, const char* key, const std::string& path) const {
+    if (!object.is_object()) fail(path, "must be a JSON object");
+    auto it = object.find(key);
+    if (it == object.end()) fail(join(path, key), "is missing");
+    return *it;
+  }
+  double number(const json& object, const char* key, const std::string& path) const {
+    const json& v = member(object, key, path);
+    if (!v.is_number()) fail(join(path, key), "must be a number");
+    double d = v.get<double>();
+    if (!std::isfinite(d)) fail(join(path, key), "must be finite");
+    return d;
+  }
+  std::int64_t integer(const json& object, const char* key, const std::string& path,
+                       std::int64_t lo, std::int64_t hi) const {
+    const json& v = member(object, key, path);
+    // Checked in the type JSON parsed it as: get<int64_t> on a large unsigned would wrap.
+    bool ok = v.is_number_unsigned()   ? v.get<std::uint64_t>() <= std::uint64_t(hi)
+              : v.is_number_integer() ? v.get<std::int64_t>() >= lo && v.get<std::int64_t>() <= hi
+                                      : false;
+    if (!ok) fail(join(path, key), fmt::format("must be an integer in [{}, {}]", lo, hi));
+    return v.get<std::int64_t>();
+  }
+  std::uint64_t unsigned64(const json& object, const char* key, const std::string& path) const {
+    const json& v = member(object, key, path);
+    if (!v.is_number_unsigned()) fail(join(path, key), "must be a non-negative integer");
+    return v.get<std::uint64_t>();
+  }
+  std::string string(const json& object, const char* key, const std::string& path) const {
+    const json& v = member(object, key, path);
+    if (!v.is_string()) fail(join(path, key), "must be a string");
+    return v.get<std::string>();
+  }
+  Vec3 vec3(const json& object, const char* key, const std::string& path) const {
+    const json& v = member(object, key, path);
+    const std::string p = join(path, key);
+    if (!v.is_array() || v.size() != 3) fail(p, "must be an array of 3 numbers");
+    Vec3 out;
+    for (int a = 0; a < 3; ++a) {
+      const json& c = v[static_cast<std::size_t>(a)];
+      if (!c.is_number() || !std::isfinite(c.get<double>())) fail(p, "must hold finite numbers");
+      out[a] = c.get<double>();
+    }
+    return out;
+  }
+  static std::string join(const std::string& path, const char* key) {
+    return path.empty() ? key : path + "." + key;
+  }
+
+ private:
+  const std::string& context_;
+};
+
+template <typename Enum>
+Enum parse_enum(const Fields& fields, const std::string& text, const char* path,
+                std::initializer_list<Enum> values) {
+  for (Enum e : values)
+    if (text == to_string(e)) return e;
+  fields.fail(path, fmt::format("is \"{}\", not a known value", text));
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> encode_meta(const SequenceInfo& info) {
+  const EncoderSettings& s = info.settings;
+  json grids = json::array();
+  for (const Grid& g : info.grids)
+    grids.push_back({{"dims", g.dims}, {"origin", to_json(g.origin)}, {"spacing", to_json(g.spacing)}});
+  json j = {
+      {"domain", {{"origin", to_json(info.domain.origin)}, {"scale", info.domain.scale}}},
+      {"world_bounds", {{"lo", to_json(info.world_bounds.lo)}, {"hi", to_json(info.world_bounds.hi)}}},
+      {"settings",
+       {{"e_th", s.e_th},
+        {"normalize", to_string(s.normalize)},
+        {"norm", to_string(s.norm)},
+        {"alpha", s.alpha},
+        {"gof", s.gof},
+        {"temporal", s.temporal},
+        {"cutoff", s.cutoff},
+        {"max_functions", s.max_functions}}},
+      {"source", info.source},
+      {"field", info.field},
+      {"input_bytes", info.input_bytes},
+      {"points_per_step", info.points_per_step},
+      {"grids", grids},
+      {"program_version", info.program_version},
+  };
+  // Compact, and keys sorted (nlohmann's default object), so equal infos give equal bytes.
+  std::string text = j.dump(-1, ' ', false, json::error_handler_t::replace);
+  return {text.begin(), text.end()};
+}
+
+SequenceInfo decode_meta(std::span<const std::uint8_t> payload, const std::string& context) {
+  json j;
+  try {
+    j = json::parse(payload.begin(), payload.end());
+  } catch (const json::exception& e) {
+    throw Error(context + ": not valid JSON (" + e.what() + ")");
+  }
+  Fields f(context);
+  if (!j.is_object()) f.fail("metadata", "must be a JSON object");
+  constexpr std::int64_t kIntMax = std::numeric_limits<int>::max();
+  constexpr std::int64_t kU32Max = std::numeric_limits<std::uint32_t>::max();
+
+  SequenceInfo info;
+  const json& domain = f.member(j, "domain", "");
+  info.domain.origin = f.vec3(domain, "origin", "domain");
+  info.domain.scale = f.number(domain, "scale", "domain");
+  if (!(info.domain.scale > 0)) f.fail("domain.scale", "must be > 0");
+  const json& bounds = f.member(j, "world_bounds", "");
+  info.world_bounds.lo = f.vec3(bounds, "lo", "world_bounds");
+  info.world_bounds.hi = f.vec3(bounds, "hi", "world_bounds");
+
+  const json& s = f.member(j, "settings", "");
+  EncoderSettings& e = info.settings;
+  e.e_th = f.number(s, "e_th", "settings");
+  e.normalize = parse_enum(f, f.string(s, "normalize", "settings"), "settings.normalize",
+                           {Normalize::Max, Normalize::Range});
+  e.norm = parse_enum(f, f.string(s, "norm", "settings"), "settings.norm", {Norm::H1, Norm::L2});
+  e.alpha = f.number(s, "alpha", "settings");
+  e.gof = static_cast<int>(f.integer(s, "gof", "settings", -kIntMax - 1, kIntMax));
+  e.temporal = f.string(s, "temporal", "settings");
+  e.cutoff = f.number(s, "cutoff", "settings");
+  e.max_functions = static_cast<std::uint32_t>(f.integer(s, "max_functions", "settings", 0, kU32Max));
+
+  info.source = f.string(j, "source", "");
+  info.field = f.string(j, "field", "");
+  info.input_bytes = f.unsigned64(j, "input_bytes", "");
+  info.points_per_step = f.unsigned64(j, "points_per_step", "");
+  const json& grids = f.member(j, "grids", "");
+  if (!grids.is_array()) f.fail("grids", "must be an array");
+  for (std::size_t i = 0; i < grids.size(); ++i) {
+    const std::string path = fmt::format("grids[{}]", i);
+    const json& g = grids[i];
+    const json& dims = f.member(g, "dims", path);
+    if (!dims.is_array() || dims.size() != 3) f.fail(path + ".dims", "must be an array of 3 integers");
+    Grid grid;
+    for (int a = 0; a < 3; ++a) {
+      const json& d = dims[static_cast<std::size_t>(a)];
+      if (!d.is_number_unsigned() || d.get<std::uint64_t>() > std::uint64_t(kIntMax))
+        f.fail(path + ".dims", "must hold integers in [0, 2147483647]");
+      grid.dims[static_cast<std::size_t>(a)] = static_cast<int>(d.get<std::uint64_t>());
+    }
+    grid.origin = f.vec3(g, "origin", path);
+    grid.spacing = f.vec3(g, "spacing", path);
+    info.grids.push_back(grid);
+  }
+  info.program_version = f.string(j, "program_version", "");
+  return info;
+}
+
+std::string info_problem(const SequenceInfo& info) {
+  const EncoderSettings& s = info.settings;
+  std::vector<std::pair<std::string, double>> values = {
+      {"domain.scale", info.domain.scale}, {"settings.e_th", s.e_th},
+      {"settings.alpha", s.alpha},         {"settings.cutoff", s.cutoff},
+  };
+  for (int a = 0; a < 3; ++a) {
+    values.push_back({"domain.origin", info.domain.origin[a]});
+    values.push_back({"world_bounds.lo", info.world_bounds.lo[a]});
+    values.push_back({"world_bounds.hi", info.world_bounds.hi[a]});
+    for (const Grid& g : info.grids) {
+      values.push_back({"grids.origin", g.origin[a]});
+      values.push_back({"grids.spacing", g.spacing[a]});
+    }
+  }
+  // JSON has no NaN or infinity; nlohmann would write null and the reader would refuse the file.
+  for (const auto& [name, v] : values)
+    if (!std::isfinite(v)) return fmt::format("{} is {}, not a finite number", name, v);
+  if (!(info.domain.scale > 0)) return fmt::format("domain.scale is {}, must be > 0", info.domain.scale);
+  for (const Grid& g : info.grids)
+    for (int d : g.dims)
+      if (d < 0) return fmt::format("a grid dimension is {}, must be ≥ 0", d);
+  auto known = [](auto e, auto a, auto b) { return e == a || e == b; };
+  if (!known(s.normalize, Normalize::Max, Normalize::Range))
+    return fmt::format("settings.normalize is {}, not max or range", int(s.normalize));
+  if (!known(s.norm, Norm::H1, Norm::L2))
+    return fmt::format("settings.norm is {}, not h1 or l2", int(s.norm));
+  return {};
+}
+
+}  // namespace funcvol::container

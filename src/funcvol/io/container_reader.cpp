@@ -1,0 +1,199 @@
+// Reading walks the file front to back by section headers rather than trusting the footer, so a
+// cut file is reported as "truncated: section FRAM 3 needs …" at the place it was cut, and the
+// index is then checked against what the walk found instead of being believed.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <limits>
+#include <system_error>
+
+#include "funcvol/core/error.h"
+#include "funcvol/io/byte_buffer.h"
+#include "funcvol/io/container.h"
+#include "funcvol/io/container_format.h"
+
+namespace funcvol {
+using namespace container;
+
+namespace {
+
+bool starts_with(std::span<const std::uint8_t> bytes, std::string_view prefix) {
+  return bytes.size() >= prefix.size() && std::equal(prefix.begin(), prefix.end(), bytes.begin());
+}
+
+// The magic's CR LF ... LF after "FVOL", as it looks after a text-mode copy in either direction.
+bool looks_line_converted(std::span<const std::uint8_t> head) {
+  using namespace std::string_view_literals;
+  return starts_with(head, "FVOL\n\x1a\n"sv) || starts_with(head, "FVOL\r\r\n\x1a"sv) ||
+         starts_with(head, "FVOL\r\n\x1a\r"sv);
+}
+
+// A section's payload and checksum, saturating: a corrupt length near 2^64 must not wrap around
+// into a small number that passes the size check.
+std::uint64_t with_checksum(std::uint64_t length) {
+  constexpr std::uint64_t kMax = std::numeric_limits<std::uint64_t>::max();
+  return length > kMax - kChecksumBytes ? kMax : length + kChecksumBytes;
+}
+
+}  // namespace
+
+ContainerReader::ContainerReader(std::filesystem::path file)
+    : path_(std::move(file)), name_(path_.string()) {
+  std::error_code ec;
+  auto status = std::filesystem::status(path_, ec);
+  if (ec) fail("cannot open: " + ec.message());
+  if (std::filesystem::is_directory(status)) fail("is a directory, not a funcvol container");
+  file_size_ = std::filesystem::file_size(path_, ec);
+  if (ec) fail("cannot open: " + ec.message());
+  in_.open(path_, std::ios::binary);
+  if (!in_) fail(std::string("cannot open: ") + std::strerror(errno));
+  read_header();
+  read_sections();
+}
+
+void ContainerReader::fail(const std::string& problem) const { throw Error(name_ + ": " + problem); }
+
+void ContainerReader::require(std::uint64_t position, std::uint64_t needed,
+                              const std::string& what) const {
+  const std::uint64_t left = file_size_ - std::min(position, file_size_);
+  if (needed > left) fail(fmt::format("truncated: {} needs {} bytes, {} left", what, needed, left));
+}
+
+// Callers have checked `size` against the file size, so this never allocates more than the file.
+std::vector<std::uint8_t> ContainerReader::read_at(std::uint64_t offset, std::uint64_t size) {
+  std::vector<std::uint8_t> bytes(size);
+  in_.clear();
+  in_.seekg(static_cast<std::streamoff>(offset));
+  in_.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(size));
+  if (static_cast<std::uint64_t>(in_.gcount()) != size)
+    fail(fmt::format("read of {} bytes at offset {} failed (did the file change?)", size, offset));
+  return bytes;
+}
+
+void ContainerReader::read_header() {
+  if (file_size_ == 0) fail("not a funcvol container (empty file)");
+  auto head = read_at(0, std::min(file_size_, kHeaderBytes));
+  const std::size_t compared = std::min<std::size_t>(head.size(), kMagic.size());
+  if (!std::equal(head.begin(), head.begin() + static_cast<std::ptrdiff_t>(compared), kMagic.begin())) {
+    if (looks_line_converted(head))
+      fail("not a funcvol container (bad magic: its line-end bytes were converted, as by a "
+           "text-mode copy; copy the file in binary mode)");
+    fail("not a funcvol container (bad magic)");
+  }
+  require(0, kHeaderBytes, "header");
+  const std::uint32_t version = ByteReader({head.data() + 8, 4}, name_).u32();
+  if (version > kContainerFormatVersion)
+    fail(fmt::format("format version {} is newer than this funcvol reads (up to {}); "
+                     "use a newer funcvol", version, kContainerFormatVersion));
+  if (version != kContainerFormatVersion) fail(fmt::format("unsupported format version {}", version));
+}
+
+ContainerReader::SectionHeader ContainerReader::read_section_header(std::uint64_t position,
+                                                                    const std::string& what) {
+  require(position, kSectionHeaderBytes, what);
+  auto bytes = read_at(position, kSectionHeaderBytes);
+  ByteReader r(bytes, name_);
+  SectionHeader s;
+  s.offset = position;
+  s.tag = r.u32();
+  s.length = r.u64();
+  return s;
+}
+
+std::vector<std::uint8_t> ContainerReader::read_payload(const SectionHeader& s,
+                                                        const std::string& what) {
+  const std::uint64_t needed = with_checksum(s.length);
+  require(s.offset + kSectionHeaderBytes, needed, what);
+  auto bytes = read_at(s.offset + kSectionHeaderBytes, needed);
+  const std::uint64_t stored = ByteReader({bytes.data() + s.length, kChecksumBytes}, name_).u64();
+  bytes.resize(s.length);
+  if (checksum(bytes) != stored) fail(fmt::format("checksum mismatch in {} (file corrupt)", what));
+  return bytes;
+}
+
+void ContainerReader::read_sections() {
+  const SectionHeader meta = read_section_header(kHeaderBytes, "section header of META");
+  if (meta.tag != kTagMeta)
+    fail(fmt::format("first section is '{}', expected META (file corrupt)", tag_name(meta.tag)));
+  info_ = decode_meta(read_payload(meta, "section META"), name_ + ": section META");
+
+  std::uint64_t position = meta.offset + kSectionHeaderBytes + meta.length + kChecksumBytes;
+  for (;;) {
+    const std::size_t k = frames_.size();
+    if (position == file_size_)
+      fail(fmt::format("truncated: the file ends after {} frames with no INDX section "
+                       "(the writer did not finish)", k));
+    const std::string after = k == 0 ? "META" : fmt::format("FRAM {}", k - 1);
+    SectionHeader s = read_section_header(position, "the section header after " + after);
+    if (s.tag == kTagIndex) {
+      read_index(s);
+      return;
+    }
+    if (s.tag != kTagFrame)
+      fail(fmt::format("unexpected section '{}' at offset {} after {} (file corrupt)",
+                       tag_name(s.tag), position, after));
+    const std::string what = fmt::format("section FRAM {}", k);
+    // Only the shape here; the payload is checksummed and decoded by read_frame.
+    if (s.length < kFrameFixedBytes || (s.length - kFrameFixedBytes) % kFunctionBytes != 0)
+      fail(fmt::format("{} is {} bytes; a frame is {} + {}·n bytes (file corrupt)", what, s.length,
+                       kFrameFixedBytes, kFunctionBytes));
+    require(position + kSectionHeaderBytes, with_checksum(s.length), what);
+    frames_.push_back(s);
+    position += kSectionHeaderBytes + s.length + kChecksumBytes;
+  }
+}
+
+void ContainerReader::read_index(const SectionHeader& index) {
+  if (index.length < 8 || (index.length - 8) % 8 != 0)
+    fail(fmt::format("section INDX is {} bytes; an index is 8 + 8·n bytes (file corrupt)",
+                     index.length));
+  auto payload = read_payload(index, "section INDX");
+  ByteReader r(payload, name_ + ": section INDX");
+  const std::uint64_t count = r.u64();
+  if (count != (index.length - 8) / 8)
+    fail(fmt::format("section INDX lists {} frames in {} bytes (file corrupt)", count, index.length));
+  if (count != frames_.size())
+    fail(fmt::format("section INDX lists {} frames, the file holds {} (file corrupt)", count,
+                     frames_.size()));
+  for (std::size_t k = 0; k < frames_.size(); ++k)
+    if (std::uint64_t offset = r.u64(); offset != frames_[k].offset)
+      fail(fmt::format("section INDX puts FRAM {} at offset {}, it is at {} (file corrupt)", k,
+                       offset, frames_[k].offset));
+
+  const std::uint64_t position = index.offset + kSectionHeaderBytes + index.length + kChecksumBytes;
+  require(position, kFooterBytes, "footer");
+  auto footer = read_at(position, kFooterBytes);
+  if (std::uint64_t offset = ByteReader(footer, name_).u64(); offset != index.offset)
+    fail(fmt::format("footer puts INDX at offset {}, it is at {} (file corrupt)", offset,
+                     index.offset));
+  if (!std::equal(kEndMagic.begin(), kEndMagic.end(), footer.begin() + 8))
+    fail("bad end magic in the footer (file corrupt)");
+  if (const std::uint64_t extra = file_size_ - position - kFooterBytes; extra != 0)
+    fail(fmt::format("{} bytes of unexpected data after the footer", extra));
+}
+
+std::uint64_t ContainerReader::function_count(std::size_t i) const {
+  if (i >= frames_.size())
+    fail(fmt::format("frame {} out of range (the file has {} frames)", i, frames_.size()));
+  return (frames_[i].length - kFrameFixedBytes) / kFunctionBytes;
+}
+
+Frame ContainerReader::read_frame(std::size_t i) {
+  if (i >= frames_.size())
+    fail(fmt::format("frame {} out of range (the file has {} frames)", i, frames_.size()));
+  const std::string what = fmt::format("section FRAM {}", i);
+  return decode_frame(read_payload(frames_[i], what), i, name_ + ": " + what);
+}
+
+Sequence read_sequence(const std::filesystem::path& file) {
+  ContainerReader reader(file);
+  Sequence sequence;
+  sequence.info = reader.info();
+  sequence.frames.reserve(reader.frame_count());  // bounded: each frame occupies ≥ 108 bytes
+  for (std::size_t i = 0; i < reader.frame_count(); ++i) sequence.frames.push_back(reader.read_frame(i));
+  return sequence;
+}
+
+}  // namespace funcvol

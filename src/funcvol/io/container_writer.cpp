@@ -1,0 +1,75 @@
+#include <fmt/format.h>
+
+#include <stdexcept>
+
+#include "funcvol/core/error.h"
+#include "funcvol/io/byte_buffer.h"
+#include "funcvol/io/container.h"
+#include "funcvol/io/container_format.h"
+
+#ifndef FUNCVOL_VERSION
+#define FUNCVOL_VERSION "unknown"
+#endif
+
+namespace funcvol {
+using namespace container;
+
+ContainerWriter::ContainerWriter(std::filesystem::path out, const SequenceInfo& info,
+                                 bool overwrite)
+    : file_(std::move(out), overwrite) {
+  SequenceInfo stored = info;
+  if (stored.program_version.empty()) stored.program_version = FUNCVOL_VERSION;
+  if (std::string problem = info_problem(stored); !problem.empty())
+    throw Error(file_.target().string() + ": cannot write metadata: " + problem);
+  ByteWriter header;
+  header.raw(kMagic);
+  header.u32(kContainerFormatVersion);
+  file_.write(header.bytes());
+  write_section(kTagMeta, encode_meta(stored));
+}
+
+void ContainerWriter::write_section(std::uint32_t tag, const std::vector<std::uint8_t>& payload) {
+  ByteWriter head;
+  head.u32(tag);
+  head.u64(payload.size());
+  ByteWriter tail;
+  tail.u64(checksum(payload));
+  file_.write(head.bytes());
+  file_.write(payload);
+  file_.write(tail.bytes());
+}
+
+void ContainerWriter::write_frame(const Frame& frame) {
+  if (finished_) throw std::logic_error("ContainerWriter::write_frame after finish()");
+  const std::size_t index = frame_offsets_.size();
+  // Refuse here what the reader would refuse, so that a file we write is always a file we read.
+  if (std::string problem = frame_problem(frame, index); !problem.empty())
+    throw Error(fmt::format("{}: cannot write frame {}: {}", file_.target().string(), index, problem));
+  const std::uint64_t offset = file_.size();
+  write_section(kTagFrame, encode_frame(frame, static_cast<std::uint32_t>(index)));
+  frame_offsets_.push_back(offset);
+}
+
+void ContainerWriter::finish() {
+  if (finished_) throw std::logic_error("ContainerWriter::finish called twice");
+  const std::uint64_t index_offset = file_.size();
+  ByteWriter index;
+  index.reserve(8 + 8 * frame_offsets_.size());
+  index.u64(frame_offsets_.size());
+  for (std::uint64_t offset : frame_offsets_) index.u64(offset);
+  write_section(kTagIndex, index.bytes());
+  ByteWriter footer;
+  footer.u64(index_offset);
+  footer.raw(kEndMagic);
+  file_.write(footer.bytes());
+  file_.commit();
+  finished_ = true;
+}
+
+void write_sequence(const std::filesystem::path& out, const Sequence& sequence, bool overwrite) {
+  ContainerWriter writer(out, sequence.info, overwrite);
+  for (const Frame& frame : sequence.frames) writer.write_frame(frame);
+  writer.finish();
+}
+
+}  // namespace funcvol
