@@ -17,7 +17,8 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(PNG REQUIRED)
-find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML IOLegacy)
+find_package(VTK 9 REQUIRED COMPONENTS
+  CommonCore CommonDataModel CommonExecutionModel FiltersCore IOXML IOXMLParser IOLegacy)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 find_path(CERES_TINY_SOLVER_DIR ceres/tiny_solver.h REQUIRED)
@@ -41,7 +42,8 @@ target_compile_definitions(funcvol PUBLIC FUNCVOL_VERSION="${PROJECT_VERSION}")
 target_link_libraries(funcvol
   PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
   PRIVATE nlohmann_json::nlohmann_json fmt::fmt PNG::PNG PkgConfig::XXHASH
-          VTK::CommonCore VTK::CommonDataModel VTK::IOXML VTK::IOLegacy)
+          VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::FiltersCore
+          VTK::IOXML VTK::IOXMLParser VTK::IOLegacy)
 
 file(GLOB FUNCVOL_CLI_SOURCES CONFIGURE_DEPENDS apps/funcvol/*.cpp)
 add_executable(funcvol_cli ${FUNCVOL_CLI_SOURCES})

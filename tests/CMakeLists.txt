@@ -18,7 +18,8 @@ foreach(dir ${FUNCVOL_TEST_MODULES})
         FUNCVOL_PYTHON="/usr/bin/python3"
         FUNCVOL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
       target_link_libraries(test_${module} PRIVATE funcvol GTest::gtest_main fmt::fmt
-        nlohmann_json::nlohmann_json VTK::CommonCore VTK::CommonDataModel VTK::IOXML VTK::IOLegacy)
+        nlohmann_json::nlohmann_json PNG::PNG VTK::CommonCore VTK::CommonDataModel
+        VTK::CommonExecutionModel VTK::IOXML VTK::IOLegacy)
       add_dependencies(test_${module} funcvol_cli)
       gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
     endif()

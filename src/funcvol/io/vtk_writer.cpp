@@ -1,0 +1,136 @@
+#include "funcvol/io/vtk_writer.h"
+
+#include <fmt/format.h>
+#include <vtkFloatArray.h>
+#include <vtkImageData.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkXMLImageDataWriter.h>
+
+#include <algorithm>
+#include <fstream>
+
+#include "funcvol/core/error.h"
+#include "funcvol/io/vtk_errors.h"
+
+namespace funcvol {
+namespace fs = std::filesystem;
+
+namespace {
+
+// Writes straight to `file`; callers make it atomic.
+void write_vti_file(const fs::path& file, const fs::path& shown_as, const Grid& grid,
+                    std::span<const float> values, const std::string& name) {
+  const std::string where = shown_as.string();
+  if (grid.dims[0] < 1 || grid.dims[1] < 1 || grid.dims[2] < 1)
+    throw Error(where + ": grid dimensions " +
+                fmt::format("{}x{}x{}", grid.dims[0], grid.dims[1], grid.dims[2]) + " are empty");
+  if (values.size() != grid.point_count())
+    throw Error(where + ": " + std::to_string(values.size()) + " values for a grid of " +
+                std::to_string(grid.point_count()) + " points");
+  if (name.empty()) throw Error(where + ": the array needs a name");
+  vtkNew<vtkImageData> image;
+  image->SetDimensions(grid.dims[0], grid.dims[1], grid.dims[2]);
+  image->SetOrigin(grid.origin.x, grid.origin.y, grid.origin.z);
+  image->SetSpacing(grid.spacing.x, grid.spacing.y, grid.spacing.z);
+  vtkNew<vtkFloatArray> array;
+  array->SetName(name.c_str());
+  array->SetNumberOfComponents(1);
+  array->SetNumberOfTuples(static_cast<vtkIdType>(values.size()));
+  std::copy(values.begin(), values.end(), array->GetPointer(0));
+  image->GetPointData()->SetScalars(array);
+
+  VtkErrorCapture capture;
+  vtkNew<vtkXMLImageDataWriter> writer;
+  writer->SetInputData(image);
+  writer->SetFileName(file.c_str());
+  writer->SetDataModeToAppended();
+  writer->EncodeAppendedDataOff();  // raw binary after the XML header; ParaView reads it
+  const int ok = writer->Write();
+  capture.throw_if_failed(where, "VTK cannot write it");
+  if (!ok) throw Error(where + ": VTK cannot write it");
+}
+
+std::string xml_attribute(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+void write_pvd_file(const fs::path& file, const fs::path& shown_as,
+                    const std::vector<std::pair<double, std::string>>& entries) {
+  std::ofstream out(file, std::ios::trunc);
+  if (!out) throw Error(shown_as.string() + ": cannot create");
+  out << "<?xml version=\"1.0\"?>\n"
+         "<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
+         "  <Collection>\n";
+  for (const auto& [time, relative] : entries)
+    out << fmt::format("    <DataSet timestep=\"{}\" group=\"\" part=\"0\" file=\"{}\"/>\n", time,
+                       xml_attribute(relative));
+  out << "  </Collection>\n</VTKFile>\n";
+  out.close();
+  if (!out) throw Error(shown_as.string() + ": write failed (disk full?)");
+}
+
+}  // namespace
+
+void write_vti(const fs::path& path, const Grid& grid, std::span<const float> values,
+               const std::string& name, bool overwrite) {
+  AtomicFile output(path, overwrite);
+  write_vti_file(output.temp_path(), path, grid, values, name);
+  output.commit();
+}
+
+void write_pvd(const fs::path& path,
+               const std::vector<std::pair<double, std::string>>& time_and_relative_file,
+               bool overwrite) {
+  AtomicFile output(path, overwrite);
+  write_pvd_file(output.temp_path(), path, time_and_relative_file);
+  output.commit();
+}
+
+PvdExport::PvdExport(fs::path pvd, bool overwrite)
+    : stem_(pvd.stem().string()),
+      folder_(pvd.parent_path() / pvd.stem(), overwrite),
+      pvd_(pvd, overwrite) {
+  if (stem_.empty()) throw Error(pvd.string() + ": needs a file name");
+  std::error_code ec;
+  fs::create_directory(folder_.temp_path(), ec);
+  if (ec) throw Error(folder_.temp_path().string() + ": cannot create directory: " + ec.message());
+}
+
+void PvdExport::add_step(double time, const Grid& grid, std::span<const float> values,
+                         const std::string& name) {
+  if (finished_) throw Error(pvd_.target().string() + ": add_step after finish");
+  const std::string file = fmt::format("{}_{:04d}.vti", stem_, entries_.size());
+  write_vti_file(folder_.temp_path() / file, folder_.target() / file, grid, values, name);
+  entries_.emplace_back(time, stem_ + "/" + file);
+}
+
+void PvdExport::finish() {
+  if (finished_) return;
+  if (entries_.empty()) throw Error(pvd_.target().string() + ": no steps to export");
+  write_pvd_file(pvd_.temp_path(), pvd_.target(), entries_);
+  folder_.commit();  // the steps first: a .pvd never names files that are not there yet
+  pvd_.commit();
+  finished_ = true;
+}
+
+}  // namespace funcvol
