@@ -5,7 +5,7 @@
 #include <string>
 
 #include "funcvol/core/error.h"
-#include "funcvol/io/atomic_file.h"
+#include "funcvol/io/atomic_path.h"
 
 namespace funcvol {
 
@@ -20,7 +20,7 @@ void write_png(const std::filesystem::path& path, int width, int height,
     throw Error(where + ": " + std::to_string(rgb.size()) + " bytes of RGB, expected " +
                 std::to_string(expected) + " for " + std::to_string(width) + "x" +
                 std::to_string(height));
-  AtomicFile output(path, overwrite);
+  AtomicPath output(path, overwrite);
   // libpng's simplified API reports errors through the struct instead of longjmp.
   png_image image{};
   image.version = PNG_IMAGE_VERSION;

@@ -20,7 +20,7 @@
 
 #include "funcvol/data/samples.h"
 #include "funcvol/data/series.h"
-#include "funcvol/io/atomic_file.h"
+#include "funcvol/io/atomic_path.h"
 
 namespace funcvol {
 
@@ -55,7 +55,7 @@ class RawSeriesWriter {
     std::string values_file;
     std::string points_file;  // "" = the series' points
   };
-  AtomicFile output_;
+  AtomicPath output_;
   std::string field_;
   std::string file_stem_;  // field with anything but [A-Za-z0-9_-] replaced by '_'
   std::shared_ptr<const PointSet> points_;

@@ -93,7 +93,7 @@ void write_pvd_file(const fs::path& file, const fs::path& shown_as,
 
 void write_vti(const fs::path& path, const Grid& grid, std::span<const float> values,
                const std::string& name, bool overwrite) {
-  AtomicFile output(path, overwrite);
+  AtomicPath output(path, overwrite);
   write_vti_file(output.temp_path(), path, grid, values, name);
   output.commit();
 }
@@ -101,7 +101,7 @@ void write_vti(const fs::path& path, const Grid& grid, std::span<const float> va
 void write_pvd(const fs::path& path,
                const std::vector<std::pair<double, std::string>>& time_and_relative_file,
                bool overwrite) {
-  AtomicFile output(path, overwrite);
+  AtomicPath output(path, overwrite);
   write_pvd_file(output.temp_path(), path, time_and_relative_file);
   output.commit();
 }

@@ -1,6 +1,6 @@
 // io/vtk_writer: exports decoded volumes for ParaView — a regular grid as a .vti (VTK XML image
 // data, binary appended, zlib) and a time series as a .pvd collection of such files. Every file
-// appears complete or not at all (io/atomic_file.h). Knows nothing of decoding; no VTK types here.
+// appears complete or not at all (io/atomic_path.h). Knows nothing of decoding; no VTK types here.
 #pragma once
 #include <filesystem>
 #include <memory>
@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "funcvol/data/samples.h"
-#include "funcvol/io/atomic_file.h"
+#include "funcvol/io/atomic_path.h"
 
 namespace funcvol {
 
@@ -44,8 +44,8 @@ class PvdExport {
 
  private:
   std::string stem_;
-  AtomicFile folder_;
-  AtomicFile pvd_;
+  AtomicPath folder_;
+  AtomicPath pvd_;
   std::vector<std::pair<double, std::string>> entries_;
   bool finished_ = false;
 };

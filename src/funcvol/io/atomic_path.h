@@ -1,4 +1,4 @@
-// io/atomic_file: all-or-nothing output. Writers put a file (or a whole directory) at temp_path()
+// io/atomic_path: all-or-nothing output. Writers put a file (or a whole directory) at temp_path()
 // and commit() moves it onto the target in one rename, so a crash, an exception or a full disk
 // never leaves a half-written result where a user or a later run would take it for a good one.
 // Must not know what is being written; the temporary lives beside the target (same file system).
@@ -7,16 +7,16 @@
 
 namespace funcvol {
 
-class AtomicFile {
+class AtomicPath {
  public:
   // Throws Error "TARGET: exists; use --force to overwrite" when target exists and !overwrite.
   // Creates the target's parent directories. The temporary is ".NAME.tmp.<pid>" beside target;
   // nothing is created at temp_path() (the writer makes the file or directory).
-  explicit AtomicFile(std::filesystem::path target, bool overwrite);
-  AtomicFile(const AtomicFile&) = delete;
-  AtomicFile& operator=(const AtomicFile&) = delete;
+  explicit AtomicPath(std::filesystem::path target, bool overwrite);
+  AtomicPath(const AtomicPath&) = delete;
+  AtomicPath& operator=(const AtomicPath&) = delete;
   // Removes the temporary unless committed.
-  ~AtomicFile();
+  ~AtomicPath();
 
   const std::filesystem::path& target() const { return target_; }
   const std::filesystem::path& temp_path() const { return temp_; }

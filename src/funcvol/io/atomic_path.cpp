@@ -1,4 +1,4 @@
-#include "funcvol/io/atomic_file.h"
+#include "funcvol/io/atomic_path.h"
 
 #include <unistd.h>
 
@@ -26,7 +26,7 @@ void remove_quietly(const fs::path& path) {
 
 }  // namespace
 
-AtomicFile::AtomicFile(fs::path target, bool overwrite)
+AtomicPath::AtomicPath(fs::path target, bool overwrite)
     : target_(std::move(target)), overwrite_(overwrite) {
   if (target_.empty()) throw Error("output path is empty");
   if (!target_.has_filename()) target_ = target_.parent_path();  // "dir/" names "dir"
@@ -42,11 +42,11 @@ AtomicFile::AtomicFile(fs::path target, bool overwrite)
   remove_quietly(temp_);  // a leftover of an earlier crash of a process with our pid
 }
 
-AtomicFile::~AtomicFile() {
+AtomicPath::~AtomicPath() {
   if (!committed_) remove_quietly(temp_);
 }
 
-void AtomicFile::commit() {
+void AtomicPath::commit() {
   if (committed_) return;
   std::error_code ec;
   const fs::file_status written = fs::symlink_status(temp_, ec);
