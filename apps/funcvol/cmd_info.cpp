@@ -28,7 +28,7 @@ void add_info(CLI::App& app) {
     double e_max = 0;
     nlohmann::json frames = nlohmann::json::array();
     std::string table = fmt::format("{:>5} {:>10} {:>2} {:>4} {:>9} {:>9} {:>9} {:>9} {:>8}\n",
-                                    "step", "time", "", "mode", "functions", "bytes", "e_max",
+                                    "step", "time", "IP", "mode", "functions", "bytes", "e_max",
                                     "e_rms", "seconds");
     for (std::size_t t = 0; t < reader.frame_count(); ++t) {
       const Frame f = reader.read_frame(t);

@@ -35,7 +35,8 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help and --version exit 0; any other command-line problem exits 2.
+    return app.exit(e) == 0 ? 0 : 2;
   } catch (const funcvol::Error& e) {
     std::fprintf(stderr, "funcvol: %s\n", e.what());
     return 1;

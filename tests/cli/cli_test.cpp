@@ -9,12 +9,14 @@
 #include <vtkXMLImageDataReader.h>
 
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "funcvol/data/generators.h"
+#include "funcvol/io/container.h"
 
 namespace fs = std::filesystem;
 
@@ -62,12 +64,29 @@ class Cli : public ::testing::Test {
   fs::path dir_;
 };
 
+TEST_F(Cli, ResultsDoNotDependOnTheThreadCount) {
+  ASSERT_EQ(run("gen tornado --size 14 --steps 2 -o " + p("t")).code, 0);
+  ASSERT_EQ(run("--threads 1 encode " + p("t") + " -o " + p("one.fvol")).code, 0);
+  ASSERT_EQ(run("encode " + p("t") + " -o " + p("two.fvol") + " --threads 2").code, 0);
+  const funcvol::Sequence a = funcvol::read_sequence(p("one.fvol"));
+  const funcvol::Sequence b = funcvol::read_sequence(p("two.fvol"));
+  ASSERT_EQ(a.frames.size(), b.frames.size());
+  for (std::size_t t = 0; t < a.frames.size(); ++t) {
+    const auto& fa = a.frames[t].functions;
+    const auto& fb = b.frames[t].functions;
+    ASSERT_EQ(fa.size(), fb.size()) << "step " << t;
+    EXPECT_EQ(std::memcmp(fa.data(), fb.data(), fa.size() * sizeof(fa[0])), 0) << "step " << t;
+    EXPECT_EQ(a.frames[t].stats.e_max_curr, b.frames[t].stats.e_max_curr);
+  }
+}
+
 TEST_F(Cli, HelpAndVersionExitZero) {
   EXPECT_EQ(run("--help").code, 0);
   EXPECT_EQ(run("encode --help").code, 0);
   EXPECT_NE(run("--help").out.find("encode"), std::string::npos);
   EXPECT_EQ(run("--version").code, 0);
-  EXPECT_NE(run("").code, 0);  // a subcommand is required
+  EXPECT_EQ(run("").code, 2);  // a subcommand is required
+  EXPECT_EQ(run("encode").code, 2);
 }
 
 TEST_F(Cli, GenEncodeInfoVerifyEvalExportOnTheTornado) {

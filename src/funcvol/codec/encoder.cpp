@@ -2,7 +2,7 @@
 
 #include <chrono>
 #include <cmath>
-#include <sstream>
+#include <fmt/format.h>
 
 #include "funcvol/core/error.h"
 #include "funcvol/core/parallel.h"
@@ -119,12 +119,12 @@ Frame encode_independent(Samples samples, const Domain& domain, const EncodeOpti
 }
 
 std::string EncodeSummary::brief(std::uint64_t file_bytes) const {
-  std::ostringstream s;
-  s.precision(4);
-  s << "steps=" << steps << " functions=" << functions << " bytes=" << file_bytes
-    << " ratio=" << (file_bytes ? double(input_bytes) / double(file_bytes) : 0.0)
-    << " emax=" << e_max << " rms=" << e_rms << " psnr=" << psnr << " s=" << seconds;
-  return s.str();
+  // e_max is printed to 6 digits: it sits just under e_th and must not round up to it.
+  return fmt::format("steps={} functions={} bytes={} ratio={:.4g} emax={:.6g} rms={:.4g} "
+                     "psnr={:.4g} s={:.4g}",
+                     steps, functions, file_bytes,
+                     file_bytes ? double(input_bytes) / double(file_bytes) : 0.0, e_max, e_rms,
+                     psnr, seconds);
 }
 
 EncodeSummary encode_series(Series& series, const EncodeOptions& options,
