@@ -20,8 +20,9 @@ namespace funcvol::cli {
 
 void add_encode(CLI::App& app) {
   struct Args {
-    std::string input, out, stats, field, normalize = "range", norm = "h1", temporal = "ie";
-    double error = 0.05;
+    std::string input, out, stats, field, normalize = "range", norm = "h1", temporal = "de";
+    double error = 0.05, alpha = 0.6;
+    int gof = 16;
     std::uint32_t max_functions = 0;
   };
   auto args = std::make_shared<Args>();
@@ -41,9 +42,15 @@ void add_encode(CLI::App& app) {
   sub->add_option("--norm", args->norm, "LM cost: h1 (paper Eq. 8) or l2")
       ->capture_default_str()
       ->check(CLI::IsMember({"h1", "l2"}));
-  sub->add_option("--temporal", args->temporal, "ie: every step independently (mode 3)")
+  sub->add_option("--temporal", args->temporal,
+                  "de: time-dependent encoding, I- and P-frames (paper §3.2); ie: every step "
+                  "independently (mode 3)")
       ->capture_default_str()
-      ->check(CLI::IsMember({"ie"}));
+      ->check(CLI::IsMember({"de", "ie"}));
+  sub->add_option("--alpha", args->alpha, "α: P-frame when e_RMS^prev < α·e_th (mode 1)")
+      ->capture_default_str();
+  sub->add_option("--gof", args->gof, "group of frames: mode 3 (I-frame) at every GOF-th step")
+      ->capture_default_str();
   sub->add_option("--max-functions", args->max_functions,
                   "cap per step (0 = number of points); hitting it fails the step loudly");
   sub->add_option("--stats", args->stats, "write per-step statistics (.csv or .json)");
@@ -54,6 +61,8 @@ void add_encode(CLI::App& app) {
     options.settings.normalize = args->normalize == "max" ? Normalize::Max : Normalize::Range;
     options.settings.norm = args->norm == "h1" ? Norm::H1 : Norm::L2;
     options.settings.temporal = args->temporal;
+    options.settings.alpha = args->alpha;
+    options.settings.gof = args->gof;
     options.settings.max_functions = args->max_functions;
     options.validate();
     if (!args->stats.empty() && !stats_format_known(args->stats))

@@ -6,6 +6,7 @@
 
 #include "funcvol/core/error.h"
 #include "funcvol/core/parallel.h"
+#include "funcvol/codec/temporal_encoder.h"
 
 namespace funcvol {
 
@@ -13,6 +14,12 @@ void EncodeOptions::validate() const {
   fit_options().validate();
   if (settings.max_functions > 100'000'000u)
     throw Error("--max-functions " + std::to_string(settings.max_functions) + " is absurd (> 10^8)");
+  if (settings.temporal != "ie" && settings.temporal != "de")
+    throw Error("--temporal must be de or ie, got '" + settings.temporal + "'");
+  if (!(settings.alpha > 0 && settings.alpha <= 10))
+    throw Error("--alpha must be in (0, 10], got " + std::to_string(settings.alpha));
+  if (settings.gof < 1 || settings.gof > 1000000)
+    throw Error("--gof must be in 1..10^6, got " + std::to_string(settings.gof));
   if (gradients.neighbours < 4 || gradients.neighbours > 256)
     throw Error("gradient neighbours must be in 4..256, got " + std::to_string(gradients.neighbours));
 }
@@ -71,51 +78,10 @@ ErrorMeasure measure_errors(std::span<const float> values, std::span<const doubl
 
 Frame encode_independent(Samples samples, const Domain& domain, const EncodeOptions& options,
                          StepReport* report) {
-  const auto t0 = std::chrono::steady_clock::now();
-  samples.validate();
-  const FitOptions fit = options.fit_options();
-  if (fit.norm == Norm::H1 && samples.gradients.empty())
-    estimate_gradients(samples, options.gradients);
-  const Normalisation norm = normalisation_of(samples.values, options.settings.normalize);
-  const std::size_t n = samples.size();
-  const auto& world = samples.points->positions;
-  std::vector<Vec3> unit(n);
-  std::vector<double> target(n);
-  std::vector<Vec3f> target_gradient(fit.norm == Norm::H1 ? n : 0);
-  // ∇ in unit coordinates of the normalised value: ∂(y/scale)/∂(x/domain.scale).
-  const double gradient_factor = domain.scale / norm.scale;
-  parallel_blocks(n, [&](std::size_t b0, std::size_t b1, std::size_t) {
-    for (std::size_t i = b0; i < b1; ++i) {
-      unit[i] = domain.unit_from_world(to_double(world[i]));
-      target[i] = (double(samples.values[i]) - norm.offset) / norm.scale;
-      if (!target_gradient.empty()) {
-        const Vec3f g = samples.gradients[i];
-        target_gradient[i] = {float(g.x * gradient_factor), float(g.y * gradient_factor),
-                              float(g.z * gradient_factor)};
-      }
-    }
-  });
-  Frame frame;
-  frame.type = FrameType::I;
-  frame.mode = Mode::Independent;
-  frame.time = samples.time;
-  frame.offset = norm.offset;
-  frame.scale = norm.scale;
-  Fitter fitter(unit, target, target_gradient, fit);
-  const FitReport fit_report = fitter.run(frame.functions);
-  // Free the fitter's O(N) arrays before decoding.
-  { Fitter discard = std::move(fitter); }
-  const auto decoded =
-      decode_points(frame.functions, norm.offset, norm.scale, domain, fit.cutoff, world);
-  const ErrorMeasure m = measure_errors(samples.values, decoded, norm.scale);
-  frame.stats.e_max_curr = m.e_max;
-  frame.stats.e_rms_curr = m.e_rms;
-  frame.stats.points = n;
-  frame.stats.evaluated = std::uint32_t(frame.functions.size());
-  frame.stats.met_threshold = m.e_max < options.settings.e_th;
-  frame.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (report) report->fit = fit_report;
-  return frame;
+  EncodeOptions ie = options;
+  ie.settings.temporal = "ie";
+  TemporalEncoder encoder(domain, ie);
+  return encoder.encode(std::move(samples), report);
 }
 
 std::string EncodeSummary::brief(std::uint64_t file_bytes) const {
@@ -135,6 +101,7 @@ EncodeSummary encode_series(Series& series, const EncodeOptions& options,
   const std::size_t steps = series.step_count();
   if (steps == 0) throw Error(series.description() + ": the series has no steps");
   Domain domain;
+  std::unique_ptr<TemporalEncoder> encoder;
   double sum_sq_unit = 0, sum_sq_data = 0, lo = 1e300, hi = -1e300;
   for (std::size_t t = 0; t < steps; ++t) {
     Samples samples = series.read_step(t);
@@ -158,7 +125,8 @@ EncodeSummary encode_series(Series& series, const EncodeOptions& options,
     StepReport report;
     report.step = t;
     const std::size_t n = samples.size();
-    Frame frame = encode_independent(std::move(samples), domain, options, &report);
+    if (!encoder) encoder = std::make_unique<TemporalEncoder>(domain, options);
+    Frame frame = encoder->encode(std::move(samples), &report);
     summary.functions += frame.functions.size();
     summary.points += n;
     summary.input_bytes += std::uint64_t(n) * 4;

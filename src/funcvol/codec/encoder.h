@@ -1,7 +1,6 @@
 // codec/encoder: encodes a series step by step (streaming: one step in memory at a time) into
-// frames, handing each frame on as soon as it is made. This scope: every step an
-// independent I-frame (mode 3); the temporal modes 1–2 of paper §3.2 plug in here.
-// Knows nothing of files: the caller writes the frames.
+// frames, handing each frame on as soon as it is made; the modes of paper §3.2 are chosen by
+// codec/temporal_encoder. Knows nothing of files: the caller writes the frames.
 #pragma once
 #include <functional>
 #include <string>

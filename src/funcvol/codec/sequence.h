@@ -35,7 +35,7 @@ struct EncoderSettings {
   Norm norm = Norm::H1;
   double alpha = 0.6;
   int gof = 16;
-  std::string temporal = "ie";
+  std::string temporal = "de";  // de: modes 1–3 (paper); ie: every step mode 3
   double cutoff = kDefaultCutoff;
   std::uint32_t max_functions = 0;
 };

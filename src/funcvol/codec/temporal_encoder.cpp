@@ -1,0 +1,107 @@
+#include "funcvol/codec/temporal_encoder.h"
+
+#include <chrono>
+#include <cmath>
+
+#include "funcvol/codec/unit_step.h"
+#include "funcvol/core/error.h"
+
+namespace funcvol {
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+TemporalEncoder::TemporalEncoder(const Domain& domain, const EncodeOptions& options)
+    : domain_(domain), options_(options) {
+  options_.validate();
+}
+
+Frame TemporalEncoder::encode(Samples samples, StepReport* report) {
+  const auto t0 = std::chrono::steady_clock::now();
+  samples.validate();
+  const EncoderSettings& set = options_.settings;
+  FitOptions fit = options_.fit_options();
+  const bool h1 = fit.norm == Norm::H1;
+  if (h1 && samples.gradients.empty()) estimate_gradients(samples, options_.gradients);
+  const Normalisation own = normalisation_of(samples.values, set.normalize);
+  StepReport local;
+  StepReport& rep = report ? *report : local;
+  rep.step = t_;
+
+  // Forced mode 3: the first step, every GOF-th step (so each GOF block is independent of the
+  // others and can be encoded apart), independent encoding, or a step whose
+  // normalisation moved so far that e_th in the group's units is meaningless.
+  const double q = own.scale / group_.scale;  // step t's unit in the group's units
+  bool forced = t_ == 0 || set.temporal == "ie" || t_ % std::size_t(set.gof) == 0 ||
+                      !(q * set.e_th < 0.5);
+  Frame frame;
+  frame.time = samples.time;
+  if (!forced) {
+    fit.e_th = q * set.e_th;
+    // r(t) = Y(t) − f(t−1) in the group's units (Eq. 3), by adding f(t−1) into a fitter.
+    UnitStep unit = make_unit_step(samples, domain_, group_, h1);
+    auto residual = std::make_unique<Fitter>(unit.x, unit.y, unit.gradient, fit);
+    for (const Gaussian& g : previous_) residual->add(g);
+    frame.stats.e_max_prev = residual->residual_max() / q;  // Eq. 4, in step t's normalisation
+    frame.stats.e_rms_prev = residual->residual_rms() / q;  // Eq. 5
+    if (frame.stats.e_max_prev < set.e_th) {
+      // Mode 2 (I-frame in the group's units, so f(t−1)'s functions are valid warm starts).
+      residual.reset();
+      Fitter fitter(unit.x, unit.y, unit.gradient, fit);
+      frame.type = FrameType::I;
+      frame.mode = Mode::Reoptimise;
+      for (const Gaussian& g : previous_) {
+        const Gaussian refined = fitter.refine(g);
+        fitter.add(refined);
+        frame.functions.push_back(refined);
+        if (fitter.residual_max() < fit.e_th * (1 - 1e-6)) break;  // drop the rest
+      }
+      // Re-optimising every function may still leave points over e_th: insert as usual.
+      rep.fit = fitter.run(frame.functions);
+      previous_ = frame.functions;
+    } else if (frame.stats.e_rms_prev < set.alpha * set.e_th) {
+      // Mode 1 (P-frame): encode only the residual; the frame stores only its new functions.
+      frame.type = FrameType::P;
+      frame.mode = Mode::Residual;
+      rep.fit = residual->run(frame.functions);
+      previous_.insert(previous_.end(), frame.functions.begin(), frame.functions.end());
+    } else {
+      forced = true;  // mode 3 below; keep the measured e^prev
+    }
+  }
+  if (forced) {
+    frame.type = FrameType::I;
+    frame.mode = Mode::Independent;
+    fit.e_th = set.e_th;
+    UnitStep unit = make_unit_step(samples, domain_, own, h1);
+    Fitter fitter(unit.x, unit.y, unit.gradient, fit);
+    rep.fit = fitter.run(frame.functions);
+    previous_ = frame.functions;
+    group_ = own;
+  }
+  // P-frames are evaluated in their I-frame's units; the frame records the group's (offset,
+  // scale) for I-frames (used for evaluation) and the step's own for P-frames (information).
+  const Normalisation stored = frame.type == FrameType::P ? own : group_;
+  frame.offset = stored.offset;
+  frame.scale = stored.scale;
+
+  // e_max^curr and e_RMS^curr (Eq. 6–7) from an independent decode of f(t) at every point.
+  const auto decoded = decode_points(previous_, group_.offset, group_.scale, domain_, set.cutoff,
+                                     samples.points->positions);
+  const ErrorMeasure m = measure_errors(samples.values, decoded, own.scale);
+  frame.stats.e_max_curr = m.e_max;
+  frame.stats.e_rms_curr = m.e_rms;
+  frame.stats.points = samples.size();
+  frame.stats.evaluated = std::uint32_t(previous_.size());
+  frame.stats.met_threshold = m.e_max < set.e_th;
+  frame.stats.seconds = seconds_since(t0);
+  ++t_;
+  return frame;
+}
+
+}  // namespace funcvol

@@ -1,0 +1,31 @@
+// codec/temporal_encoder: the paper's time-dependent encoding (§3.1–3.2). For each step t it
+// measures the residual against f(t−1) (Eq. 3–5) and picks
+//   mode 1 → P-frame: e_RMS^prev < α·e_th and e_max^prev > e_th; encode only r(t), store only the
+//            new functions (f(t) = f(t−1) + new, Eq. 2);
+//   mode 2 → I-frame: e_max^prev < e_th; re-optimise f(t−1)'s functions one at a time, in order,
+//            stop as soon as e_max^curr < e_th, drop the rest;
+//   mode 3 → I-frame: otherwise, at t = 0 and every GOF-th step; encode Y(t) independently.
+// With settings.temporal == "ie" every step is mode 3. Holds only f(t−1) between steps: memory
+// O(N + functions of the current group), never O(N·T). Knows nothing of files.
+#pragma once
+#include <vector>
+
+#include "funcvol/codec/encoder.h"
+
+namespace funcvol {
+
+class TemporalEncoder {
+ public:
+  TemporalEncoder(const Domain& domain, const EncodeOptions& options);
+  // Encodes step t (t counts from 0 and must increase by one per call).
+  Frame encode(Samples samples, StepReport* report = nullptr);
+
+ private:
+  Domain domain_;
+  EncodeOptions options_;
+  std::size_t t_ = 0;
+  std::vector<Gaussian> previous_;  // f(t−1): the current group's functions, I-frame first
+  Normalisation group_;             // the current I-frame's normalisation (P-frames add in it)
+};
+
+}  // namespace funcvol

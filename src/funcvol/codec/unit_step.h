@@ -1,0 +1,20 @@
+// codec/unit_step: one step's samples as the fitter sees them — positions in unit coordinates,
+// values normalised by a given (offset, scale), gradients in those units (paper Eq. 8 needs them).
+#pragma once
+#include <vector>
+
+#include "funcvol/codec/encoder.h"
+
+namespace funcvol {
+
+struct UnitStep {
+  std::vector<Vec3> x;
+  std::vector<double> y;
+  std::vector<Vec3f> gradient;  // empty unless asked for
+};
+
+// samples.gradients must be filled when with_gradients is true.
+UnitStep make_unit_step(const Samples& samples, const Domain& domain, const Normalisation& norm,
+                        bool with_gradients);
+
+}  // namespace funcvol
