@@ -1,0 +1,134 @@
+#include "funcvol/codec/temporal_encoder.h"
+
+#include <gtest/gtest.h>
+
+#include "funcvol/data/generators.h"
+
+namespace funcvol {
+namespace {
+
+// Steps built from known Gaussians on a 16³ grid, so that each case's e^prev is predictable.
+class TemporalModes : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    points_ = std::make_shared<PointSet>(PointSet::from_grid(unit_grid(16)));
+    domain_ = Domain::fit(points_->bounds());
+    options_.settings.normalize = Normalize::Max;
+  }
+  Samples step(const std::vector<Gaussian>& gs, double time) const {
+    Samples s;
+    s.points = points_;
+    s.time = time;
+    for (const Vec3f& p : points_->positions) {
+      double v = 0;
+      for (const Gaussian& g : gs) v += g.value(to_double(p));
+      s.values.push_back(float(v));
+    }
+    return s;
+  }
+  // Encodes the steps, returning the frames as a sequence (what a file would hold).
+  Sequence encode(const std::vector<Samples>& steps) const {
+    TemporalEncoder encoder(domain_, options_);
+    Sequence seq;
+    seq.info.domain = domain_;
+    seq.info.settings = options_.settings;
+    for (const Samples& s : steps) seq.frames.push_back(encoder.encode(s));
+    return seq;
+  }
+  double decoded_error(const Sequence& seq, std::size_t t, const Samples& s) const {
+    const auto values = seq.evaluate(t, s.points->positions);
+    const double ymax = *std::max_element(s.values.begin(), s.values.end());
+    double worst = 0;
+    for (std::size_t i = 0; i < s.size(); ++i)
+      worst = std::max(worst, std::abs(s.values[i] - values[i]) / ymax);
+    return worst;
+  }
+  std::shared_ptr<PointSet> points_;
+  Domain domain_;
+  EncodeOptions options_;
+  const std::vector<Gaussian> base_ = {{1.0f, {0.4f, 0.5f, 0.5f}, {0.15f, 0.12f, 0.2f}},
+                                       {0.5f, {0.7f, 0.3f, 0.6f}, {0.08f, 0.1f, 0.07f}}};
+};
+
+TEST_F(TemporalModes, IdenticalStepsPickMode2) {
+  const Sequence seq = encode({step(base_, 0), step(base_, 1)});
+  EXPECT_EQ(seq.frames[0].mode, Mode::Independent);
+  EXPECT_LT(seq.frames[1].stats.e_max_prev, options_.settings.e_th);
+  EXPECT_EQ(seq.frames[1].mode, Mode::Reoptimise);
+  EXPECT_EQ(seq.frames[1].type, FrameType::I);
+  // Mode 2 never keeps more functions than f(t−1) had unless it had to insert.
+  EXPECT_LE(seq.frames[1].functions.size(), seq.frames[0].functions.size());
+  EXPECT_LT(decoded_error(seq, 1, step(base_, 1)), options_.settings.e_th);
+}
+
+TEST_F(TemporalModes, SmallLocalChangePicksMode1AndThePFrameEncodesTheResidual) {
+  auto changed = base_;
+  changed.push_back({0.2f, {0.2f, 0.8f, 0.3f}, {0.04f, 0.04f, 0.04f}});  // a local bump
+  const Samples s0 = step(base_, 0), s1 = step(changed, 1);
+  const Sequence seq = encode({s0, s1});
+  const Frame& p = seq.frames[1];
+  EXPECT_GT(p.stats.e_max_prev, options_.settings.e_th);
+  EXPECT_LT(p.stats.e_rms_prev, options_.settings.alpha * options_.settings.e_th);
+  ASSERT_EQ(p.mode, Mode::Residual);
+  EXPECT_EQ(p.type, FrameType::P);
+  EXPECT_GT(p.functions.size(), 0u);
+  // f(1) = f(0) + new functions (Eq. 2): the P-frame's functions alone reproduce the change.
+  EXPECT_EQ(seq.functions_for(1).size(), seq.frames[0].functions.size() + p.functions.size());
+  const Vec3 bump_centre{0.2, 0.8, 0.3};
+  const double f0 = seq.evaluate(0, bump_centre), f1 = seq.evaluate(1, bump_centre);
+  EXPECT_NEAR(f1 - f0, 0.2, 0.05 * 1.0 * 2);
+  EXPECT_LT(decoded_error(seq, 1, s1), options_.settings.e_th);
+  EXPECT_EQ(p.stats.evaluated, seq.functions_for(1).size());
+}
+
+TEST_F(TemporalModes, UnrelatedStepPicksMode3) {
+  const std::vector<Gaussian> other = {{1.0f, {0.2f, 0.2f, 0.8f}, {0.1f, 0.1f, 0.1f}},
+                                       {-0.6f, {0.8f, 0.8f, 0.2f}, {0.2f, 0.1f, 0.1f}}};
+  const Sequence seq = encode({step(base_, 0), step(other, 1)});
+  EXPECT_GT(seq.frames[1].stats.e_rms_prev, options_.settings.alpha * options_.settings.e_th);
+  EXPECT_EQ(seq.frames[1].mode, Mode::Independent);
+  EXPECT_EQ(seq.frames[1].type, FrameType::I);
+}
+
+TEST_F(TemporalModes, GofForcesMode3EveryGofthStep) {
+  options_.settings.gof = 2;
+  const Sequence seq = encode({step(base_, 0), step(base_, 1), step(base_, 2), step(base_, 3)});
+  EXPECT_EQ(seq.frames[0].mode, Mode::Independent);
+  EXPECT_EQ(seq.frames[1].mode, Mode::Reoptimise);
+  EXPECT_EQ(seq.frames[2].mode, Mode::Independent);
+  EXPECT_EQ(seq.frames[2].stats.e_max_prev, -1);  // forced: no previous measure taken
+  EXPECT_EQ(seq.frames[3].mode, Mode::Reoptimise);
+}
+
+TEST_F(TemporalModes, IndependentEncodingIsAlwaysMode3) {
+  options_.settings.temporal = "ie";
+  const Sequence seq = encode({step(base_, 0), step(base_, 1)});
+  EXPECT_EQ(seq.frames[1].mode, Mode::Independent);
+}
+
+// The moving Gaussians series: every step of the DE encoding decodes within e_th, and random
+// access (Sequence::evaluate through T_I(t)) equals what the encoder measured sequentially.
+TEST_F(TemporalModes, EveryDecodedStepOfADESeriesMeetsTheThreshold) {
+  auto series = generated_series(Generator::Gaussians, 16, 12);
+  options_.settings.gof = 6;
+  TemporalEncoder encoder(domain_, options_);
+  Sequence seq;
+  seq.info.domain = domain_;
+  seq.info.settings = options_.settings;
+  std::vector<Samples> steps;
+  for (std::size_t t = 0; t < series->step_count(); ++t) {
+    steps.push_back(series->read_step(t));
+    seq.frames.push_back(encoder.encode(steps.back()));
+  }
+  std::size_t pframes = 0;
+  for (std::size_t t = 0; t < steps.size(); ++t) {
+    const double e = decoded_error(seq, t, steps[t]);
+    EXPECT_LT(e, options_.settings.e_th) << "step " << t;
+    EXPECT_NEAR(e, seq.frames[t].stats.e_max_curr, 1e-9) << "step " << t;
+    pframes += seq.frames[t].type == FrameType::P;
+  }
+  EXPECT_GT(pframes, 0u);
+}
+
+}  // namespace
+}  // namespace funcvol
