@@ -1,6 +1,7 @@
 // Paper Tables 1 and 3 need ~251–268 functions for one 32³ tornado step at e_th = 5 % of the
 // maximum, at 0.83 s per function on 2009 hardware. This prints ours: functions, e_max, e_RMS and
 // seconds for one step, single-threaded and with all threads. Asserts nothing.
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -14,17 +15,25 @@ using namespace funcvol;
 int main(int argc, char** argv) {
   int size = 32, step = 0;
   Norm norm = Norm::H1;
+  bool dump = false;
   Normalize normalize = Normalize::Max;
+  EncodeOptions options;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
     if (a == "--size" && i + 1 < argc) size = std::atoi(argv[++i]);
     else if (a == "--step" && i + 1 < argc) step = std::atoi(argv[++i]);
     else if (a == "--l2") norm = Norm::L2;
     else if (a == "--range") normalize = Normalize::Range;
+    else if (a == "--window" && i + 1 < argc) options.fit_extra.window_scale = std::atof(argv[++i]);
+    else if (a == "--iters" && i + 1 < argc) options.fit_extra.lm_iterations = std::atoi(argv[++i]);
+    else if (a == "--joint" && i + 1 < argc) options.fit_extra.joint_neighbours = std::atoi(argv[++i]);
+    else if (a == "--jiters" && i + 1 < argc) options.fit_extra.joint_iterations = std::atoi(argv[++i]);
+    else if (a == "--jratio" && i + 1 < argc) options.fit_extra.joint_size_ratio = std::atof(argv[++i]);
+    else if (a == "--dump") dump = true;
+    else if (a == "--glen" && i + 1 < argc) options.fit_extra.gradient_length = std::atof(argv[++i]);
   }
   auto series = generated_series(Generator::Tornado, size, step + 1);
   Samples s = series->read_step(std::size_t(step));
-  EncodeOptions options;
   options.settings.e_th = 0.05;
   options.settings.normalize = normalize;
   options.settings.norm = norm;
@@ -33,13 +42,21 @@ int main(int argc, char** argv) {
               to_string(normalize), to_string(norm));
   std::printf("%-10s %9s %8s %8s %9s %9s %10s\n", "threads", "functions", "spikes", "e_max",
               "e_rms", "seconds", "ms/func");
+  FitReport last;
   for (int threads : {1, resolve_threads(0)}) {
     set_default_threads(threads);
     StepReport report;
     Frame f = encode_independent(s, domain, options, &report);
+    last = report.fit;
+    if (dump && threads == 1)
+      for (const Gaussian& g : f.functions)
+        std::fprintf(stderr, "%g %g %g %g %g %g %g\n", g.weight, g.center.x, g.center.y, g.center.z,
+                     g.sigma.x, g.sigma.y, g.sigma.z);
     std::printf("%-10d %9zu %8u %8.4f %9.5f %9.3f %10.3f\n", threads, f.functions.size(),
                 report.fit.spikes, f.stats.e_max_curr, f.stats.e_rms_curr, f.stats.seconds,
                 1000 * f.stats.seconds / double(f.functions.size()));
   }
+  std::printf("last run: %u joint refinements, %.0f points per insertion\n", last.joint_fits,
+              double(last.joint_points) / std::max(1u, last.functions));
   std::printf("paper: 251-268 functions, 0.83 s per function (2009, 8 cores)\n");
 }

@@ -9,6 +9,7 @@
 #include "funcvol/core/error.h"
 #include "funcvol/core/parallel.h"
 #include "funcvol/fit/gaussian_cost.h"
+#include "funcvol/fit/joint_fit.h"
 
 namespace funcvol {
 
@@ -22,6 +23,10 @@ void FitOptions::validate() const {
     throw Error("gradient length must be in [0, 10], got " + std::to_string(gradient_length));
   if (lm_iterations < 1 || lm_iterations > 10000)
     throw Error("LM iterations must be in 1..10000, got " + std::to_string(lm_iterations));
+  if (joint_neighbours < 0 || joint_neighbours > 32)
+    throw Error("joint neighbours must be in 0..32, got " + std::to_string(joint_neighbours));
+  if (joint_iterations < 1 || joint_iterations > 10000)
+    throw Error("joint iterations must be in 1..10000, got " + std::to_string(joint_iterations));
 }
 
 std::string FitReport::brief() const {
@@ -82,7 +87,9 @@ double Fitter::residual_rms() const {
   return r_.empty() ? 0 : std::sqrt(sum / double(r_.size()));
 }
 
-void Fitter::add(const Gaussian& g) {
+void Fitter::add(const Gaussian& g) { apply(g, 1.0); }
+
+void Fitter::apply(const Gaussian& g, double sign) {
   const Box3 support = g.support(options_.cutoff);
   if (support.empty()) return;
   std::vector<std::size_t> buckets;
@@ -97,9 +104,9 @@ void Fitter::add(const Gaussian& g) {
       const std::size_t b = buckets[i];
       for (std::size_t k = index_.bucket_begin(b); k < index_.bucket_end(b); ++k) {
         if (!support.contains(x_[k])) continue;
-        r_[k] -= g.value(x_[k]);
+        r_[k] -= sign * g.value(x_[k]);
         if (h1) {
-          const Vec3 d = g.gradient(x_[k]);
+          const Vec3 d = sign * g.gradient(x_[k]);
           gr_[k] = {float(gr_[k].x - d.x), float(gr_[k].y - d.y), float(gr_[k].z - d.z)};
         }
       }
@@ -230,10 +237,107 @@ Gaussian Fitter::refine(const Gaussian& start) {
   return optimise(guess, &before, &after);
 }
 
+namespace {
+
+// ∫ φ_a φ_b over R³ up to the constant (2π)^{3/2}: how much two functions overlap.
+double overlap(const Gaussian& a, const Gaussian& b) {
+  double v = std::abs(double(a.weight) * double(b.weight));
+  for (int k = 0; k < 3; ++k) {
+    const double sa = a.sigma[k], sb = b.sigma[k], s2 = sa * sa + sb * sb;
+    const double d = double(a.center[k]) - double(b.center[k]);
+    v *= sa * sb / std::sqrt(s2) * std::exp(-0.5 * d * d / s2);
+  }
+  return v;
+}
+
+}  // namespace
+
+std::size_t Fitter::joint_refine(std::vector<Gaussian>& fns, std::size_t first, std::size_t i0,
+                                 const std::vector<char>& frozen, bool* improved) {
+  *improved = false;
+  const int k_max = options_.joint_neighbours;
+  if (k_max <= 0) return 0;
+  const double cutoff = options_.cutoff;
+  const Box3 s0 = fns[i0].support(cutoff);
+  auto volume = [](const Box3& b) {
+    const Vec3 e = b.extent();
+    return e.x * e.y * e.z;
+  };
+  const double v_max = options_.joint_size_ratio * volume(s0);
+  std::vector<std::pair<double, std::size_t>> cand;
+  for (std::size_t j = first; j < fns.size(); ++j) {
+    if (j == i0 || frozen[j - first]) continue;
+    const Box3 sj = fns[j].support(cutoff);
+    if (!sj.overlaps(s0) || volume(sj) > v_max) continue;
+    cand.emplace_back(-overlap(fns[i0], fns[j]), j);
+  }
+  if (cand.empty()) return 0;
+  const std::size_t k = std::min<std::size_t>(std::size_t(k_max), cand.size());
+  std::partial_sort(cand.begin(), cand.begin() + k, cand.end());
+  std::vector<std::size_t> set{i0};
+  for (std::size_t c = 0; c < k; ++c) set.push_back(cand[c].second);
+  std::sort(set.begin(), set.end());
+  std::vector<Gaussian> old(set.size());
+  std::vector<Box3> supp(set.size());
+  Box3 all;
+  for (std::size_t s = 0; s < set.size(); ++s) {
+    old[s] = fns[set[s]];
+    supp[s] = old[s].support(cutoff);
+    all.expand(supp[s].lo);
+    all.expand(supp[s].hi);
+  }
+  const bool h1 = !gr_.empty();
+  std::vector<WindowPoint> points;
+  double t_max = 0;
+  index_.for_each_bucket(all, [&](std::size_t b) {
+    for (std::size_t q = index_.bucket_begin(b); q < index_.bucket_end(b); ++q) {
+      const Vec3 x = x_[q];
+      WindowPoint w{x, r_[q], h1 ? to_double(gr_[q]) : Vec3{}};
+      bool inside = false;
+      for (std::size_t s = 0; s < set.size(); ++s) {
+        if (!supp[s].contains(x)) continue;
+        inside = true;
+        w.r += old[s].value(x);
+        if (h1) w.grad_r = w.grad_r + old[s].gradient(x);
+      }
+      if (!inside) continue;
+      points.push_back(w);
+      t_max = std::max(t_max, std::abs(w.r));
+    }
+  });
+  const double h = index_.spacing();
+  std::vector<GaussianBounds> bounds(set.size());
+  for (std::size_t s = 0; s < set.size(); ++s) {
+    GaussianBounds& b = bounds[s];
+    const Gaussian& g = old[s];
+    b.lambda_max = std::max({2.0 * std::abs(double(g.weight)), 2.0 * t_max, 1e-12});
+    b.centre = to_double(g.center);
+    for (int a = 0; a < 3; ++a) {
+      b.centre_range[a] = std::max(2.0 * g.sigma[a], 2 * h);
+      b.sigma_lo[a] = std::min(0.25 * h, 0.5 * double(g.sigma[a]));
+      b.sigma_hi[a] = std::max(3.0 * g.sigma[a], 2 * h);
+    }
+  }
+  std::vector<Gaussian> fitted = old;
+  const double gradient_weight = options_.gradient_length > 0 ? options_.gradient_length : h;
+  const JointFitResult res =
+      joint_fit(points, fitted, bounds, h1, gradient_weight, options_.joint_iterations);
+  if (!(res.cost_after < res.cost_before)) return points.size();
+  for (std::size_t s = 0; s < set.size(); ++s) {
+    apply(old[s], -1.0);
+    apply(fitted[s], 1.0);
+    fns[set[s]] = fitted[s];
+  }
+  *improved = true;
+  return points.size();
+}
+
 FitReport Fitter::run(std::vector<Gaussian>& out) {
   const auto t0 = std::chrono::steady_clock::now();
   FitReport report;
   const std::uint64_t cap = options_.max_functions ? options_.max_functions : r_.size();
+  const std::size_t first = out.size();
+  std::vector<char> frozen;  // spikes are not refined jointly
   while (residual_max() >= threshold_) {
     if (report.functions >= cap) {
       report.status = FitStatus::FunctionCap;
@@ -247,7 +351,11 @@ FitReport Fitter::run(std::vector<Gaussian>& out) {
     if (!use_spike) {
       add(g);
       out.push_back(g);
+      frozen.push_back(0);
       ++report.functions;
+      bool improved = false;
+      report.joint_points += joint_refine(out, first, out.size() - 1, frozen, &improved);
+      report.joint_fits += improved;
       // LM may trade the peak for the gradients; if the peak barely moved, fix it directly so
       // every insertion makes progress.
       use_spike = std::abs(r_[k]) > 0.9 * r0 && std::abs(r_[k]) >= threshold_ &&
@@ -257,6 +365,7 @@ FitReport Fitter::run(std::vector<Gaussian>& out) {
       Gaussian s = spike(k);
       add(s);
       out.push_back(s);
+      frozen.push_back(1);
       ++report.functions;
       ++report.spikes;
     }

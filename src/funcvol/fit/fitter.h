@@ -27,6 +27,14 @@ struct FitOptions {
   // H1 derivatives are taken per this length (0 = the points' spacing h, so the cost does not
   // change with the grid's resolution; 1 = per unit-cube edge).
   double gradient_length = 0;
+  // Joint refinement: after each insertion, LM on the new function together with this many
+  // existing functions whose supports overlap it most (by ∫φ_new·φ_j), over the union of their
+  // supports, against the residual plus their own contributions. 0 = new functions only (frozen).
+  int joint_neighbours = 4;
+  int joint_iterations = 20;
+  // Neighbours whose support box is more than this many times the new one's (by volume) stay
+  // fixed, so that one refinement never touches much more than the new function's neighbourhood.
+  double joint_size_ratio = 8;
   // Throws Error naming the option when a value is absurd.
   void validate() const;
 };
@@ -37,6 +45,8 @@ struct FitReport {
   FitStatus status = FitStatus::Converged;
   std::uint32_t functions = 0;  // inserted by this run
   std::uint32_t spikes = 0;     // of which one-point functions (LM could not reduce the peak)
+  std::uint32_t joint_fits = 0; // joint refinements that lowered the cost
+  std::uint64_t joint_points = 0;  // points seen by all joint refinements together
   double residual_max = 0;      // max |r| after the run (normalised)
   double seconds = 0;
   std::string brief() const;
@@ -70,6 +80,12 @@ class Fitter {
   Gaussian spike(std::size_t k) const;
   double half_width(std::size_t k, int axis, int dir) const;
   void refresh_bucket(std::size_t bucket);
+  // r −= sign·φ (and ∇r) over φ's support.
+  void apply(const Gaussian& g, double sign);
+  // Joint refinement of fns[i0] with its most-overlapping neighbours in [first, size) that are
+  // not frozen; updates fns and the residual. Returns the number of points it fitted (0 if none).
+  std::size_t joint_refine(std::vector<Gaussian>& fns, std::size_t first, std::size_t i0,
+                           const std::vector<char>& frozen, bool* improved);
 
   FitOptions options_;
   PointIndex index_;
