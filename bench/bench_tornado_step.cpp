@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   int size = 32, step = 0;
   Norm norm = Norm::H1;
   bool dump = false;
+  int only_threads = 0;  // 0: run with 1 thread and with all
   Normalize normalize = Normalize::Max;
   EncodeOptions options;
   for (int i = 1; i < argc; ++i) {
@@ -29,6 +30,9 @@ int main(int argc, char** argv) {
     else if (a == "--joint" && i + 1 < argc) options.fit_extra.joint_neighbours = std::atoi(argv[++i]);
     else if (a == "--jiters" && i + 1 < argc) options.fit_extra.joint_iterations = std::atoi(argv[++i]);
     else if (a == "--jratio" && i + 1 < argc) options.fit_extra.joint_size_ratio = std::atof(argv[++i]);
+    else if (a == "--threads" && i + 1 < argc) only_threads = std::atoi(argv[++i]);
+    else if (a == "--prune-refit") options.fit_extra.prune_refit = true;
+    else if (a == "--noprune") options.fit_extra.prune = false;
     else if (a == "--dump") dump = true;
     else if (a == "--glen" && i + 1 < argc) options.fit_extra.gradient_length = std::atof(argv[++i]);
   }
@@ -44,6 +48,7 @@ int main(int argc, char** argv) {
               "e_rms", "seconds", "ms/func");
   FitReport last;
   for (int threads : {1, resolve_threads(0)}) {
+    if (only_threads && threads != only_threads) continue;
     set_default_threads(threads);
     StepReport report;
     Frame f = encode_independent(s, domain, options, &report);
@@ -56,7 +61,8 @@ int main(int argc, char** argv) {
                 report.fit.spikes, f.stats.e_max_curr, f.stats.e_rms_curr, f.stats.seconds,
                 1000 * f.stats.seconds / double(f.functions.size()));
   }
-  std::printf("last run: %u joint refinements, %.0f points per insertion\n", last.joint_fits,
-              double(last.joint_points) / std::max(1u, last.functions));
+  std::printf("last run: %u joint refinements, %u pruned, %.0f points per function\n",
+              last.joint_fits, last.pruned,
+              double(last.joint_points) / std::max(1u, last.functions + last.pruned));
   std::printf("paper: 251-268 functions, 0.83 s per function (2009, 8 cores)\n");
 }

@@ -25,6 +25,8 @@ void FitOptions::validate() const {
     throw Error("LM iterations must be in 1..10000, got " + std::to_string(lm_iterations));
   if (joint_neighbours < 0 || joint_neighbours > 32)
     throw Error("joint neighbours must be in 0..32, got " + std::to_string(joint_neighbours));
+  if (!(joint_size_ratio >= 1))
+    throw Error("joint size ratio must be ≥ 1, got " + std::to_string(joint_size_ratio));
   if (joint_iterations < 1 || joint_iterations > 10000)
     throw Error("joint iterations must be in 1..10000, got " + std::to_string(joint_iterations));
 }
@@ -252,13 +254,14 @@ double overlap(const Gaussian& a, const Gaussian& b) {
 
 }  // namespace
 
-std::size_t Fitter::joint_refine(std::vector<Gaussian>& fns, std::size_t first, std::size_t i0,
-                                 const std::vector<char>& frozen, bool* improved) {
-  *improved = false;
+std::vector<std::size_t> Fitter::neighbours(const std::vector<Gaussian>& fns, std::size_t first,
+                                            const Gaussian& g, std::size_t exclude,
+                                            const std::vector<char>& frozen) const {
+  std::vector<std::size_t> set;
   const int k_max = options_.joint_neighbours;
-  if (k_max <= 0) return 0;
+  if (k_max <= 0) return set;
   const double cutoff = options_.cutoff;
-  const Box3 s0 = fns[i0].support(cutoff);
+  const Box3 s0 = g.support(cutoff);
   auto volume = [](const Box3& b) {
     const Vec3 e = b.extent();
     return e.x * e.y * e.z;
@@ -266,17 +269,21 @@ std::size_t Fitter::joint_refine(std::vector<Gaussian>& fns, std::size_t first, 
   const double v_max = options_.joint_size_ratio * volume(s0);
   std::vector<std::pair<double, std::size_t>> cand;
   for (std::size_t j = first; j < fns.size(); ++j) {
-    if (j == i0 || frozen[j - first]) continue;
+    if (j == exclude || frozen[j - first]) continue;
     const Box3 sj = fns[j].support(cutoff);
     if (!sj.overlaps(s0) || volume(sj) > v_max) continue;
-    cand.emplace_back(-overlap(fns[i0], fns[j]), j);
+    cand.emplace_back(-overlap(g, fns[j]), j);
   }
-  if (cand.empty()) return 0;
   const std::size_t k = std::min<std::size_t>(std::size_t(k_max), cand.size());
   std::partial_sort(cand.begin(), cand.begin() + k, cand.end());
-  std::vector<std::size_t> set{i0};
   for (std::size_t c = 0; c < k; ++c) set.push_back(cand[c].second);
+  return set;
+}
+
+bool Fitter::refit_group(std::vector<Gaussian>& fns, std::vector<std::size_t> set,
+                         const Gaussian* removed, std::uint64_t* points_seen) {
   std::sort(set.begin(), set.end());
+  const double cutoff = options_.cutoff;
   std::vector<Gaussian> old(set.size());
   std::vector<Box3> supp(set.size());
   Box3 all;
@@ -286,50 +293,145 @@ std::size_t Fitter::joint_refine(std::vector<Gaussian>& fns, std::size_t first, 
     all.expand(supp[s].lo);
     all.expand(supp[s].hi);
   }
+  const Box3 removed_support = removed ? removed->support(cutoff) : Box3{};
+  if (removed && !removed_support.empty()) {
+    all.expand(removed_support.lo);
+    all.expand(removed_support.hi);
+  }
   const bool h1 = !gr_.empty();
   std::vector<WindowPoint> points;
   double t_max = 0;
-  index_.for_each_bucket(all, [&](std::size_t b) {
-    for (std::size_t q = index_.bucket_begin(b); q < index_.bucket_end(b); ++q) {
-      const Vec3 x = x_[q];
-      WindowPoint w{x, r_[q], h1 ? to_double(gr_[q]) : Vec3{}};
-      bool inside = false;
-      for (std::size_t s = 0; s < set.size(); ++s) {
-        if (!supp[s].contains(x)) continue;
-        inside = true;
-        w.r += old[s].value(x);
-        if (h1) w.grad_r = w.grad_r + old[s].gradient(x);
+  if (!set.empty() && !all.empty()) {
+    index_.for_each_bucket(all, [&](std::size_t b) {
+      for (std::size_t q = index_.bucket_begin(b); q < index_.bucket_end(b); ++q) {
+        const Vec3 x = x_[q];
+        WindowPoint w{x, r_[q], h1 ? to_double(gr_[q]) : Vec3{}};
+        bool inside = false;
+        for (std::size_t s = 0; s < set.size(); ++s) {
+          if (!supp[s].contains(x)) continue;
+          inside = true;
+          w.r += old[s].value(x);
+          if (h1) w.grad_r = w.grad_r + old[s].gradient(x);
+        }
+        if (removed && removed_support.contains(x)) {
+          inside = true;
+          w.r += removed->value(x);
+          if (h1) w.grad_r = w.grad_r + removed->gradient(x);
+        }
+        if (!inside) continue;
+        points.push_back(w);
+        t_max = std::max(t_max, std::abs(w.r));
       }
-      if (!inside) continue;
-      points.push_back(w);
-      t_max = std::max(t_max, std::abs(w.r));
+    });
+  }
+  if (points_seen) *points_seen += points.size();
+  std::vector<Gaussian> fitted = old;
+  bool changed = false;
+  if (!points.empty()) {
+    const double h = index_.spacing();
+    std::vector<GaussianBounds> bounds(set.size());
+    for (std::size_t s = 0; s < set.size(); ++s) {
+      GaussianBounds& b = bounds[s];
+      const Gaussian& g = old[s];
+      b.lambda_max = std::max({2.0 * std::abs(double(g.weight)), 2.0 * t_max, 1e-12});
+      b.centre = to_double(g.center);
+      for (int a = 0; a < 3; ++a) {
+        b.centre_range[a] = std::max(2.0 * g.sigma[a], 2 * h);
+        b.sigma_lo[a] = std::min(0.25 * h, 0.5 * double(g.sigma[a]));
+        b.sigma_hi[a] = std::max(3.0 * g.sigma[a], 2 * h);
+      }
+    }
+    const double gradient_weight = options_.gradient_length > 0 ? options_.gradient_length : h;
+    const JointFitResult res =
+        joint_fit(points, fitted, bounds, h1, gradient_weight, options_.joint_iterations, cutoff);
+    changed = res.cost_after < res.cost_before;
+  }
+  if (!removed) {
+    if (!changed) return false;
+    for (std::size_t s = 0; s < set.size(); ++s) {
+      apply(old[s], -1.0);
+      apply(fitted[s], 1.0);
+      fns[set[s]] = fitted[s];
+    }
+    return true;
+  }
+  // Removal: accept only if every point it touches stays under the threshold. Save the points
+  // that may change so that a refusal restores them exactly.
+  Box3 touched = all;
+  for (std::size_t s = 0; s < set.size(); ++s) {
+    const Box3 b = fitted[s].support(cutoff);
+    if (b.empty()) continue;
+    touched.expand(b.lo);
+    touched.expand(b.hi);
+  }
+  if (touched.empty()) return false;
+  std::vector<std::size_t> saved_buckets;
+  std::vector<double> saved_r;
+  std::vector<Vec3f> saved_g;
+  index_.for_each_bucket(touched, [&](std::size_t b) {
+    saved_buckets.push_back(b);
+    for (std::size_t q = index_.bucket_begin(b); q < index_.bucket_end(b); ++q) {
+      saved_r.push_back(r_[q]);
+      if (h1) saved_g.push_back(gr_[q]);
     }
   });
-  const double h = index_.spacing();
-  std::vector<GaussianBounds> bounds(set.size());
-  for (std::size_t s = 0; s < set.size(); ++s) {
-    GaussianBounds& b = bounds[s];
-    const Gaussian& g = old[s];
-    b.lambda_max = std::max({2.0 * std::abs(double(g.weight)), 2.0 * t_max, 1e-12});
-    b.centre = to_double(g.center);
-    for (int a = 0; a < 3; ++a) {
-      b.centre_range[a] = std::max(2.0 * g.sigma[a], 2 * h);
-      b.sigma_lo[a] = std::min(0.25 * h, 0.5 * double(g.sigma[a]));
-      b.sigma_hi[a] = std::max(3.0 * g.sigma[a], 2 * h);
+  apply(*removed, -1.0);
+  if (changed)
+    for (std::size_t s = 0; s < set.size(); ++s) {
+      apply(old[s], -1.0);
+      apply(fitted[s], 1.0);
+    }
+  double worst = 0;
+  for (std::size_t b : saved_buckets)
+    for (std::size_t q = index_.bucket_begin(b); q < index_.bucket_end(b); ++q)
+      worst = std::max(worst, std::abs(r_[q]));
+  if (worst < threshold_) {
+    if (changed)
+      for (std::size_t s = 0; s < set.size(); ++s) fns[set[s]] = fitted[s];
+    return true;
+  }
+  std::size_t i = 0;
+  for (std::size_t b : saved_buckets) {
+    for (std::size_t q = index_.bucket_begin(b); q < index_.bucket_end(b); ++q, ++i) {
+      r_[q] = saved_r[i];
+      if (h1) gr_[q] = saved_g[i];
+    }
+    refresh_bucket(b);
+  }
+  return false;
+}
+
+void Fitter::prune(std::vector<Gaussian>& fns, std::size_t first, std::vector<char>& frozen,
+                   FitReport& report) {
+  // Weakest first: |λ|·σxσyσz is proportional to a function's integral.
+  std::vector<std::pair<double, std::size_t>> order;
+  for (std::size_t j = first; j < fns.size(); ++j) {
+    const Gaussian& g = fns[j];
+    order.emplace_back(std::abs(double(g.weight)) * g.sigma.x * g.sigma.y * g.sigma.z, j);
+  }
+  std::sort(order.begin(), order.end());
+  std::vector<char> gone(fns.size() - first, 0);
+  for (const auto& [strength, j] : order) {
+    (void)strength;
+    const Gaussian g = fns[j];
+    std::vector<char> skip = frozen;
+    for (std::size_t t = 0; t < skip.size(); ++t) skip[t] |= gone[t];
+    std::vector<std::size_t> set;
+    if (options_.prune_refit) set = neighbours(fns, first, g, j, skip);
+    if (refit_group(fns, set, &g, &report.joint_points)) {
+      gone[j - first] = 1;
+      ++report.pruned;
     }
   }
-  std::vector<Gaussian> fitted = old;
-  const double gradient_weight = options_.gradient_length > 0 ? options_.gradient_length : h;
-  const JointFitResult res =
-      joint_fit(points, fitted, bounds, h1, gradient_weight, options_.joint_iterations);
-  if (!(res.cost_after < res.cost_before)) return points.size();
-  for (std::size_t s = 0; s < set.size(); ++s) {
-    apply(old[s], -1.0);
-    apply(fitted[s], 1.0);
-    fns[set[s]] = fitted[s];
-  }
-  *improved = true;
-  return points.size();
+  std::size_t w = first;
+  for (std::size_t j = first; j < fns.size(); ++j)
+    if (!gone[j - first]) {
+      fns[w] = fns[j];
+      frozen[w - first] = frozen[j - first];
+      ++w;
+    }
+  fns.resize(w);
+  frozen.resize(w - first);
 }
 
 FitReport Fitter::run(std::vector<Gaussian>& out) {
@@ -353,9 +455,12 @@ FitReport Fitter::run(std::vector<Gaussian>& out) {
       out.push_back(g);
       frozen.push_back(0);
       ++report.functions;
-      bool improved = false;
-      report.joint_points += joint_refine(out, first, out.size() - 1, frozen, &improved);
-      report.joint_fits += improved;
+      const std::size_t i0 = out.size() - 1;
+      std::vector<std::size_t> set = neighbours(out, first, g, i0, frozen);
+      if (!set.empty()) {
+        set.push_back(i0);
+        report.joint_fits += refit_group(out, set, nullptr, &report.joint_points);
+      }
       // LM may trade the peak for the gradients; if the peak barely moved, fix it directly so
       // every insertion makes progress.
       use_spike = std::abs(r_[k]) > 0.9 * r0 && std::abs(r_[k]) >= threshold_ &&
@@ -369,6 +474,12 @@ FitReport Fitter::run(std::vector<Gaussian>& out) {
       ++report.functions;
       ++report.spikes;
     }
+  }
+  if (options_.prune && report.status == FitStatus::Converged) {
+    prune(out, first, frozen, report);
+    report.functions = std::uint32_t(out.size() - first);
+    report.spikes = 0;
+    for (char f : frozen) report.spikes += f;
   }
   report.residual_max = residual_max();
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -30,11 +30,15 @@ struct FitOptions {
   // Joint refinement: after each insertion, LM on the new function together with this many
   // existing functions whose supports overlap it most (by ∫φ_new·φ_j), over the union of their
   // supports, against the residual plus their own contributions. 0 = new functions only (frozen).
-  int joint_neighbours = 4;
-  int joint_iterations = 20;
+  int joint_neighbours = 8;
+  int joint_iterations = 5;
   // Neighbours whose support box is more than this many times the new one's (by volume) stay
   // fixed, so that one refinement never touches much more than the new function's neighbourhood.
-  double joint_size_ratio = 8;
+  double joint_size_ratio = 4;
+  // After convergence, try to remove each function (weakest first); it stays out only where
+  // e_max < e_th still holds on every point it touched.
+  bool prune = true;
+  bool prune_refit = false;  // refit the neighbours jointly when pruning (slow, rarely pays)
   // Throws Error naming the option when a value is absurd.
   void validate() const;
 };
@@ -47,6 +51,7 @@ struct FitReport {
   std::uint32_t spikes = 0;     // of which one-point functions (LM could not reduce the peak)
   std::uint32_t joint_fits = 0; // joint refinements that lowered the cost
   std::uint64_t joint_points = 0;  // points seen by all joint refinements together
+  std::uint32_t pruned = 0;     // removed again by the pruning pass (not counted in functions)
   double residual_max = 0;      // max |r| after the run (normalised)
   double seconds = 0;
   std::string brief() const;
@@ -82,10 +87,19 @@ class Fitter {
   void refresh_bucket(std::size_t bucket);
   // r −= sign·φ (and ∇r) over φ's support.
   void apply(const Gaussian& g, double sign);
-  // Joint refinement of fns[i0] with its most-overlapping neighbours in [first, size) that are
-  // not frozen; updates fns and the residual. Returns the number of points it fitted (0 if none).
-  std::size_t joint_refine(std::vector<Gaussian>& fns, std::size_t first, std::size_t i0,
-                           const std::vector<char>& frozen, bool* improved);
+  // Up to joint_neighbours functions in [first, size) other than `exclude`, not frozen, whose
+  // supports overlap g's most (size-limited by joint_size_ratio).
+  std::vector<std::size_t> neighbours(const std::vector<Gaussian>& fns, std::size_t first,
+                                      const Gaussian& g, std::size_t exclude,
+                                      const std::vector<char>& frozen) const;
+  // Joint LM of fns[set] against the residual plus their own contributions (plus `removed`'s, if
+  // given). Without `removed`: applies the result if the cost fell. With it: takes `removed` out
+  // and applies the refit, but only if every touched point stays under the threshold; else
+  // restores the residual exactly. Returns whether something changed.
+  bool refit_group(std::vector<Gaussian>& fns, std::vector<std::size_t> set,
+                   const Gaussian* removed, std::uint64_t* points_seen);
+  void prune(std::vector<Gaussian>& fns, std::size_t first, std::vector<char>& frozen,
+             FitReport& report);
 
   FitOptions options_;
   PointIndex index_;

@@ -10,9 +10,6 @@
 namespace funcvol {
 namespace {
 
-// A function further than this (in Σ d² units) from a point contributes < 1e-11 of λ there: it is
-// left out of that point's residual and Jacobian.
-constexpr double kFar = 50.0;
 constexpr std::size_t kBlock = 256;
 
 struct Normal {
@@ -24,8 +21,9 @@ struct Normal {
 class Problem {
  public:
   Problem(std::span<const WindowPoint> points, std::span<const GaussianBounds> bounds, bool h1,
-          double w)
-      : points_(points), bounds_(bounds), rows_(h1 ? 4 : 1), w_(w), m_(int(bounds.size())) {}
+          double w, double cutoff)
+      : points_(points), bounds_(bounds), rows_(h1 ? 4 : 1), w_(w), m_(int(bounds.size())),
+        cutoff_(cutoff) {}
 
   int size() const { return 7 * m_; }
 
@@ -40,6 +38,10 @@ class Problem {
   double evaluate(const double* p, Normal* normal) const {
     std::vector<double> theta, dtheta;
     natural(p, theta, dtheta);
+    // φ_f is left out where |φ_f| < cutoff, i.e. Σ d² > 2 ln(|λ|/cutoff).
+    std::vector<double> reach(m_);
+    for (int f = 0; f < m_; ++f)
+      reach[f] = 2.0 * std::log(std::max(std::abs(theta[7 * f]) / cutoff_, 1.0));
     const int n = size();
     const std::size_t count = points_.size();
     const std::size_t blocks = (count + kBlock - 1) / kBlock;
@@ -65,7 +67,7 @@ class Problem {
             const double d = (q.x[a] - t[1 + a]) / t[4 + a];
             q2 += d * d;
           }
-          if (q2 > kFar) continue;
+          if (q2 > reach[f]) continue;
           gaussian_point_residuals(t, zero, rows_ == 4, r, normal ? j : nullptr);
           for (int k = 0; k < rows_; ++k) res[k] += r[k];
           if (normal) {
@@ -128,16 +130,17 @@ class Problem {
   int rows_;
   double w_;
   int m_;
+  double cutoff_;
 };
 
 }  // namespace
 
 JointFitResult joint_fit(std::span<const WindowPoint> points, std::span<Gaussian> functions,
                          std::span<const GaussianBounds> bounds, bool h1, double gradient_weight,
-                         int max_iterations) {
+                         int max_iterations, double cutoff) {
   JointFitResult result;
   const int m = int(functions.size());
-  Problem problem(points, bounds, h1, gradient_weight);
+  Problem problem(points, bounds, h1, gradient_weight, cutoff);
   const int n = problem.size();
   Eigen::VectorXd p(n);
   for (int j = 0; j < m; ++j) {
