@@ -1,8 +1,10 @@
 // fit/fitter: encodes one field as a sum of ellipsoidal Gaussians (paper §3.3). Greedy: insert a
 // function at the point of largest |residual|, λ from the residual there and σ from its local
 // half-widths, then Levenberg–Marquardt on the 7 parameters with the H1 cost (Eq. 8) over the
-// points of a fit window; repeat until e_max^curr (Eq. 6) < e_th on every point. The residual is
-// updated only where a new function reaches. Works in unit coordinates and normalised values;
+// points of a fit window; then a joint LM of the new function with the (≤ joint_neighbours)
+// existing functions it overlaps most, over the union of their supports; repeat until
+// e_max^curr (Eq. 6) < e_th on every point, then drop functions whose removal keeps it so. The
+// residual is updated only where a changed function reaches (old and new support). Works in unit coordinates and normalised values;
 // knows nothing of files, frames or time (codec/ does that).
 #pragma once
 #include <cstdint>

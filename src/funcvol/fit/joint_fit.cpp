@@ -10,7 +10,9 @@
 namespace funcvol {
 namespace {
 
-constexpr std::size_t kBlock = 256;
+// Points per block of the normal-equation sums: large, because waking threads for a few hundred
+// points costs more than it saves (measured: 3x slower with 2 threads at 256).
+constexpr std::size_t kBlock = 2048;
 
 struct Normal {
   std::vector<double> a;  // n × n, upper blocks only until mirrored

@@ -1,0 +1,129 @@
+// Fitter: recovers known Gaussians, meets e_th on every point of a tornado step (checked by
+// brute-force summation of the returned functions), keeps its residual bookkeeping equal to a
+// recomputation, and gives bit-identical output for 1 and 2 threads.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <vector>
+
+#include "funcvol/core/parallel.h"
+#include "funcvol/data/generators.h"
+#include "funcvol/data/gradients.h"
+#include "funcvol/fit/fitter.h"
+
+using namespace funcvol;
+
+namespace {
+
+struct Problem {
+  std::vector<Vec3> x;
+  std::vector<double> y;
+  std::vector<Vec3f> grad;
+};
+
+// Tornado step 0 on unit_grid(n), normalised by its maximum; gradients from the grid.
+Problem tornado(int n) {
+  Samples s;
+  s.points = std::make_shared<const PointSet>(PointSet::from_grid(unit_grid(n)));
+  s.values = tornado_magnitude(n, 0);
+  estimate_gradients(s);
+  double m = 0;
+  for (float v : s.values) m = std::max(m, double(v));
+  Problem p;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    p.x.push_back(to_double(s.points->positions[i]));
+    p.y.push_back(s.values[i] / m);
+    const Vec3f g = s.gradients[i];
+    p.grad.push_back({float(g.x / m), float(g.y / m), float(g.z / m)});
+  }
+  return p;
+}
+
+struct Errors {
+  double max = 0, rms = 0;
+};
+
+Errors brute_force(const Problem& p, const std::vector<Gaussian>& fns, double cutoff) {
+  Errors e;
+  double sum = 0;
+  std::vector<Box3> support;
+  for (const Gaussian& g : fns) support.push_back(g.support(cutoff));
+  for (std::size_t i = 0; i < p.x.size(); ++i) {
+    double f = 0;
+    for (std::size_t j = 0; j < fns.size(); ++j)
+      if (support[j].contains(p.x[i])) f += fns[j].value(p.x[i]);
+    const double r = p.y[i] - f;
+    e.max = std::max(e.max, std::abs(r));
+    sum += r * r;
+  }
+  e.rms = std::sqrt(sum / double(p.x.size()));
+  return e;
+}
+
+std::vector<Gaussian> fit(const Problem& p, const FitOptions& o, FitReport* report = nullptr,
+                          double* tracked_max = nullptr, double* tracked_rms = nullptr) {
+  Fitter f(p.x, p.y, p.grad, o);
+  std::vector<Gaussian> out;
+  FitReport r = f.run(out);
+  if (report) *report = r;
+  if (tracked_max) *tracked_max = f.residual_max();
+  if (tracked_rms) *tracked_rms = f.residual_rms();
+  return out;
+}
+
+}  // namespace
+
+TEST(Fitter, RecoversThreeGaussians) {
+  const Grid grid = unit_grid(24);
+  const PointSet ps = PointSet::from_grid(grid);
+  const std::vector<float> v = gaussians_field(ps, 0);
+  const auto truth = moving_gaussians(0);
+  double m = 0;
+  for (float a : v) m = std::max(m, std::abs(double(a)));
+  Problem p;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    const Vec3 x = to_double(ps.positions[i]);
+    p.x.push_back(x);
+    p.y.push_back(v[i] / m);
+    Vec3 g;
+    for (const Gaussian& t : truth) g = g + t.gradient(x);
+    p.grad.push_back(to_float((1 / m) * g));
+  }
+  FitOptions o;
+  o.e_th = 0.01;
+  FitReport report;
+  const auto fns = fit(p, o, &report);
+  EXPECT_EQ(report.status, FitStatus::Converged);
+  EXPECT_LE(fns.size(), 6u);
+  EXPECT_LT(brute_force(p, fns, o.cutoff).max, 0.01);
+}
+
+TEST(Fitter, TornadoMeetsThresholdEverywhereAndBookkeepingIsExact) {
+  const Problem p = tornado(32);
+  FitOptions o;
+  FitReport report;
+  double tracked_max = 0, tracked_rms = 0;
+  const auto fns = fit(p, o, &report, &tracked_max, &tracked_rms);
+  ASSERT_EQ(report.status, FitStatus::Converged);
+  EXPECT_EQ(report.functions, fns.size());
+  const Errors e = brute_force(p, fns, o.cutoff);
+  EXPECT_LT(e.max, o.e_th);
+  // The incrementally kept residual equals a from-scratch recomputation.
+  EXPECT_NEAR(tracked_max, e.max, 1e-9);
+  EXPECT_NEAR(tracked_rms, e.rms, 1e-9);
+  EXPECT_NEAR(report.residual_max, e.max, 1e-9);
+}
+
+TEST(Fitter, SameOutputForOneAndTwoThreads) {
+  const Problem p = tornado(20);
+  FitOptions o;
+  set_default_threads(1);
+  const auto a = fit(p, o);
+  set_default_threads(2);
+  const auto b = fit(p, o);
+  set_default_threads(0);
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_GT(a.size(), 0u);
+  EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(Gaussian)), 0);
+}
