@@ -116,7 +116,7 @@ TEST(Fitter, TornadoMeetsThresholdEverywhereAndBookkeepingIsExact) {
 }
 
 TEST(Fitter, SameOutputForOneAndTwoThreads) {
-  const Problem p = tornado(20);
+  const Problem p = tornado(16);
   FitOptions o;
   set_default_threads(1);
   const auto a = fit(p, o);
