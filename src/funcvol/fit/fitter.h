@@ -1,8 +1,10 @@
 // fit/fitter: encodes one field as a sum of ellipsoidal Gaussians (paper §3.3). Greedy: insert a
 // function at the point of largest |residual|, λ from the residual there and σ from its local
 // half-widths, then Levenberg–Marquardt on the 7 parameters with the H1 cost (Eq. 8) over the
-// points of a fit window; repeat until e_max^curr (Eq. 6) < e_th on every point. The residual is
-// updated only where a new function reaches. Works in unit coordinates and normalised values;
+// points of a fit window; then a joint LM of the new function with the (≤ joint_neighbours)
+// existing functions it overlaps most, over the union of their supports; repeat until
+// e_max^curr (Eq. 6) < e_th on every point, then drop functions whose removal keeps it so. The
+// residual is updated only where a changed function reaches (old and new support). Works in unit coordinates and normalised values;
 // knows nothing of files, frames or time (codec/ does that).
 #pragma once
 #include <cstdint>
@@ -27,6 +29,18 @@ struct FitOptions {
   // H1 derivatives are taken per this length (0 = the points' spacing h, so the cost does not
   // change with the grid's resolution; 1 = per unit-cube edge).
   double gradient_length = 0;
+  // Joint refinement: after each insertion, LM on the new function together with this many
+  // existing functions whose supports overlap it most (by ∫φ_new·φ_j), over the union of their
+  // supports, against the residual plus their own contributions. 0 = new functions only (frozen).
+  int joint_neighbours = 8;
+  int joint_iterations = 5;
+  // Neighbours whose support box is more than this many times the new one's (by volume) stay
+  // fixed, so that one refinement never touches much more than the new function's neighbourhood.
+  double joint_size_ratio = 4;
+  // After convergence, try to remove each function (weakest first); it stays out only where
+  // e_max < e_th still holds on every point it touched.
+  bool prune = true;
+  bool prune_refit = false;  // refit the neighbours jointly when pruning (slow, rarely pays)
   // Throws Error naming the option when a value is absurd.
   void validate() const;
 };
@@ -37,6 +51,9 @@ struct FitReport {
   FitStatus status = FitStatus::Converged;
   std::uint32_t functions = 0;  // inserted by this run
   std::uint32_t spikes = 0;     // of which one-point functions (LM could not reduce the peak)
+  std::uint32_t joint_fits = 0; // joint refinements that lowered the cost
+  std::uint64_t joint_points = 0;  // points seen by all joint refinements together
+  std::uint32_t pruned = 0;     // removed again by the pruning pass (not counted in functions)
   double residual_max = 0;      // max |r| after the run (normalised)
   double seconds = 0;
   std::string brief() const;
@@ -70,6 +87,21 @@ class Fitter {
   Gaussian spike(std::size_t k) const;
   double half_width(std::size_t k, int axis, int dir) const;
   void refresh_bucket(std::size_t bucket);
+  // r −= sign·φ (and ∇r) over φ's support.
+  void apply(const Gaussian& g, double sign);
+  // Up to joint_neighbours functions in [first, size) other than `exclude`, not frozen, whose
+  // supports overlap g's most (size-limited by joint_size_ratio).
+  std::vector<std::size_t> neighbours(const std::vector<Gaussian>& fns, std::size_t first,
+                                      const Gaussian& g, std::size_t exclude,
+                                      const std::vector<char>& frozen) const;
+  // Joint LM of fns[set] against the residual plus their own contributions (plus `removed`'s, if
+  // given). Without `removed`: applies the result if the cost fell. With it: takes `removed` out
+  // and applies the refit, but only if every touched point stays under the threshold; else
+  // restores the residual exactly. Returns whether something changed.
+  bool refit_group(std::vector<Gaussian>& fns, std::vector<std::size_t> set,
+                   const Gaussian* removed, std::uint64_t* points_seen);
+  void prune(std::vector<Gaussian>& fns, std::size_t first, std::vector<char>& frozen,
+             FitReport& report);
 
   FitOptions options_;
   PointIndex index_;
