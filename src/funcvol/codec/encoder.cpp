@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "funcvol/core/error.h"
+#include "funcvol/core/memory.h"
 #include "funcvol/core/parallel.h"
 #include "funcvol/codec/temporal_encoder.h"
 
@@ -87,10 +88,10 @@ Frame encode_independent(Samples samples, const Domain& domain, const EncodeOpti
 std::string EncodeSummary::brief(std::uint64_t file_bytes) const {
   // e_max is printed to 6 digits: it sits just under e_th and must not round up to it.
   return fmt::format("steps={} functions={} bytes={} ratio={:.4g} emax={:.6g} rms={:.4g} "
-                     "psnr={:.4g} s={:.4g}",
+                     "psnr={:.4g} s={:.4g} peak_mb={:.1f}",
                      steps, functions, file_bytes,
                      file_bytes ? double(input_bytes) / double(file_bytes) : 0.0, e_max, e_rms,
-                     psnr, seconds);
+                     psnr, seconds, double(peak_memory) / (1 << 20));
 }
 
 EncodeSummary encode_series(Series& series, const EncodeOptions& options,
@@ -141,6 +142,7 @@ EncodeSummary encode_series(Series& series, const EncodeOptions& options,
   const double rms_data = std::sqrt(sum_sq_data / double(summary.points));
   summary.psnr = rms_data > 0 ? 20 * std::log10((hi - lo) / rms_data) : 999;
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  summary.peak_memory = peak_resident_bytes();
   return summary;
 }
 

@@ -56,7 +56,8 @@ struct EncodeSummary {
   double psnr = 0;                 // 20 log10(data range / RMS error in data units)
   double seconds = 0;
   std::size_t steps_over_threshold = 0;
-  // zfp-style one line: steps= functions= bytes= ratio= emax= rms= psnr= s=
+  std::uint64_t peak_memory = 0;   // peak resident bytes of the process at the end
+  // zfp-style one line: steps= functions= bytes= ratio= emax= rms= psnr= s= peak_mb=
   std::string brief(std::uint64_t file_bytes) const;
 };
 

@@ -176,6 +176,21 @@ Fitter::Guess Fitter::initial_guess(std::size_t k) const {
   return guess;
 }
 
+namespace {
+
+// Keeps every k-th point (in bucket order, so spread evenly over space) when a window holds more
+// than `limit`: LM on a large, smooth function needs its shape, not all 10^6 of its points. The
+// residual update that follows still visits every point of the support.
+void thin(std::vector<WindowPoint>& points, std::size_t limit) {
+  if (limit == 0 || points.size() <= limit) return;
+  const std::size_t stride = (points.size() + limit - 1) / limit;
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < points.size(); i += stride) points[kept++] = points[i];
+  points.resize(kept);
+}
+
+}  // namespace
+
 Gaussian Fitter::optimise(const Guess& guess, double* cost_before, double* cost_after) {
   std::vector<WindowPoint> points;
   double r_window_max = 0;
@@ -186,6 +201,7 @@ Gaussian Fitter::optimise(const Guess& guess, double* cost_before, double* cost_
       r_window_max = std::max(r_window_max, std::abs(r_[q]));
     }
   });
+  thin(points, options_.max_fit_points);
   const double h = index_.spacing();
   GaussianBounds bounds;
   bounds.lambda_max = std::max(2.0 * r_window_max, 1e-12);
@@ -324,6 +340,7 @@ bool Fitter::refit_group(std::vector<Gaussian>& fns, std::vector<std::size_t> se
       }
     });
   }
+  thin(points, options_.max_fit_points);
   if (points_seen) *points_seen += points.size();
   std::vector<Gaussian> fitted = old;
   bool changed = false;

@@ -26,6 +26,9 @@ struct FitOptions {
   std::uint32_t max_functions = 0; // cap per fit; 0 = number of points. Hitting it is reported.
   double window_scale = 1.5;       // fit window = window_scale × the initial support
   int lm_iterations = 50;
+  // LM sees at most this many points of a window (evenly thinned; 0 = all). Bounds the cost of
+  // fitting a large function; every point of its support is still updated and checked.
+  std::uint32_t max_fit_points = 8192;
   // H1 derivatives are taken per this length (0 = the points' spacing h, so the cost does not
   // change with the grid's resolution; 1 = per unit-cube edge).
   double gradient_length = 0;
