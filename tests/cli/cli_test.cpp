@@ -80,6 +80,25 @@ TEST_F(Cli, ResultsDoNotDependOnTheThreadCount) {
   }
 }
 
+// Streaming: the encoder holds one step (plus f(t−1)), so 40 steps of 64,000 points need no more
+// memory than 4 do. Stated bound: peak(40 steps) ≤ peak(4 steps) · 1.1 + 4 MB. Keeping every
+// step's values and gradients would add ≥ 40 × 64,000 × 16 bytes ≈ 41 MB and fail it.
+TEST_F(Cli, EncoderMemoryDoesNotGrowWithTheNumberOfSteps) {
+  auto peak_mb = [](const std::string& line) {
+    const auto at = line.find("peak_mb=");
+    return at == std::string::npos ? -1.0 : std::stod(line.substr(at + 8));
+  };
+  ASSERT_EQ(run("gen gaussians --size 40 --steps 4 -o " + p("g4")).code, 0);
+  ASSERT_EQ(run("gen gaussians --size 40 --steps 40 -o " + p("g40")).code, 0);
+  const Result short_run = run("--threads 1 encode " + p("g4") + " -o " + p("g4.fvol"));
+  const Result long_run = run("--threads 1 encode " + p("g40") + " -o " + p("g40.fvol"));
+  ASSERT_EQ(short_run.code, 0) << short_run.err;
+  ASSERT_EQ(long_run.code, 0) << long_run.err;
+  const double a = peak_mb(short_run.out), b = peak_mb(long_run.out);
+  ASSERT_GT(a, 0) << short_run.out;
+  EXPECT_LE(b, a * 1.1 + 4) << "4 steps: " << a << " MB, 40 steps: " << b << " MB";
+}
+
 TEST_F(Cli, HelpAndVersionExitZero) {
   EXPECT_EQ(run("--help").code, 0);
   EXPECT_EQ(run("encode --help").code, 0);
