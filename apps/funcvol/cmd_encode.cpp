@@ -68,9 +68,8 @@ void add_encode(CLI::App& app) {
     if (!args->stats.empty() && !stats_format_known(args->stats))
       throw Error(args->stats + ": --stats must end in .csv or .json");
     // Refuse before any work if an output exists.
-    for (const std::string& path : {args->out, args->stats})
-      if (!path.empty() && !common().force && std::filesystem::exists(path))
-        throw Error(path + ": exists; use --force to overwrite");
+    refuse_existing(args->out);
+    refuse_existing(args->stats);
     auto series = open_series(args->input, ReadOptions{args->field});
     std::unique_ptr<ContainerWriter> writer;
     std::vector<StatsRow> rows;

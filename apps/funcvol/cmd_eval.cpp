@@ -27,15 +27,8 @@ void add_eval(CLI::App& app) {
       ->required();
   sub->add_flag("-f,--force", common().force, "overwrite an existing output");
   sub->callback([args] {
-    if (!common().force && std::filesystem::exists(args->out))
-      throw Error(args->out + ": exists; use --force to overwrite");
-    ContainerReader reader(args->file);
-    if (args->step >= reader.frame_count())
-      throw Error(fmt::format("{}: --step {} out of range (the file has steps 0..{})", args->file,
-                              args->step, reader.frame_count() - 1));
-    Sequence sequence;
-    sequence.info = reader.info();
-    for (std::size_t t = 0; t <= args->step; ++t) sequence.frames.push_back(reader.read_frame(t));
+    refuse_existing(args->out);
+    const Sequence sequence = read_sequence_through(args->file, args->step);
     const std::vector<Vec3f> points = read_points(args->points);
     const std::vector<double> values = sequence.evaluate(args->step, points);
     write_point_values(args->out, points, values, common().force);

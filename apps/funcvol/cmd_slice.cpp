@@ -16,8 +16,6 @@
 
 namespace funcvol::cli {
 
-Grid export_grid(const SequenceInfo& info, int points_longest_axis);
-
 namespace {
 
 // The 2D grid of plane `index` across `axis` (u = first other axis, v = second), and the image of
@@ -66,15 +64,8 @@ void add_slice(CLI::App& app) {
   sub->add_option("-o,--output", args->out, "output .png")->required();
   sub->add_flag("-f,--force", common().force, "overwrite an existing output");
   sub->callback([args] {
-    if (!common().force && std::filesystem::exists(args->out))
-      throw Error(args->out + ": exists; use --force to overwrite");
-    ContainerReader reader(args->file);
-    if (args->step >= reader.frame_count())
-      throw Error(fmt::format("{}: --step {} out of range (the file has steps 0..{})", args->file,
-                              args->step, reader.frame_count() - 1));
-    Sequence sequence;
-    sequence.info = reader.info();
-    for (std::size_t t = 0; t <= args->step; ++t) sequence.frames.push_back(reader.read_frame(t));
+    refuse_existing(args->out);
+    const Sequence sequence = read_sequence_through(args->file, args->step);
     const int axis = args->axis[0] - 'x';
     const Grid volume = export_grid(sequence.info, args->grid);
     Grid plane = volume;

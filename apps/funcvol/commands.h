@@ -2,6 +2,9 @@
 // library's public headers. Errors are funcvol::Error, caught in main.cpp.
 #pragma once
 #include <CLI/CLI.hpp>
+#include <string>
+
+#include "funcvol/codec/sequence.h"
 
 namespace funcvol::cli {
 
@@ -19,5 +22,11 @@ struct Common {
   int threads = 0;
 };
 Common& common();
+
+// Throws Error "PATH: exists; use --force to overwrite" unless --force; call before any work.
+void refuse_existing(const std::string& path);
+// The grid `export` and `slice` sample: the input's grid by default, else points_longest_axis
+// points along the longest side of the data's bounds.
+Grid export_grid(const SequenceInfo& info, int points_longest_axis);
 
 }  // namespace funcvol::cli

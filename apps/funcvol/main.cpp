@@ -12,6 +12,10 @@ Common& common() {
   static Common c;
   return c;
 }
+void refuse_existing(const std::string& path) {
+  if (!path.empty() && !common().force && std::filesystem::exists(path))
+    throw Error(path + ": exists; use --force to overwrite");
+}
 }  // namespace funcvol::cli
 
 int main(int argc, char** argv) {

@@ -94,5 +94,8 @@ class ContainerReader {
 // One-call forms for tools and tests; write_sequence is all-or-nothing like ContainerWriter.
 void write_sequence(const std::filesystem::path& out, const Sequence& sequence, bool overwrite);
 Sequence read_sequence(const std::filesystem::path& file);
+// Frames 0..step, enough to evaluate `step` (random access, paper Eq. 2); frames before its
+// I-frame keep no functions. Throws Error naming the file when step is out of range.
+Sequence read_sequence_through(const std::filesystem::path& file, std::size_t step);
 
 }  // namespace funcvol

@@ -196,4 +196,20 @@ Sequence read_sequence(const std::filesystem::path& file) {
   return sequence;
 }
 
+Sequence read_sequence_through(const std::filesystem::path& file, std::size_t step) {
+  ContainerReader reader(file);
+  if (step >= reader.frame_count())
+    throw Error(fmt::format("{}: step {} out of range (the file has steps 0..{})", file.string(),
+                            step, reader.frame_count() - 1));
+  Sequence sequence;
+  sequence.info = reader.info();
+  sequence.frames.reserve(step + 1);
+  for (std::size_t i = 0; i <= step; ++i) {
+    sequence.frames.push_back(reader.read_frame(i));
+    if (sequence.frames.back().type == FrameType::I)
+      for (std::size_t j = 0; j < i; ++j) sequence.frames[j].functions = {};
+  }
+  return sequence;
+}
+
 }  // namespace funcvol
