@@ -133,7 +133,7 @@ EncodeSummary encode_series(Series& series, const EncodeOptions& options,
     summary.input_bytes += std::uint64_t(n) * 4;
     summary.e_max = std::max(summary.e_max, frame.stats.e_max_curr);
     sum_sq_unit += frame.stats.e_rms_curr * frame.stats.e_rms_curr * double(n);
-    sum_sq_data += frame.stats.e_rms_curr * frame.scale * frame.stats.e_rms_curr * frame.scale * double(n);
+    sum_sq_data += report.sum_sq_data;
     if (!frame.stats.met_threshold) ++summary.steps_over_threshold;
     ++summary.steps;
     if (callbacks.frame) callbacks.frame(frame, report);

@@ -30,6 +30,7 @@ Normalisation normalisation_of(std::span<const float> values, Normalize mode);
 struct StepReport {
   std::size_t step = 0;
   FitReport fit;
+  double sum_sq_data = 0;  // Σ (y − f)² over the step's points, in data units
 };
 
 struct ErrorMeasure {

@@ -96,6 +96,7 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report) {
   const ErrorMeasure m = measure_errors(samples.values, decoded, own.scale);
   frame.stats.e_max_curr = m.e_max;
   frame.stats.e_rms_curr = m.e_rms;
+  rep.sum_sq_data = m.sum_sq_data;
   frame.stats.points = samples.size();
   frame.stats.evaluated = std::uint32_t(previous_.size());
   frame.stats.met_threshold = m.e_max < set.e_th;
