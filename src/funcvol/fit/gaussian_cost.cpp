@@ -108,4 +108,15 @@ double GaussianCost::cost_without_function() const {
   return 0.5 * c;
 }
 
+// Keeps every k-th point (in bucket order, so spread evenly over space) when a window holds more
+// than `limit`: LM on a large, smooth function needs its shape, not all 10^6 of its points. The
+// residual update that follows still visits every point of the support.
+void thin(std::vector<WindowPoint>& points, std::size_t limit) {
+  if (limit == 0 || points.size() <= limit) return;
+  const std::size_t stride = (points.size() + limit - 1) / limit;
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < points.size(); i += stride) points[kept++] = points[i];
+  points.resize(kept);
+}
+
 }  // namespace funcvol

@@ -60,4 +60,7 @@ class GaussianCost {
 void gaussian_point_residuals(const double* theta, const WindowPoint& q, bool h1, double* out_r,
                               double* out_j);
 
+// Keeps every k-th point (in the given order) when there are more than `limit` (0 = no limit).
+void thin(std::vector<WindowPoint>& points, std::size_t limit);
+
 }  // namespace funcvol

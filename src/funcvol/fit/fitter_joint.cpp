@@ -1,0 +1,211 @@
+// Joint refinement and pruning of the Fitter (split from fitter.cpp to keep files readable): a
+// new function is refit together with its most-overlapping neighbours; at the end, functions
+// whose removal keeps every point under e_th are dropped.
+#include "funcvol/fit/fitter.h"
+
+#include <cmath>
+#include <algorithm>
+
+#include "funcvol/core/parallel.h"
+#include "funcvol/fit/gaussian_cost.h"
+#include "funcvol/fit/joint_fit.h"
+
+namespace funcvol {
+
+namespace {
+
+// ∫ φ_a φ_b over R³ up to the constant (2π)^{3/2}: how much two functions overlap.
+double overlap(const Gaussian& a, const Gaussian& b) {
+  double v = std::abs(double(a.weight) * double(b.weight));
+  for (int k = 0; k < 3; ++k) {
+    const double sa = a.sigma[k], sb = b.sigma[k], s2 = sa * sa + sb * sb;
+    const double d = double(a.center[k]) - double(b.center[k]);
+    v *= sa * sb / std::sqrt(s2) * std::exp(-0.5 * d * d / s2);
+  }
+  return v;
+}
+
+}  // namespace
+
+std::vector<std::size_t> Fitter::neighbours(const std::vector<Gaussian>& fns, std::size_t first,
+                                            const Gaussian& g, std::size_t exclude,
+                                            const std::vector<char>& frozen) const {
+  std::vector<std::size_t> set;
+  const int k_max = options_.joint_neighbours;
+  if (k_max <= 0) return set;
+  const double cutoff = options_.cutoff;
+  const Box3 s0 = g.support(cutoff);
+  auto volume = [](const Box3& b) {
+    const Vec3 e = b.extent();
+    return e.x * e.y * e.z;
+  };
+  const double v_max = options_.joint_size_ratio * volume(s0);
+  std::vector<std::pair<double, std::size_t>> cand;
+  for (std::size_t j = first; j < fns.size(); ++j) {
+    if (j == exclude || frozen[j - first]) continue;
+    const Box3 sj = fns[j].support(cutoff);
+    if (!sj.overlaps(s0) || volume(sj) > v_max) continue;
+    cand.emplace_back(-overlap(g, fns[j]), j);
+  }
+  const std::size_t k = std::min<std::size_t>(std::size_t(k_max), cand.size());
+  std::partial_sort(cand.begin(), cand.begin() + k, cand.end());
+  for (std::size_t c = 0; c < k; ++c) set.push_back(cand[c].second);
+  return set;
+}
+
+bool Fitter::refit_group(std::vector<Gaussian>& fns, std::vector<std::size_t> set,
+                         const Gaussian* removed, std::uint64_t* points_seen) {
+  std::sort(set.begin(), set.end());
+  const double cutoff = options_.cutoff;
+  std::vector<Gaussian> old(set.size());
+  std::vector<Box3> supp(set.size());
+  Box3 all;
+  for (std::size_t s = 0; s < set.size(); ++s) {
+    old[s] = fns[set[s]];
+    supp[s] = old[s].support(cutoff);
+    all.expand(supp[s].lo);
+    all.expand(supp[s].hi);
+  }
+  const Box3 removed_support = removed ? removed->support(cutoff) : Box3{};
+  if (removed && !removed_support.empty()) {
+    all.expand(removed_support.lo);
+    all.expand(removed_support.hi);
+  }
+  const bool h1 = !gr_.empty();
+  std::vector<WindowPoint> points;
+  double t_max = 0;
+  if (!set.empty() && !all.empty()) {
+    index_.for_each_bucket(all, [&](std::size_t b) {
+      for (std::size_t q = index_.bucket_begin(b); q < index_.bucket_end(b); ++q) {
+        const Vec3 x = x_[q];
+        WindowPoint w{x, r_[q], h1 ? to_double(gr_[q]) : Vec3{}};
+        bool inside = false;
+        for (std::size_t s = 0; s < set.size(); ++s) {
+          if (!supp[s].contains(x)) continue;
+          inside = true;
+          w.r += old[s].value(x);
+          if (h1) w.grad_r = w.grad_r + old[s].gradient(x);
+        }
+        if (removed && removed_support.contains(x)) {
+          inside = true;
+          w.r += removed->value(x);
+          if (h1) w.grad_r = w.grad_r + removed->gradient(x);
+        }
+        if (!inside) continue;
+        points.push_back(w);
+        t_max = std::max(t_max, std::abs(w.r));
+      }
+    });
+  }
+  thin(points, options_.max_fit_points);
+  if (points_seen) *points_seen += points.size();
+  std::vector<Gaussian> fitted = old;
+  bool changed = false;
+  if (!points.empty()) {
+    const double h = index_.spacing();
+    std::vector<GaussianBounds> bounds(set.size());
+    for (std::size_t s = 0; s < set.size(); ++s) {
+      GaussianBounds& b = bounds[s];
+      const Gaussian& g = old[s];
+      b.lambda_max = std::max({2.0 * std::abs(double(g.weight)), 2.0 * t_max, 1e-12});
+      b.centre = to_double(g.center);
+      for (int a = 0; a < 3; ++a) {
+        b.centre_range[a] = std::max(2.0 * g.sigma[a], 2 * h);
+        b.sigma_lo[a] = std::min(0.25 * h, 0.5 * double(g.sigma[a]));
+        b.sigma_hi[a] = std::max(3.0 * g.sigma[a], 2 * h);
+      }
+    }
+    const double gradient_weight = options_.gradient_length > 0 ? options_.gradient_length : h;
+    const JointFitResult res =
+        joint_fit(points, fitted, bounds, h1, gradient_weight, options_.joint_iterations, cutoff);
+    changed = res.cost_after < res.cost_before;
+  }
+  if (!removed) {
+    if (!changed) return false;
+    for (std::size_t s = 0; s < set.size(); ++s) {
+      apply(old[s], -1.0);
+      apply(fitted[s], 1.0);
+      fns[set[s]] = fitted[s];
+    }
+    return true;
+  }
+  // Removal: accept only if every point it touches stays under the threshold. Save the points
+  // that may change so that a refusal restores them exactly.
+  Box3 touched = all;
+  for (std::size_t s = 0; s < set.size(); ++s) {
+    const Box3 b = fitted[s].support(cutoff);
+    if (b.empty()) continue;
+    touched.expand(b.lo);
+    touched.expand(b.hi);
+  }
+  if (touched.empty()) return false;
+  std::vector<std::size_t> saved_buckets;
+  std::vector<double> saved_r;
+  std::vector<Vec3f> saved_g;
+  index_.for_each_bucket(touched, [&](std::size_t b) {
+    saved_buckets.push_back(b);
+    for (std::size_t q = index_.bucket_begin(b); q < index_.bucket_end(b); ++q) {
+      saved_r.push_back(r_[q]);
+      if (h1) saved_g.push_back(gr_[q]);
+    }
+  });
+  apply(*removed, -1.0);
+  if (changed)
+    for (std::size_t s = 0; s < set.size(); ++s) {
+      apply(old[s], -1.0);
+      apply(fitted[s], 1.0);
+    }
+  double worst = 0;
+  for (std::size_t b : saved_buckets)
+    for (std::size_t q = index_.bucket_begin(b); q < index_.bucket_end(b); ++q)
+      worst = std::max(worst, std::abs(r_[q]));
+  if (worst < threshold_) {
+    if (changed)
+      for (std::size_t s = 0; s < set.size(); ++s) fns[set[s]] = fitted[s];
+    return true;
+  }
+  std::size_t i = 0;
+  for (std::size_t b : saved_buckets) {
+    for (std::size_t q = index_.bucket_begin(b); q < index_.bucket_end(b); ++q, ++i) {
+      r_[q] = saved_r[i];
+      if (h1) gr_[q] = saved_g[i];
+    }
+    refresh_bucket(b);
+  }
+  return false;
+}
+
+void Fitter::prune(std::vector<Gaussian>& fns, std::size_t first, std::vector<char>& frozen,
+                   FitReport& report) {
+  // Weakest first: |λ|·σxσyσz is proportional to a function's integral.
+  std::vector<std::pair<double, std::size_t>> order;
+  for (std::size_t j = first; j < fns.size(); ++j) {
+    const Gaussian& g = fns[j];
+    order.emplace_back(std::abs(double(g.weight)) * g.sigma.x * g.sigma.y * g.sigma.z, j);
+  }
+  std::sort(order.begin(), order.end());
+  std::vector<char> gone(fns.size() - first, 0);
+  for (const auto& [strength, j] : order) {
+    (void)strength;
+    const Gaussian g = fns[j];
+    std::vector<char> skip = frozen;
+    for (std::size_t t = 0; t < skip.size(); ++t) skip[t] |= gone[t];
+    std::vector<std::size_t> set;
+    if (options_.prune_refit) set = neighbours(fns, first, g, j, skip);
+    if (refit_group(fns, set, &g, &report.joint_points)) {
+      gone[j - first] = 1;
+      ++report.pruned;
+    }
+  }
+  std::size_t w = first;
+  for (std::size_t j = first; j < fns.size(); ++j)
+    if (!gone[j - first]) {
+      fns[w] = fns[j];
+      frozen[w - first] = frozen[j - first];
+      ++w;
+    }
+  fns.resize(w);
+  frozen.resize(w - first);
+}
+
+}  // namespace funcvol
