@@ -2,7 +2,6 @@
 // output, and numbers checked against independent computations (the generator's formula, VTK's
 // own reader).
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 #include <vtkImageData.h>
 #include <vtkPointData.h>
 #include <vtkSmartPointer.h>
@@ -15,6 +14,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "cli/cli_support.h"
 #include "funcvol/data/generators.h"
 #include "funcvol/io/container.h"
 
@@ -22,46 +22,16 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
+using funcvol::testing::Result;
+using funcvol::testing::slurp;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-class Cli : public ::testing::Test {
+class Cli : public funcvol::testing::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("funcvol_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  Result run(const std::string& args) {
-    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-    const std::string cmd = std::string(FUNCVOL_CLI) + " " + args + " >" + out.string() + " 2>" +
-                            err.string() + " </dev/null";
-    const int status = std::system(cmd.c_str());
-    Result r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(out);
-    r.err = slurp(err);
-    fs::remove(out);
-    fs::remove(err);
-    return r;
-  }
-  std::string p(const std::string& name) const { return (dir_ / name).string(); }
+  Result run(const std::string& args) { return run_command(std::string(FUNCVOL_CLI) + " " + args); }
   // Files in dir_ other than the ones a test made on purpose.
   std::size_t entries() const {
     return std::size_t(std::distance(fs::directory_iterator(dir_), fs::directory_iterator{}));
   }
-  fs::path dir_;
 };
 
 TEST_F(Cli, ResultsDoNotDependOnTheThreadCount) {

@@ -2,7 +2,6 @@
 // from a stats file written here, sweep values from file names, and one-line errors that name
 // the file, with a non-zero exit. Skipped where /usr/bin/python3 lacks matplotlib.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <array>
 #include <cstdlib>
@@ -10,6 +9,8 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+
+#include "cli/cli_support.h"
 
 #ifndef FUNCVOL_PYTHON
 #define FUNCVOL_PYTHON "/usr/bin/python3"
@@ -19,17 +20,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using funcvol::testing::Result;
+using funcvol::testing::slurp;
 
 bool has_png_signature(const fs::path& p) {
   static constexpr std::array<unsigned char, 8> signature{0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
@@ -53,40 +45,21 @@ const char* const kIeRows =
     "1,1,I,3,125,125,0,-1,-1,0.0497,0.0179,4096,1,0.43\n"
     "2,2,I,3,131,131,2,-1,-1,0.0499,0.0175,4096,1,0.45\n";
 
-class Report : public ::testing::Test {
+class Report : public funcvol::testing::TempDirTest {
  protected:
   void SetUp() override {
     if (std::system(FUNCVOL_PYTHON " -c 'import matplotlib, numpy' >/dev/null 2>&1") != 0)
       GTEST_SKIP() << FUNCVOL_PYTHON << " lacks matplotlib; scripts/report cannot draw";
-    dir_ = fs::temp_directory_path() /
-           ("funcvol_report_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    if (!dir_.empty()) fs::remove_all(dir_);
+    TempDirTest::SetUp();
   }
   Result report(const std::string& args) {
-    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-    const std::string cmd = std::string(FUNCVOL_PYTHON) + " " + FUNCVOL_SOURCE_DIR +
-                            "/scripts/report " + args + " >" + out.string() + " 2>" +
-                            err.string() + " </dev/null";
-    const int status = std::system(cmd.c_str());
-    Result r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(out);
-    r.err = slurp(err);
-    fs::remove(out);
-    fs::remove(err);
-    return r;
+    return run_command(std::string(FUNCVOL_PYTHON) + " " + FUNCVOL_SOURCE_DIR + "/scripts/report " +
+                       args);
   }
   std::string write(const std::string& name, const std::string& text) const {
     std::ofstream(dir_ / name) << text;
     return p(name);
   }
-  std::string p(const std::string& name) const { return (dir_ / name).string(); }
-  fs::path dir_;
 };
 
 TEST_F(Report, DrawsPngFiguresFromStatsFiles) {
