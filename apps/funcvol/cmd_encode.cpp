@@ -77,7 +77,7 @@ void add_encode(CLI::App& app) {
     EncodeCallbacks callbacks;
     callbacks.begin = [&](const SequenceInfo& info) {
       SequenceInfo i = info;
-      i.field = args->field;
+      i.field = args->field.empty() ? series->field_name() : args->field;
       writer = std::make_unique<ContainerWriter>(args->out, i, common().force);
     };
     std::size_t done = 0;

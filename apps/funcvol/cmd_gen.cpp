@@ -34,8 +34,8 @@ void add_gen(CLI::App& app) {
   sub->add_flag("-f,--force", common().force, "overwrite an existing output");
   sub->callback([args] {
     const Generator which = args->which == "tornado" ? Generator::Tornado : Generator::Gaussians;
-    const std::string field = which == Generator::Tornado ? "magnitude" : "value";
     auto series = generated_series(which, args->size, args->steps);
+    const std::string field = series->field_name();
     Progress progress("gen", series->step_count());
     if (args->format == "raw") {
       Samples first = series->read_step(0);

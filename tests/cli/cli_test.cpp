@@ -224,7 +224,12 @@ TEST_F(Cli, VerifyFailsWhenTheFileDoesNotMatchTheData) {
   ASSERT_EQ(run("gen tornado --size 10 --steps 1 -o " + p("t")).code, 0);
   ASSERT_EQ(run("gen gaussians --size 10 --steps 1 -o " + p("g")).code, 0);
   ASSERT_EQ(run("encode " + p("g") + " -o " + p("g.fvol")).code, 0);
-  Result r = run("verify " + p("g.fvol") + " " + p("t"));
+  // The file remembers its field ("value"); the tornado has "magnitude": a clear error.
+  Result wrong_field = run("verify " + p("g.fvol") + " " + p("t"));
+  EXPECT_NE(wrong_field.code, 0);
+  EXPECT_NE(wrong_field.err.find("value"), std::string::npos) << wrong_field.err;
+  // Told which field to read, verify compares the values and reports every step over e_th.
+  Result r = run("verify " + p("g.fvol") + " " + p("t") + " --field magnitude");
   EXPECT_NE(r.code, 0);
   EXPECT_NE(r.out.find("OVER"), std::string::npos) << r.out;
 }

@@ -92,6 +92,9 @@ class GeneratedSeries final : public Series {
     s.source = description() + " step " + std::to_string(i);
     return s;
   }
+  std::string field_name() const override {
+    return which_ == Generator::Tornado ? "magnitude" : "value";
+  }
   std::string description() const override {
     return std::string(which_ == Generator::Tornado ? "tornado" : "gaussians") + " " +
            std::to_string(size_) + "^3 x " + std::to_string(steps_) + " (generated)";

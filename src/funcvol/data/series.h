@@ -17,6 +17,8 @@ class Series {
   virtual Samples read_step(std::size_t i) = 0;
   // One line: what this series is ("raw series out/tornado/series.json, field magnitude").
   virtual std::string description() const = 0;
+  // The field being read, as a --field value that selects it again ("" = the input's default).
+  virtual std::string field_name() const { return {}; }
 };
 
 }  // namespace funcvol

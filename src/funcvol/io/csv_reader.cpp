@@ -188,6 +188,7 @@ class CsvSeries final : public Series {
   CsvSeries(std::vector<CsvStep> steps, FieldSpec field, std::string description)
       : steps_(std::move(steps)), field_(std::move(field)), description_(std::move(description)) {}
   std::size_t step_count() const override { return steps_.size(); }
+  std::string field_name() const override { return field_.to_string(); }
   std::string description() const override {
     return description_ + " (" + step_count_text(steps_.size()) + "), field " +
            (field_.name.empty() ? std::string("first value column") : field_.to_string());

@@ -75,6 +75,7 @@ class RawSeries final : public Series {
   }
 
   std::size_t step_count() const override { return steps_.size(); }
+  std::string field_name() const override { return field_ + (magnitude_ ? ":magnitude" : ""); }
   std::string description() const override {
     return "raw series " + json_file_.string() + " (" + step_count_text(steps_.size()) +
            "), field " + field_ + (magnitude_ ? ":magnitude" : "");

@@ -241,6 +241,7 @@ class VtkSeries final : public Series {
       : steps_(std::move(steps)), field_(std::move(field)), description_(std::move(description)) {}
 
   std::size_t step_count() const override { return steps_.size(); }
+  std::string field_name() const override { return field_.to_string(); }
   std::string description() const override {
     return description_ + " (" + step_count_text(steps_.size()) + "), field " +
            (field_.name.empty() ? std::string("first point-data array") : field_.to_string());
