@@ -246,6 +246,9 @@ FitReport Fitter::run(std::vector<Gaussian>& out) {
   const std::uint64_t cap = options_.max_functions ? options_.max_functions : r_.size();
   const std::size_t first = out.size();
   std::vector<char> frozen;  // spikes are not refined jointly
+  // Supports of this run's non-spike functions, to find neighbours without scanning them all.
+  SupportGrid supports(index_.bounds(), 16);
+  auto support_of = [&](std::size_t j) { return out[j].support(options_.cutoff); };
   while (residual_max() >= threshold_) {
     if (report.functions >= cap) {
       report.status = FitStatus::FunctionCap;
@@ -262,10 +265,15 @@ FitReport Fitter::run(std::vector<Gaussian>& out) {
       frozen.push_back(0);
       ++report.functions;
       const std::size_t i0 = out.size() - 1;
-      std::vector<std::size_t> set = neighbours(out, first, g, i0, frozen);
-      if (!set.empty()) {
-        set.push_back(i0);
+      std::vector<std::size_t> set = neighbours(out, first, g, i0, frozen, &supports);
+      set.push_back(i0);
+      std::vector<Box3> before_refit;
+      for (std::size_t j : set) before_refit.push_back(j == i0 ? Box3{} : support_of(j));
+      if (set.size() > 1)
         report.joint_fits += refit_group(out, set, nullptr, &report.joint_points);
+      for (std::size_t s = 0; s < set.size(); ++s) {
+        supports.erase(std::uint32_t(set[s]), before_refit[s]);
+        supports.insert(std::uint32_t(set[s]), support_of(set[s]));
       }
       // LM may trade the peak for the gradients; if the peak barely moved, fix it directly so
       // every insertion makes progress.

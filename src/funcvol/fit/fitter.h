@@ -16,6 +16,7 @@
 #include "funcvol/core/gaussian.h"
 #include "funcvol/fit/max_tracker.h"
 #include "funcvol/fit/point_index.h"
+#include "funcvol/fit/support_grid.h"
 
 namespace funcvol {
 
@@ -96,7 +97,8 @@ class Fitter {
   // supports overlap g's most (size-limited by joint_size_ratio).
   std::vector<std::size_t> neighbours(const std::vector<Gaussian>& fns, std::size_t first,
                                       const Gaussian& g, std::size_t exclude,
-                                      const std::vector<char>& frozen) const;
+                                      const std::vector<char>& frozen,
+                                      const SupportGrid* grid = nullptr) const;
   // Joint LM of fns[set] against the residual plus their own contributions (plus `removed`'s, if
   // given). Without `removed`: applies the result if the cost fell. With it: takes `removed` out
   // and applies the refit, but only if every touched point stays under the threshold; else

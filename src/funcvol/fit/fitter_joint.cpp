@@ -29,7 +29,8 @@ double overlap(const Gaussian& a, const Gaussian& b) {
 
 std::vector<std::size_t> Fitter::neighbours(const std::vector<Gaussian>& fns, std::size_t first,
                                             const Gaussian& g, std::size_t exclude,
-                                            const std::vector<char>& frozen) const {
+                                            const std::vector<char>& frozen,
+                                            const SupportGrid* grid) const {
   std::vector<std::size_t> set;
   const int k_max = options_.joint_neighbours;
   if (k_max <= 0) return set;
@@ -41,11 +42,18 @@ std::vector<std::size_t> Fitter::neighbours(const std::vector<Gaussian>& fns, st
   };
   const double v_max = options_.joint_size_ratio * volume(s0);
   std::vector<std::pair<double, std::size_t>> cand;
-  for (std::size_t j = first; j < fns.size(); ++j) {
-    if (j == exclude || frozen[j - first]) continue;
+  auto consider = [&](std::size_t j) {
+    if (j < first || j >= fns.size() || j == exclude || frozen[j - first]) return;
     const Box3 sj = fns[j].support(cutoff);
-    if (!sj.overlaps(s0) || volume(sj) > v_max) continue;
+    if (!sj.overlaps(s0) || volume(sj) > v_max) return;
     cand.emplace_back(-overlap(g, fns[j]), j);
+  };
+  // The grid only narrows the candidates; the tests and the order (by overlap, then index) are
+  // the same either way, so the choice is too.
+  if (grid) {
+    for (std::uint32_t j : grid->query(s0)) consider(j);
+  } else {
+    for (std::size_t j = first; j < fns.size(); ++j) consider(j);
   }
   const std::size_t k = std::min<std::size_t>(std::size_t(k_max), cand.size());
   std::partial_sort(cand.begin(), cand.begin() + k, cand.end());
