@@ -196,10 +196,12 @@ void Fitter::prune(std::vector<Gaussian>& fns, std::size_t first, std::vector<ch
   for (const auto& [strength, j] : order) {
     (void)strength;
     const Gaussian g = fns[j];
-    std::vector<char> skip = frozen;
-    for (std::size_t t = 0; t < skip.size(); ++t) skip[t] |= gone[t];
     std::vector<std::size_t> set;
-    if (options_.prune_refit) set = neighbours(fns, first, g, j, skip);
+    if (options_.prune_refit) {  // O(M) per function: only on request
+      std::vector<char> skip = frozen;
+      for (std::size_t t = 0; t < skip.size(); ++t) skip[t] |= gone[t];
+      set = neighbours(fns, first, g, j, skip);
+    }
     if (refit_group(fns, set, &g, &report.joint_points)) {
       gone[j - first] = 1;
       ++report.pruned;
