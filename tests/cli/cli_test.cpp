@@ -7,6 +7,7 @@
 #include <vtkSmartPointer.h>
 #include <vtkXMLImageDataReader.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -67,6 +68,29 @@ TEST_F(Cli, EncoderMemoryDoesNotGrowWithTheNumberOfSteps) {
   const double a = peak_mb(short_run.out), b = peak_mb(long_run.out);
   ASSERT_GT(a, 0) << short_run.out;
   EXPECT_LE(b, a * 1.1 + 4) << "4 steps: " << a << " MB, 40 steps: " << b << " MB";
+}
+
+// Scattered points in CSV (moving between steps, temperature-like offset): gradients come from
+// the nearest-neighbour planes, and verify re-checks e_th on every point from the file.
+TEST_F(Cli, ScatteredCsvSeriesEncodesAndVerifies) {
+  std::uint32_t seed = 12345;
+  auto uniform = [&seed] { return (seed = seed * 1664525u + 1013904223u) / 4294967296.0; };
+  for (int t = 0; t < 2; ++t) {
+    std::ofstream f(p("sc_" + std::to_string(t) + ".csv"));
+    f << "x,y,z,T\n";
+    for (int i = 0; i < 3000; ++i) {
+      const double x = uniform(), y = uniform(), z = uniform();
+      const double d2 = (x - 0.4 - 0.05 * t) * (x - 0.4 - 0.05 * t) / 0.02 +
+                        (y - 0.5) * (y - 0.5) / 0.03 + (z - 0.5) * (z - 0.5) / 0.05;
+      f << x << "," << y << "," << z << "," << 300 + 2 * std::exp(-d2) << "\n";
+    }
+  }
+  const std::string glob = "'" + p("sc_*.csv") + "'";
+  Result enc = run("encode " + glob + " -o " + p("sc.fvol"));
+  ASSERT_EQ(enc.code, 0) << enc.err;
+  EXPECT_NE(enc.out.find("steps=2 "), std::string::npos) << enc.out;
+  Result ver = run("verify " + p("sc.fvol") + " " + glob);
+  EXPECT_EQ(ver.code, 0) << ver.out << ver.err;
 }
 
 TEST_F(Cli, HelpAndVersionExitZero) {

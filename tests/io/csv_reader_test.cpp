@@ -36,6 +36,20 @@ TEST(CsvReader, OneFilePerStepReadsPositionsAndValues) {
   }
 }
 
+// "T" is how temperature is usually named: it is a value column, only a lower-case t is time.
+TEST(CsvReader, UpperCaseTIsAValueNotTime) {
+  TempDir dir;
+  const auto positions = scattered_points(9);
+  for (int i = 0; i < 2; ++i)
+    write_text(dir / fmt::format("s{}.csv", i), "x,y,z,T\n" + csv_rows(positions, i, false));
+  auto series = open_series(dir.path().string());
+  ASSERT_EQ(series->step_count(), 2u);
+  expect_field(series->read_step(1), positions, 1.0);
+  EXPECT_EQ(series->field_name(), "");
+  auto named = open_series(dir.path().string(), ReadOptions{"T"});
+  expect_field(named->read_step(0), positions, 0.0);
+}
+
 TEST(CsvReader, TColumnGroupsRowsIntoStepsInIncreasingT) {
   TempDir dir;
   const auto a = scattered_points(4), b = scattered_points(6, 1.0f);

@@ -148,7 +148,12 @@ void CsvFile::read_header(const FieldSpec& field) {
   layout_.x = find({"x", "points:0"});
   layout_.y = find({"y", "points:1"});
   layout_.z = find({"z", "points:2"});
-  layout_.t = find({"t", "time"});
+  // Time is a lower-case "t" or "time" (any case); an upper-case "T" is a value, as temperature
+  // usually is.
+  layout_.t = find({"time"});
+  for (std::size_t c = 0; c < cols.size() && layout_.t < 0; ++c)
+    if (cols[c] == "t") layout_.t = static_cast<int>(c);
+  if (layout_.t >= 0 && cols[std::size_t(layout_.t)] == field.name) layout_.t = -1;
   if (layout_.x < 0 || layout_.y < 0 || layout_.z < 0)
     fail(header, "needs columns x, y, z (columns: " + listing + ")");
   std::string name = field.name;
