@@ -20,7 +20,7 @@ namespace funcvol::cli {
 
 void add_encode(CLI::App& app) {
   struct Args {
-    std::string input, out, stats, field, normalize = "range", norm = "h1", temporal = "de";
+    std::string input, out, stats, field, normalize = "range", norm = "h1", pframe_norm = "l2", temporal = "de";
     double error = 0.05, alpha = 0.6;
     int gof = 16;
     std::uint32_t max_functions = 0;
@@ -42,6 +42,11 @@ void add_encode(CLI::App& app) {
   sub->add_option("--norm", args->norm, "LM cost: h1 (paper Eq. 8) or l2")
       ->capture_default_str()
       ->check(CLI::IsMember({"h1", "l2"}));
+  sub->add_option("--pframe-norm", args->pframe_norm,
+                  "LM cost of P-frame (mode 1) residual fits: l2 (fewer functions on data with "
+                  "jumps) or h1")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"h1", "l2"}));
   sub->add_option("--temporal", args->temporal,
                   "de: time-dependent encoding, I- and P-frames (paper §3.2); ie: every step "
                   "independently (mode 3)")
@@ -60,6 +65,7 @@ void add_encode(CLI::App& app) {
     options.settings.e_th = args->error;
     options.settings.normalize = args->normalize == "max" ? Normalize::Max : Normalize::Range;
     options.settings.norm = args->norm == "h1" ? Norm::H1 : Norm::L2;
+    options.settings.pframe_norm = args->pframe_norm == "h1" ? Norm::H1 : Norm::L2;
     options.settings.temporal = args->temporal;
     options.settings.alpha = args->alpha;
     options.settings.gof = args->gof;

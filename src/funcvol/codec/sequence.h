@@ -32,7 +32,11 @@ struct Domain {
 struct EncoderSettings {
   double e_th = 0.05;
   Normalize normalize = Normalize::Range;
-  Norm norm = Norm::H1;
+  Norm norm = Norm::H1;         // LM cost of I-frame fits (modes 2, 3)
+  // LM cost of mode-1 residual fits. L2 by default: r(t) is dominated by the moved jumps of the
+  // data, whose finite-difference gradients H1 would chase (tornado 32³ × 100: P-frames need 39
+  // functions on average with L2, 68 with H1).
+  Norm pframe_norm = Norm::L2;
   double alpha = 0.6;
   int gof = 16;
   std::string temporal = "de";  // de: modes 1–3 (paper); ie: every step mode 3

@@ -27,7 +27,8 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report) {
   const EncoderSettings& set = options_.settings;
   FitOptions fit = options_.fit_options();
   const bool h1 = fit.norm == Norm::H1;
-  if (h1 && samples.gradients.empty()) estimate_gradients(samples, options_.gradients);
+  const bool any_h1 = h1 || set.pframe_norm == Norm::H1;
+  if (any_h1 && samples.gradients.empty()) estimate_gradients(samples, options_.gradients);
   const Normalisation own = normalisation_of(samples.values, set.normalize);
   StepReport local;
   StepReport& rep = report ? *report : local;
@@ -43,16 +44,22 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report) {
   frame.time = samples.time;
   if (!forced) {
     fit.e_th = q * set.e_th;
-    // r(t) = Y(t) − f(t−1) in the group's units (Eq. 3), by adding f(t−1) into a fitter.
-    UnitStep unit = make_unit_step(samples, domain_, group_, h1);
-    auto residual = std::make_unique<Fitter>(unit.x, unit.y, unit.gradient, fit);
+    // r(t) = Y(t) − f(t−1) in the group's units (Eq. 3), by adding f(t−1) into a fitter that
+    // fits with the P-frame norm if mode 1 follows.
+    FitOptions pfit = fit;
+    pfit.norm = set.pframe_norm;
+    const bool p_h1 = pfit.norm == Norm::H1;
+    UnitStep unit = make_unit_step(samples, domain_, group_, h1 || p_h1);
+    auto residual = std::make_unique<Fitter>(
+        unit.x, unit.y, p_h1 ? std::span<const Vec3f>(unit.gradient) : std::span<const Vec3f>(), pfit);
     for (const Gaussian& g : previous_) residual->add(g);
     frame.stats.e_max_prev = residual->residual_max() / q;  // Eq. 4, in step t's normalisation
     frame.stats.e_rms_prev = residual->residual_rms() / q;  // Eq. 5
     if (frame.stats.e_max_prev < set.e_th) {
       // Mode 2 (I-frame in the group's units, so f(t−1)'s functions are valid warm starts).
       residual.reset();
-      Fitter fitter(unit.x, unit.y, unit.gradient, fit);
+      Fitter fitter(unit.x, unit.y,
+                    h1 ? std::span<const Vec3f>(unit.gradient) : std::span<const Vec3f>(), fit);
       frame.type = FrameType::I;
       frame.mode = Mode::Reoptimise;
       for (const Gaussian& g : previous_) {

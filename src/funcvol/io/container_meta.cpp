@@ -101,6 +101,7 @@ std::vector<std::uint8_t> encode_meta(const SequenceInfo& info) {
        {{"e_th", s.e_th},
         {"normalize", to_string(s.normalize)},
         {"norm", to_string(s.norm)},
+        {"pframe_norm", to_string(s.pframe_norm)},
         {"alpha", s.alpha},
         {"gof", s.gof},
         {"temporal", s.temporal},
@@ -145,6 +146,8 @@ SequenceInfo decode_meta(std::span<const std::uint8_t> payload, const std::strin
   e.normalize = parse_enum(f, f.string(s, "normalize", "settings"), "settings.normalize",
                            {Normalize::Max, Normalize::Range});
   e.norm = parse_enum(f, f.string(s, "norm", "settings"), "settings.norm", {Norm::H1, Norm::L2});
+  e.pframe_norm = parse_enum(f, f.string(s, "pframe_norm", "settings"), "settings.pframe_norm",
+                             {Norm::H1, Norm::L2});
   e.alpha = f.number(s, "alpha", "settings");
   e.gof = static_cast<int>(f.integer(s, "gof", "settings", -kIntMax - 1, kIntMax));
   e.temporal = f.string(s, "temporal", "settings");
