@@ -136,6 +136,7 @@ inline Sequence awkward_sequence() {
   info.settings.e_th = 0.01;
   info.settings.normalize = Normalize::Max;
   info.settings.norm = Norm::L2;
+  info.settings.pframe_norm = Norm::H1;  // not the default, so the round trip must carry it
   info.settings.alpha = 0.7;
   info.settings.gof = 8;
   info.settings.temporal = "i";

@@ -30,6 +30,7 @@ void expect_same_info(const SequenceInfo& a, const SequenceInfo& b) {
   EXPECT_TRUE(same_bits(a.settings.e_th, b.settings.e_th));
   EXPECT_EQ(a.settings.normalize, b.settings.normalize);
   EXPECT_EQ(a.settings.norm, b.settings.norm);
+  EXPECT_EQ(a.settings.pframe_norm, b.settings.pframe_norm);
   EXPECT_TRUE(same_bits(a.settings.alpha, b.settings.alpha));
   EXPECT_EQ(a.settings.gof, b.settings.gof);
   EXPECT_EQ(a.settings.temporal, b.settings.temporal);
