@@ -39,7 +39,7 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report) {
   // normalisation moved so far that e_th in the group's units is meaningless.
   const double q = own.scale / group_.scale;  // step t's unit in the group's units
   bool forced = t_ == 0 || set.temporal == "ie" || t_ % std::size_t(set.gof) == 0 ||
-                      !(q * set.e_th < 0.5);
+                !(q * set.e_th < 0.5);
   Frame frame;
   frame.time = samples.time;
   if (!forced) {
@@ -50,23 +50,22 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report) {
     pfit.norm = set.pframe_norm;
     const bool p_h1 = pfit.norm == Norm::H1;
     UnitStep unit = make_unit_step(samples, domain_, group_, h1 || p_h1);
-    auto residual = std::make_unique<Fitter>(
-        unit.x, unit.y, p_h1 ? std::span<const Vec3f>(unit.gradient) : std::span<const Vec3f>(), pfit);
+    // (A fitter with the L2 norm ignores the gradients.)
+    auto residual = std::make_unique<Fitter>(unit.x, unit.y, unit.gradient, pfit);
     for (const Gaussian& g : previous_) residual->add(g);
     frame.stats.e_max_prev = residual->residual_max() / q;  // Eq. 4, in step t's normalisation
     frame.stats.e_rms_prev = residual->residual_rms() / q;  // Eq. 5
     if (frame.stats.e_max_prev < set.e_th) {
       // Mode 2 (I-frame in the group's units, so f(t−1)'s functions are valid warm starts).
       residual.reset();
-      Fitter fitter(unit.x, unit.y,
-                    h1 ? std::span<const Vec3f>(unit.gradient) : std::span<const Vec3f>(), fit);
+      Fitter fitter(unit.x, unit.y, unit.gradient, fit);
       frame.type = FrameType::I;
       frame.mode = Mode::Reoptimise;
       for (const Gaussian& g : previous_) {
         const Gaussian refined = fitter.refine(g);
         fitter.add(refined);
         frame.functions.push_back(refined);
-        if (fitter.residual_max() < fit.e_th * (1 - 1e-6)) break;  // drop the rest
+        if (fitter.converged()) break;  // drop the rest
       }
       // Re-optimising every function may still leave points over e_th: insert as usual.
       rep.fit = fitter.run(frame.functions);

@@ -249,7 +249,7 @@ FitReport Fitter::run(std::vector<Gaussian>& out) {
   // Supports of this run's non-spike functions, to find neighbours without scanning them all.
   SupportGrid supports(index_.bounds(), 16);
   auto support_of = [&](std::size_t j) { return out[j].support(options_.cutoff); };
-  while (residual_max() >= threshold_) {
+  while (!converged()) {
     if (report.functions >= cap) {
       report.status = FitStatus::FunctionCap;
       break;

@@ -73,6 +73,8 @@ class Fitter {
   // Subtract φ from the residual at the points inside its support (truncated sum, see gaussian.h).
   void add(const Gaussian& g);
   double residual_max() const { return tracker_.top().value; }
+  // Every |residual| under e_th (the loop condition of run()).
+  bool converged() const { return residual_max() < threshold_; }
   // Root mean square of the residual over all points (one pass; for reports).
   double residual_rms() const;
   // Greedy insertion until residual_max() < e_th or the cap; appends the new functions to out.
