@@ -19,16 +19,11 @@
 # goes on. FUNCVOL=path overrides the binary (default build/funcvol).
 set -euo pipefail
 trap 'echo "sweeps.sh: error: line $LINENO: $BASH_COMMAND failed" >&2' ERR
-root=$(cd "$(dirname "$0")/.." && pwd)
-fv=${FUNCVOL:-$root/build/funcvol}
+source "$(dirname "$0")/common.sh"
 size=32 steps=100 out=$root/out/sweeps threads=0 only=""
 gofs=4,8,12,16,20,24,28,32
 eths=0.02,0.03,0.05,0.08,0.1
 
-usage() { sed -n '2,/^set -euo/{/^set -euo/d;s/^# \{0,1\}//;p}' "$0"; }
-die() { echo "sweeps.sh: error: $*" >&2; exit 2; }
-need_value() { [[ $# -ge 2 && -n $2 ]] || die "$1 needs a value"; }
-positive_int() { [[ $2 =~ ^[1-9][0-9]*$ ]] || die "$1 must be a positive integer, got '$2'"; }
 while [[ $# -gt 0 ]]; do
   case $1 in
     --size) need_value "$@"; positive_int "$1" "$2"; size=$2; shift 2 ;;

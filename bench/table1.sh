@@ -20,14 +20,9 @@
 # FUNCVOL=path overrides the binary (default build/funcvol).
 set -euo pipefail
 trap 'echo "table1.sh: error: line $LINENO: $BASH_COMMAND failed" >&2' ERR
-root=$(cd "$(dirname "$0")/.." && pwd)
-fv=${FUNCVOL:-$root/build/funcvol}
+source "$(dirname "$0")/common.sh"
 size=32 steps=100 out=$root/out/table1 threads=0
 
-usage() { sed -n '2,/^set -euo/{/^set -euo/d;s/^# \{0,1\}//;p}' "$0"; }
-die() { echo "table1.sh: error: $*" >&2; exit 2; }
-need_value() { [[ $# -ge 2 && -n $2 ]] || die "$1 needs a value"; }
-positive_int() { [[ $2 =~ ^[1-9][0-9]*$ ]] || die "$1 must be a positive integer, got '$2'"; }
 while [[ $# -gt 0 ]]; do
   case $1 in
     --size) need_value "$@"; positive_int "$1" "$2"; size=$2; shift 2 ;;
