@@ -1,0 +1,123 @@
+// spatial/hierarchy: the BSP tree and the octree over function supports (paper §4.1, Figs. 4–5;
+// the octree of Jang et al. 2004). Each function's influence range is its support box (|φ| ≥
+// cutoff); a cell is split until it lists at most M_max functions or has reached level L_max, and
+// a function whose support crosses a plane is listed on both sides. The octree halves a cell
+// along all three axes; the BSP tree along the one axis (through the cell centre) that leaves the
+// fewest functions after the split.
+//
+// Leaves are aligned with a grid of 2^L_max cells per side over bounds() (the paper's 3D index
+// texture), so the leaf holding a point is one lookup. Each leaf lists its functions in ascending
+// function order, and evaluation sums them in that order: equal, bit for bit, to the brute-force
+// truncated sum (core/gaussian.h evaluate_sum). Works in the unit frame of the encoding; knows
+// nothing of files, GL or the CLI.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "funcvol/core/gaussian.h"
+
+namespace funcvol {
+
+enum class HierarchyType : std::uint8_t { Bsp = 0, Octree = 1 };
+const char* to_string(HierarchyType type);
+HierarchyType parse_hierarchy_type(std::string_view name);  // "bsp" | "octree"; throws Error
+
+struct HierarchyOptions {
+  HierarchyType type = HierarchyType::Bsp;
+  int max_per_cell = 32;  // M_max-percell: a cell listing more is split
+  int max_level = 6;      // L_max: no cell is split more than L_max times along any axis
+  double cutoff = kDefaultCutoff;  // influence range: |φ| ≥ cutoff
+  void validate() const;  // throws Error on absurd values
+};
+
+// A leaf cell. Its functions are function_ids()[first, first + count).
+struct HierarchyCell {
+  Box3 box;
+  std::array<std::uint8_t, 3> level{};  // times split along x, y, z
+  std::uint32_t first = 0;
+  std::uint32_t count = 0;
+};
+
+// Table 2's columns for one hierarchy.
+struct HierarchyStats {
+  std::uint64_t functions = 0;         // distinct functions (with a non-empty support)
+  std::uint64_t cells = 0;             // leaf cells
+  std::uint64_t functions_stored = 0;  // Σ over leaves of their list lengths (with duplicates)
+  std::uint64_t max_per_cell = 0;
+  double mean_per_cell = 0;
+  int depth = 0;                       // deepest level reached along any axis
+  std::uint64_t texture_bytes = 0;     // packed parameter textures + index grid (see pack())
+};
+
+class Hierarchy {
+ public:
+  Hierarchy() = default;
+  // `domain` is the data's box in unit coordinates; bounds() is domain ∪ every support, so a point
+  // outside bounds() lies in no support and evaluates to exactly 0.
+  Hierarchy(std::span<const Gaussian> functions, const Box3& domain,
+            const HierarchyOptions& options = {});
+
+  const HierarchyOptions& options() const { return options_; }
+  const Box3& bounds() const { return bounds_; }
+  std::span<const Gaussian> functions() const { return functions_; }
+  std::span<const Box3> supports() const { return supports_; }
+  std::span<const HierarchyCell> cells() const { return cells_; }
+  std::span<const std::uint32_t> function_ids() const { return ids_; }
+  std::span<const std::uint32_t> cell_functions(std::size_t cell) const {
+    return std::span(ids_).subspan(cells_[cell].first, cells_[cell].count);
+  }
+
+  int index_size() const { return 1 << options_.max_level; }  // 2^L_max per side
+  // Leaf per index voxel, x fastest (index_size()³ entries).
+  std::span<const std::uint32_t> index_grid() const { return index_; }
+  // Leaf holding a unit point; −1 outside bounds().
+  int cell_at(Vec3 unit) const;
+
+  // Truncated Σ φ_j(x) (paper Eq. 1) through the leaf's list; equals evaluate_sum bit for bit.
+  double evaluate(Vec3 unit) const;
+  // Many points (threads; deterministic).
+  void evaluate(std::span<const Vec3> unit, std::span<double> out) const;
+  // A regular lattice origin + (i, j, k)·spacing, x fastest, dims[0]·dims[1]·dims[2] values,
+  // each the same as evaluate() gives; leaf by leaf, so a point costs its leaf's list only.
+  std::vector<double> evaluate_lattice(Vec3 origin, Vec3 spacing, std::array<int, 3> dims) const;
+
+  HierarchyStats stats(int texture_width = 4096) const;
+
+ private:
+  HierarchyOptions options_;
+  Box3 bounds_;
+  std::vector<Gaussian> functions_;
+  std::vector<Box3> supports_;
+  std::vector<HierarchyCell> cells_;
+  std::vector<std::uint32_t> ids_;
+  std::vector<std::uint32_t> index_;
+  std::array<double, 3> voxel_{1, 1, 1};  // index voxel size per axis
+
+  void build(const std::vector<std::uint32_t>& all);
+  void fill_index();
+};
+
+// Paper Fig. 6: the form the GL renderer uploads and the CPU renderer reads. Each leaf's list is
+// laid out consecutively in two float RGBA textures of width T_max — texel A = (λ, μx, μy, μz),
+// texel B = (σx, σy, σz, 0) at the same coordinates — moving to the start of the next row when a
+// list would cross the row's end (a list longer than T_max starts a row and wraps). A list is read
+// at linear address y·T_max + x + i. The index grid (2^L_max per side, x fastest) holds per voxel
+// (x, y, count, leaf) of its leaf's list.
+struct PackedHierarchy {
+  Box3 bounds;                 // what the index grid spans (unit coordinates)
+  int index_size = 1;          // 2^L_max
+  int texture_width = 4096;    // T_max, in texels
+  int texture_rows = 0;
+  std::vector<std::array<float, 4>> texels_a;   // texture_rows × texture_width, row-major
+  std::vector<std::array<float, 4>> texels_b;
+  std::vector<std::array<std::uint32_t, 4>> index;  // index_size³ voxels
+  std::uint64_t bytes() const;  // texture memory: both parameter textures and the index grid
+};
+
+PackedHierarchy pack(const Hierarchy& hierarchy, int texture_width = 4096);
+
+}  // namespace funcvol
