@@ -31,7 +31,8 @@ set(FUNCVOL_WARNINGS -Wall -Wextra -Wpedantic)
 # one library with globbed module folders keeps the build simple. Only io/ sees VTK.
 file(GLOB FUNCVOL_CORE_SOURCES CONFIGURE_DEPENDS
   src/funcvol/core/*.cpp src/funcvol/data/*.cpp src/funcvol/fit/*.cpp
-  src/funcvol/codec/*.cpp src/funcvol/spatial/*.cpp src/funcvol/render/*.cpp)
+  src/funcvol/codec/*.cpp src/funcvol/spatial/*.cpp src/funcvol/render/*.cpp
+  src/funcvol/render/cpu/*.cpp)
 file(GLOB FUNCVOL_IO_SOURCES CONFIGURE_DEPENDS src/funcvol/io/*.cpp)
 
 add_library(funcvol STATIC ${FUNCVOL_CORE_SOURCES} ${FUNCVOL_IO_SOURCES})

@@ -65,12 +65,13 @@ CameraBasis Camera::basis() const {
 }
 
 Ray Camera::ray(int px, int py, int width, int height) const {
-  const CameraBasis b = basis();
-  const double half = std::tan(0.5 * fov_y * kDegree);
-  const double aspect = double(width) / double(height);
-  const double sx = (2.0 * (px + 0.5) / width - 1.0) * half * aspect;
-  const double sy = (1.0 - 2.0 * (py + 0.5) / height) * half;
-  return Ray{eye(), normalized(b.forward + sx * b.right + sy * b.up)};
+  return PixelRays(*this, width, height)(px, py);
+}
+
+PixelRays::PixelRays(const Camera& camera, int width, int height)
+    : eye_(camera.eye()), basis_(camera.basis()), width_(width), height_(height) {
+  half_y_ = std::tan(0.5 * camera.fov_y * kDegree);
+  half_x_ = half_y_ * double(width) / double(height);
 }
 
 Camera Camera::framing(const Box3& box, double azimuth, double elevation, double fov_y,

@@ -41,4 +41,24 @@ struct Camera {
                         double fov_y = 30, double fill = 0.9);
 };
 
+// Camera::ray for every pixel of one image, with the camera's frame worked out once (renderers
+// cast a ray per pixel; the result is the same as Camera::ray).
+class PixelRays {
+ public:
+  PixelRays(const Camera& camera, int width, int height);
+  Ray operator()(int px, int py) const {
+    const double sx = (2.0 * (px + 0.5) / width_ - 1.0) * half_x_;
+    const double sy = (1.0 - 2.0 * (py + 0.5) / height_) * half_y_;
+    return Ray{eye_, normalized(basis_.forward + sx * basis_.right + sy * basis_.up)};
+  }
+  const CameraBasis& basis() const { return basis_; }
+  Vec3 eye() const { return eye_; }
+
+ private:
+  Vec3 eye_;
+  CameraBasis basis_;
+  double half_x_ = 1, half_y_ = 1;
+  int width_ = 1, height_ = 1;
+};
+
 }  // namespace funcvol

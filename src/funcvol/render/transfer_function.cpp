@@ -57,7 +57,7 @@ void check_range(double lo, double hi) {
 }  // namespace
 
 std::vector<OpacityPoint> TransferFunction::default_opacity() {
-  return {{0.0, 0.0}, {0.2, 0.0}, {0.6, 0.05}, {1.0, 0.25}};
+  return {{0.0, 0.0}, {0.2, 0.0}, {0.6, 0.02}, {1.0, 0.2}};
 }
 
 TransferFunction::TransferFunction()
@@ -153,11 +153,12 @@ TransferFunction TransferFunction::preset(std::string_view name, double lo, doub
   } else if (name == "magma") {
     colour = from_colormap(Colormap::Magma);
   } else if (name == "tornado") {
-    // The funnel is where the wind is fast: leave the slow flow around it clear and let the
-    // fast core glow from deep red to pale yellow (magma's upper half) over a dark background.
+    // The funnel is where the wind is fast: leave the slow flow around it clear (30 % of the
+    // range), barely tint the medium speeds, and let the core glow from magma's purple-red to its
+    // pale yellow; the steep rise at the top keeps the funnel's twist readable instead of a fog.
     for (const ColourPoint& p : from_colormap(Colormap::Magma, 17))
-      if (p.x >= 0.25) colour.push_back({(p.x - 0.25) / 0.75, p.colour});
-    opacity = {{0.0, 0.0}, {0.25, 0.0}, {0.5, 0.02}, {0.75, 0.12}, {1.0, 0.5}};
+      if (p.x >= 0.375) colour.push_back({(p.x - 0.375) / 0.625, p.colour});
+    opacity = {{0.0, 0.0}, {0.3, 0.0}, {0.6, 0.01}, {0.85, 0.06}, {1.0, 0.3}};
   } else {
     std::string known;
     for (std::string_view n : kPresets) known += (known.empty() ? "" : ", ") + std::string(n);

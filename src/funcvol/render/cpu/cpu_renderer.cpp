@@ -1,0 +1,78 @@
+#include "funcvol/render/cpu/cpu_renderer.h"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+
+#include "funcvol/core/error.h"
+#include "funcvol/core/parallel.h"
+#include "funcvol/render/cpu/compositing.h"
+
+namespace funcvol {
+
+namespace {
+// Rows per parallel block: enough pixels to amortise a slicing block's plane loop, small enough
+// to balance the uneven cost of rows (the funnel is in the middle of the image).
+constexpr int kRowsPerBlock = 4;
+}  // namespace
+
+const char* to_string(RenderMethod method) {
+  return method == RenderMethod::RayCast ? "raycast" : "slice";
+}
+
+RenderMethod parse_render_method(std::string_view name) {
+  if (name == "raycast") return RenderMethod::RayCast;
+  if (name == "slice") return RenderMethod::Slice;
+  throw Error("unknown render method '" + std::string(name) + "' (raycast or slice)");
+}
+
+void RenderOptions::validate() const {
+  if (width < 1 || width > 16384 || height < 1 || height > 16384)
+    throw Error("render: image size " + std::to_string(width) + "x" + std::to_string(height) +
+                " out of range (1..16384)");
+  if (samples < 1 || samples > 65536)
+    throw Error("render: samples " + std::to_string(samples) + " out of range (1..65536)");
+  if (!(termination_opacity > 0))
+    throw Error("render: termination opacity must be positive (≥ 1 disables early termination)");
+  if (threads < 0) throw Error("render: threads must be ≥ 0");
+}
+
+std::string RenderStats::brief() const {
+  return fmt::format("rays={} samples={} skipped={} support_tests={} terminated={} s={:.4f}", rays,
+                     samples, skipped, support_tests, terminated, seconds);
+}
+
+Image render_cpu(const Scene& scene, const RenderField& field, const RenderOptions& options,
+                 RenderStats* stats) {
+  options.validate();
+  scene.validate();
+  const auto start = std::chrono::steady_clock::now();
+  const cpu_detail::Shading shading(scene.transfer_function, field, options.skip_empty);
+  const cpu_detail::Frame frame{scene, field, options, shading,
+                                PixelRays(scene.camera, options.width, options.height),
+                                length(field.domain().extent())};
+  Image image(options.width, options.height, scene.background);
+  const std::size_t blocks = std::size_t((options.height + kRowsPerBlock - 1) / kRowsPerBlock);
+  std::vector<cpu_detail::BlockStats> block_stats(blocks);
+  parallel_blocks(std::size_t(options.height), [&](std::size_t y0, std::size_t y1, std::size_t b) {
+    if (options.method == RenderMethod::RayCast)
+      cpu_detail::raycast_rows(frame, int(y0), int(y1), image, block_stats[b]);
+    else
+      cpu_detail::slice_rows(frame, int(y0), int(y1), image, block_stats[b]);
+  }, kRowsPerBlock, options.threads);
+  if (stats) {
+    *stats = {};
+    for (const auto& s : block_stats) {
+      stats->rays += s.rays;
+      stats->samples += s.samples;
+      stats->skipped += s.skipped;
+      stats->support_tests += s.support_tests;
+      stats->terminated += s.terminated;
+    }
+    stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+  return image;
+}
+
+}  // namespace funcvol

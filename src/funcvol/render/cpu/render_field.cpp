@@ -1,0 +1,127 @@
+#include "funcvol/render/cpu/render_field.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "funcvol/core/error.h"
+#include "funcvol/core/parallel.h"
+#include "funcvol/spatial/hierarchy.h"
+
+namespace funcvol {
+
+namespace {
+
+// v rounded to a float on the side of `towards` (the box's other face): rounding a support box
+// to float must not make it larger.
+float inward(double v, double towards) {
+  float f = float(v);
+  if (towards > v && double(f) < v) f = std::nextafter(f, HUGE_VALF);
+  if (towards < v && double(f) > v) f = std::nextafter(f, -HUGE_VALF);
+  return f;
+}
+
+}  // namespace
+
+PackedGaussian PackedGaussian::pack(const Gaussian& g, double scale, double cutoff) {
+  PackedGaussian p;
+  p.cx = g.center.x;
+  p.cy = g.center.y;
+  p.cz = g.center.z;
+  p.weight = float(scale * double(g.weight));
+  p.kx = float(0.5 / (double(g.sigma.x) * g.sigma.x));
+  p.ky = float(0.5 / (double(g.sigma.y) * g.sigma.y));
+  p.kz = float(0.5 / (double(g.sigma.z) * g.sigma.z));
+  const Box3 s = g.support(cutoff);
+  if (s.empty()) {
+    p.lox = p.loy = p.loz = 1;  // lo > hi: value() is 0 everywhere
+    p.hix = p.hiy = p.hiz = 0;
+    return p;
+  }
+  p.lox = inward(s.lo.x, s.hi.x);
+  p.loy = inward(s.lo.y, s.hi.y);
+  p.loz = inward(s.lo.z, s.hi.z);
+  p.hix = inward(s.hi.x, s.lo.x);
+  p.hiy = inward(s.hi.y, s.lo.y);
+  p.hiz = inward(s.hi.z, s.lo.z);
+  return p;
+}
+
+RenderField RenderField::global(std::span<const Gaussian> functions, FieldSetup setup) {
+  if (setup.box.empty()) throw Error("render: the data box is empty");
+  RenderField f;
+  f.frame_ = setup.frame;
+  f.domain_ = setup.box;
+  f.base_ = std::move(setup.base);
+  f.function_count_ = functions.size();
+  f.packed_.reserve(functions.size());
+  for (const Gaussian& g : functions)
+    f.packed_.push_back(PackedGaussian::pack(g, setup.scale, setup.cutoff));
+  return f;
+}
+
+RenderField RenderField::hierarchical(const Hierarchy& hierarchy, FieldSetup setup) {
+  if (setup.box.empty()) throw Error("render: the data box is empty");
+  RenderField f;
+  f.frame_ = setup.frame;
+  f.domain_ = setup.box;
+  f.base_ = std::move(setup.base);
+  f.hierarchical_ = true;
+  f.function_count_ = hierarchy.functions().size();
+  const double cutoff = hierarchy.options().cutoff;
+  const double scale = setup.scale;
+  // Paper Fig. 6: each leaf's list laid out consecutively, addressed by (first, count).
+  const auto functions = hierarchy.functions();
+  const auto ids = hierarchy.function_ids();
+  f.packed_.reserve(ids.size());
+  for (std::uint32_t id : ids) f.packed_.push_back(PackedGaussian::pack(functions[id], scale, cutoff));
+  for (const HierarchyCell& c : hierarchy.cells()) f.leaf_.push_back({c.first, c.count});
+  f.n_ = hierarchy.index_size();
+  f.index_bounds_ = hierarchy.bounds();
+  for (int a = 0; a < 3; ++a) {
+    const double e = f.index_bounds_.extent()[a];
+    f.lo_[a] = float(f.index_bounds_.lo[a]);
+    f.voxel_[a] = float(e / f.n_);
+    f.inv_voxel_[a] = e > 0 ? float(f.n_ / e) : 0.0f;
+  }
+  const auto index = hierarchy.index_grid();
+  f.leaf_of_voxel_.assign(index.begin(), index.end());
+  f.compute_voxel_ranges(cutoff * std::abs(scale));
+  return f;
+}
+
+void RenderField::compute_voxel_ranges(double cutoff_value) {
+  const std::size_t voxels = std::size_t(n_) * n_ * n_;
+  voxel_range_.assign(voxels, {0, 0});
+  parallel_blocks(voxels, [&](std::size_t v0, std::size_t v1, std::size_t) {
+    for (std::size_t v = v0; v < v1; ++v) {
+      const auto c = voxel_coords(int(v));
+      Box3 box;
+      for (int a = 0; a < 3; ++a) {
+        box.lo[a] = index_bounds_.lo[a] + c[a] * double(voxel_[a]);
+        box.hi[a] = box.lo[a] + double(voxel_[a]);
+      }
+      double lo = base_.offset, hi = base_.offset;
+      if (base_.grid) {
+        const auto r = base_.grid->range(box);
+        lo = r[0];
+        hi = r[1];
+      }
+      const auto l = leaf_[leaf_of_voxel_[v]];
+      int reaching = 0;
+      for (std::uint32_t i = l[0]; i < l[0] + l[1]; ++i) {
+        const PackedGaussian& g = packed_[i];
+        if (g.empty() || g.hix < box.lo.x || g.lox > box.hi.x || g.hiy < box.lo.y ||
+            g.loy > box.hi.y || g.hiz < box.lo.z || g.loz > box.hi.z)
+          continue;
+        (g.weight < 0 ? lo : hi) += g.weight;  // 0 ≤ φ/λ ≤ 1 inside the support
+        ++reaching;
+      }
+      // Float rounding of the sum, and a function reaching a sample that the voxel lookup placed
+      // a rounding error outside its box (its value there is about the cutoff): pad for both.
+      const double pad = 1e-5 * (std::abs(lo) + std::abs(hi)) + 2 * (reaching + 1) * cutoff_value;
+      voxel_range_[v] = {float(lo - pad), float(hi + pad)};
+    }
+  });
+}
+
+}  // namespace funcvol

@@ -1,0 +1,95 @@
+// View-aligned slicing (paper §4; Westermann and Ertl [48]): S planes perpendicular to the view
+// direction, spaced evenly across the data box's depth, drawn one after another from the front.
+// On a GPU each plane is a proxy polygon whose fragments sample the field and blend; here each
+// plane is intersected with every pixel's ray of the block and composited, plane by plane, in
+// the same order. A pixel's segment between planes grows off-axis (spacing / cos θ), so its
+// opacity correction does too.
+#include <cmath>
+#include <vector>
+
+#include "funcvol/render/cpu/compositing.h"
+
+namespace funcvol::cpu_detail {
+
+void slice_rows(const Frame& frame, int y0, int y1, Image& image, BlockStats& stats) {
+  const RenderField& field = frame.field;
+  const Shading& shading = frame.shading;
+  const int planes = frame.options.samples;
+  const float stop = float(frame.options.termination_opacity);
+  const Domain& unit = field.frame();
+  const Vec3 eye = unit.unit_from_world(frame.rays.eye());
+  const Vec3 forward = frame.rays.basis().forward;
+  // The planes span the box's depth range along the view direction.
+  const Box3& box = field.domain();
+  double d_min = 1e300, d_max = -1e300;
+  for (int corner = 0; corner < 8; ++corner) {
+    const Vec3 p{corner & 1 ? box.hi.x : box.lo.x, corner & 2 ? box.hi.y : box.lo.y,
+                 corner & 4 ? box.hi.z : box.lo.z};
+    d_min = std::min(d_min, dot(p - eye, forward));
+    d_max = std::max(d_max, dot(p - eye, forward));
+  }
+  const double spacing = (d_max - d_min) / planes;
+  const double reference = frame.diagonal / kReferenceSamples;
+
+  struct Pixel {
+    float o[3], d[3];
+    float inv_cos = 1, ratio = 1;
+    int first = 0, last = -1;  // planes whose intersection lies on the ray's chord in the box
+    Accumulator acc;
+  };
+  std::vector<Pixel> pixels;
+  pixels.reserve(std::size_t(y1 - y0) * image.width);
+  for (int y = y0; y < y1; ++y)
+    for (int x = 0; x < image.width; ++x) {
+      Ray ray = frame.rays(x, y);
+      ray.origin = unit.unit_from_world(ray.origin);
+      Pixel p;
+      for (int a = 0; a < 3; ++a) {
+        p.o[a] = float(ray.origin[a]);
+        p.d[a] = float(ray.direction[a]);
+      }
+      const double cos_theta = dot(ray.direction, forward);  // > 0 inside the field of view
+      const auto hit = intersect(ray, box);
+      if (hit && cos_theta > 0) {
+        ++stats.rays;
+        p.inv_cos = float(1 / cos_theta);
+        p.ratio = float(spacing / cos_theta / reference);
+        // Plane k sits at depth d_min + (k + ½)·spacing; its point on the ray at t = depth / cos θ.
+        p.first = std::max(0, int(std::ceil((hit->t_near * cos_theta - d_min) / spacing - 0.5)));
+        p.last = std::min(planes - 1, int(std::floor((hit->t_far * cos_theta - d_min) / spacing - 0.5)));
+      }
+      pixels.push_back(p);
+    }
+
+  const bool hierarchical = field.is_hierarchical();
+  for (int k = 0; k < planes; ++k) {
+    const float depth = float(d_min + (k + 0.5) * spacing);
+    for (Pixel& p : pixels) {
+      if (k < p.first || k > p.last) continue;
+      const float t = depth * p.inv_cos;
+      const float x = p.o[0] + t * p.d[0], y = p.o[1] + t * p.d[1], z = p.o[2] + t * p.d[2];
+      float value;
+      if (hierarchical) {
+        const int voxel = field.voxel_at(x, y, z);
+        if (shading.clear(voxel)) {  // the fragment would add nothing: do not evaluate it
+          ++stats.skipped;
+          continue;
+        }
+        value = field.value_in_voxel(voxel, x, y, z, &stats.support_tests);
+      } else {
+        value = field.value(x, y, z, &stats.support_tests);
+      }
+      ++stats.samples;
+      p.acc.add(shading, value, p.ratio);
+      if (p.acc.a >= stop) {
+        ++stats.terminated;
+        p.last = -1;  // early ray termination: no later plane touches this pixel
+      }
+    }
+  }
+  std::size_t i = 0;
+  for (int y = y0; y < y1; ++y)
+    for (int x = 0; x < image.width; ++x) image.at(x, y) = pixels[i++].acc.over(frame.scene.background);
+}
+
+}  // namespace funcvol::cpu_detail

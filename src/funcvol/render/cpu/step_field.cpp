@@ -1,0 +1,71 @@
+#include "funcvol/render/cpu/step_field.h"
+
+#include <chrono>
+
+#include "funcvol/core/error.h"
+
+namespace funcvol {
+
+void StepFieldOptions::validate() const {
+  HierarchyOptions h;
+  h.max_per_cell = max_per_cell;
+  h.max_level = max_level;
+  h.validate();
+  cache.validate();
+}
+
+StepFieldBuilder::StepFieldBuilder(StepFieldOptions options)
+    : options_(options), cache_(options.cache) {
+  options_.validate();
+}
+
+Box3 unit_box(const SequenceInfo& info) {
+  Box3 box;
+  box.expand(info.domain.unit_from_world(info.world_bounds.lo));
+  box.expand(info.domain.unit_from_world(info.world_bounds.hi));
+  return box;
+}
+
+std::array<double, 2> encoded_value_range(const Sequence& sequence, std::size_t t) {
+  const Frame& base = sequence.frames[sequence.iframe_of(t)];
+  return {base.offset, base.offset + base.scale};
+}
+
+StepField StepFieldBuilder::build(const Sequence& sequence, std::size_t t) {
+  const auto start = std::chrono::steady_clock::now();
+  const std::size_t i = sequence.iframe_of(t);  // throws on a bad t
+  const Frame& base_frame = sequence.frames[i];
+  StepField out;
+  out.type = sequence.frames[t].type;
+  FieldSetup setup;
+  setup.frame = sequence.info.domain;
+  setup.box = unit_box(sequence.info);
+  setup.scale = base_frame.scale;
+  setup.cutoff = sequence.info.settings.cutoff;
+  setup.base.offset = base_frame.offset;
+  std::vector<Gaussian> functions;
+  if (out.type == FrameType::P && options_.use_cache) {
+    // Fig. 3: f(t) = f(t − 1) from the cache + this P-frame's functions.
+    out.cache = cache_.prepare(sequence, t);
+    setup.base.grid = cache_.grid();
+    functions = sequence.frames[t].functions;
+  } else {
+    functions = sequence.functions_for(t);  // I-frame: its own; P-frame without cache: Eq. 2
+  }
+  out.functions = functions.size();
+  if (options_.hierarchy) {
+    HierarchyOptions h;
+    h.type = *options_.hierarchy;
+    h.max_per_cell = options_.max_per_cell;
+    h.max_level = options_.max_level;
+    h.cutoff = sequence.info.settings.cutoff;
+    const Hierarchy hierarchy(functions, setup.box, h);
+    out.field = RenderField::hierarchical(hierarchy, std::move(setup));
+  } else {
+    out.field = RenderField::global(functions, std::move(setup));
+  }
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+}  // namespace funcvol
