@@ -15,6 +15,7 @@ void add_eval(CLI::App& app);
 void add_export(CLI::App& app);
 void add_verify(CLI::App& app);
 void add_slice(CLI::App& app);
+void add_hierarchy(CLI::App& app);
 
 // Options shared by subcommands that write: refuse to overwrite unless --force.
 struct Common {

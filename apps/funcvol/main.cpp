@@ -34,6 +34,7 @@ int main(int argc, char** argv) {
   cli::add_export(app);
   cli::add_verify(app);
   cli::add_slice(app);
+  cli::add_hierarchy(app);
   // Subcommands run from their callbacks, inside parse().
   app.parse_complete_callback([] { set_default_threads(cli::common().threads); });
   try {

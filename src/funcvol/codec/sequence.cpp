@@ -5,7 +5,7 @@
 
 #include "funcvol/core/error.h"
 #include "funcvol/core/parallel.h"
-#include "funcvol/spatial/function_grid.h"
+#include "funcvol/spatial/hierarchy.h"
 
 namespace funcvol {
 
@@ -55,11 +55,14 @@ double Sequence::evaluate(std::size_t t, Vec3 world) const {
 std::vector<double> decode_points(std::span<const Gaussian> functions, double offset, double scale,
                                   const Domain& domain, double cutoff,
                                   std::span<const Vec3f> world) {
-  const FunctionGrid grid(functions, cutoff);
+  // Through the BSP tree (paper §4.1): a point costs the functions of its leaf, not all M.
+  HierarchyOptions options;
+  options.cutoff = cutoff;
+  const Hierarchy hierarchy(functions, Box3{}, options);
   std::vector<double> out(world.size());
   parallel_blocks(world.size(), [&](std::size_t b0, std::size_t b1, std::size_t) {
     for (std::size_t i = b0; i < b1; ++i)
-      out[i] = offset + scale * grid.evaluate(domain.unit_from_world(to_double(world[i])));
+      out[i] = offset + scale * hierarchy.evaluate(domain.unit_from_world(to_double(world[i])));
   });
   return out;
 }
@@ -73,36 +76,15 @@ std::vector<double> Sequence::evaluate(std::size_t t, std::span<const Vec3f> wor
 std::vector<double> Sequence::evaluate_grid(std::size_t t, const Grid& grid) const {
   const Frame& base = frames[iframe_of(t)];
   const auto functions = functions_for(t);
-  const std::size_t nx = grid.dims[0], ny = grid.dims[1], nz = grid.dims[2];
-  std::vector<double> sum(grid.point_count(), 0.0);
-  // Splat each function over the grid points inside its support; z-slabs in parallel so that
-  // every point accumulates its functions in the same order whatever the thread count.
-  struct Range { int lo[3], hi[3]; };
-  std::vector<Range> ranges(functions.size());
-  for (std::size_t j = 0; j < functions.size(); ++j) {
-    Box3 s = functions[j].support(info.settings.cutoff);
-    Range& r = ranges[j];
-    for (int a = 0; a < 3; ++a) {
-      if (s.empty()) { r.lo[a] = 1; r.hi[a] = 0; continue; }
-      double lo = info.domain.world_from_unit(s.lo)[a], hi = info.domain.world_from_unit(s.hi)[a];
-      double o = grid.origin[a], h = grid.spacing[a];
-      r.lo[a] = std::max(0, int(std::ceil((lo - o) / h)));
-      r.hi[a] = std::min(grid.dims[a] - 1, int(std::floor((hi - o) / h)));
-    }
-  }
-  parallel_blocks(nz, [&](std::size_t k0, std::size_t k1, std::size_t) {
-    for (std::size_t j = 0; j < functions.size(); ++j) {
-      const Range& r = ranges[j];
-      const Box3 support = functions[j].support(info.settings.cutoff);
-      for (int k = std::max<int>(r.lo[2], int(k0)); k <= std::min<int>(r.hi[2], int(k1) - 1); ++k)
-        for (int jj = r.lo[1]; jj <= r.hi[1]; ++jj)
-          for (int i = r.lo[0]; i <= r.hi[0]; ++i) {
-            Vec3 u = info.domain.unit_from_world(grid.position(i, jj, k));
-            if (!support.contains(u)) continue;  // round-off at the support's faces
-            sum[i + nx * (jj + ny * std::size_t(k))] += functions[j].value(u);
-          }
-    }
-  }, 1);
+  // The lattice's unit coordinates per axis, computed exactly as unit_from_world(position) is.
+  std::array<std::vector<double>, 3> axes;
+  for (int a = 0; a < 3; ++a)
+    for (int i = 0; i < grid.dims[a]; ++i)
+      axes[a].push_back((1.0 / info.domain.scale) *
+                        ((grid.origin[a] + i * grid.spacing[a]) - info.domain.origin[a]));
+  HierarchyOptions options;
+  options.cutoff = info.settings.cutoff;
+  const std::vector<double> sum = Hierarchy(functions, Box3{}, options).evaluate_lattice(axes);
   std::vector<double> out(sum.size());
   for (std::size_t i = 0; i < sum.size(); ++i) out[i] = base.offset + base.scale * sum[i];
   return out;

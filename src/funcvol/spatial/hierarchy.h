@@ -81,9 +81,11 @@ class Hierarchy {
   double evaluate(Vec3 unit) const;
   // Many points (threads; deterministic).
   void evaluate(std::span<const Vec3> unit, std::span<double> out) const;
-  // A regular lattice origin + (i, j, k)·spacing, x fastest, dims[0]·dims[1]·dims[2] values,
-  // each the same as evaluate() gives; leaf by leaf, so a point costs its leaf's list only.
-  std::vector<double> evaluate_lattice(Vec3 origin, Vec3 spacing, std::array<int, 3> dims) const;
+  // A rectilinear lattice, the points (axes[0][i], axes[1][j], axes[2][k]), x fastest; each value
+  // the same as evaluate() gives at that point. Leaf by leaf, each function splatted over the
+  // lattice points of its leaf inside its support: the cost is Σ support points, with no test
+  // of far functions. Threads over leaves; deterministic.
+  std::vector<double> evaluate_lattice(const std::array<std::vector<double>, 3>& axes) const;
 
   HierarchyStats stats(int texture_width = 4096) const;
 
@@ -95,10 +97,12 @@ class Hierarchy {
   std::vector<HierarchyCell> cells_;
   std::vector<std::uint32_t> ids_;
   std::vector<std::uint32_t> index_;
+  std::vector<std::array<int, 3>> cell_origin_;  // each leaf's first index voxel
   std::array<double, 3> voxel_{1, 1, 1};  // index voxel size per axis
 
   void build(const std::vector<std::uint32_t>& all);
   void fill_index();
+  std::size_t voxel_index(int i, int j, int k) const;
 };
 
 // Paper Fig. 6: the form the GL renderer uploads and the CPU renderer reads. Each leaf's list is

@@ -1,0 +1,204 @@
+#include "funcvol/spatial/hierarchy.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include "funcvol/core/error.h"
+
+namespace funcvol {
+namespace {
+
+std::vector<Gaussian> random_functions(int count, unsigned seed, float smin = 0.01f,
+                                       float smax = 0.2f) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(0, 1), s(smin, smax), w(-1, 1);
+  std::vector<Gaussian> gs;
+  for (int i = 0; i < count; ++i)
+    gs.push_back({w(rng), {u(rng), u(rng), u(rng)}, {s(rng), s(rng), s(rng)}});
+  return gs;
+}
+
+const Box3 kUnit{{0, 0, 0}, {1, 1, 1}};
+
+HierarchyOptions options(HierarchyType type, int max_per_cell, int max_level) {
+  HierarchyOptions o;
+  o.type = type;
+  o.max_per_cell = max_per_cell;
+  o.max_level = max_level;
+  return o;
+}
+
+class BothTypes : public ::testing::TestWithParam<HierarchyType> {};
+INSTANTIATE_TEST_SUITE_P(Hierarchy, BothTypes,
+                         ::testing::Values(HierarchyType::Bsp, HierarchyType::Octree),
+                         [](const auto& info) { return std::string(to_string(info.param)); });
+
+TEST_P(BothTypes, EvaluationEqualsBruteForceOnRandomAndFacePoints) {
+  const auto gs = random_functions(400, 11);
+  const Hierarchy h(gs, kUnit, options(GetParam(), 8, 5));
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> p(-0.3, 1.3);
+  std::uniform_int_distribution<int> plane(0, 32);
+  for (int i = 0; i < 20000; ++i) {
+    Vec3 x{p(rng), p(rng), p(rng)};
+    // Every fourth point sits on a possible split plane of the 2^5 index grid.
+    if (i % 4 == 0) {
+      x[i % 3] = h.bounds().lo[i % 3] + plane(rng) * h.bounds().extent()[i % 3] / 32;
+    }
+    ASSERT_EQ(h.evaluate(x), evaluate_sum(gs, x, 1e-3)) << i;  // same order: bit-identical
+  }
+}
+
+TEST_P(BothTypes, EveryFunctionIsListedInEveryLeafItsSupportOverlaps) {
+  const auto gs = random_functions(300, 5);
+  const Hierarchy h(gs, kUnit, options(GetParam(), 6, 4));
+  for (std::size_t c = 0; c < h.cells().size(); ++c) {
+    const auto ids = h.cell_functions(c);
+    ASSERT_TRUE(std::is_sorted(ids.begin(), ids.end()));
+    Box3 grown = h.cells()[c].box;
+    for (int a = 0; a < 3; ++a) grown.lo[a] -= 1e-6, grown.hi[a] += 1e-6;
+    for (std::uint32_t j = 0; j < gs.size(); ++j) {
+      const Box3 s = gs[j].support(1e-3);
+      const bool listed = std::binary_search(ids.begin(), ids.end(), j);
+      if (s.overlaps(h.cells()[c].box)) {
+        EXPECT_TRUE(listed) << "cell " << c << " function " << j;
+      }
+      if (listed) {
+        EXPECT_TRUE(s.overlaps(grown)) << "cell " << c << " lists far function " << j;
+      }
+    }
+  }
+}
+
+TEST_P(BothTypes, LeavesTileTheBoundsAndStopByTheRules) {
+  const auto gs = random_functions(500, 9);
+  const int max_per_cell = 10, max_level = 4;
+  const Hierarchy h(gs, kUnit, options(GetParam(), max_per_cell, max_level));
+  double volume = 0;
+  for (std::size_t c = 0; c < h.cells().size(); ++c) {
+    const HierarchyCell& cell = h.cells()[c];
+    const Vec3 e = cell.box.extent();
+    volume += e.x * e.y * e.z;
+    EXPECT_EQ(h.cell_at(cell.box.centre()), int(c));
+    const bool at_limit = GetParam() == HierarchyType::Octree
+                              ? cell.level[0] == max_level
+                              : cell.level[0] == max_level && cell.level[1] == max_level &&
+                                    cell.level[2] == max_level;
+    EXPECT_TRUE(cell.count <= std::uint32_t(max_per_cell) || at_limit) << c;
+    if (GetParam() == HierarchyType::Octree) {
+      EXPECT_TRUE(cell.level[0] == cell.level[1] && cell.level[1] == cell.level[2]);
+    }
+  }
+  const Vec3 b = h.bounds().extent();
+  EXPECT_NEAR(volume, b.x * b.y * b.z, 1e-12);
+  EXPECT_EQ(h.cell_at({2, 2, 2}), -1);
+  EXPECT_EQ(h.evaluate({2, 2, 2}), 0.0);
+}
+
+TEST_P(BothTypes, LatticeEqualsPointEvaluation) {
+  const auto gs = random_functions(200, 21);
+  const Hierarchy h(gs, kUnit, options(GetParam(), 16, 5));
+  std::array<std::vector<double>, 3> axes;
+  const std::array<int, 3> dims{25, 27, 17};
+  for (int a = 0; a < 3; ++a)
+    for (int i = 0; i < dims[a]; ++i) axes[a].push_back(-0.1 + i * (1.3 / (dims[a] - 1)));
+  axes[1][3] = 0.5;  // a coordinate on the root's split plane
+  std::reverse(axes[2].begin(), axes[2].end());  // a decreasing axis works too
+  const auto values = h.evaluate_lattice(axes);
+  ASSERT_EQ(values.size(), std::size_t(25 * 27 * 17));
+  for (int k = 0; k < dims[2]; ++k)
+    for (int j = 0; j < dims[1]; ++j)
+      for (int i = 0; i < dims[0]; ++i) {
+        const Vec3 x{axes[0][i], axes[1][j], axes[2][k]};
+        ASSERT_EQ(values[i + 25 * (j + 27 * k)], evaluate_sum(gs, x, 1e-3)) << i << " " << j;
+      }
+}
+
+// Support half-width r along every axis for λ = 1 and cutoff 0.001: r = σ √(2 ln 1000).
+Gaussian box_function(Vec3 centre, Vec3 radius) {
+  const double k = std::sqrt(2 * std::log(1000.0));
+  return {1.0f, to_float(centre), to_float((1 / k) * radius)};
+}
+
+// The situation of paper Fig. 4 in 3D, M_max = 3: four small functions in four different
+// sub-octants of the (0,0,0) octant and one large function filling the x > 0.5 half's middle.
+// Counted by hand — octree: the root's 8 octants (4 of them hold the big one), then the crowded
+// octant's 8 (4 hold one small each): 15 cells, 8 stored. BSP: x (5 after the split, y and z
+// give 6), then the crowded half x < 0.5 again along x (x, y and z all leave 4, but y and z
+// leave all 4 on one side, x two on each): 3 cells, 5 stored.
+TEST(Hierarchy, BspStoresFewerFunctionsThanOctreeOnFigure4Situation) {
+  const Vec3 small{0.05, 0.05, 0.05};
+  const std::vector<Gaussian> gs{
+      box_function({0.125, 0.125, 0.125}, small), box_function({0.375, 0.125, 0.125}, small),
+      box_function({0.125, 0.375, 0.125}, small), box_function({0.375, 0.375, 0.375}, small),
+      box_function({0.75, 0.5, 0.5}, {0.15, 0.4, 0.4})};
+  const Hierarchy octree(gs, kUnit, options(HierarchyType::Octree, 3, 4));
+  const Hierarchy bsp(gs, kUnit, options(HierarchyType::Bsp, 3, 4));
+  EXPECT_EQ(octree.stats().cells, 15u);
+  EXPECT_EQ(octree.stats().functions_stored, 8u);
+  EXPECT_EQ(bsp.stats().cells, 3u);
+  EXPECT_EQ(bsp.stats().functions_stored, 5u);
+  EXPECT_EQ(bsp.cells()[0].level, (std::array<std::uint8_t, 3>{2, 0, 0}));
+  EXPECT_EQ(bsp.stats().max_per_cell, 2u);
+  EXPECT_LE(bsp.stats().functions_stored, octree.stats().functions_stored);
+}
+
+// Reads the packed textures as a shader would and gives back each voxel's list.
+void expect_packing_round_trips(const Hierarchy& h, int width) {
+  const PackedHierarchy p = pack(h, width);
+  ASSERT_EQ(p.index.size(), h.index_grid().size());
+  ASSERT_EQ(p.texels_a.size(), std::size_t(p.texture_width) * p.texture_rows);
+  for (std::size_t v = 0; v < p.index.size(); ++v) {
+    const auto [x, y, count, cell] = p.index[v];
+    ASSERT_EQ(cell, h.index_grid()[v]);
+    const auto ids = h.cell_functions(cell);
+    ASSERT_EQ(count, ids.size());
+    // A list crosses a row's end only when it is longer than a row.
+    if (count <= std::uint32_t(p.texture_width) && count > 0) {
+      EXPECT_LE(x + count, std::uint32_t(p.texture_width)) << "voxel " << v;
+    }
+    for (std::uint32_t i = 0; i < count; ++i) {
+      const std::size_t address = std::size_t(y) * p.texture_width + x + i;
+      ASSERT_LT(address, p.texels_a.size());
+      const auto a = p.texels_a[address], b = p.texels_b[address];
+      const Gaussian& g = h.functions()[ids[i]];
+      EXPECT_EQ(a, (std::array<float, 4>{g.weight, g.center.x, g.center.y, g.center.z}));
+      EXPECT_EQ(b, (std::array<float, 4>{g.sigma.x, g.sigma.y, g.sigma.z, 0.0f}));
+    }
+  }
+  EXPECT_EQ(p.bytes(), h.stats(width).texture_bytes);
+}
+
+TEST_P(BothTypes, PackingRoundTrips) {
+  const auto gs = random_functions(300, 17);
+  const Hierarchy h(gs, kUnit, options(GetParam(), 12, 3));
+  expect_packing_round_trips(h, 4096);
+  expect_packing_round_trips(h, 7);   // rows end often; lists longer than 7 wrap
+  expect_packing_round_trips(h, 64);
+}
+
+TEST(Hierarchy, EmptyAndDegenerateInputs) {
+  const Hierarchy none({}, Box3{}, {});
+  EXPECT_EQ(none.stats().cells, 1u);
+  EXPECT_EQ(none.evaluate({0.5, 0.5, 0.5}), 0.0);
+  expect_packing_round_trips(none, 4096);
+  // λ below the cutoff: no support, never listed.
+  const std::vector<Gaussian> tiny{{1e-4f, {0.5f, 0.5f, 0.5f}, {0.1f, 0.1f, 0.1f}}};
+  const Hierarchy h(tiny, kUnit, {});
+  EXPECT_EQ(h.stats().functions, 0u);
+  EXPECT_EQ(h.stats().functions_stored, 0u);
+}
+
+TEST(Hierarchy, RejectsAbsurdOptions) {
+  EXPECT_THROW(options(HierarchyType::Bsp, 0, 4).validate(), Error);
+  EXPECT_THROW(options(HierarchyType::Bsp, 8, 11).validate(), Error);
+  EXPECT_THROW(options(HierarchyType::Bsp, 8, -1).validate(), Error);
+  EXPECT_THROW(parse_hierarchy_type("kd"), Error);
+  EXPECT_EQ(parse_hierarchy_type("octree"), HierarchyType::Octree);
+}
+
+}  // namespace
+}  // namespace funcvol
