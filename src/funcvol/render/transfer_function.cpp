@@ -153,12 +153,16 @@ TransferFunction TransferFunction::preset(std::string_view name, double lo, doub
   } else if (name == "magma") {
     colour = from_colormap(Colormap::Magma);
   } else if (name == "tornado") {
-    // The funnel is where the wind is fast: leave the slow flow around it clear (30 % of the
-    // range), barely tint the medium speeds, and let the core glow from magma's purple-red to its
-    // pale yellow; the steep rise at the top keeps the funnel's twist readable instead of a fog.
-    for (const ColourPoint& p : from_colormap(Colormap::Magma, 17))
-      if (p.x >= 0.375) colour.push_back({(p.x - 0.375) / 0.625, p.colour});
-    opacity = {{0.0, 0.0}, {0.3, 0.0}, {0.6, 0.01}, {0.85, 0.06}, {1.0, 0.3}};
+    // The funnel is where the wind is fast: leave the slow flow around it clear (below 45 % of
+    // the range; about a quarter of the volume is faster), wrap the funnel in a thin purple
+    // haze and let its core glow through magma's red and orange to the pale yellow of the
+    // fastest wind at the rim; the steep rise at the top keeps the twist readable, not a fog.
+    constexpr double kAt[7] = {0.45, 0.55, 0.65, 0.75, 0.85, 0.93, 1.0};
+    for (int k = 0; k < 7; ++k) {
+      const auto c = funcvol::colour(Colormap::Magma, (k + 2) / 8.0);  // from its purple on
+      colour.push_back({kAt[k], {c[0] / 255.f, c[1] / 255.f, c[2] / 255.f}});
+    }
+    opacity = {{0.0, 0.0}, {0.45, 0.0}, {0.6, 0.02}, {0.8, 0.08}, {1.0, 0.35}};
   } else {
     std::string known;
     for (std::string_view n : kPresets) known += (known.empty() ? "" : ", ") + std::string(n);

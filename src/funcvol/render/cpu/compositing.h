@@ -1,5 +1,5 @@
 // render/cpu/compositing (internal to the CPU renderer): the transfer function as the inner loop
-// reads it, and front-to-back compositing. Opacity from the table is per reference step
+// reads it, the empty space it leaves, and front-to-back compositing. Opacity from the table is per reference step
 // (transfer_function.h); a sample standing for a segment of `ratio` reference steps gets
 //   α' = 1 − (1 − α)^ratio = 1 − exp(−τ · ratio),   τ = −ln(1 − α)
 // (the usual opacity correction), with τ interpolated between table entries — zero exactly where
@@ -8,6 +8,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "funcvol/render/cpu/cpu_renderer.h"
@@ -16,60 +17,166 @@
 
 namespace funcvol::cpu_detail {
 
+// The transfer function as the inner loop reads it.
 struct Shading {
-  float lo = 0, to_index = 1, last = 1;  // table position = clamp((v − lo)·to_index, 0, last)
-  std::vector<std::array<float, 4>> entries;  // r, g, b, τ
-  std::vector<std::uint8_t> voxel_clear;      // HR: 1 where every value in the voxel is transparent
+  float lo = 0, to_index = 1, last = 1;        // table position = clamp((v − lo)·to_index, 0, last)
+  std::vector<std::array<float, 4>> extinction;  // r, g, b, τ: any ratio (slicing, per pixel)
+  std::vector<std::array<float, 4>> corrected;   // r, g, b, α' at `fixed_ratio` (ray casting)
+  std::vector<std::uint32_t> opaque_before;      // entries with α > 0 among [0, i)
 
-  Shading(const TransferFunction& tf, const RenderField& field, bool skip_empty) {
+  Shading(const TransferFunction& tf, float fixed_ratio) {
     const auto table = tf.table();
     lo = float(tf.lo());
     last = float(table.size() - 1);
     to_index = float(double(table.size() - 1) / (tf.hi() - tf.lo()));
+    opaque_before.push_back(0);
     for (const Rgba& e : table) {
       const double a = std::min(double(e.a), 0.999999);  // α = 1 would make τ infinite
-      entries.push_back({e.r, e.g, e.b, float(-std::log1p(-a))});
-    }
-    if (field.is_hierarchical() && skip_empty) {
-      const auto ranges = field.voxel_ranges();
-      voxel_clear.resize(ranges.size());
-      for (std::size_t v = 0; v < ranges.size(); ++v)
-        voxel_clear[v] = tf.transparent(ranges[v][0], ranges[v][1]) ? 1 : 0;
+      const double tau = -std::log1p(-a);
+      extinction.push_back({e.r, e.g, e.b, float(tau)});
+      corrected.push_back({e.r, e.g, e.b, float(-std::expm1(-tau * fixed_ratio))});
+      opaque_before.push_back(opaque_before.back() + (e.a > 0));
     }
   }
-  bool clear(int voxel) const { return !voxel_clear.empty() && voxel_clear[std::size_t(voxel)]; }
+  float position(float value) const {
+    const float t = (value - lo) * to_index;
+    return t > 0 ? (t < last ? t : last) : 0;  // also maps NaN to 0
+  }
+  // True when every value in [v0, v1] has opacity 0 — Accumulator then adds nothing for any of
+  // them (it reads the entries at ⌊position⌋ and, with a non-zero weight, the next one).
+  bool clear_values(float v0, float v1) const {
+    const float p0 = position(v0), p1 = position(v1);
+    const int i0 = int(p0), i1 = int(p1) + (p1 > float(int(p1)) ? 1 : 0);
+    return opaque_before[std::size_t(i1) + 1] == opaque_before[std::size_t(i0)];
+  }
+};
+
+// Which index voxels of a hierarchical field hold only transparent values for this transfer
+// function, and how large a clear block (2^m voxels per side, aligned: a min-mip of the voxel
+// flags) each lies in, so that a ray crosses a large empty region in one jump.
+class EmptySpace {
+ public:
+  EmptySpace(const RenderField& field, const Shading& shading, bool enabled) {
+    if (!field.is_hierarchical() || !enabled) return;
+    n_ = field.index_size();
+    const auto ranges = field.voxel_ranges();
+    std::vector<std::uint8_t> clear(ranges.size());
+    for (std::size_t v = 0; v < ranges.size(); ++v)
+      clear[v] = shading.clear_values(ranges[v][0], ranges[v][1]) ? 1 : 0;
+    // level_[v] = 1 + the largest m whose block around v is all clear; 0: v is not clear.
+    level_.assign(clear.begin(), clear.end());
+    std::vector<std::uint8_t> finer = clear;
+    for (int m = 1, size = n_ / 2; size >= 1; ++m, size /= 2) {
+      const int f = size * 2;
+      std::vector<std::uint8_t> coarse(std::size_t(size) * size * size, 1);
+      for (int z = 0; z < f; ++z)
+        for (int y = 0; y < f; ++y)
+          for (int x = 0; x < f; ++x)
+            if (!finer[index(x, y, z, f)]) coarse[index(x / 2, y / 2, z / 2, size)] = 0;
+      for (int z = 0; z < n_; ++z)
+        for (int y = 0; y < n_; ++y)
+          for (int x = 0; x < n_; ++x) {
+            std::uint8_t& l = level_[index(x, y, z, n_)];
+            if (l == m && coarse[index(x >> m, y >> m, z >> m, size)]) l = std::uint8_t(m + 1);
+          }
+      finer = std::move(coarse);
+    }
+  }
+  bool enabled() const { return !level_.empty(); }
+  bool clear(int voxel) const { return !level_.empty() && level_[std::size_t(voxel)] != 0; }
+  // m of the largest clear block holding a clear voxel (0: the voxel alone).
+  int block_level(int voxel) const { return level_[std::size_t(voxel)] - 1; }
+
+ private:
+  static std::size_t index(int x, int y, int z, int n) {
+    return std::size_t(x) + std::size_t(n) * (std::size_t(y) + std::size_t(n) * std::size_t(z));
+  }
+  int n_ = 0;
+  std::vector<std::uint8_t> level_;
 };
 
 // Front-to-back: C += (1 − A)·α'·c, A += (1 − A)·α'.
 struct Accumulator {
   float r = 0, g = 0, b = 0, a = 0;
 
+  // A sample standing for `ratio` reference steps (slicing: depends on the pixel).
   void add(const Shading& s, float value, float ratio) {
-    float t = (value - s.lo) * s.to_index;
-    t = t > 0 ? (t < s.last ? t : s.last) : 0;  // also maps NaN to 0
-    int i = int(t);
-    if (i > int(s.last) - 1) i = int(s.last) - 1;
-    const float w = t - float(i);
-    const auto& e0 = s.entries[std::size_t(i)];
-    const auto& e1 = s.entries[std::size_t(i) + 1];
+    float w;
+    const auto& e0 = entry(s.extinction, s, value, w);
+    const auto& e1 = (&e0)[1];
     const float tau = e0[3] + w * (e1[3] - e0[3]);
     if (tau <= 0) return;
-    const float alpha = 1.0f - std::exp(-tau * ratio);
+    blend(e0, e1, w, 1.0f - std::exp(-tau * ratio));
+  }
+  // A sample standing for the Shading's fixed ratio (ray casting: every sample the same).
+  void add_fixed(const Shading& s, float value) {
+    float w;
+    const auto& e0 = entry(s.corrected, s, value, w);
+    const auto& e1 = (&e0)[1];
+    const float alpha = e0[3] + w * (e1[3] - e0[3]);
+    if (alpha <= 0) return;
+    blend(e0, e1, w, alpha);
+  }
+  Rgb over(Rgb background) const {
+    return {r + (1 - a) * background.r, g + (1 - a) * background.g, b + (1 - a) * background.b};
+  }
+
+ private:
+  static const std::array<float, 4>& entry(const std::vector<std::array<float, 4>>& table,
+                                           const Shading& s, float value, float& w) {
+    const float t = s.position(value);
+    int i = int(t);
+    if (i > int(s.last) - 1) i = int(s.last) - 1;
+    w = t - float(i);
+    return table[std::size_t(i)];
+  }
+  void blend(const std::array<float, 4>& e0, const std::array<float, 4>& e1, float w, float alpha) {
     const float weight = (1.0f - a) * alpha;
     r += weight * (e0[0] + w * (e1[0] - e0[0]));
     g += weight * (e0[1] + w * (e1[1] - e0[1]));
     b += weight * (e0[2] + w * (e1[2] - e0[2]));
     a += weight;
   }
-  Rgb over(Rgb background) const {
-    return {r + (1 - a) * background.r, g + (1 - a) * background.g, b + (1 - a) * background.b};
-  }
 };
 
 // Per block of rows; summed in block order.
 struct BlockStats {
-  std::uint64_t rays = 0, samples = 0, skipped = 0, support_tests = 0, terminated = 0;
+  std::uint64_t rays = 0, samples = 0, skipped = 0, culled = 0, support_tests = 0, terminated = 0;
 };
+
+// One sample of a field: its value, or why it adds nothing. Hierarchical: a transparent voxel
+// (Skipped), or — over the cache — a cached value that stays transparent whatever the voxel's
+// functions add to it (their sum's bounds; Culled) is passed over without evaluating a single
+// function. Global: every function, always.
+enum class SampleResult : std::uint8_t { Value, Skipped, Culled };
+inline SampleResult sample_value(const RenderField::Sampler& field, const Shading& shading,
+                                 const EmptySpace& empty, bool hierarchical, int voxel,
+                                 float x, float y, float z,
+                                 std::span<const std::array<float, 2>> function_ranges,
+                                 float& value, std::uint64_t& tests) {
+  if (!hierarchical) {
+    value = field.base(x, y, z) + field.all_sum(x, y, z, tests);
+    return SampleResult::Value;
+  }
+  if (empty.clear(voxel)) return SampleResult::Skipped;
+  const float base = field.base(x, y, z);
+  if (field.has_grid() && empty.enabled()) {
+    const std::array<float, 2> r = function_ranges[std::size_t(voxel)];
+    if (shading.clear_values(base + r[0], base + r[1])) return SampleResult::Culled;
+  }
+  value = base + field.leaf_sum(voxel, x, y, z, tests);
+  return SampleResult::Value;
+}
+
+// ⌈x⌉ and ⌊x⌋ without a libm call (baseline x86-64 has no rounding instruction).
+inline long ceil_long(double x) {
+  const long i = long(x);
+  return i < x ? i + 1 : i;
+}
+inline long floor_long(double x) {
+  const long i = long(x);
+  return i > x ? i - 1 : i;
+}
 
 }  // namespace funcvol::cpu_detail
 
@@ -81,6 +188,7 @@ struct Frame {
   const RenderField& field;
   const RenderOptions& options;
   const Shading& shading;
+  const EmptySpace& empty;
   PixelRays rays;
   double diagonal;  // of the data box, unit frame
 };

@@ -39,8 +39,8 @@ void RenderOptions::validate() const {
 }
 
 std::string RenderStats::brief() const {
-  return fmt::format("rays={} samples={} skipped={} support_tests={} terminated={} s={:.4f}", rays,
-                     samples, skipped, support_tests, terminated, seconds);
+  return fmt::format("rays={} samples={} skipped={} culled={} support_tests={} terminated={} s={:.4f}",
+                     rays, samples, skipped, culled, support_tests, terminated, seconds);
 }
 
 Image render_cpu(const Scene& scene, const RenderField& field, const RenderOptions& options,
@@ -48,8 +48,12 @@ Image render_cpu(const Scene& scene, const RenderField& field, const RenderOptio
   options.validate();
   scene.validate();
   const auto start = std::chrono::steady_clock::now();
-  const cpu_detail::Shading shading(scene.transfer_function, field, options.skip_empty);
-  const cpu_detail::Frame frame{scene, field, options, shading,
+  // Ray casting: each sample stands for one step, kReferenceSamples/S reference steps
+  // (transfer_function.h); slicing works its ratio out per pixel.
+  const cpu_detail::Shading shading(scene.transfer_function,
+                                    float(double(kReferenceSamples) / options.samples));
+  const cpu_detail::EmptySpace empty(field, shading, options.skip_empty);
+  const cpu_detail::Frame frame{scene, field, options, shading, empty,
                                 PixelRays(scene.camera, options.width, options.height),
                                 length(field.domain().extent())};
   Image image(options.width, options.height, scene.background);
@@ -67,6 +71,7 @@ Image render_cpu(const Scene& scene, const RenderField& field, const RenderOptio
       stats->rays += s.rays;
       stats->samples += s.samples;
       stats->skipped += s.skipped;
+      stats->culled += s.culled;
       stats->support_tests += s.support_tests;
       stats->terminated += s.terminated;
     }

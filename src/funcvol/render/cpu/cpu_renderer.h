@@ -39,7 +39,8 @@ struct RenderOptions {
 struct RenderStats {
   std::uint64_t rays = 0;         // pixels whose ray meets the data box
   std::uint64_t samples = 0;      // samples evaluated
-  std::uint64_t skipped = 0;      // sample positions passed over in transparent voxels
+  std::uint64_t skipped = 0;      // sample positions passed over in transparent voxels/blocks
+  std::uint64_t culled = 0;       // samples whose cached value stays transparent (not evaluated)
   std::uint64_t support_tests = 0;  // functions tested per sample, summed
   std::uint64_t terminated = 0;   // rays stopped by early termination
   double seconds = 0;

@@ -9,12 +9,15 @@ namespace funcvol::cpu_detail {
 
 namespace {
 
-// Parameter where the ray leaves index voxel cell c (the pbrt-style DDA step, one voxel at a time).
-float voxel_exit(const RenderField& field, std::array<int, 3> c, const float o[3], const float d[3]) {
+// Parameter where the ray leaves the block of 2^m index voxels per side holding voxel cell c
+// (a DDA step over a min-mip, as pbrt-v4 walks its majorant grid).
+float block_exit(const RenderField::Sampler& field, std::array<int, 3> c, int m, const float o[3],
+                 const float d[3]) {
   float t = HUGE_VALF;
   for (int a = 0; a < 3; ++a) {
     if (d[a] == 0) continue;
-    const float face = field.voxel_lo(a, d[a] > 0 ? c[std::size_t(a)] + 1 : c[std::size_t(a)]);
+    const int first = (c[std::size_t(a)] >> m) << m;
+    const float face = field.voxel_face(a, d[a] > 0 ? first + (1 << m) : first);
     t = std::min(t, (face - o[a]) / d[a]);
   }
   return t;
@@ -24,13 +27,14 @@ float voxel_exit(const RenderField& field, std::array<int, 3> c, const float o[3
 
 void raycast_rows(const Frame& frame, int y0, int y1, Image& image, BlockStats& stats) {
   const RenderField& field = frame.field;
+  const RenderField::Sampler sampler(field);
+  const auto function_ranges = field.function_ranges();
   const Shading& shading = frame.shading;
   const int samples = frame.options.samples;
   const double step = frame.diagonal / samples;
-  // Each sample stands for one step: kReferenceSamples/S reference steps (transfer_function.h).
-  const float ratio = float(double(kReferenceSamples) / samples);
   const float stop = float(frame.options.termination_opacity);
   const bool hierarchical = field.is_hierarchical();
+  std::uint64_t tests = 0, evaluated = 0, skipped = 0, culled = 0;
   for (int y = y0; y < y1; ++y)
     for (int x = 0; x < image.width; ++x) {
       Ray ray = frame.rays(x, y);
@@ -41,36 +45,46 @@ void raycast_rows(const Frame& frame, int y0, int y1, Image& image, BlockStats& 
         ++stats.rays;
         const float o[3] = {float(ray.origin.x), float(ray.origin.y), float(ray.origin.z)};
         const float d[3] = {float(ray.direction.x), float(ray.direction.y), float(ray.direction.z)};
-        const long k_end = long(std::floor(hit->t_far / step));
-        for (long k = long(std::ceil(hit->t_near / step)); k <= k_end;) {
+        const long k_end = floor_long(hit->t_far / step);
+        for (long k = ceil_long(hit->t_near / step); k <= k_end; ++k) {
           const float t = float(double(k) * step);
           const float px = o[0] + t * d[0], py = o[1] + t * d[1], pz = o[2] + t * d[2];
-          float value;
+          std::array<int, 3> cell{};
+          int voxel = 0;
           if (hierarchical) {
-            const auto cell = field.voxel_cell(px, py, pz);
-            const int voxel = field.voxel_index(cell);
-            if (shading.clear(voxel)) {
-              // Every value in this voxel is transparent: go on at the first sample beyond it.
-              const long next = std::max(k + 1, long(std::ceil(double(voxel_exit(field, cell, o, d)) / step)));
-              stats.skipped += std::uint64_t(std::min(next, k_end + 1) - k);
-              k = next;
+            cell = sampler.voxel_cell(px, py, pz);
+            voxel = sampler.voxel_index(cell);
+            if (frame.empty.clear(voxel)) {
+              // Every value in this voxel — or in the largest clear block around it — is
+              // transparent: go on at the first sample beyond it.
+              const float exit = block_exit(sampler, cell, frame.empty.block_level(voxel), o, d);
+              const long next = std::max(k + 1, ceil_long(double(exit) / step));
+              skipped += std::uint64_t(std::min(next, k_end + 1) - k);
+              k = next - 1;
               continue;
             }
-            value = field.value_in_voxel(voxel, px, py, pz, &stats.support_tests);
-          } else {
-            value = field.value(px, py, pz, &stats.support_tests);
           }
-          ++stats.samples;
-          acc.add(shading, value, ratio);
+          float value;
+          const SampleResult r = sample_value(sampler, shading, frame.empty, hierarchical, voxel, px, py, pz,
+                                              function_ranges, value, tests);
+          if (r != SampleResult::Value) {
+            ++(r == SampleResult::Culled ? culled : skipped);
+            continue;
+          }
+          ++evaluated;
+          acc.add_fixed(shading, value);
           if (acc.a >= stop) {
             ++stats.terminated;
             break;
           }
-          ++k;
         }
       }
       image.at(x, y) = acc.over(frame.scene.background);
     }
+  stats.support_tests += tests;
+  stats.samples += evaluated;
+  stats.skipped += skipped;
+  stats.culled += culled;
 }
 
 }  // namespace funcvol::cpu_detail

@@ -89,12 +89,19 @@ RenderField RenderField::hierarchical(const Hierarchy& hierarchy, FieldSetup set
   return f;
 }
 
+const ValueGrid& RenderField::Sampler::empty_grid() {
+  static const ValueGrid grid{{2, 2, 2}, {}, {1, 1, 1}, std::vector<float>(8, 0.0f)};
+  return grid;
+}
+
 void RenderField::compute_voxel_ranges(double cutoff_value) {
   const std::size_t voxels = std::size_t(n_) * n_ * n_;
   voxel_range_.assign(voxels, {0, 0});
+  function_range_.assign(voxels, {0, 0});
+  voxel_mask_.assign(voxels, 0);
   parallel_blocks(voxels, [&](std::size_t v0, std::size_t v1, std::size_t) {
     for (std::size_t v = v0; v < v1; ++v) {
-      const auto c = voxel_coords(int(v));
+      const std::array<int, 3> c{int(v % n_), int(v / n_ % n_), int(v / (std::size_t(n_) * n_))};
       Box3 box;
       for (int a = 0; a < 3; ++a) {
         box.lo[a] = index_bounds_.lo[a] + c[a] * double(voxel_[a]);
@@ -106,20 +113,31 @@ void RenderField::compute_voxel_ranges(double cutoff_value) {
         lo = r[0];
         hi = r[1];
       }
+      // The functions of the leaf that reach this voxel — tested against the voxel grown by a
+      // margin far above the rounding of a sample's voxel lookup, so a function left out is 0
+      // at every sample the lookup puts here and the masked sum equals the leaf's sum exactly.
+      Box3 grown = box;
+      for (int a = 0; a < 3; ++a) {
+        grown.lo[a] -= 1e-4 * voxel_[a];
+        grown.hi[a] += 1e-4 * voxel_[a];
+      }
+      double negative = 0, positive = 0;  // 0 ≤ φ/λ ≤ 1 inside the support
+      std::uint64_t mask = 0;
       const auto l = leaf_[leaf_of_voxel_[v]];
-      int reaching = 0;
       for (std::uint32_t i = l[0]; i < l[0] + l[1]; ++i) {
         const PackedGaussian& g = packed_[i];
-        if (g.empty() || g.hix < box.lo.x || g.lox > box.hi.x || g.hiy < box.lo.y ||
-            g.loy > box.hi.y || g.hiz < box.lo.z || g.loz > box.hi.z)
+        if (g.empty() || g.hix < grown.lo.x || g.lox > grown.hi.x || g.hiy < grown.lo.y ||
+            g.loy > grown.hi.y || g.hiz < grown.lo.z || g.loz > grown.hi.z)
           continue;
-        (g.weight < 0 ? lo : hi) += g.weight;  // 0 ≤ φ/λ ≤ 1 inside the support
-        ++reaching;
+        (g.weight < 0 ? negative : positive) += g.weight;
+        if (i - l[0] < 64) mask |= std::uint64_t(1) << (i - l[0]);
       }
-      // Float rounding of the sum, and a function reaching a sample that the voxel lookup placed
-      // a rounding error outside its box (its value there is about the cutoff): pad for both.
-      const double pad = 1e-5 * (std::abs(lo) + std::abs(hi)) + 2 * (reaching + 1) * cutoff_value;
-      voxel_range_[v] = {float(lo - pad), float(hi + pad)};
+      voxel_mask_[v] = mask;
+      // Pad for float rounding of the sums, and for a function reaching a sample that the voxel
+      // lookup placed a rounding error outside its box (its value there is about the cutoff).
+      const double pad = 1e-5 * (std::abs(lo) + std::abs(hi) + positive - negative) + 4 * cutoff_value;
+      function_range_[v] = {float(negative - pad), float(positive + pad)};
+      voxel_range_[v] = {float(lo + negative - pad), float(hi + positive + pad)};
     }
   });
 }

@@ -9,6 +9,7 @@
 // which a renderer skips empty space exactly. Knows nothing of cameras, images or files.
 #pragma once
 #include <array>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <memory>
@@ -33,11 +34,24 @@ struct PackedGaussian {
 
   static PackedGaussian pack(const Gaussian& g, double scale, double cutoff);
   bool empty() const { return lox > hix; }
-  // s·λ·exp(−Σ (x−μ)²/(2σ²)) inside the support, 0 outside (the truncated φ of core/gaussian.h).
-  float value(float x, float y, float z) const {
-    if (x < lox || x > hix || y < loy || y > hiy || z < loz || z > hiz) return 0.0f;
+  bool contains(float x, float y, float z) const {
+    return (x >= lox) & (x <= hix) & (y >= loy) & (y <= hiy) & (z >= loz) & (z <= hiz);
+  }
+  float unclipped(float x, float y, float z) const {
     const float dx = x - cx, dy = y - cy, dz = z - cz;
     return weight * std::exp(-(kx * dx * dx + ky * dy * dy + kz * dz * dz));
+  }
+  // s·λ·exp(−Σ (x−μ)²/(2σ²)) inside the support, 0 outside (the truncated φ of core/gaussian.h).
+  // Tests first: for lists where most functions miss the point (global rendering).
+  float value(float x, float y, float z) const {
+    if (x < lox || x > hix || y < loy || y > hiy || z < loz || z > hiz) return 0.0f;
+    return unclipped(x, y, z);
+  }
+  // The same number, without a branch: for lists where most functions reach the point (a
+  // voxel's own functions), where an unpredictable test costs more than the exponential.
+  float value_branchless(float x, float y, float z) const {
+    const float v = unclipped(x, y, z);
+    return contains(x, y, z) ? v : 0.0f;
   }
 };
 
@@ -75,49 +89,17 @@ class RenderField {
   // Index voxels (HR only): 2^L per side over index_bounds(), x fastest.
   int index_size() const { return n_; }
   const Box3& index_bounds() const { return index_bounds_; }
-  std::array<float, 3> voxel_size() const { return voxel_; }
-  std::array<int, 3> voxel_cell(float x, float y, float z) const {
-    std::array<int, 3> c;
-    const float p[3] = {x, y, z};
-    for (int a = 0; a < 3; ++a) {
-      const int i = int((p[a] - lo_[a]) * inv_voxel_[a]);
-      c[a] = i < 0 ? 0 : (i >= n_ ? n_ - 1 : i);
-    }
-    return c;
-  }
-  int voxel_index(std::array<int, 3> c) const { return c[0] + n_ * (c[1] + n_ * c[2]); }
-  int voxel_at(float x, float y, float z) const { return voxel_index(voxel_cell(x, y, z)); }
-  std::array<int, 3> voxel_coords(int voxel) const {
-    return {voxel % n_, (voxel / n_) % n_, voxel / (n_ * n_)};
-  }
-  // Lower corner of voxel cell c (float, as voxel_cell() computes).
-  float voxel_lo(int axis, int c) const { return lo_[std::size_t(axis)] + float(c) * voxel_[std::size_t(axis)]; }
-  // Every value f takes inside the closed voxel lies in [first, second] (padded for rounding).
+  // Every value f takes inside the closed voxel lies in voxel_ranges()[v] (padded for rounding);
+  // the functions' part of it, s·Σ φ_j, in function_ranges()[v].
   std::span<const std::array<float, 2>> voxel_ranges() const { return voxel_range_; }
+  std::span<const std::array<float, 2>> function_ranges() const { return function_range_; }
 
-  // f at a unit point, through the leaf of its voxel (HR) or all functions (GR). `evaluated`
-  // counts the functions whose support test ran.
-  float value(float x, float y, float z, std::uint64_t* evaluated = nullptr) const {
-    return hierarchical_ ? value_in_voxel(voxel_at(x, y, z), x, y, z, evaluated)
-                         : base_value(x, y, z) + sum(packed_, x, y, z, evaluated);
-  }
-  // HR: f at a point known to lie in index voxel `voxel`.
-  float value_in_voxel(int voxel, float x, float y, float z, std::uint64_t* evaluated) const {
-    const std::array<std::uint32_t, 2> l = leaf_[leaf_of_voxel_[std::size_t(voxel)]];
-    return base_value(x, y, z) + sum(std::span(packed_).subspan(l[0], l[1]), x, y, z, evaluated);
-  }
+  class Sampler;
+  // f at a unit point, through the leaf of its voxel (HR) or all functions (GR).
+  float value(float x, float y, float z) const;
 
  private:
-  float base_value(float x, float y, float z) const {
-    return base_.grid ? base_.grid->sample(x, y, z) : float(base_.offset);
-  }
-  static float sum(std::span<const PackedGaussian> list, float x, float y, float z,
-                   std::uint64_t* evaluated) {
-    float s = 0;
-    for (const PackedGaussian& g : list) s += g.value(x, y, z);
-    if (evaluated) *evaluated += list.size();
-    return s;
-  }
+ private:
   void compute_voxel_ranges(double cutoff_value);
 
   Domain frame_;
@@ -132,7 +114,91 @@ class RenderField {
   std::array<float, 3> lo_{0, 0, 0}, voxel_{1, 1, 1}, inv_voxel_{1, 1, 1};
   std::vector<std::uint32_t> leaf_of_voxel_;
   std::vector<std::array<std::uint32_t, 2>> leaf_;  // (first, count) into packed_
-  std::vector<std::array<float, 2>> voxel_range_;
+  std::vector<std::array<float, 2>> voxel_range_, function_range_;
+  // Per voxel, which of its leaf's first 64 functions reach it (bit i: the leaf's i-th); a leaf
+  // listing more is summed whole.
+  std::vector<std::uint64_t> voxel_mask_;
 };
+
+// The inner loop's view of a RenderField: what a sample reads, copied into one small object the
+// compiler keeps in registers. Valid while the field lives.
+class RenderField::Sampler {
+ public:
+  explicit Sampler(const RenderField& f)
+      : packed_(f.packed_.data()),
+        all_(std::uint32_t(f.packed_.size())),
+        leaf_of_voxel_(f.leaf_of_voxel_.data()),
+        leaf_(f.leaf_.data()),
+        mask_(f.voxel_mask_.data()),
+        n_(f.n_),
+        lo_(f.lo_),
+        voxel_(f.voxel_),
+        inv_voxel_(f.inv_voxel_),
+        offset_(float(f.base_.offset)),
+        grid_(f.base_.grid ? ValueGrid::Sampler(*f.base_.grid) : ValueGrid::Sampler(empty_grid())),
+        has_grid_(bool(f.base_.grid)) {}
+
+  bool has_grid() const { return has_grid_; }
+  std::array<int, 3> voxel_cell(float x, float y, float z) const {
+    std::array<int, 3> c;
+    const float p[3] = {x, y, z};
+    for (int a = 0; a < 3; ++a) {
+      const int i = int((p[a] - lo_[a]) * inv_voxel_[a]);
+      c[a] = i < 0 ? 0 : (i >= n_ ? n_ - 1 : i);
+    }
+    return c;
+  }
+  int voxel_index(std::array<int, 3> c) const { return c[0] + n_ * (c[1] + n_ * c[2]); }
+  // Lower face of voxel cell c along an axis (as voxel_cell() divides).
+  float voxel_face(int axis, int c) const { return lo_[std::size_t(axis)] + float(c) * voxel_[std::size_t(axis)]; }
+
+  // The base: cached f(t − 1) or the offset.
+  float base(float x, float y, float z) const { return has_grid_ ? grid_(x, y, z) : offset_; }
+  // s·Σ φ_j over the leaf of `voxel` (HR) or over every function (GR), in list order; `tests`
+  // counts the support tests. A leaf's functions that cannot reach the voxel (its mask) are not
+  // tested: they would add exactly 0.
+  float leaf_sum(int voxel, float x, float y, float z, std::uint64_t& tests) const {
+    const std::array<std::uint32_t, 2> l = leaf_[leaf_of_voxel_[voxel]];
+    const PackedGaussian* g = packed_ + l[0];
+    if (l[1] > 64) return sum(g, l[1], x, y, z, tests);
+    float s = 0;
+    for (std::uint64_t m = mask_[voxel]; m != 0; m &= m - 1) {
+      s += g[std::countr_zero(m)].value_branchless(x, y, z);
+      ++tests;
+    }
+    return s;
+  }
+  float all_sum(float x, float y, float z, std::uint64_t& tests) const {
+    return sum(packed_, all_, x, y, z, tests);
+  }
+
+ private:
+  static float sum(const PackedGaussian* g, std::uint32_t n, float x, float y, float z,
+                   std::uint64_t& tests) {
+    float s = 0;
+    for (std::uint32_t i = 0; i < n; ++i) s += g[i].value(x, y, z);
+    tests += n;
+    return s;
+  }
+  static const ValueGrid& empty_grid();
+
+  const PackedGaussian* packed_;
+  std::uint32_t all_;
+  const std::uint32_t* leaf_of_voxel_;
+  const std::array<std::uint32_t, 2>* leaf_;
+  const std::uint64_t* mask_;
+  int n_;
+  std::array<float, 3> lo_, voxel_, inv_voxel_;
+  float offset_;
+  ValueGrid::Sampler grid_;
+  bool has_grid_;
+};
+
+inline float RenderField::value(float x, float y, float z) const {
+  const Sampler s(*this);
+  std::uint64_t tests = 0;
+  if (!hierarchical_) return s.base(x, y, z) + s.all_sum(x, y, z, tests);
+  return s.base(x, y, z) + s.leaf_sum(s.voxel_index(s.voxel_cell(x, y, z)), x, y, z, tests);
+}
 
 }  // namespace funcvol

@@ -55,31 +55,32 @@ void slice_rows(const Frame& frame, int y0, int y1, Image& image, BlockStats& st
         p.inv_cos = float(1 / cos_theta);
         p.ratio = float(spacing / cos_theta / reference);
         // Plane k sits at depth d_min + (k + ½)·spacing; its point on the ray at t = depth / cos θ.
-        p.first = std::max(0, int(std::ceil((hit->t_near * cos_theta - d_min) / spacing - 0.5)));
-        p.last = std::min(planes - 1, int(std::floor((hit->t_far * cos_theta - d_min) / spacing - 0.5)));
+        p.first = std::max(0, int(ceil_long((hit->t_near * cos_theta - d_min) / spacing - 0.5)));
+        p.last = std::min(planes - 1, int(floor_long((hit->t_far * cos_theta - d_min) / spacing - 0.5)));
       }
       pixels.push_back(p);
     }
 
   const bool hierarchical = field.is_hierarchical();
+  const RenderField::Sampler sampler(field);
+  const auto function_ranges = field.function_ranges();
+  std::uint64_t tests = 0, evaluated = 0, skipped = 0, culled = 0;
   for (int k = 0; k < planes; ++k) {
     const float depth = float(d_min + (k + 0.5) * spacing);
     for (Pixel& p : pixels) {
       if (k < p.first || k > p.last) continue;
       const float t = depth * p.inv_cos;
       const float x = p.o[0] + t * p.d[0], y = p.o[1] + t * p.d[1], z = p.o[2] + t * p.d[2];
+      const int voxel = hierarchical ? sampler.voxel_index(sampler.voxel_cell(x, y, z)) : 0;
       float value;
-      if (hierarchical) {
-        const int voxel = field.voxel_at(x, y, z);
-        if (shading.clear(voxel)) {  // the fragment would add nothing: do not evaluate it
-          ++stats.skipped;
-          continue;
-        }
-        value = field.value_in_voxel(voxel, x, y, z, &stats.support_tests);
-      } else {
-        value = field.value(x, y, z, &stats.support_tests);
+      // A fragment known to add nothing is not evaluated (the plane still visits it).
+      const SampleResult r = sample_value(sampler, shading, frame.empty, hierarchical, voxel, x, y, z,
+                                          function_ranges, value, tests);
+      if (r != SampleResult::Value) {
+        ++(r == SampleResult::Culled ? culled : skipped);
+        continue;
       }
-      ++stats.samples;
+      ++evaluated;
       p.acc.add(shading, value, p.ratio);
       if (p.acc.a >= stop) {
         ++stats.terminated;
@@ -87,6 +88,10 @@ void slice_rows(const Frame& frame, int y0, int y1, Image& image, BlockStats& st
       }
     }
   }
+  stats.support_tests += tests;
+  stats.samples += evaluated;
+  stats.skipped += skipped;
+  stats.culled += culled;
   std::size_t i = 0;
   for (int y = y0; y < y1; ++y)
     for (int x = 0; x < image.width; ++x) image.at(x, y) = pixels[i++].acc.over(frame.scene.background);

@@ -1,0 +1,128 @@
+// funcvol render FILE --step T -o IMG.png: a volume rendering of one step (paper §4, Figs. 15–17)
+// with the CPU reference renderer — ray casting or view-aligned slicing, global or through the
+// BSP tree / octree, P-frames through the cache of f(t − 1) (§4.3). --steps A:B renders a run
+// with one camera and one colour scale, stepping forward so the cache is extended, not rebuilt;
+// -o is then a printf pattern (frames/t_%04d.png) or a directory (DIR/NAME_0016.png).
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <regex>
+
+#include "commands.h"
+#include "funcvol/core/error.h"
+#include "funcvol/io/container.h"
+#include "funcvol/io/png_writer.h"
+#include "render_setup.h"
+
+namespace funcvol::cli {
+
+namespace {
+
+struct StepRange {
+  std::size_t first = 0, last = 0;
+};
+
+StepRange parse_steps(const std::string& text) {
+  static const std::regex form(R"((\d+):(\d+))");
+  std::smatch m;
+  if (!std::regex_match(text, m, form))
+    throw Error("--steps " + text + ": expected A:B (first and last step, inclusive)");
+  StepRange r{std::stoul(m[1]), std::stoul(m[2])};
+  if (r.last < r.first) throw Error("--steps " + text + ": B must not be below A");
+  return r;
+}
+
+// Output path of step t: `pattern` with one %d / %0Nd, or DIR/STEM_%04d.png for a directory.
+std::string output_for(const std::string& out, const std::string& input, std::size_t t) {
+  static const std::regex directive(R"(%0?\d*d)");
+  if (out.find('%') != std::string::npos) {
+    const auto n = std::distance(std::sregex_iterator(out.begin(), out.end(), directive),
+                                 std::sregex_iterator());
+    if (n != 1 || std::count(out.begin(), out.end(), '%') != 1)
+      throw Error("-o " + out + ": a --steps pattern needs exactly one %d or %0Nd (out_%04d.png)");
+    // Checked above: one integer directive and no other '%', so this format is safe.
+    char buffer[4096];
+    const int length = std::snprintf(buffer, sizeof buffer, out.c_str(), int(t));
+    if (length < 0 || std::size_t(length) >= sizeof buffer) throw Error("-o " + out + ": too long");
+    return buffer;
+  }
+  const std::filesystem::path dir(out);
+  if (!std::filesystem::is_directory(dir) && !out.ends_with('/'))
+    throw Error("-o " + out + ": with --steps, give a pattern (out_%04d.png) or a directory");
+  return (dir / fmt::format("{}_{:04d}.png", std::filesystem::path(input).stem().string(), t)).string();
+}
+
+}  // namespace
+
+void add_render(CLI::App& app) {
+  struct Args {
+    std::string file, out, steps;
+    std::optional<std::size_t> step;
+    bool quiet = false;
+    RenderArgs render;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* sub = app.add_subcommand(
+      "render", "volume rendering of a step to PNG: ray casting or slicing, global or BSP/octree");
+  sub->add_option("file", args->file, ".fvol file")->required();
+  auto* step = sub->add_option("--step", args->step, "time step index");
+  sub->add_option("--steps", args->steps, "A:B — steps A to B inclusive, numbered PNGs")
+      ->excludes(step);
+  sub->add_option("-o,--output", args->out,
+                  "output .png; with --steps a pattern (out_%04d.png) or a directory")
+      ->required();
+  sub->add_flag("-f,--force", common().force, "overwrite existing outputs");
+  sub->add_flag("-q,--quiet", args->quiet, "no line per image");
+  add_render_options(sub, args->render, true);
+  sub->callback([args] {
+    check_render_args(args->render);
+    StepRange range;
+    if (!args->steps.empty()) {
+      range = parse_steps(args->steps);
+    } else if (args->step) {
+      range = {*args->step, *args->step};
+    } else {
+      throw Error("render: give --step T or --steps A:B");
+    }
+    // Everything that can fail on the user's input fails here, before any file is written.
+    std::vector<std::string> outputs;
+    for (std::size_t t = range.first; t <= range.last; ++t) {
+      outputs.push_back(args->steps.empty() ? args->out : output_for(args->out, args->file, t));
+      refuse_existing(outputs.back());
+    }
+    const Sequence sequence = read_sequence_through(args->file, range.last);
+    const Scene scene = make_scene(args->render, sequence.info,
+                                   value_range(sequence, range.first, range.last));
+    const RenderOptions options = render_options(args->render);
+    StepFieldBuilder builder(step_field_options(args->render));
+    std::vector<std::string> written;
+    try {
+      for (std::size_t t = range.first; t <= range.last; ++t) {
+        const StepField step_field = builder.build(sequence, t);
+        RenderStats stats;
+        const Image image = render_cpu(scene, step_field.field, options, &stats);
+        const std::string& out = outputs[t - range.first];
+        write_png(out, image.width, image.height, image.to_rgb8(), common().force);
+        written.push_back(out);
+        if (!args->quiet) {
+          const bool cached = step_field.type == FrameType::P && !args->render.no_cache;
+          std::printf("%s: step %zu %s, %zu functions%s, %s %s %dx%d x %d, %.3f s\n",
+                      out.c_str(), t, step_field.type == FrameType::I ? "I" : "P",
+                      step_field.functions,
+                      cached ? (", cache " + step_field.cache.brief()).c_str() : "",
+                      to_string(options.method), args->render.hierarchy.c_str(), options.width,
+                      options.height, options.samples, stats.seconds);
+        }
+      }
+    } catch (...) {
+      // All or nothing: a run that fails half-way removes the images it wrote.
+      for (const std::string& w : written) std::filesystem::remove(w);
+      throw;
+    }
+  });
+}
+
+}  // namespace funcvol::cli

@@ -1,0 +1,47 @@
+// What `render` and `bench-render` share: the command-line options that describe a picture
+// (camera, transfer function, method, hierarchy, cache) and how they become the library's
+// Scene, RenderOptions and StepFieldOptions. Checked before any work, so a bad option fails
+// before anything is read or written.
+#pragma once
+#include <CLI/CLI.hpp>
+#include <array>
+#include <optional>
+#include <string>
+
+#include "funcvol/codec/sequence.h"
+#include "funcvol/render/cpu/cpu_renderer.h"
+#include "funcvol/render/cpu/step_field.h"
+#include "funcvol/render/scene.h"
+
+namespace funcvol::cli {
+
+struct RenderArgs {
+  std::string backend = "cpu";
+  std::string method = "raycast";
+  std::string hierarchy = "bsp";
+  int size = 600;
+  int samples = 256;
+  std::string tf = "tornado";
+  std::vector<double> range;  // LO HI, empty: the encoded range
+  double azimuth = 30, elevation = 20, fov = 30;
+  std::optional<double> distance;
+  int cache_size = 0;
+  bool no_cache = false;
+  double termination = 0.99;
+  int max_per_cell = HierarchyOptions{}.max_per_cell;
+  int max_level = HierarchyOptions{}.max_level;
+};
+
+// --backend … --max-level on `sub`; `with_method` adds --method (bench-render runs them all).
+void add_render_options(CLI::App* sub, RenderArgs& args, bool with_method);
+// Refuses "gl" (not built yet) and anything else but "cpu"; checks the numbers.
+void check_render_args(const RenderArgs& args);
+
+RenderOptions render_options(const RenderArgs& args);
+StepFieldOptions step_field_options(const RenderArgs& args);
+// Camera framing the data box (unless --distance), transfer function over --range or `range`.
+Scene make_scene(const RenderArgs& args, const SequenceInfo& info, std::array<double, 2> range);
+// The encoded value range over the I-frames of steps [first, last] (one colour scale for a run).
+std::array<double, 2> value_range(const Sequence& sequence, std::size_t first, std::size_t last);
+
+}  // namespace funcvol::cli
