@@ -20,7 +20,7 @@ foreach(dir ${FUNCVOL_TEST_MODULES})
       target_link_libraries(test_${module} PRIVATE funcvol GTest::gtest_main fmt::fmt
         nlohmann_json::nlohmann_json PNG::PNG VTK::CommonCore VTK::CommonDataModel
         VTK::CommonExecutionModel VTK::IOXML VTK::IOLegacy)
-      if(module STREQUAL "cli")
+      if(module STREQUAL "cli" OR module STREQUAL "render")
         add_dependencies(test_${module} funcvol_cli)
       endif()
       gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

@@ -1,5 +1,7 @@
 #include "render_setup.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -59,8 +61,7 @@ void check_render_args(const RenderArgs& a) {
   if (a.backend != "cpu")
     throw Error("--backend " + a.backend + ": unknown backend (cpu or gl)");
   if (!a.range.empty() && !(a.range[1] > a.range[0]))
-    throw Error("--range " + std::to_string(a.range[0]) + " " + std::to_string(a.range[1]) +
-                ": LO must be below HI");
+    throw Error(fmt::format("--range {:g} {:g}: LO must be below HI", a.range[0], a.range[1]));
   render_options(a).validate();
   step_field_options(a).validate();
   Camera c;

@@ -1,5 +1,7 @@
 #include "funcvol/render/camera.h"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -37,13 +39,13 @@ void Camera::validate() const {
   if (length(up) == 0) throw Error("camera: up vector is zero");
   if (!std::isfinite(azimuth)) throw Error("camera: azimuth is not finite");
   if (!std::isfinite(elevation) || std::abs(elevation) >= 90)
-    throw Error("camera: elevation " + std::to_string(elevation) +
-                " must lie strictly between -90 and 90 degrees");
+    throw Error(fmt::format("camera: elevation {:g} must lie strictly between -90 and 90 degrees",
+                            elevation));
   if (!std::isfinite(distance) || distance <= 0)
-    throw Error("camera: distance " + std::to_string(distance) + " must be positive");
+    throw Error(fmt::format("camera: distance {:g} must be positive", distance));
   if (!std::isfinite(fov_y) || fov_y <= 0 || fov_y >= 180)
-    throw Error("camera: field of view " + std::to_string(fov_y) +
-                " must lie strictly between 0 and 180 degrees");
+    throw Error(fmt::format("camera: field of view {:g} must lie strictly between 0 and 180 degrees",
+                            fov_y));
 }
 
 Vec3 Camera::eye() const {

@@ -1,0 +1,151 @@
+// The CPU renderer against analytic expectations and an independent ray integrator.
+#include "funcvol/render/cpu/cpu_renderer.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "funcvol/core/error.h"
+#include "render/render_test_support.h"
+
+namespace funcvol {
+namespace {
+
+using testing::unit_cube;
+
+// One isotropic Gaussian at the centre of the unit cube (world = unit), seen along −x.
+struct OneGaussian {
+  Gaussian g{1.0f, {0.5f, 0.5f, 0.5f}, {0.12f, 0.12f, 0.12f}};
+  Scene scene;
+  RenderField field;
+  OneGaussian() {
+    FieldSetup setup;
+    setup.box = unit_cube();
+    field = RenderField::global(std::span(&g, 1), setup);
+    scene.camera = Camera::framing(unit_cube(), 0, 0);
+    const ColourPoint colour[] = {{0, {0, 0, 0}}, {1, {1, 1, 1}}};
+    const OpacityPoint opacity[] = {{0, 0}, {1, 0.2}};
+    scene.transfer_function = TransferFunction("ramp", colour, opacity, 0, 1);
+    scene.background = {0, 0, 0};
+  }
+};
+
+TEST(CpuRenderer, SingleGaussianIsSymmetricAndBrightestThroughItsCentre) {
+  const OneGaussian s;
+  for (RenderMethod method : {RenderMethod::RayCast, RenderMethod::Slice}) {
+    RenderOptions o;
+    o.width = o.height = 65;  // odd: pixel 32 is the image centre
+    o.samples = 200;
+    o.method = method;
+    const Image img = render_cpu(s.scene, s.field, o);
+    const float centre = img.at(32, 32).r;
+    EXPECT_GT(centre, 0.2f) << to_string(method);
+    for (int y = 0; y < 65; ++y)
+      for (int x = 0; x < 65; ++x) {
+        const float v = img.at(x, y).r;
+        // The view along −x of a sphere is symmetric under both mirrors and under the swap of
+        // the image axes (a quarter turn about the view axis).
+        EXPECT_NEAR(v, img.at(64 - x, y).r, 2e-3) << x << "," << y;
+        EXPECT_NEAR(v, img.at(x, 64 - y).r, 2e-3) << x << "," << y;
+        EXPECT_NEAR(v, img.at(y, x).r, 2e-3) << x << "," << y;
+        if (x != 32 || y != 32) {
+          EXPECT_LT(v, centre) << x << "," << y;
+        }
+      }
+    // Brightness falls off with the distance from the centre along a row.
+    for (int x = 33; x < 64; ++x) EXPECT_LE(img.at(x, 32).r, img.at(x - 1, 32).r + 1e-6f);
+    EXPECT_FLOAT_EQ(img.at(0, 0).r, 0);  // the corner ray misses the box: background
+  }
+}
+
+TEST(CpuRenderer, RayCastingEqualsAReferenceIntegratorWrittenFromTheDefinitions) {
+  const OneGaussian s;
+  RenderOptions o;
+  o.width = o.height = 33;
+  o.samples = 97;  // not 256: the opacity correction is exercised
+  o.termination_opacity = 2;  // no early termination in the reference either
+  const Image img = render_cpu(s.scene, s.field, o);
+  for (int y = 0; y < 33; y += 4)
+    for (int x = 0; x < 33; x += 4) {
+      const Rgb ref = testing::reference_pixel(s.scene.camera, x, y, 33, unit_cube(), {s.g}, 0, 1,
+                                               s.scene.transfer_function, 97, s.scene.background);
+      // Float samples, a table of τ at the fixed ratio (interpolated in α', not in α): 1e-3.
+      EXPECT_NEAR(img.at(x, y).r, ref.r, 1e-3) << x << "," << y;
+      EXPECT_NEAR(img.at(x, y).g, ref.g, 1e-3) << x << "," << y;
+    }
+}
+
+TEST(CpuRenderer, OpacityCorrectionMakesThePictureIndependentOfTheSampleCount) {
+  const OneGaussian s;
+  RenderOptions coarse, fine;
+  coarse.width = coarse.height = fine.width = fine.height = 48;
+  coarse.samples = 128;
+  fine.samples = 512;
+  const Image a = render_cpu(s.scene, s.field, coarse), b = render_cpu(s.scene, s.field, fine);
+  // Without the correction the 512-sample image would be about 4× as opaque (≈ 12 dB).
+  EXPECT_GT(psnr(a, b), 40.0);
+}
+
+TEST(CpuRenderer, SlicingAndRayCastingAgreeOnTheSameScene) {
+  const OneGaussian s;
+  RenderOptions ray, slice;
+  ray.width = ray.height = slice.width = slice.height = 48;
+  slice.method = RenderMethod::Slice;
+  const Image a = render_cpu(s.scene, s.field, ray), b = render_cpu(s.scene, s.field, slice);
+  EXPECT_GT(psnr(a, b), 40.0);  // the same integral, sampled on shells vs planes
+  EXPECT_GT(max_difference(a, b), 0.0);  // …but not the same samples
+}
+
+TEST(CpuRenderer, TheImageDoesNotDependOnTheThreadCount) {
+  FieldSetup setup;
+  setup.box = unit_cube();
+  setup.base.offset = -0.1;
+  const auto gs = testing::random_gaussians(60, 5);
+  const RenderField field = RenderField::global(gs, setup);
+  Scene scene;
+  scene.camera = Camera::framing(unit_cube(), 40, 25);
+  scene.transfer_function = TransferFunction::preset("cool-warm", -0.2, 1.0);
+  for (RenderMethod m : {RenderMethod::RayCast, RenderMethod::Slice}) {
+    RenderOptions one, two;
+    one.width = one.height = two.width = two.height = 40;
+    one.method = two.method = m;
+    one.threads = 1;
+    two.threads = 2;
+    EXPECT_EQ(max_difference(render_cpu(scene, field, one), render_cpu(scene, field, two)), 0.0);
+  }
+}
+
+TEST(CpuRenderer, EarlyTerminationStopsOpaqueRaysAndChangesLittle) {
+  OneGaussian s;
+  const OpacityPoint opaque[] = {{0, 0}, {0.05, 0.6}, {1, 0.9}};
+  const ColourPoint colour[] = {{0, {1, 0.5, 0}}, {1, {1, 1, 1}}};
+  s.scene.transfer_function = TransferFunction("opaque", colour, opaque, 0, 1);
+  RenderOptions early, full;
+  early.width = early.height = full.width = full.height = 32;
+  full.termination_opacity = 2;
+  RenderStats se, sf;
+  const Image a = render_cpu(s.scene, s.field, early, &se);
+  const Image b = render_cpu(s.scene, s.field, full, &sf);
+  EXPECT_GT(se.terminated, 0u);
+  EXPECT_EQ(sf.terminated, 0u);
+  EXPECT_LT(se.samples, sf.samples);
+  EXPECT_LT(max_difference(a, b), 0.011);  // what is left after α ≥ 0.99 is at most 1 %
+}
+
+TEST(CpuRenderer, OptionsAreValidated) {
+  const OneGaussian s;
+  RenderOptions o;
+  o.samples = 0;
+  EXPECT_THROW(render_cpu(s.scene, s.field, o), Error);
+  o = {};
+  o.width = 0;
+  EXPECT_THROW(render_cpu(s.scene, s.field, o), Error);
+  o = {};
+  o.termination_opacity = 0;
+  EXPECT_THROW(render_cpu(s.scene, s.field, o), Error);
+  EXPECT_EQ(parse_render_method("slice"), RenderMethod::Slice);
+  EXPECT_THROW(parse_render_method("splat"), Error);
+}
+
+}  // namespace
+}  // namespace funcvol

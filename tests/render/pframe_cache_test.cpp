@@ -1,0 +1,86 @@
+// The P-frame cache (paper §4.3, Fig. 3): f(t − 1) on the grid as Sequence evaluates it, kept
+// and extended when stepping forward, rebuilt on a jump; P-frames drawn through it look like
+// P-frames drawn from all their frames.
+#include "funcvol/render/cpu/pframe_cache.h"
+
+#include <gtest/gtest.h>
+
+#include "funcvol/core/error.h"
+#include "funcvol/render/cpu/cpu_renderer.h"
+#include "funcvol/render/cpu/step_field.h"
+#include "render/render_test_support.h"
+
+namespace funcvol {
+namespace {
+
+TEST(PFrameCache, GridHoldsTheDecodedPreviousStep) {
+  const Sequence s = testing::synthetic_sequence(80, 3, 6, 3);
+  PFrameCache cache;
+  const CacheUpdate u = cache.prepare(s, 2);
+  EXPECT_EQ(u.kind, CacheUpdate::Kind::Rebuilt);
+  EXPECT_EQ(u.frames_added, 2u);
+  EXPECT_EQ(cache.world_grid(), s.info.grids.front());  // the input's grid by default
+  const std::vector<double> expected = s.evaluate_grid(1, cache.world_grid());
+  const ValueGrid& g = *cache.grid();
+  ASSERT_EQ(g.values.size(), expected.size());
+  for (std::size_t i = 0; i < expected.size(); ++i)
+    ASSERT_NEAR(g.values[i], expected[i], 1e-5 * (1 + std::abs(expected[i]))) << i;
+}
+
+TEST(PFrameCache, SteppingForwardExtendsAndEqualsARebuild) {
+  const Sequence s = testing::synthetic_sequence(80, 4, 6, 4);
+  PFrameCache walking, fresh;
+  EXPECT_EQ(walking.prepare(s, 0).kind, CacheUpdate::Kind::NotNeeded);  // an I-frame
+  EXPECT_EQ(walking.prepare(s, 1).kind, CacheUpdate::Kind::Rebuilt);
+  const auto held = walking.grid();  // a renderer still drawing step 1
+  const std::vector<float> step1 = held->values;
+  const CacheUpdate ext = walking.prepare(s, 3);
+  EXPECT_EQ(ext.kind, CacheUpdate::Kind::Extended);
+  EXPECT_EQ(ext.frames_added, 2u);  // frames 1 and 2
+  EXPECT_EQ(ext.functions_added, 12u);
+  EXPECT_EQ(held->values, step1);  // the snapshot it holds did not change
+  EXPECT_EQ(walking.prepare(s, 3).kind, CacheUpdate::Kind::Reused);
+  fresh.prepare(s, 3);
+  EXPECT_EQ(walking.grid()->values, fresh.grid()->values);  // same sums, same order: exact
+  EXPECT_EQ(walking.prepare(s, 2).kind, CacheUpdate::Kind::Rebuilt);  // a jump back
+  EXPECT_EQ(*walking.through(), 1u);
+  EXPECT_THROW(walking.prepare(s, 5), Error);
+}
+
+TEST(PFrameCache, ResolutionOptionLaysOutItsOwnGrid) {
+  const Sequence s = testing::synthetic_sequence(10, 1, 2, 5);
+  PFrameCache cache(PFrameCacheOptions{20});
+  cache.prepare(s, 1);
+  EXPECT_EQ(cache.world_grid().dims, (std::array<int, 3>{20, 20, 20}));
+  EXPECT_THROW(PFrameCache(PFrameCacheOptions{1}), Error);
+}
+
+// The paper's trade: a P-frame through the cache (its own functions + trilinear f(t − 1)) against
+// the same P-frame from all its frames (Eq. 2). Stated bound: PSNR ≥ 40 dB at the input's grid.
+TEST(PFrameCache, PFrameThroughTheCacheLooksLikeDirectEvaluation) {
+  const Sequence s = testing::synthetic_sequence(120, 4, 8, 6);
+  Scene scene;
+  scene.camera = Camera::framing(s.info.world_bounds, 30, 20);
+  const auto range = encoded_value_range(s, 4);
+  scene.transfer_function = TransferFunction::preset("viridis", range[0], range[1] * 0.8);
+  RenderOptions o;
+  o.width = o.height = 96;
+  o.samples = 192;
+  StepFieldOptions cached, direct;
+  direct.use_cache = false;
+  StepFieldBuilder with_cache(cached), without(direct);
+  for (std::size_t t : {2u, 4u}) {
+    const StepField a = with_cache.build(s, t), b = without.build(s, t);
+    EXPECT_EQ(a.functions, s.frames[t].functions.size());  // only its own (Table 3's DE)
+    EXPECT_EQ(b.functions, s.functions_for(t).size());
+    for (RenderMethod m : {RenderMethod::RayCast, RenderMethod::Slice}) {
+      o.method = m;
+      const Image ia = render_cpu(scene, a.field, o), ib = render_cpu(scene, b.field, o);
+      EXPECT_GE(psnr(ia, ib), 40.0) << "step " << t << " " << to_string(m);
+      EXPECT_GT(max_difference(ia, ib), 0.0);  // it really went through the grid
+    }
+  }
+}
+
+}  // namespace
+}  // namespace funcvol

@@ -1,0 +1,164 @@
+// `funcvol render` and `funcvol bench-render` end to end, on a small encoded tornado: pictures
+// are written, bad input fails with one line naming the file and leaves no output.
+#include <gtest/gtest.h>
+#include <png.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "cli/cli_support.h"
+#include "funcvol/render/image.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using funcvol::testing::Result;
+
+// Frames 0 I, 1–3 P, 4 I (GOF 4) of a 16³ tornado, encoded once for the suite.
+class RenderCli : public funcvol::testing::TempDirTest {
+ protected:
+  static void SetUpTestSuite() {
+    data_ = fs::temp_directory_path() / "funcvol_RenderCli_data";
+    fs::remove_all(data_);
+    fs::create_directories(data_);
+    const std::string cli = FUNCVOL_CLI;
+    const std::string cmd = cli + " gen tornado --size 16 --steps 5 -o " + (data_ / "t").string() +
+                            " >/dev/null && " + cli + " encode " + (data_ / "t").string() + " -o " +
+                            (data_ / "t.fvol").string() + " --normalize max --gof 4 >/dev/null";
+    ASSERT_EQ(std::system(cmd.c_str()), 0);
+  }
+  static void TearDownTestSuite() { fs::remove_all(data_); }
+  static std::string file() { return (data_ / "t.fvol").string(); }
+  Result run(const std::string& args) { return run_command(std::string(FUNCVOL_CLI) + " " + args); }
+  std::size_t entries() const {
+    return std::size_t(std::distance(fs::directory_iterator(dir_), fs::directory_iterator{}));
+  }
+  // A PNG read back with libpng, as an Image.
+  static funcvol::Image read_png(const std::string& path) {
+    png_image image{};
+    image.version = PNG_IMAGE_VERSION;
+    if (!png_image_begin_read_from_file(&image, path.c_str())) {
+      ADD_FAILURE() << path << ": " << image.message;
+      return {};
+    }
+    image.format = PNG_FORMAT_RGB;
+    std::vector<std::uint8_t> rgb(PNG_IMAGE_SIZE(image));
+    png_image_finish_read(&image, nullptr, rgb.data(), 0, nullptr);
+    funcvol::Image out(int(image.width), int(image.height));
+    for (std::size_t i = 0; i < out.pixels.size(); ++i)
+      out.pixels[i] = {rgb[3 * i] / 255.f, rgb[3 * i + 1] / 255.f, rgb[3 * i + 2] / 255.f};
+    png_image_free(&image);
+    return out;
+  }
+  static fs::path data_;
+};
+fs::path RenderCli::data_;
+
+TEST_F(RenderCli, RendersAStepToAPngThatShowsTheFunnel) {
+  const Result r = run("render " + file() + " --step 2 --size 48 --samples 64 -o " + p("a.png"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("step 2 P"), std::string::npos) << r.out;
+  const funcvol::Image img = read_png(p("a.png"));
+  ASSERT_EQ(img.width, 48);
+  // The corners show the background; the middle column shows the funnel (brighter).
+  const funcvol::Rgb corner = img.at(0, 0), middle = img.at(24, 24);
+  EXPECT_GT(middle.r + middle.g + middle.b, corner.r + corner.g + corner.b + 0.3f);
+  for (const char* method : {"slice", "raycast"})
+    for (const char* h : {"bsp", "octree", "none"}) {
+      const Result m = run("render " + file() + " --step 4 --size 24 --samples 32 --method " +
+                           method + " --hierarchy " + h + " -f -o " + p("b.png"));
+      EXPECT_EQ(m.code, 0) << method << " " << h << ": " << m.err;
+    }
+}
+
+TEST_F(RenderCli, StepOutOfRangeFailsNamingTheFileAndWritesNothing) {
+  const Result r = run("render " + file() + " --step 5 -o " + p("x.png"));
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find(file()), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("out of range"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_FALSE(fs::exists(p("x.png")));
+  EXPECT_EQ(run("render " + file() + " --steps 3:7 -o " + p("s_%02d.png")).code, 1);
+  EXPECT_EQ(entries(), 0u);
+}
+
+TEST_F(RenderCli, BadTransferFunctionFileFailsNamingItAndWritesNothing) {
+  std::ofstream(p("bad.json")) << "[{\"Name\": \"broken\", \"RGBPoints\": [0, 1, 0]}]";
+  const Result r = run("render " + file() + " --step 1 --tf " + p("bad.json") + " -o " + p("x.png"));
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find(p("bad.json")), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(p("x.png")));
+  const Result missing = run("render " + file() + " --step 1 --tf " + p("none.json") + " -o " + p("x.png"));
+  EXPECT_EQ(missing.code, 1);
+  EXPECT_NE(missing.err.find(p("none.json")), std::string::npos) << missing.err;
+  const Result unknown = run("render " + file() + " --step 1 --tf rainbow -o " + p("x.png"));
+  EXPECT_EQ(unknown.code, 1);
+  EXPECT_NE(unknown.err.find("rainbow"), std::string::npos) << unknown.err;
+  EXPECT_FALSE(fs::exists(p("x.png")));
+}
+
+TEST_F(RenderCli, AParaViewPresetFileIsUsed) {
+  std::ofstream(p("red.json")) << R"([{"Name": "red", "RGBPoints": [0, 1, 0, 0, 1, 1, 0, 0],
+                                      "Points": [0, 0, 0.5, 0, 1, 1, 0.5, 0]}])";
+  const Result r = run("render " + file() + " --step 1 --size 32 --samples 64 --tf " + p("red.json") +
+                       " -o " + p("red.png"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const funcvol::Image img = read_png(p("red.png"));
+  const funcvol::Rgb c = img.at(16, 16);
+  EXPECT_GT(c.r, c.g + 0.2f);  // only red is emitted
+  EXPECT_GT(c.r, c.b + 0.2f);
+}
+
+TEST_F(RenderCli, BadOptionsAndTheGlBackendFailBeforeAnyWork) {
+  const Result gl = run("render " + file() + " --step 1 --backend gl -o " + p("x.png"));
+  EXPECT_EQ(gl.code, 1);
+  EXPECT_NE(gl.err.find("gl backend not built"), std::string::npos) << gl.err;
+  EXPECT_EQ(run("render " + file() + " --step 1 --elevation 90 -o " + p("x.png")).code, 1);
+  EXPECT_EQ(run("render " + file() + " --step 1 --range 2 1 -o " + p("x.png")).code, 1);
+  EXPECT_EQ(run("render " + file() + " --steps 1:2 -o " + p("nopattern.png")).code, 1);
+  EXPECT_EQ(run("render " + file() + " --steps 2:1 -o " + p("s_%d.png")).code, 1);
+  EXPECT_EQ(run("render " + p("missing.fvol") + " --step 0 -o " + p("x.png")).code, 1);
+  EXPECT_EQ(run("render " + file() + " --step 1 --method splat -o " + p("x.png")).code, 2);
+  EXPECT_EQ(entries(), 0u);
+}
+
+TEST_F(RenderCli, StepsWriteNumberedImagesToAPatternOrADirectory) {
+  const std::string opts = " --size 16 --samples 16 ";
+  ASSERT_EQ(run("render " + file() + " --steps 1:3" + opts + "-o " + p("f_%03d.png")).code, 0);
+  for (const char* f : {"f_001.png", "f_002.png", "f_003.png"}) EXPECT_TRUE(fs::exists(p(f))) << f;
+  fs::create_directories(p("frames"));
+  const Result d = run("render " + file() + " --steps 3:4" + opts + "-o " + p("frames"));
+  ASSERT_EQ(d.code, 0) << d.err;
+  EXPECT_TRUE(fs::exists(p("frames/t_0003.png")));
+  EXPECT_TRUE(fs::exists(p("frames/t_0004.png")));
+  // An existing image is not replaced without --force, and nothing else is written either.
+  const Result again = run("render " + file() + " --steps 0:1" + opts + "-o " + p("f_%03d.png"));
+  EXPECT_EQ(again.code, 1);
+  EXPECT_NE(again.err.find("f_001.png"), std::string::npos) << again.err;
+  EXPECT_FALSE(fs::exists(p("f_000.png")));
+}
+
+// A P-frame through the cache against the same P-frame evaluated from all its frames, on real
+// encoded data. Stated bound: PSNR ≥ 40 dB with a 64-point cache (the 16³ input grid itself is
+// too coarse for the residual functions, which is the paper's own caveat in §4.3).
+TEST_F(RenderCli, CachedPFrameLooksLikeDirectEvaluation) {
+  const std::string opts = " --size 96 --samples 128 ";
+  ASSERT_EQ(run("render " + file() + " --step 3" + opts + "--cache-size 64 -o " + p("c.png")).code, 0);
+  ASSERT_EQ(run("render " + file() + " --step 3" + opts + "--no-cache -o " + p("d.png")).code, 0);
+  EXPECT_GE(funcvol::psnr(read_png(p("c.png")), read_png(p("d.png"))), 40.0);
+}
+
+TEST_F(RenderCli, BenchRenderPrintsTable3Columns) {
+  const Result r = run("bench-render " + file() + " --steps 2,4 --size 24 --samples 24 "
+                       "--min-seconds 0 --ie " + file());
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* column : {"GR-DE slc", "HR-DE slc", "GR-DE ray", "HR-DE ray", "HR-IE slc",
+                             "backend: cpu", "GeForce GTX 295"})
+    EXPECT_NE(r.out.find(column), std::string::npos) << column << "\n" << r.out;
+  EXPECT_NE(r.out.find("ours       2    P"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("ours       4    I"), std::string::npos) << r.out;
+  EXPECT_EQ(run("bench-render " + file() + " --steps 9").code, 1);
+}
+
+}  // namespace
