@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <memory>
@@ -32,6 +33,14 @@ struct PaperRow {
 };
 constexpr PaperRow kPaper[] = {{16, "P", 38, 330, {5.3, 21.7, 7.2, 32.5, 5.8}},
                                {69, "I", 251, 251, {1.5, 5.6, 1.8, 5.6, 5.6}}};
+
+// The 1-minute load average: on a shared machine, the context every fps figure needs.
+std::string load_average() {
+  std::ifstream in("/proc/loadavg");
+  std::string one;
+  in >> one;
+  return one.empty() ? "unknown" : one;
+}
 
 std::string cpu_model() {
   std::ifstream in("/proc/cpuinfo");
@@ -86,11 +95,14 @@ void add_bench_render(CLI::App& app) {
   add_render_options(sub, args->render, false);
   sub->callback([args] {
     check_render_args(args->render);
-    std::size_t last = 0;
-    for (std::size_t t : args->steps) last = std::max(last, t);
-    const Sequence de = read_sequence_through(args->file, last);
+    std::size_t first = args->steps.empty() ? 0 : args->steps.front(), last = first;
+    for (std::size_t t : args->steps) {
+      first = std::min(first, t);
+      last = std::max(last, t);
+    }
+    const Sequence de = read_steps(args->file, first, last);
     std::optional<Sequence> ie;
-    if (!args->ie.empty()) ie = read_sequence_through(args->ie, last);
+    if (!args->ie.empty()) ie = read_steps(args->ie, first, last);
     const RenderArgs& ra = args->render;
     RenderOptions slice = render_options(ra), ray = slice;
     slice.method = RenderMethod::Slice;
@@ -109,7 +121,9 @@ void add_bench_render(CLI::App& app) {
                 slice.width, slice.height, slice.samples, ray.samples,
                 to_string(*hr.hierarchy), hr.max_per_cell, hr.max_level,
                 hr.use_cache ? "on" : "off", ra.tf.c_str(), slice.termination_opacity);
-    std::printf("paper: GeForce GTX 295, 600x600, 256 slices / 256 ray samples\n\n");
+    std::printf("paper: GeForce GTX 295, 600x600, 256 slices / 256 ray samples\n");
+    std::printf("load average at start: %s (fps fall when other work shares the cores)\n\n",
+                load_average().c_str());
     const std::string header = fmt::format(
         "{:<6} {:>5} {:>4} {:>6} {:>6} {:>11} {:>11} {:>11} {:>11} {:>11}\n", "", "step", "type",
         "fn DE", "fn IE", "GR-DE slc", "HR-DE slc", "GR-DE ray", "HR-DE ray", "HR-IE slc");
@@ -138,9 +152,12 @@ void add_bench_render(CLI::App& app) {
                                "paper", p.step, p.type, p.de, p.ie, p.fps[0], p.fps[1], p.fps[2],
                                p.fps[3], p.fps[4]);
       details += fmt::format("step {}: HR/GR speed-up slice {:.1f}x, ray casting {:.1f}x; "
-                             "field build GR {:.3f} s, HR {:.3f} s (cache: {})\n",
+                             "field build GR {:.3f} s, HR {:.3f} s (cache: {}; voxel lists "
+                             "{:.1f} functions per voxel)\n",
                              t, hs.fps / gs.fps, hray.fps / gray.fps, g.seconds, h.seconds,
-                             h.type == FrameType::P ? h.cache.brief() : "not needed");
+                             h.type == FrameType::P ? h.cache.brief() : "not needed",
+                             double(h.field.voxel_list_entries()) /
+                                 std::pow(double(h.field.index_size()), 3));
       auto line = [&](const char* name, const Timing& x) {
         details += fmt::format("  {:<14} {:>3} runs  {}\n", name, x.runs, x.stats.brief());
       };
@@ -151,6 +168,7 @@ void add_bench_render(CLI::App& app) {
       if (is) line("HR-IE slice", *is);
     }
     std::printf("%s\n%s", table.c_str(), details.c_str());
+    std::printf("load average at end: %s\n", load_average().c_str());
   });
 }
 

@@ -93,7 +93,7 @@ void add_render(CLI::App& app) {
       outputs.push_back(args->steps.empty() ? args->out : output_for(args->out, args->file, t));
       refuse_existing(outputs.back());
     }
-    const Sequence sequence = read_sequence_through(args->file, range.last);
+    const Sequence sequence = read_steps(args->file, range.first, range.last);
     const Scene scene = make_scene(args->render, sequence.info,
                                    value_range(sequence, range.first, range.last));
     const RenderOptions options = render_options(args->render);

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "funcvol/core/error.h"
+#include "funcvol/io/container.h"
 
 namespace funcvol::cli {
 
@@ -103,6 +104,24 @@ Scene make_scene(const RenderArgs& a, const SequenceInfo& info, std::array<doubl
   if (!(range[1] > range[0])) range[1] = range[0] + 1;  // a constant field: any range shows it
   scene.transfer_function = TransferFunction::from_argument(a.tf, range[0], range[1]);
   return scene;
+}
+
+Sequence read_steps(const std::string& file, std::size_t first, std::size_t last) {
+  ContainerReader reader(file);
+  if (last >= reader.frame_count())
+    throw Error(fmt::format("{}: step {} out of range (the file has steps 0..{})", file, last,
+                            reader.frame_count() - 1));
+  Sequence sequence;
+  sequence.info = reader.info();
+  std::size_t keep_from = 0;  // the I-frame of `first`, once read
+  for (std::size_t i = 0; i <= last; ++i) {
+    sequence.frames.push_back(reader.read_frame(i));
+    if (i <= first && sequence.frames.back().type == FrameType::I) {
+      for (std::size_t j = keep_from; j < i; ++j) sequence.frames[j].functions = {};
+      keep_from = i;
+    }
+  }
+  return sequence;
 }
 
 std::array<double, 2> value_range(const Sequence& sequence, std::size_t first, std::size_t last) {

@@ -41,6 +41,9 @@ RenderOptions render_options(const RenderArgs& args);
 StepFieldOptions step_field_options(const RenderArgs& args);
 // Camera framing the data box (unless --distance), transfer function over --range or `range`.
 Scene make_scene(const RenderArgs& args, const SequenceInfo& info, std::array<double, 2> range);
+// Frames 0..last of FILE with the functions every step of [first, last] needs (frames before the
+// I-frame of `first` keep none). Throws Error naming the file when a step is out of range.
+Sequence read_steps(const std::string& file, std::size_t first, std::size_t last);
 // The encoded value range over the I-frames of steps [first, last] (one colour scale for a run).
 std::array<double, 2> value_range(const Sequence& sequence, std::size_t first, std::size_t last);
 

@@ -5,11 +5,12 @@
 // sum runs over the functions the step evaluates: all of them at every sample ("global", GR), or
 // those of the leaf holding the sample ("hierarchical", HR — the BSP/octree index of §4.2).
 // Functions are packed once as floats in the order the sample visits them (the paper's parameter
-// textures). For HR it also keeps, per index voxel, bounds on every value inside the voxel, from
-// which a renderer skips empty space exactly. Knows nothing of cameras, images or files.
+// textures, Fig. 6). For HR it also keeps, per index voxel, the part of its leaf's list that
+// reaches the voxel (so a sample tests a handful of functions, not a whole leaf) and bounds on
+// every value inside the voxel, from which a renderer skips empty space exactly. Knows nothing
+// of cameras, images or files.
 #pragma once
 #include <array>
-#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <memory>
@@ -93,6 +94,8 @@ class RenderField {
   // the functions' part of it, s·Σ φ_j, in function_ranges()[v].
   std::span<const std::array<float, 2>> voxel_ranges() const { return voxel_range_; }
   std::span<const std::array<float, 2>> function_ranges() const { return function_range_; }
+  // Σ over voxels of the functions listed for them (the per-voxel lists' length).
+  std::size_t voxel_list_entries() const { return voxel_functions_.size(); }
 
   class Sampler;
   // f at a unit point, through the leaf of its voxel (HR) or all functions (GR).
@@ -100,7 +103,7 @@ class RenderField {
 
  private:
  private:
-  void compute_voxel_ranges(double cutoff_value);
+  void index_voxels(double cutoff_value);
 
   Domain frame_;
   Box3 domain_;
@@ -115,9 +118,9 @@ class RenderField {
   std::vector<std::uint32_t> leaf_of_voxel_;
   std::vector<std::array<std::uint32_t, 2>> leaf_;  // (first, count) into packed_
   std::vector<std::array<float, 2>> voxel_range_, function_range_;
-  // Per voxel, which of its leaf's first 64 functions reach it (bit i: the leaf's i-th); a leaf
-  // listing more is summed whole.
-  std::vector<std::uint64_t> voxel_mask_;
+  // Per voxel, the functions of its leaf that reach it (indices into packed_, in the leaf's
+  // order): voxel v's are voxel_functions_[voxel_first_[v], voxel_first_[v + 1]).
+  std::vector<std::uint32_t> voxel_first_, voxel_functions_;
 };
 
 // The inner loop's view of a RenderField: what a sample reads, copied into one small object the
@@ -127,9 +130,8 @@ class RenderField::Sampler {
   explicit Sampler(const RenderField& f)
       : packed_(f.packed_.data()),
         all_(std::uint32_t(f.packed_.size())),
-        leaf_of_voxel_(f.leaf_of_voxel_.data()),
-        leaf_(f.leaf_.data()),
-        mask_(f.voxel_mask_.data()),
+        first_(f.voxel_first_.data()),
+        ids_(f.voxel_functions_.data()),
         n_(f.n_),
         lo_(f.lo_),
         voxel_(f.voxel_),
@@ -155,17 +157,13 @@ class RenderField::Sampler {
   // The base: cached f(t − 1) or the offset.
   float base(float x, float y, float z) const { return has_grid_ ? grid_(x, y, z) : offset_; }
   // s·Σ φ_j over the leaf of `voxel` (HR) or over every function (GR), in list order; `tests`
-  // counts the support tests. A leaf's functions that cannot reach the voxel (its mask) are not
-  // tested: they would add exactly 0.
+  // counts the support tests. The leaf's functions that cannot reach the voxel are left out:
+  // they would add exactly 0.
   float leaf_sum(int voxel, float x, float y, float z, std::uint64_t& tests) const {
-    const std::array<std::uint32_t, 2> l = leaf_[leaf_of_voxel_[voxel]];
-    const PackedGaussian* g = packed_ + l[0];
-    if (l[1] > 64) return sum(g, l[1], x, y, z, tests);
+    const std::uint32_t begin = first_[voxel], end = first_[voxel + 1];
     float s = 0;
-    for (std::uint64_t m = mask_[voxel]; m != 0; m &= m - 1) {
-      s += g[std::countr_zero(m)].value_branchless(x, y, z);
-      ++tests;
-    }
+    for (std::uint32_t i = begin; i < end; ++i) s += packed_[ids_[i]].value_branchless(x, y, z);
+    tests += end - begin;
     return s;
   }
   float all_sum(float x, float y, float z, std::uint64_t& tests) const {
@@ -184,9 +182,8 @@ class RenderField::Sampler {
 
   const PackedGaussian* packed_;
   std::uint32_t all_;
-  const std::uint32_t* leaf_of_voxel_;
-  const std::array<std::uint32_t, 2>* leaf_;
-  const std::uint64_t* mask_;
+  const std::uint32_t* first_;
+  const std::uint32_t* ids_;
   int n_;
   std::array<float, 3> lo_, voxel_, inv_voxel_;
   float offset_;
