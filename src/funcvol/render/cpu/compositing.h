@@ -164,7 +164,7 @@ inline SampleResult sample_value(const RenderField::Sampler& field, const Shadin
     const std::array<float, 2> r = function_ranges[std::size_t(voxel)];
     if (shading.clear_values(base + r[0], base + r[1])) return SampleResult::Culled;
   }
-  value = base + field.leaf_sum(voxel, x, y, z, tests);
+  value = base + field.voxel_sum(voxel, x, y, z, tests);
   return SampleResult::Value;
 }
 

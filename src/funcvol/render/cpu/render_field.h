@@ -3,12 +3,11 @@
 // where base is the I-frame's offset (I-frames, or P-frames evaluated directly from all their
 // frames) or the cached, trilinearly interpolated f(t − 1) (P-frames as §4.3, Fig. 3), and the
 // sum runs over the functions the step evaluates: all of them at every sample ("global", GR), or
-// those of the leaf holding the sample ("hierarchical", HR — the BSP/octree index of §4.2).
-// Functions are packed once as floats in the order the sample visits them (the paper's parameter
-// textures, Fig. 6). For HR it also keeps, per index voxel, the part of its leaf's list that
-// reaches the voxel (so a sample tests a handful of functions, not a whole leaf) and bounds on
-// every value inside the voxel, from which a renderer skips empty space exactly. Knows nothing
-// of cameras, images or files.
+// through the BSP tree / octree ("hierarchical", HR, §4.2): an index voxel over the data box
+// lists the functions of the hierarchy's leaves under it that reach the voxel (render_index.cpp),
+// so a sample tests a handful of functions. Functions are packed once as floats (the paper's
+// parameter textures, Fig. 6). HR also keeps bounds on every value inside each voxel, from which
+// a renderer skips empty space exactly. Knows nothing of cameras, images or files.
 #pragma once
 #include <array>
 #include <cmath>
@@ -25,8 +24,8 @@ namespace funcvol {
 
 class Hierarchy;
 
-// φ with the data scale folded into the weight and its support box shrunk to float (never larger
-// than the double box, so a leaf that lists every function reaching it still does).
+// φ with the data scale folded into the weight and its support box rounded to float inwards
+// (never larger than the double box, so a list of every function reaching a box still is one).
 struct PackedGaussian {
   float cx = 0, cy = 0, cz = 0, weight = 0;  // μ; s·λ
   float kx = 0, ky = 0, kz = 0, pad0 = 0;    // 1 / (2σ²)
@@ -77,7 +76,7 @@ class RenderField {
   // Global rendering: every function at every sample, with its support test.
   static RenderField global(std::span<const Gaussian> functions, FieldSetup setup);
   // Hierarchical rendering through `hierarchy` (built over the same functions, cutoff from its
-  // options): a sample evaluates the list of its leaf only.
+  // options): a sample evaluates its voxel's list only.
   static RenderField hierarchical(const Hierarchy& hierarchy, FieldSetup setup);
 
   const Domain& frame() const { return frame_; }
@@ -87,7 +86,7 @@ class RenderField {
   std::span<const PackedGaussian> packed() const { return packed_; }
   const FieldBase& base() const { return base_; }
 
-  // Index voxels (HR only): 2^L per side over index_bounds(), x fastest.
+  // Index voxels (HR only): 2^L_max per side over index_bounds() (the data box), x fastest.
   int index_size() const { return n_; }
   const Box3& index_bounds() const { return index_bounds_; }
   // Every value f takes inside the closed voxel lies in voxel_ranges()[v] (padded for rounding);
@@ -98,12 +97,12 @@ class RenderField {
   std::size_t voxel_list_entries() const { return voxel_functions_.size(); }
 
   class Sampler;
-  // f at a unit point, through the leaf of its voxel (HR) or all functions (GR).
+  // f at a unit point, through its voxel's list (HR) or all functions (GR).
   float value(float x, float y, float z) const;
 
  private:
  private:
-  void index_voxels(double cutoff_value);
+  void index_voxels(const Hierarchy& hierarchy, double cutoff_value);
 
   Domain frame_;
   Box3 domain_;
@@ -115,11 +114,9 @@ class RenderField {
   int n_ = 1;
   Box3 index_bounds_;
   std::array<float, 3> lo_{0, 0, 0}, voxel_{1, 1, 1}, inv_voxel_{1, 1, 1};
-  std::vector<std::uint32_t> leaf_of_voxel_;
-  std::vector<std::array<std::uint32_t, 2>> leaf_;  // (first, count) into packed_
   std::vector<std::array<float, 2>> voxel_range_, function_range_;
-  // Per voxel, the functions of its leaf that reach it (indices into packed_, in the leaf's
-  // order): voxel v's are voxel_functions_[voxel_first_[v], voxel_first_[v + 1]).
+  // Per voxel, the functions of the leaves under it that reach it (indices into packed_, in
+  // function order): voxel v's are voxel_functions_[voxel_first_[v], voxel_first_[v + 1]).
   std::vector<std::uint32_t> voxel_first_, voxel_functions_;
 };
 
@@ -156,10 +153,10 @@ class RenderField::Sampler {
 
   // The base: cached f(t − 1) or the offset.
   float base(float x, float y, float z) const { return has_grid_ ? grid_(x, y, z) : offset_; }
-  // s·Σ φ_j over the leaf of `voxel` (HR) or over every function (GR), in list order; `tests`
-  // counts the support tests. The leaf's functions that cannot reach the voxel are left out:
-  // they would add exactly 0.
-  float leaf_sum(int voxel, float x, float y, float z, std::uint64_t& tests) const {
+  // s·Σ φ_j over the voxel's list (HR) or over every function (GR), in function order; `tests`
+  // counts the support tests. Functions that cannot reach the voxel are left out: they would
+  // add exactly 0.
+  float voxel_sum(int voxel, float x, float y, float z, std::uint64_t& tests) const {
     const std::uint32_t begin = first_[voxel], end = first_[voxel + 1];
     float s = 0;
     for (std::uint32_t i = begin; i < end; ++i) s += packed_[ids_[i]].value_branchless(x, y, z);
@@ -195,7 +192,7 @@ inline float RenderField::value(float x, float y, float z) const {
   const Sampler s(*this);
   std::uint64_t tests = 0;
   if (!hierarchical_) return s.base(x, y, z) + s.all_sum(x, y, z, tests);
-  return s.base(x, y, z) + s.leaf_sum(s.voxel_index(s.voxel_cell(x, y, z)), x, y, z, tests);
+  return s.base(x, y, z) + s.voxel_sum(s.voxel_index(s.voxel_cell(x, y, z)), x, y, z, tests);
 }
 
 }  // namespace funcvol
