@@ -143,6 +143,10 @@ TEST(Hierarchy, BspStoresFewerFunctionsThanOctreeOnFigure4Situation) {
   EXPECT_EQ(bsp.stats().functions_stored, 5u);
   EXPECT_EQ(bsp.cells()[0].level, (std::array<std::uint8_t, 3>{2, 0, 0}));
   EXPECT_EQ(bsp.stats().max_per_cell, 2u);
+  // The index grid is as fine as the deepest leaf: 2 splits → 4 voxels per side, not 2^L_max.
+  EXPECT_EQ(bsp.index_size(), 4);
+  EXPECT_EQ(octree.index_size(), 4);
+  EXPECT_EQ(pack(bsp).index.size(), 64u);
   EXPECT_LE(bsp.stats().functions_stored, octree.stats().functions_stored);
 }
 

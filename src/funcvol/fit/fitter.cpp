@@ -289,12 +289,18 @@ FitReport Fitter::run(std::vector<Gaussian>& out) {
       ++report.spikes;
     }
   }
-  if (options_.prune && report.status == FitStatus::Converged) {
-    prune(out, first, frozen, report);
-    report.functions = std::uint32_t(out.size() - first);
-    report.spikes = 0;
-    for (char f : frozen) report.spikes += f;
+  if (options_.prune && report.status == FitStatus::Converged) prune(out, first, frozen, report);
+  // A function whose |λ| ended at or below the cutoff is zero everywhere (truncated, gaussian.h):
+  // it changes no point, so it goes (tornado 32³ × 100, DE: 3 of 6,488).
+  for (std::size_t i = out.size(); i-- > first;) {
+    if (!out[i].support(options_.cutoff).empty()) continue;
+    out.erase(out.begin() + std::ptrdiff_t(i));
+    frozen.erase(frozen.begin() + std::ptrdiff_t(i - first));
+    ++report.pruned;
   }
+  report.functions = std::uint32_t(out.size() - first);
+  report.spikes = 0;
+  for (char f : frozen) report.spikes += f;
   report.residual_max = residual_max();
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return report;

@@ -52,18 +52,27 @@ Hierarchy::Hierarchy(std::span<const Gaussian> functions, const Box3& domain,
     bounds_.expand(supports_.back().hi);
   }
   if (bounds_.empty()) bounds_ = Box3{{0, 0, 0}, {1, 1, 1}};
-  const int n = index_size();
+  // Build on the finest grid, 2^L_max per side ...
+  const int n = 1 << options_.max_level;
   for (int a = 0; a < 3; ++a) {
     // A flat domain (a slice of points) still gets a cell of positive size.
     if (!(bounds_.hi[a] > bounds_.lo[a])) bounds_.hi[a] = bounds_.lo[a] + 1e-6;
     voxel_[a] = (bounds_.hi[a] - bounds_.lo[a]) / n;
   }
   build(all);
+  // ... then keep the index grid only as fine as the deepest leaf needs: a P-frame of a few
+  // functions gets a 2³ index, not 64³ (same lookups, a fraction of the texture memory).
+  for (const HierarchyCell& c : cells_)
+    for (int a = 0; a < 3; ++a) depth_ = std::max(depth_, int(c.level[a]));
+  const int shift = options_.max_level - depth_;
+  for (auto& origin : cell_origin_)
+    for (int& v : origin) v >>= shift;
+  for (int a = 0; a < 3; ++a) voxel_[a] = (bounds_.hi[a] - bounds_.lo[a]) / index_size();
   fill_index();
 }
 
 void Hierarchy::build(const std::vector<std::uint32_t>& all) {
-  const int n = index_size();
+  const int n = 1 << options_.max_level;
   // Lists are made against each cell's box grown by a hair, so that a point the index lookup
   // assigns to a cell despite round-off at a face still finds every support containing it; a
   // listed function that misses the point is rejected by the support test in evaluate().

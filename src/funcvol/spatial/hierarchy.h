@@ -5,8 +5,8 @@
 // along all three axes; the BSP tree along the one axis (through the cell centre) that leaves the
 // fewest functions after the split.
 //
-// Leaves are aligned with a grid of 2^L_max cells per side over bounds() (the paper's 3D index
-// texture), so the leaf holding a point is one lookup. Each leaf lists its functions in ascending
+// Leaves are aligned with a grid of 2^depth ≤ 2^L_max cells per side over bounds() (the paper's
+// 3D index texture), so the leaf holding a point is one lookup. Each leaf lists its functions in ascending
 // function order, and evaluation sums them in that order: equal, bit for bit, to the brute-force
 // truncated sum (core/gaussian.h evaluate_sum). Works in the unit frame of the encoding; knows
 // nothing of files, GL or the CLI.
@@ -71,7 +71,9 @@ class Hierarchy {
     return std::span(ids_).subspan(cells_[cell].first, cells_[cell].count);
   }
 
-  int index_size() const { return 1 << options_.max_level; }  // 2^L_max per side
+  // 2^depth per side, depth ≤ L_max the deepest split of any leaf along any axis.
+  int index_size() const { return 1 << depth_; }
+  int depth() const { return depth_; }
   // Leaf per index voxel, x fastest (index_size()³ entries).
   std::span<const std::uint32_t> index_grid() const { return index_; }
   // Leaf holding a unit point; −1 outside bounds().
@@ -99,6 +101,7 @@ class Hierarchy {
   std::vector<std::uint32_t> index_;
   std::vector<std::array<int, 3>> cell_origin_;  // each leaf's first index voxel
   std::array<double, 3> voxel_{1, 1, 1};  // index voxel size per axis
+  int depth_ = 0;
 
   void build(const std::vector<std::uint32_t>& all);
   void fill_index();
@@ -109,11 +112,11 @@ class Hierarchy {
 // laid out consecutively in two float RGBA textures of width T_max — texel A = (λ, μx, μy, μz),
 // texel B = (σx, σy, σz, 0) at the same coordinates — moving to the start of the next row when a
 // list would cross the row's end (a list longer than T_max starts a row and wraps). A list is read
-// at linear address y·T_max + x + i. The index grid (2^L_max per side, x fastest) holds per voxel
+// at linear address y·T_max + x + i. The index grid (2^depth per side, x fastest) holds per voxel
 // (x, y, count, leaf) of its leaf's list.
 struct PackedHierarchy {
   Box3 bounds;                 // what the index grid spans (unit coordinates)
-  int index_size = 1;          // 2^L_max
+  int index_size = 1;          // 2^depth ≤ 2^L_max
   int texture_width = 4096;    // T_max, in texels
   int texture_rows = 0;
   std::vector<std::array<float, 4>> texels_a;   // texture_rows × texture_width, row-major
