@@ -1,7 +1,7 @@
 // RenderField::hierarchical: the paper's 3D index (§4.2, Fig. 6) as the CPU renderer reads it.
 // The hierarchy's own index grid spans bounds() — the data box and every support, which an
-// elongated P-frame function can stretch far beyond the data — so the renderer lays a grid of the
-// same 2^L_max per side over the data box, where rays sample, and lists per voxel the functions
+// elongated P-frame function can stretch far beyond the data — so the renderer lays a grid of
+// 2^L_max per side over the data box, where rays sample, and lists per voxel the functions
 // of the hierarchy's leaves under it that reach the voxel, in function order. A sample then tests
 // a handful of functions, sums them in the order of the global sum (bit-identical: what is left
 // out is exactly 0 there), and the per-voxel bounds tell where the field is transparent.
@@ -46,7 +46,9 @@ RenderField RenderField::hierarchical(const Hierarchy& hierarchy, FieldSetup set
   const double cutoff = hierarchy.options().cutoff;
   for (const Gaussian& g : hierarchy.functions())
     f.packed_.push_back(PackedGaussian::pack(g, setup.scale, cutoff));
-  f.n_ = hierarchy.index_size();
+  // As fine as the hierarchy may split (2^L_max), whatever depth it reached: the voxels are
+  // also the unit of empty-space skipping.
+  f.n_ = 1 << hierarchy.options().max_level;
   f.index_bounds_ = f.domain_;
   for (int a = 0; a < 3; ++a) {
     const double e = f.index_bounds_.extent()[a];
