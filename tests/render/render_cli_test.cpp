@@ -132,6 +132,11 @@ TEST_F(RenderCli, StepsWriteNumberedImagesToAPatternOrADirectory) {
   ASSERT_EQ(d.code, 0) << d.err;
   EXPECT_TRUE(fs::exists(p("frames/t_0003.png")));
   EXPECT_TRUE(fs::exists(p("frames/t_0004.png")));
+  // A run across groups (P-frames 2–3 of the first, then I-frame 4) draws every step as a run of
+  // one step would (given one colour scale: a run's default spans all its steps).
+  ASSERT_EQ(run("render " + file() + " --steps 2:4 --range 0 0.35" + opts + "-o " + p("g_%d.png")).code, 0);
+  ASSERT_EQ(run("render " + file() + " --step 2 --range 0 0.35" + opts + "-o " + p("one.png")).code, 0);
+  EXPECT_EQ(funcvol::testing::slurp(p("g_2.png")), funcvol::testing::slurp(p("one.png")));
   // An existing image is not replaced without --force, and nothing else is written either.
   const Result again = run("render " + file() + " --steps 0:1" + opts + "-o " + p("f_%03d.png"));
   EXPECT_EQ(again.code, 1);

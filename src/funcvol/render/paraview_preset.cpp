@@ -1,6 +1,8 @@
 // TransferFunction::load_paraview: ParaView's colormap-preset JSON (what "Save as preset" / the
 // presets manager exports). Every number is checked before use; a problem is one Error line
 // naming the file.
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -30,8 +32,8 @@ std::vector<double> numbers(const json& preset, const char* key, std::size_t gro
                 " numbers, expected a non-empty list of " + std::to_string(group) + "-tuples");
   for (std::size_t i = group; i < v.size(); i += group)
     if (v[i] < v[i - group])
-      throw Error(where + ": \"" + key + "\" positions must not decrease (" +
-                  std::to_string(v[i - group]) + " then " + std::to_string(v[i]) + ")");
+      throw Error(fmt::format("{}: \"{}\" positions must not decrease ({:g} then {:g})", where,
+                              key, v[i - group], v[i]));
   return v;
 }
 
@@ -74,8 +76,8 @@ TransferFunction TransferFunction::load_paraview(const std::filesystem::path& fi
   for (std::size_t i = 0; i < rgb.size(); i += 4) {
     for (std::size_t c = 1; c <= 3; ++c)
       if (rgb[i + c] < 0 || rgb[i + c] > 1)
-        throw Error(where + ": \"RGBPoints\" colour component " + std::to_string(rgb[i + c]) +
-                    " outside [0, 1]");
+        throw Error(fmt::format("{}: \"RGBPoints\" colour component {:g} outside [0, 1]", where,
+                                rgb[i + c]));
     colour.push_back({normalise(rgb[i]), {float(rgb[i + 1]), float(rgb[i + 2]), float(rgb[i + 3])}});
   }
   std::vector<OpacityPoint> opacity = default_opacity();
@@ -84,8 +86,8 @@ TransferFunction TransferFunction::load_paraview(const std::filesystem::path& fi
     opacity.clear();
     for (std::size_t i = 0; i < points.size(); i += 4) {
       if (points[i + 1] < 0 || points[i + 1] > 1)
-        throw Error(where + ": \"Points\" opacity " + std::to_string(points[i + 1]) +
-                    " outside [0, 1]");
+        throw Error(fmt::format("{}: \"Points\" opacity {:g} outside [0, 1]", where,
+                                points[i + 1]));
       opacity.push_back({normalise(points[i]), points[i + 1]});
     }
   }

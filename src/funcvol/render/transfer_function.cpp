@@ -1,5 +1,7 @@
 #include "funcvol/render/transfer_function.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -50,8 +52,8 @@ Rgb interpolate_colour(std::span<const ColourPoint> p, double x) {
 
 void check_range(double lo, double hi) {
   if (!std::isfinite(lo) || !std::isfinite(hi) || !(hi > lo))
-    throw Error("transfer function: value range [" + std::to_string(lo) + ", " +
-                std::to_string(hi) + "] must be finite with lo < hi");
+    throw Error(fmt::format("transfer function: value range [{:g}, {:g}] must be finite with lo < hi",
+                            lo, hi));
 }
 
 }  // namespace
