@@ -63,24 +63,33 @@ class EmptySpace {
     std::vector<std::uint8_t> clear(ranges.size());
     for (std::size_t v = 0; v < ranges.size(); ++v)
       clear[v] = shading.clear_values(ranges[v][0], ranges[v][1]) ? 1 : 0;
-    // level_[v] = 1 + the largest m whose block around v is all clear; 0: v is not clear.
-    level_.assign(clear.begin(), clear.end());
-    std::vector<std::uint8_t> finer = clear;
-    for (int m = 1, size = n_ / 2; size >= 1; ++m, size /= 2) {
+    // A min-mip: mip[m] flags the clear blocks of 2^m voxels per side (mip[0] the voxels).
+    std::vector<std::vector<std::uint8_t>> mip{std::move(clear)};
+    for (int size = n_ / 2; size >= 1; size /= 2) {
       const int f = size * 2;
-      std::vector<std::uint8_t> coarse(std::size_t(size) * size * size, 1);
-      for (int z = 0; z < f; ++z)
-        for (int y = 0; y < f; ++y)
-          for (int x = 0; x < f; ++x)
-            if (!finer[index(x, y, z, f)]) coarse[index(x / 2, y / 2, z / 2, size)] = 0;
-      for (int z = 0; z < n_; ++z)
-        for (int y = 0; y < n_; ++y)
-          for (int x = 0; x < n_; ++x) {
-            std::uint8_t& l = level_[index(x, y, z, n_)];
-            if (l == m && coarse[index(x >> m, y >> m, z >> m, size)]) l = std::uint8_t(m + 1);
+      const std::vector<std::uint8_t>& finer = mip.back();
+      std::vector<std::uint8_t> coarse(std::size_t(size) * size * size);
+      for (int z = 0; z < size; ++z)
+        for (int y = 0; y < size; ++y)
+          for (int x = 0; x < size; ++x) {
+            std::uint8_t all = 1;
+            for (int c = 0; c < 8; ++c)
+              all &= finer[index(2 * x + (c & 1), 2 * y + (c >> 1 & 1), 2 * z + (c >> 2), f)];
+            coarse[index(x, y, z, size)] = all;
           }
-      finer = std::move(coarse);
+      mip.push_back(std::move(coarse));
     }
+    // level_[v] = 1 + the largest m whose block around v is all clear; 0: v is not clear.
+    level_.assign(mip[0].size(), 0);
+    for (int z = 0; z < n_; ++z)
+      for (int y = 0; y < n_; ++y)
+        for (int x = 0; x < n_; ++x) {
+          const std::size_t v = index(x, y, z, n_);
+          if (!mip[0][v]) continue;
+          int m = 1;
+          while (m < int(mip.size()) && mip[std::size_t(m)][index(x >> m, y >> m, z >> m, n_ >> m)]) ++m;
+          level_[v] = std::uint8_t(m);
+        }
   }
   bool enabled() const { return !level_.empty(); }
   bool clear(int voxel) const { return !level_.empty() && level_[std::size_t(voxel)] != 0; }

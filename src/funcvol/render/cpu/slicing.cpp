@@ -65,10 +65,30 @@ void slice_rows(const Frame& frame, int y0, int y1, Image& image, BlockStats& st
   const RenderField::Sampler sampler(field);
   const auto function_ranges = field.function_ranges();
   std::uint64_t tests = 0, evaluated = 0, skipped = 0, culled = 0;
+  // The pixels each plane starts to cover (a counting sort by first plane), and those it still
+  // covers: a plane visits only the pixels its polygon would rasterise.
+  std::vector<std::uint32_t> starts(std::size_t(planes) + 1, 0), order(pixels.size());
+  for (const Pixel& p : pixels)
+    if (p.first <= p.last) ++starts[std::size_t(p.first) + 1];
+  for (int k = 0; k < planes; ++k) starts[std::size_t(k) + 1] += starts[std::size_t(k)];
+  {
+    std::vector<std::uint32_t> next(starts.begin(), starts.end() - 1);
+    for (std::uint32_t i = 0; i < pixels.size(); ++i)
+      if (pixels[i].first <= pixels[i].last) order[next[std::size_t(pixels[i].first)]++] = i;
+  }
+  std::vector<std::uint32_t> active;
   for (int k = 0; k < planes; ++k) {
+    active.insert(active.end(), order.begin() + starts[std::size_t(k)],
+                  order.begin() + starts[std::size_t(k) + 1]);
     const float depth = float(d_min + (k + 0.5) * spacing);
-    for (Pixel& p : pixels) {
-      if (k < p.first || k > p.last) continue;
+    for (std::size_t a = 0; a < active.size();) {
+      Pixel& p = pixels[active[a]];
+      if (k > p.last) {  // past its chord, or terminated: drop it (order among pixels is free)
+        active[a] = active.back();
+        active.pop_back();
+        continue;
+      }
+      ++a;
       const float t = depth * p.inv_cos;
       const float x = p.o[0] + t * p.d[0], y = p.o[1] + t * p.d[1], z = p.o[2] + t * p.d[2];
       const int voxel = hierarchical ? sampler.voxel_index(sampler.voxel_cell(x, y, z)) : 0;
