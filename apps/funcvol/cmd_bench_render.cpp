@@ -80,9 +80,10 @@ void add_bench_render(CLI::App& app) {
     RenderArgs render;
   };
   auto args = std::make_shared<Args>();
-  CLI::App* sub = app.add_subcommand(
-      "bench-render", "frames per second of slicing and ray casting, global and hierarchical "
-                      "(paper Table 3), beside the paper's tornado rows");
+  CLI::App* sub =
+      app.add_subcommand("bench-render",
+                         "frames per second of slicing and ray casting, global and hierarchical "
+                         "(paper Table 3), beside the paper's tornado rows");
   sub->add_option("file", args->file, ".fvol file (time-dependent encoding, DE)")->required();
   sub->add_option("--steps", args->steps, "steps to measure, comma separated")
       ->delimiter(',')
@@ -116,11 +117,12 @@ void add_bench_render(CLI::App& app) {
                 args->ie.c_str());
     std::printf("backend: cpu (reference renderer), %d threads, %s (%u hardware threads)\n",
                 default_threads(), cpu_model().c_str(), std::thread::hardware_concurrency());
-    std::printf("viewport %dx%d, %d slices / %d ray samples, hierarchy %s (M_max %d, L_max %d), "
-                "P-frame cache %s, tf %s, early termination at %.2f\n",
-                slice.width, slice.height, slice.samples, ray.samples,
-                to_string(*hr.hierarchy), hr.max_per_cell, hr.max_level,
-                hr.use_cache ? "on" : "off", ra.tf.c_str(), slice.termination_opacity);
+    std::printf(
+        "viewport %dx%d, %d slices / %d ray samples, hierarchy %s (M_max %d, L_max %d), "
+        "P-frame cache %s, tf %s, early termination at %.2f\n",
+        slice.width, slice.height, slice.samples, ray.samples, to_string(*hr.hierarchy),
+        hr.max_per_cell, hr.max_level, hr.use_cache ? "on" : "off", ra.tf.c_str(),
+        slice.termination_opacity);
     std::printf("paper: GeForce GTX 295, 600x600, 256 slices / 256 ray samples\n");
     std::printf("load average at start: %s (fps fall when other work shares the cores)\n\n",
                 load_average().c_str());
@@ -143,21 +145,23 @@ void add_bench_render(CLI::App& app) {
         ie_functions = std::to_string(i.functions);
         ie_fps = fmt::format("{:.2f}", is->fps);
       }
-      table += fmt::format("{:<6} {:>5} {:>4} {:>6} {:>6} {:>11.2f} {:>11.2f} {:>11.2f} {:>11.2f} {:>11}\n",
-                           "ours", t, h.type == FrameType::I ? "I" : "P", h.functions,
-                           ie_functions, gs.fps, hs.fps, gray.fps, hray.fps, ie_fps);
+      table += fmt::format(
+          "{:<6} {:>5} {:>4} {:>6} {:>6} {:>11.2f} {:>11.2f} {:>11.2f} {:>11.2f} {:>11}\n", "ours",
+          t, h.type == FrameType::I ? "I" : "P", h.functions, ie_functions, gs.fps, hs.fps,
+          gray.fps, hray.fps, ie_fps);
       for (const PaperRow& p : kPaper)
         if (p.step == t)
-          table += fmt::format("{:<6} {:>5} {:>4} {:>6} {:>6} {:>11.1f} {:>11.1f} {:>11.1f} {:>11.1f} {:>11.1f}\n",
-                               "paper", p.step, p.type, p.de, p.ie, p.fps[0], p.fps[1], p.fps[2],
-                               p.fps[3], p.fps[4]);
-      details += fmt::format("step {}: HR/GR speed-up slice {:.1f}x, ray casting {:.1f}x; "
-                             "field build GR {:.3f} s, HR {:.3f} s (cache: {}; voxel lists "
-                             "{:.1f} functions per voxel)\n",
-                             t, hs.fps / gs.fps, hray.fps / gray.fps, g.seconds, h.seconds,
-                             h.type == FrameType::P ? h.cache.brief() : "not needed",
-                             double(h.field.voxel_list_entries()) /
-                                 std::pow(double(h.field.index_size()), 3));
+          table += fmt::format(
+              "{:<6} {:>5} {:>4} {:>6} {:>6} {:>11.1f} {:>11.1f} {:>11.1f} {:>11.1f} {:>11.1f}\n",
+              "paper", p.step, p.type, p.de, p.ie, p.fps[0], p.fps[1], p.fps[2], p.fps[3],
+              p.fps[4]);
+      details += fmt::format(
+          "step {}: HR/GR speed-up slice {:.1f}x, ray casting {:.1f}x; "
+          "field build GR {:.3f} s, HR {:.3f} s (cache: {}; voxel lists "
+          "{:.1f} functions per voxel)\n",
+          t, hs.fps / gs.fps, hray.fps / gray.fps, g.seconds, h.seconds,
+          h.type == FrameType::P ? h.cache.brief() : "not needed",
+          double(h.field.voxel_list_entries()) / std::pow(double(h.field.index_size()), 3));
       auto line = [&](const char* name, const Timing& x) {
         details += fmt::format("  {:<14} {:>3} runs  {}\n", name, x.runs, x.stats.brief());
       };

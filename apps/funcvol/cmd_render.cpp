@@ -52,7 +52,8 @@ std::string output_for(const std::string& out, const std::string& input, std::si
   const std::filesystem::path dir(out);
   if (!std::filesystem::is_directory(dir) && !out.ends_with('/'))
     throw Error("-o " + out + ": with --steps, give a pattern (out_%04d.png) or a directory");
-  return (dir / fmt::format("{}_{:04d}.png", std::filesystem::path(input).stem().string(), t)).string();
+  return (dir / fmt::format("{}_{:04d}.png", std::filesystem::path(input).stem().string(), t))
+      .string();
 }
 
 }  // namespace
@@ -94,8 +95,8 @@ void add_render(CLI::App& app) {
       refuse_existing(outputs.back());
     }
     const Sequence sequence = read_steps(args->file, range.first, range.last);
-    const Scene scene = make_scene(args->render, sequence.info,
-                                   value_range(sequence, range.first, range.last));
+    const Scene scene =
+        make_scene(args->render, sequence.info, value_range(sequence, range.first, range.last));
     const RenderOptions options = render_options(args->render);
     StepFieldBuilder builder(step_field_options(args->render));
     std::vector<std::string> written;
@@ -109,9 +110,8 @@ void add_render(CLI::App& app) {
         written.push_back(out);
         if (!args->quiet) {
           const bool cached = step_field.type == FrameType::P && !args->render.no_cache;
-          std::printf("%s: step %zu %s, %zu functions%s, %s %s %dx%d x %d, %.3f s\n",
-                      out.c_str(), t, step_field.type == FrameType::I ? "I" : "P",
-                      step_field.functions,
+          std::printf("%s: step %zu %s, %zu functions%s, %s %s %dx%d x %d, %.3f s\n", out.c_str(),
+                      t, step_field.type == FrameType::I ? "I" : "P", step_field.functions,
                       cached ? (", cache " + step_field.cache.brief()).c_str() : "",
                       to_string(options.method), args->render.hierarchy.c_str(), options.width,
                       options.height, options.samples, stats.seconds);

@@ -24,16 +24,16 @@ void add_render_options(CLI::App* sub, RenderArgs& a, bool with_method) {
   sub->add_option("--size", a.size, "image width and height in pixels")
       ->check(CLI::Range(1, 16384))
       ->capture_default_str();
-  sub->add_option("--samples", a.samples,
-                  "ray samples along the box diagonal, or number of slices")
+  sub->add_option("--samples", a.samples, "ray samples along the box diagonal, or number of slices")
       ->check(CLI::Range(1, 65536))
       ->capture_default_str();
   sub->add_option("--tf", a.tf,
                   "transfer function: tornado, grayscale, cool-warm, viridis, magma, or a "
                   "ParaView colormap preset FILE.json")
       ->capture_default_str();
-  sub->add_option("--range", a.range, "value range LO HI the transfer function spans "
-                                      "(default: the encoded range of the steps drawn)")
+  sub->add_option("--range", a.range,
+                  "value range LO HI the transfer function spans "
+                  "(default: the encoded range of the steps drawn)")
       ->expected(2);
   sub->add_option("--azimuth", a.azimuth, "camera azimuth around the z axis, degrees")
       ->capture_default_str();
@@ -48,8 +48,7 @@ void add_render_options(CLI::App* sub, RenderArgs& a, bool with_method) {
       ->check(CLI::Range(2, 1024));
   sub->add_flag("--no-cache", a.no_cache,
                 "evaluate P-frames from all their frames instead of the f(t-1) cache");
-  sub->add_option("--termination", a.termination,
-                  "early ray termination opacity (>= 1: off)")
+  sub->add_option("--termination", a.termination, "early ray termination opacity (>= 1: off)")
       ->capture_default_str();
   sub->add_option("--max-per-cell", a.max_per_cell, "hierarchy M_max")->capture_default_str();
   sub->add_option("--max-level", a.max_level, "hierarchy L_max (index grid 2^L per side)")
@@ -59,8 +58,7 @@ void add_render_options(CLI::App* sub, RenderArgs& a, bool with_method) {
 void check_render_args(const RenderArgs& a) {
   if (a.backend == "gl")
     throw Error("--backend gl: gl backend not built (this build has the cpu renderer only)");
-  if (a.backend != "cpu")
-    throw Error("--backend " + a.backend + ": unknown backend (cpu or gl)");
+  if (a.backend != "cpu") throw Error("--backend " + a.backend + ": unknown backend (cpu or gl)");
   if (!a.range.empty() && !(a.range[1] > a.range[0]))
     throw Error(fmt::format("--range {:g} {:g}: LO must be below HI", a.range[0], a.range[1]));
   render_options(a).validate();

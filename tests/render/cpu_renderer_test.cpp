@@ -62,7 +62,7 @@ TEST(CpuRenderer, RayCastingEqualsAReferenceIntegratorWrittenFromTheDefinitions)
   const OneGaussian s;
   RenderOptions o;
   o.width = o.height = 33;
-  o.samples = 97;  // not 256: the opacity correction is exercised
+  o.samples = 97;             // not 256: the opacity correction is exercised
   o.termination_opacity = 2;  // no early termination in the reference either
   const Image img = render_cpu(s.scene, s.field, o);
   for (int y = 0; y < 33; y += 4)
@@ -92,7 +92,7 @@ TEST(CpuRenderer, SlicingAndRayCastingAgreeOnTheSameScene) {
   ray.width = ray.height = slice.width = slice.height = 48;
   slice.method = RenderMethod::Slice;
   const Image a = render_cpu(s.scene, s.field, ray), b = render_cpu(s.scene, s.field, slice);
-  EXPECT_GT(psnr(a, b), 40.0);  // the same integral, sampled on shells vs planes
+  EXPECT_GT(psnr(a, b), 40.0);           // the same integral, sampled on shells vs planes
   EXPECT_GT(max_difference(a, b), 0.0);  // …but not the same samples
 }
 

@@ -93,7 +93,8 @@ TEST(HierarchicalRender, OverACachedGridEqualsGlobalRenderingAndCullsSamples) {
     for (int j = 0; j < 17; ++j)
       for (int i = 0; i < 17; ++i) {
         const Vec3 p = grid->position(i, j, k);
-        grid->values[grid->index(i, j, k)] = float(0.8 * std::exp(-8 * dot(p - Vec3{0.3, 0.6, 0.5}, p - Vec3{0.3, 0.6, 0.5})) - 0.3);
+        grid->values[grid->index(i, j, k)] =
+            float(0.8 * std::exp(-8 * dot(p - Vec3{0.3, 0.6, 0.5}, p - Vec3{0.3, 0.6, 0.5})) - 0.3);
       }
   FieldBase base;
   base.grid = grid;

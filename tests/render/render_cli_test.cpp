@@ -85,11 +85,13 @@ TEST_F(RenderCli, StepOutOfRangeFailsNamingTheFileAndWritesNothing) {
 
 TEST_F(RenderCli, BadTransferFunctionFileFailsNamingItAndWritesNothing) {
   std::ofstream(p("bad.json")) << "[{\"Name\": \"broken\", \"RGBPoints\": [0, 1, 0]}]";
-  const Result r = run("render " + file() + " --step 1 --tf " + p("bad.json") + " -o " + p("x.png"));
+  const Result r =
+      run("render " + file() + " --step 1 --tf " + p("bad.json") + " -o " + p("x.png"));
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find(p("bad.json")), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(p("x.png")));
-  const Result missing = run("render " + file() + " --step 1 --tf " + p("none.json") + " -o " + p("x.png"));
+  const Result missing =
+      run("render " + file() + " --step 1 --tf " + p("none.json") + " -o " + p("x.png"));
   EXPECT_EQ(missing.code, 1);
   EXPECT_NE(missing.err.find(p("none.json")), std::string::npos) << missing.err;
   const Result unknown = run("render " + file() + " --step 1 --tf rainbow -o " + p("x.png"));
@@ -101,8 +103,8 @@ TEST_F(RenderCli, BadTransferFunctionFileFailsNamingItAndWritesNothing) {
 TEST_F(RenderCli, AParaViewPresetFileIsUsed) {
   std::ofstream(p("red.json")) << R"([{"Name": "red", "RGBPoints": [0, 1, 0, 0, 1, 1, 0, 0],
                                       "Points": [0, 0, 0.5, 0, 1, 1, 0.5, 0]}])";
-  const Result r = run("render " + file() + " --step 1 --size 32 --samples 64 --tf " + p("red.json") +
-                       " -o " + p("red.png"));
+  const Result r = run("render " + file() + " --step 1 --size 32 --samples 64 --tf " +
+                       p("red.json") + " -o " + p("red.png"));
   ASSERT_EQ(r.code, 0) << r.err;
   const funcvol::Image img = read_png(p("red.png"));
   const funcvol::Rgb c = img.at(16, 16);
@@ -134,8 +136,11 @@ TEST_F(RenderCli, StepsWriteNumberedImagesToAPatternOrADirectory) {
   EXPECT_TRUE(fs::exists(p("frames/t_0004.png")));
   // A run across groups (P-frames 2–3 of the first, then I-frame 4) draws every step as a run of
   // one step would (given one colour scale: a run's default spans all its steps).
-  ASSERT_EQ(run("render " + file() + " --steps 2:4 --range 0 0.35" + opts + "-o " + p("g_%d.png")).code, 0);
-  ASSERT_EQ(run("render " + file() + " --step 2 --range 0 0.35" + opts + "-o " + p("one.png")).code, 0);
+  ASSERT_EQ(
+      run("render " + file() + " --steps 2:4 --range 0 0.35" + opts + "-o " + p("g_%d.png")).code,
+      0);
+  ASSERT_EQ(run("render " + file() + " --step 2 --range 0 0.35" + opts + "-o " + p("one.png")).code,
+            0);
   EXPECT_EQ(funcvol::testing::slurp(p("g_2.png")), funcvol::testing::slurp(p("one.png")));
   // An existing image is not replaced without --force, and nothing else is written either.
   const Result again = run("render " + file() + " --steps 0:1" + opts + "-o " + p("f_%03d.png"));
@@ -149,14 +154,17 @@ TEST_F(RenderCli, StepsWriteNumberedImagesToAPatternOrADirectory) {
 // too coarse for the residual functions, which is the paper's own caveat in §4.3).
 TEST_F(RenderCli, CachedPFrameLooksLikeDirectEvaluation) {
   const std::string opts = " --size 96 --samples 128 ";
-  ASSERT_EQ(run("render " + file() + " --step 3" + opts + "--cache-size 64 -o " + p("c.png")).code, 0);
+  ASSERT_EQ(run("render " + file() + " --step 3" + opts + "--cache-size 64 -o " + p("c.png")).code,
+            0);
   ASSERT_EQ(run("render " + file() + " --step 3" + opts + "--no-cache -o " + p("d.png")).code, 0);
   EXPECT_GE(funcvol::psnr(read_png(p("c.png")), read_png(p("d.png"))), 40.0);
 }
 
 TEST_F(RenderCli, BenchRenderPrintsTable3Columns) {
-  const Result r = run("bench-render " + file() + " --steps 2,4 --size 24 --samples 24 "
-                       "--min-seconds 0 --ie " + file());
+  const Result r = run("bench-render " + file() +
+                       " --steps 2,4 --size 24 --samples 24 "
+                       "--min-seconds 0 --ie " +
+                       file());
   ASSERT_EQ(r.code, 0) << r.err;
   for (const char* column : {"GR-DE slc", "HR-DE slc", "GR-DE ray", "HR-DE ray", "HR-IE slc",
                              "backend: cpu", "GeForce GTX 295"})

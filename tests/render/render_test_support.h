@@ -23,7 +23,8 @@ inline std::vector<Gaussian> random_gaussians(int n, unsigned seed, float sigma_
   std::mt19937 rng(seed);
   std::uniform_real_distribution<float> u(0.05f, 0.95f), s(sigma_lo, sigma_hi), w(w_lo, 1.0f);
   std::vector<Gaussian> gs;
-  for (int i = 0; i < n; ++i) gs.push_back({w(rng), {u(rng), u(rng), u(rng)}, {s(rng), s(rng), s(rng)}});
+  for (int i = 0; i < n; ++i)
+    gs.push_back({w(rng), {u(rng), u(rng), u(rng)}, {s(rng), s(rng), s(rng)}});
   return gs;
 }
 

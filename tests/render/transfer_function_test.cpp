@@ -20,7 +20,8 @@ class ParaViewPresetFile : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = fs::temp_directory_path() /
-           ("funcvol_tf_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+           ("funcvol_tf_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -66,7 +67,7 @@ TEST(TransferFunction, TransparentIsExactlyWhenEveryLookupInTheRangeHasZeroOpaci
       EXPECT_FALSE(any) << a << " " << b;
     }
   }
-  EXPECT_TRUE(tf.transparent(0, 0.3));    // the ramp starts at 20 % = 0.4
+  EXPECT_TRUE(tf.transparent(0, 0.3));  // the ramp starts at 20 % = 0.4
   EXPECT_FALSE(tf.transparent(0.3, 0.5));
   EXPECT_FALSE(tf.transparent(1.9, 1.95));
 }
@@ -136,11 +137,15 @@ TEST_F(ParaViewPresetFile, BrokenFilesAreRefusedWithTheFileNamed) {
   };
   EXPECT_NE(message("[{\"Name\": \"x\", \"RGBPoints\": [0, 0, 0").find("JSON"), std::string::npos);
   EXPECT_NE(message("[{\"Name\": \"x\"}]").find("RGBPoints"), std::string::npos);
-  EXPECT_NE(message("[{\"RGBPoints\": [0, 0, 0, 0, 1, 1, 1]}]").find("4-tuples"), std::string::npos);
-  EXPECT_NE(message("[{\"RGBPoints\": [1, 0, 0, 0, 0, 1, 1, 1]}]").find("decrease"), std::string::npos);
-  EXPECT_NE(message("[{\"RGBPoints\": [0, 0, 0, 2, 1, 1, 1, 1]}]").find("outside"), std::string::npos);
+  EXPECT_NE(message("[{\"RGBPoints\": [0, 0, 0, 0, 1, 1, 1]}]").find("4-tuples"),
+            std::string::npos);
+  EXPECT_NE(message("[{\"RGBPoints\": [1, 0, 0, 0, 0, 1, 1, 1]}]").find("decrease"),
+            std::string::npos);
+  EXPECT_NE(message("[{\"RGBPoints\": [0, 0, 0, 2, 1, 1, 1, 1]}]").find("outside"),
+            std::string::npos);
   EXPECT_NE(message("[{\"RGBPoints\": [0, 0, 0, 0, 1, 1, 1, 1], \"Points\": [0, 1.5, 0.5, 0]}]")
-                .find("opacity"), std::string::npos);
+                .find("opacity"),
+            std::string::npos);
   EXPECT_NE(message("[{\"RGBPoints\": [0, \"a\", 0, 0]}]").find("numbers"), std::string::npos);
   EXPECT_NE(message("42").find("array"), std::string::npos);
   EXPECT_THROW(TransferFunction::load_paraview(dir_ / "missing.json", 0, 1), Error);

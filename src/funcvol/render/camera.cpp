@@ -44,16 +44,16 @@ void Camera::validate() const {
   if (!std::isfinite(distance) || distance <= 0)
     throw Error(fmt::format("camera: distance {:g} must be positive", distance));
   if (!std::isfinite(fov_y) || fov_y <= 0 || fov_y >= 180)
-    throw Error(fmt::format("camera: field of view {:g} must lie strictly between 0 and 180 degrees",
-                            fov_y));
+    throw Error(fmt::format(
+        "camera: field of view {:g} must lie strictly between 0 and 180 degrees", fov_y));
 }
 
 Vec3 Camera::eye() const {
   Vec3 x, y;
   orbit_axes(up, &x, &y);
   const double a = azimuth * kDegree, e = elevation * kDegree;
-  const Vec3 out = std::cos(e) * std::cos(a) * x + std::cos(e) * std::sin(a) * y +
-                   std::sin(e) * normalized(up);
+  const Vec3 out =
+      std::cos(e) * std::cos(a) * x + std::cos(e) * std::sin(a) * y + std::sin(e) * normalized(up);
   return look_at + distance * out;
 }
 

@@ -56,8 +56,8 @@ double max_difference(const Image& a, const Image& b) {
   double m = 0;
   for (std::size_t i = 0; i < a.pixels.size(); ++i) {
     const Rgb p = a.pixels[i], q = b.pixels[i];
-    m = std::max({m, std::abs(double(p.r) - q.r), std::abs(double(p.g) - q.g),
-                  std::abs(double(p.b) - q.b)});
+    m = std::max(
+        {m, std::abs(double(p.r) - q.r), std::abs(double(p.g) - q.g), std::abs(double(p.b) - q.b)});
   }
   return m;
 }

@@ -25,15 +25,16 @@ std::vector<double> numbers(const json& preset, const char* key, std::size_t gro
   for (const json& x : a) {
     if (!x.is_number()) throw Error(where + ": \"" + key + "\" must be an array of numbers");
     v.push_back(x.get<double>());
-    if (!std::isfinite(v.back())) throw Error(where + ": \"" + key + "\" holds a non-finite number");
+    if (!std::isfinite(v.back()))
+      throw Error(where + ": \"" + key + "\" holds a non-finite number");
   }
   if (v.empty() || v.size() % group != 0)
     throw Error(where + ": \"" + key + "\" holds " + std::to_string(v.size()) +
                 " numbers, expected a non-empty list of " + std::to_string(group) + "-tuples");
   for (std::size_t i = group; i < v.size(); i += group)
     if (v[i] < v[i - group])
-      throw Error(fmt::format("{}: \"{}\" positions must not decrease ({:g} then {:g})", where,
-                              key, v[i - group], v[i]));
+      throw Error(fmt::format("{}: \"{}\" positions must not decrease ({:g} then {:g})", where, key,
+                              v[i - group], v[i]));
   return v;
 }
 
@@ -53,8 +54,8 @@ TransferFunction TransferFunction::load_paraview(const std::filesystem::path& fi
   std::string names;
   for (const json& p : doc) {
     if (!p.is_object()) throw Error(where + ": expected a JSON array of ParaView colormap presets");
-    const std::string n = p.contains("Name") && p["Name"].is_string() ? p["Name"].get<std::string>()
-                                                                      : std::string();
+    const std::string n =
+        p.contains("Name") && p["Name"].is_string() ? p["Name"].get<std::string>() : std::string();
     names += (names.empty() ? "" : ", ") + (n.empty() ? std::string("(unnamed)") : n);
     if (!chosen && (name.empty() || n == name)) chosen = &p;
   }
@@ -78,7 +79,8 @@ TransferFunction TransferFunction::load_paraview(const std::filesystem::path& fi
       if (rgb[i + c] < 0 || rgb[i + c] > 1)
         throw Error(fmt::format("{}: \"RGBPoints\" colour component {:g} outside [0, 1]", where,
                                 rgb[i + c]));
-    colour.push_back({normalise(rgb[i]), {float(rgb[i + 1]), float(rgb[i + 2]), float(rgb[i + 3])}});
+    colour.push_back(
+        {normalise(rgb[i]), {float(rgb[i + 1]), float(rgb[i + 2]), float(rgb[i + 3])}});
   }
   std::vector<OpacityPoint> opacity = default_opacity();
   if (preset.contains("Points")) {
@@ -86,8 +88,8 @@ TransferFunction TransferFunction::load_paraview(const std::filesystem::path& fi
     opacity.clear();
     for (std::size_t i = 0; i < points.size(); i += 4) {
       if (points[i + 1] < 0 || points[i + 1] > 1)
-        throw Error(fmt::format("{}: \"Points\" opacity {:g} outside [0, 1]", where,
-                                points[i + 1]));
+        throw Error(
+            fmt::format("{}: \"Points\" opacity {:g} outside [0, 1]", where, points[i + 1]));
       opacity.push_back({normalise(points[i]), points[i + 1]});
     }
   }

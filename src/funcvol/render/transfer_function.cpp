@@ -52,8 +52,8 @@ Rgb interpolate_colour(std::span<const ColourPoint> p, double x) {
 
 void check_range(double lo, double hi) {
   if (!std::isfinite(lo) || !std::isfinite(hi) || !(hi > lo))
-    throw Error(fmt::format("transfer function: value range [{:g}, {:g}] must be finite with lo < hi",
-                            lo, hi));
+    throw Error(fmt::format(
+        "transfer function: value range [{:g}, {:g}] must be finite with lo < hi", lo, hi));
 }
 
 }  // namespace
@@ -62,8 +62,7 @@ std::vector<OpacityPoint> TransferFunction::default_opacity() {
   return {{0.0, 0.0}, {0.2, 0.0}, {0.6, 0.02}, {1.0, 0.2}};
 }
 
-TransferFunction::TransferFunction()
-    : TransferFunction(preset("grayscale", 0, 1)) {}
+TransferFunction::TransferFunction() : TransferFunction(preset("grayscale", 0, 1)) {}
 
 TransferFunction::TransferFunction(std::string name, std::span<const ColourPoint> colour,
                                    std::span<const OpacityPoint> opacity, double lo, double hi,
@@ -77,7 +76,9 @@ TransferFunction::TransferFunction(std::string name, std::span<const ColourPoint
   if (table_size < 2 || table_size > 65536)
     throw Error("transfer function " + name_ + ": table size " + std::to_string(table_size) +
                 " out of range (2..65536)");
-  auto bad_x = [](double x, double prev) { return !std::isfinite(x) || x < 0 || x > 1 || x < prev; };
+  auto bad_x = [](double x, double prev) {
+    return !std::isfinite(x) || x < 0 || x > 1 || x < prev;
+  };
   double prev = 0;
   for (const ColourPoint& p : colour_) {
     if (bad_x(p.x, prev))
@@ -108,7 +109,8 @@ void TransferFunction::build() {
     const double x = double(i) / (size_ - 1);
     const Rgb c = interpolate_colour(colour_, x);
     table_[std::size_t(i)] = {c.r, c.g, c.b, float(interpolate_alpha(opacity_, x))};
-    opaque_before_[std::size_t(i) + 1] = opaque_before_[std::size_t(i)] + (table_[std::size_t(i)].a > 0);
+    opaque_before_[std::size_t(i) + 1] =
+        opaque_before_[std::size_t(i)] + (table_[std::size_t(i)].a > 0);
   }
 }
 
@@ -148,8 +150,9 @@ TransferFunction TransferFunction::preset(std::string_view name, double lo, doub
     colour = {{0, {0, 0, 0}}, {1, {1, 1, 1}}};
   } else if (name == "cool-warm") {
     for (int i = 0; i < 9; ++i)
-      colour.push_back({i / 8.0, {float(kCoolWarm[i][0] / 255), float(kCoolWarm[i][1] / 255),
-                                  float(kCoolWarm[i][2] / 255)}});
+      colour.push_back({i / 8.0,
+                        {float(kCoolWarm[i][0] / 255), float(kCoolWarm[i][1] / 255),
+                         float(kCoolWarm[i][2] / 255)}});
   } else if (name == "viridis") {
     colour = from_colormap(Colormap::Viridis);
   } else if (name == "magma") {
@@ -168,8 +171,8 @@ TransferFunction TransferFunction::preset(std::string_view name, double lo, doub
   } else {
     std::string known;
     for (std::string_view n : kPresets) known += (known.empty() ? "" : ", ") + std::string(n);
-    throw Error("unknown transfer function preset '" + std::string(name) + "' (presets: " +
-                known + "; or a ParaView colormap .json file)");
+    throw Error("unknown transfer function preset '" + std::string(name) + "' (presets: " + known +
+                "; or a ParaView colormap .json file)");
   }
   return TransferFunction(std::string(name), colour, opacity, lo, hi);
 }

@@ -1,6 +1,7 @@
 // render/cpu/compositing (internal to the CPU renderer): the transfer function as the inner loop
-// reads it, the empty space it leaves, and front-to-back compositing. Opacity from the table is per reference step
-// (transfer_function.h); a sample standing for a segment of `ratio` reference steps gets
+// reads it, the empty space it leaves, and front-to-back compositing. Opacity from the table is per
+// reference step (transfer_function.h); a sample standing for a segment of `ratio` reference steps
+// gets
 //   α' = 1 − (1 − α)^ratio = 1 − exp(−τ · ratio),   τ = −ln(1 − α)
 // (the usual opacity correction), with τ interpolated between table entries — zero exactly where
 // the table's α is zero, so TransferFunction::transparent() still tells which samples add nothing.
@@ -19,7 +20,7 @@ namespace funcvol::cpu_detail {
 
 // The transfer function as the inner loop reads it.
 struct Shading {
-  float lo = 0, to_index = 1, last = 1;        // table position = clamp((v − lo)·to_index, 0, last)
+  float lo = 0, to_index = 1, last = 1;  // table position = clamp((v − lo)·to_index, 0, last)
   std::vector<std::array<float, 4>> extinction;  // r, g, b, τ: any ratio (slicing, per pixel)
   std::vector<std::array<float, 4>> corrected;   // r, g, b, α' at `fixed_ratio` (ray casting)
   std::vector<std::uint32_t> opaque_before;      // entries with α > 0 among [0, i)
@@ -87,7 +88,8 @@ class EmptySpace {
           const std::size_t v = index(x, y, z, n_);
           if (!mip[0][v]) continue;
           int m = 1;
-          while (m < int(mip.size()) && mip[std::size_t(m)][index(x >> m, y >> m, z >> m, n_ >> m)]) ++m;
+          while (m < int(mip.size()) && mip[std::size_t(m)][index(x >> m, y >> m, z >> m, n_ >> m)])
+            ++m;
           level_[v] = std::uint8_t(m);
         }
   }
@@ -159,10 +161,8 @@ struct BlockStats {
 // function. Global: every function, always.
 enum class SampleResult : std::uint8_t { Value, Skipped, Culled };
 inline SampleResult sample_value(const RenderField::Sampler& field, const Shading& shading,
-                                 const EmptySpace& empty, bool hierarchical, int voxel,
-                                 float x, float y, float z,
-                                 std::span<const std::array<float, 2>> function_ranges,
-                                 float& value, std::uint64_t& tests) {
+                                 const EmptySpace& empty, bool hierarchical, int voxel, float x,
+                                 float y, float z, float& value, std::uint64_t& tests) {
   if (!hierarchical) {
     value = field.base(x, y, z) + field.all_sum(x, y, z, tests);
     return SampleResult::Value;
@@ -170,7 +170,7 @@ inline SampleResult sample_value(const RenderField::Sampler& field, const Shadin
   if (empty.clear(voxel)) return SampleResult::Skipped;
   const float base = field.base(x, y, z);
   if (field.has_grid() && empty.enabled()) {
-    const std::array<float, 2> r = function_ranges[std::size_t(voxel)];
+    const std::array<float, 2> r = field.function_range(voxel);
     if (shading.clear_values(base + r[0], base + r[1])) return SampleResult::Culled;
   }
   value = base + field.voxel_sum(voxel, x, y, z, tests);

@@ -39,8 +39,9 @@ void RenderOptions::validate() const {
 }
 
 std::string RenderStats::brief() const {
-  return fmt::format("rays={} samples={} skipped={} culled={} support_tests={} terminated={} s={:.4f}",
-                     rays, samples, skipped, culled, support_tests, terminated, seconds);
+  return fmt::format(
+      "rays={} samples={} skipped={} culled={} support_tests={} terminated={} s={:.4f}", rays,
+      samples, skipped, culled, support_tests, terminated, seconds);
 }
 
 Image render_cpu(const Scene& scene, const RenderField& field, const RenderOptions& options,
@@ -53,18 +54,25 @@ Image render_cpu(const Scene& scene, const RenderField& field, const RenderOptio
   const cpu_detail::Shading shading(scene.transfer_function,
                                     float(double(kReferenceSamples) / options.samples));
   const cpu_detail::EmptySpace empty(field, shading, options.skip_empty);
-  const cpu_detail::Frame frame{scene, field, options, shading, empty,
+  const cpu_detail::Frame frame{scene,
+                                field,
+                                options,
+                                shading,
+                                empty,
                                 PixelRays(scene.camera, options.width, options.height),
                                 length(field.domain().extent())};
   Image image(options.width, options.height, scene.background);
   const std::size_t blocks = std::size_t((options.height + kRowsPerBlock - 1) / kRowsPerBlock);
   std::vector<cpu_detail::BlockStats> block_stats(blocks);
-  parallel_blocks(std::size_t(options.height), [&](std::size_t y0, std::size_t y1, std::size_t b) {
-    if (options.method == RenderMethod::RayCast)
-      cpu_detail::raycast_rows(frame, int(y0), int(y1), image, block_stats[b]);
-    else
-      cpu_detail::slice_rows(frame, int(y0), int(y1), image, block_stats[b]);
-  }, kRowsPerBlock, options.threads);
+  parallel_blocks(
+      std::size_t(options.height),
+      [&](std::size_t y0, std::size_t y1, std::size_t b) {
+        if (options.method == RenderMethod::RayCast)
+          cpu_detail::raycast_rows(frame, int(y0), int(y1), image, block_stats[b]);
+        else
+          cpu_detail::slice_rows(frame, int(y0), int(y1), image, block_stats[b]);
+      },
+      kRowsPerBlock, options.threads);
   if (stats) {
     *stats = {};
     for (const auto& s : block_stats) {
@@ -75,7 +83,8 @@ Image render_cpu(const Scene& scene, const RenderField& field, const RenderOptio
       stats->support_tests += s.support_tests;
       stats->terminated += s.terminated;
     }
-    stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    stats->seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
   return image;
 }

@@ -22,7 +22,7 @@ const char* to_string(RenderMethod method);
 RenderMethod parse_render_method(std::string_view name);  // "raycast" | "slice"; throws Error
 
 struct RenderOptions {
-  int width = 600;   // the paper's Table 3 viewport
+  int width = 600;  // the paper's Table 3 viewport
   int height = 600;
   RenderMethod method = RenderMethod::RayCast;
   // Ray casting: the step is the box diagonal / samples (a ray through the whole diagonal takes
@@ -32,17 +32,17 @@ struct RenderOptions {
   double termination_opacity = 0.99;
   // Skip transparent index voxels of a hierarchical field (exact; off only to measure it).
   bool skip_empty = true;
-  int threads = 0;  // 0: the process default (core/parallel.h)
+  int threads = 0;        // 0: the process default (core/parallel.h)
   void validate() const;  // throws Error naming the option
 };
 
 struct RenderStats {
-  std::uint64_t rays = 0;         // pixels whose ray meets the data box
-  std::uint64_t samples = 0;      // samples evaluated
-  std::uint64_t skipped = 0;      // sample positions passed over in transparent voxels/blocks
-  std::uint64_t culled = 0;       // samples whose cached value stays transparent (not evaluated)
+  std::uint64_t rays = 0;           // pixels whose ray meets the data box
+  std::uint64_t samples = 0;        // samples evaluated
+  std::uint64_t skipped = 0;        // sample positions passed over in transparent voxels/blocks
+  std::uint64_t culled = 0;         // samples whose cached value stays transparent (not evaluated)
   std::uint64_t support_tests = 0;  // functions tested per sample, summed
-  std::uint64_t terminated = 0;   // rays stopped by early termination
+  std::uint64_t terminated = 0;     // rays stopped by early termination
   double seconds = 0;
   std::string brief() const;
 };

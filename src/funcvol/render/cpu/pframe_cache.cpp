@@ -30,14 +30,16 @@ void PFrameCache::lay_out(const SequenceInfo& info) {
   if (options_.resolution == 0 && !info.grids.empty()) {
     world_ = info.grids.front();
   } else {
-    const int n = options_.resolution > 0 ? options_.resolution : PFrameCacheOptions::kDefaultResolution;
+    const int n =
+        options_.resolution > 0 ? options_.resolution : PFrameCacheOptions::kDefaultResolution;
     const Box3& b = info.world_bounds;
     if (b.empty()) throw Error("P-frame cache: the file's data box is empty");
     const Vec3 e = b.extent();
     const double longest = std::max({e.x, e.y, e.z});
     world_.origin = b.lo;
     for (int a = 0; a < 3; ++a) {
-      world_.dims[a] = longest > 0 ? std::max(2, int(std::lround((n - 1) * e[a] / longest)) + 1) : 2;
+      world_.dims[a] =
+          longest > 0 ? std::max(2, int(std::lround((n - 1) * e[a] / longest)) + 1) : 2;
       world_.spacing[a] = e[a] > 0 ? e[a] / (world_.dims[a] - 1) : 1.0;
     }
   }
@@ -56,32 +58,42 @@ void PFrameCache::add_frame(const Sequence& sequence, std::size_t frame) {
   const auto& functions = sequence.frames[frame].functions;
   const double cutoff = sequence.info.settings.cutoff;
   const ValueGrid& g = *grid_;
-  struct Range { int lo[3], hi[3]; };
+  struct Range {
+    int lo[3], hi[3];
+  };
   std::vector<Range> ranges(functions.size());
   std::vector<Box3> supports(functions.size());
   for (std::size_t j = 0; j < functions.size(); ++j) {
     supports[j] = functions[j].support(cutoff);
     Range& r = ranges[j];
     for (int a = 0; a < 3; ++a) {
-      if (supports[j].empty()) { r.lo[a] = 1; r.hi[a] = 0; continue; }
+      if (supports[j].empty()) {
+        r.lo[a] = 1;
+        r.hi[a] = 0;
+        continue;
+      }
       r.lo[a] = std::max(0, int(std::ceil((supports[j].lo[a] - g.origin[a]) / g.spacing[a])));
-      r.hi[a] = std::min(g.dims[a] - 1, int(std::floor((supports[j].hi[a] - g.origin[a]) / g.spacing[a])));
+      r.hi[a] = std::min(g.dims[a] - 1,
+                         int(std::floor((supports[j].hi[a] - g.origin[a]) / g.spacing[a])));
     }
   }
   // Splat each function over the nodes inside its support (as Sequence::evaluate_grid); z-slabs
   // in parallel, so every node adds its functions in frame order whatever the thread count.
-  parallel_blocks(std::size_t(g.dims[2]), [&](std::size_t k0, std::size_t k1, std::size_t) {
-    for (std::size_t j = 0; j < functions.size(); ++j) {
-      const Range& r = ranges[j];
-      for (int k = std::max(r.lo[2], int(k0)); k <= std::min(r.hi[2], int(k1) - 1); ++k)
-        for (int jj = r.lo[1]; jj <= r.hi[1]; ++jj)
-          for (int i = r.lo[0]; i <= r.hi[0]; ++i) {
-            const Vec3 u = g.position(i, jj, k);
-            if (!supports[j].contains(u)) continue;  // round-off at the support's faces
-            sum_[g.index(i, jj, k)] += functions[j].value(u);
-          }
-    }
-  }, 1);
+  parallel_blocks(
+      std::size_t(g.dims[2]),
+      [&](std::size_t k0, std::size_t k1, std::size_t) {
+        for (std::size_t j = 0; j < functions.size(); ++j) {
+          const Range& r = ranges[j];
+          for (int k = std::max(r.lo[2], int(k0)); k <= std::min(r.hi[2], int(k1) - 1); ++k)
+            for (int jj = r.lo[1]; jj <= r.hi[1]; ++jj)
+              for (int i = r.lo[0]; i <= r.hi[0]; ++i) {
+                const Vec3 u = g.position(i, jj, k);
+                if (!supports[j].contains(u)) continue;  // round-off at the support's faces
+                sum_[g.index(i, jj, k)] += functions[j].value(u);
+              }
+        }
+      },
+      1);
 }
 
 CacheUpdate PFrameCache::prepare(const Sequence& sequence, std::size_t t) {

@@ -32,7 +32,7 @@ struct CacheUpdate {
   std::size_t frames_added = 0;       // frames splatted into the grid by this call
   std::uint64_t functions_added = 0;  // their functions
   double seconds = 0;
-  std::string brief() const;          // "rebuilt: 3 frames, 512 functions, 0.02 s"
+  std::string brief() const;  // "rebuilt: 3 frames, 512 functions, 0.02 s"
 };
 
 class PFrameCache {

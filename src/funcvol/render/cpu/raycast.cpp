@@ -28,7 +28,6 @@ float block_exit(const RenderField::Sampler& field, std::array<int, 3> c, int m,
 void raycast_rows(const Frame& frame, int y0, int y1, Image& image, BlockStats& stats) {
   const RenderField& field = frame.field;
   const RenderField::Sampler sampler(field);
-  const auto function_ranges = field.function_ranges();
   const Shading& shading = frame.shading;
   const int samples = frame.options.samples;
   const double step = frame.diagonal / samples;
@@ -65,8 +64,8 @@ void raycast_rows(const Frame& frame, int y0, int y1, Image& image, BlockStats& 
             }
           }
           float value;
-          const SampleResult r = sample_value(sampler, shading, frame.empty, hierarchical, voxel, px, py, pz,
-                                              function_ranges, value, tests);
+          const SampleResult r = sample_value(sampler, shading, frame.empty, hierarchical, voxel,
+                                              px, py, pz, value, tests);
           if (r != SampleResult::Value) {
             ++(r == SampleResult::Culled ? culled : skipped);
             continue;

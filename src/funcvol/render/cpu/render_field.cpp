@@ -15,7 +15,7 @@ namespace {
 float inward(double v, double towards) {
   float f = float(v);
   if (towards > v && double(f) < v) f = std::nextafter(f, HUGE_VALF);
-  if (towards < v && double(f) > v) f = std::nextafter(f, -HUGE_VALF);
+  if (towards<v&& double(f)> v) f = std::nextafter(f, -HUGE_VALF);
   return f;
 }
 

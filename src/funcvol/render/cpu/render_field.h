@@ -27,9 +27,9 @@ class Hierarchy;
 // φ with the data scale folded into the weight and its support box rounded to float inwards
 // (never larger than the double box, so a list of every function reaching a box still is one).
 struct PackedGaussian {
-  float cx = 0, cy = 0, cz = 0, weight = 0;  // μ; s·λ
-  float kx = 0, ky = 0, kz = 0, pad0 = 0;    // 1 / (2σ²)
-  float lox = 0, loy = 0, loz = 0, pad1 = 0; // support box
+  float cx = 0, cy = 0, cz = 0, weight = 0;   // μ; s·λ
+  float kx = 0, ky = 0, kz = 0, pad0 = 0;     // 1 / (2σ²)
+  float lox = 0, loy = 0, loz = 0, pad1 = 0;  // support box
   float hix = 0, hiy = 0, hiz = 0, pad2 = 0;
 
   static PackedGaussian pack(const Gaussian& g, double scale, double cutoff);
@@ -58,14 +58,15 @@ struct PackedGaussian {
 // What lies under the functions: a constant (the I-frame's offset) or a cached grid.
 struct FieldBase {
   double offset = 0;
-  std::shared_ptr<const ValueGrid> grid;  // when set, base(x) = grid->sample(x) and offset is unused
+  std::shared_ptr<const ValueGrid>
+      grid;  // when set, base(x) = grid->sample(x) and offset is unused
 };
 
 // Where the field lives and in what units.
 struct FieldSetup {
-  Domain frame;          // world ↔ unit (the encoding's Domain); cameras are in world units
-  Box3 box;              // the data's box in unit coordinates: where samples are taken
-  double scale = 1;      // s: data units per unit of λ (the I-frame's normalisation)
+  Domain frame;      // world ↔ unit (the encoding's Domain); cameras are in world units
+  Box3 box;          // the data's box in unit coordinates: where samples are taken
+  double scale = 1;  // s: data units per unit of λ (the I-frame's normalisation)
   double cutoff = kDefaultCutoff;  // global rendering's support test (HR takes the hierarchy's)
   FieldBase base;
 };
@@ -89,10 +90,14 @@ class RenderField {
   // Index voxels (HR only): 2^L_max per side over index_bounds() (the data box), x fastest.
   int index_size() const { return n_; }
   const Box3& index_bounds() const { return index_bounds_; }
-  // Every value f takes inside the closed voxel lies in voxel_ranges()[v] (padded for rounding);
-  // the functions' part of it, s·Σ φ_j, in function_ranges()[v].
+  // Every value f takes inside the closed voxel lies in voxel_ranges()[v] (padded for rounding).
   std::span<const std::array<float, 2>> voxel_ranges() const { return voxel_range_; }
-  std::span<const std::array<float, 2>> function_ranges() const { return function_range_; }
+  // What a sample in voxel v reads, in one 16-byte record: its functions
+  // voxel_functions_[first, first + count) and the bounds [lo, hi] of their sum s·Σ φ_j there.
+  struct VoxelEntry {
+    std::uint32_t first = 0, count = 0;
+    float lo = 0, hi = 0;
+  };
   // Σ over voxels of the functions listed for them (the per-voxel lists' length).
   std::size_t voxel_list_entries() const { return voxel_functions_.size(); }
 
@@ -114,10 +119,11 @@ class RenderField {
   int n_ = 1;
   Box3 index_bounds_;
   std::array<float, 3> lo_{0, 0, 0}, voxel_{1, 1, 1}, inv_voxel_{1, 1, 1};
-  std::vector<std::array<float, 2>> voxel_range_, function_range_;
+  std::vector<std::array<float, 2>> voxel_range_;
   // Per voxel, the functions of the leaves under it that reach it (indices into packed_, in
-  // function order): voxel v's are voxel_functions_[voxel_first_[v], voxel_first_[v + 1]).
-  std::vector<std::uint32_t> voxel_first_, voxel_functions_;
+  // function order), addressed by its VoxelEntry.
+  std::vector<VoxelEntry> voxel_entry_;
+  std::vector<std::uint32_t> voxel_functions_;
 };
 
 // The inner loop's view of a RenderField: what a sample reads, copied into one small object the
@@ -127,7 +133,7 @@ class RenderField::Sampler {
   explicit Sampler(const RenderField& f)
       : packed_(f.packed_.data()),
         all_(std::uint32_t(f.packed_.size())),
-        first_(f.voxel_first_.data()),
+        entries_(f.voxel_entry_.data()),
         ids_(f.voxel_functions_.data()),
         n_(f.n_),
         lo_(f.lo_),
@@ -149,15 +155,22 @@ class RenderField::Sampler {
   }
   int voxel_index(std::array<int, 3> c) const { return c[0] + n_ * (c[1] + n_ * c[2]); }
   // Lower face of voxel cell c along an axis (as voxel_cell() divides).
-  float voxel_face(int axis, int c) const { return lo_[std::size_t(axis)] + float(c) * voxel_[std::size_t(axis)]; }
+  float voxel_face(int axis, int c) const {
+    return lo_[std::size_t(axis)] + float(c) * voxel_[std::size_t(axis)];
+  }
 
+  // Bounds of voxel_sum() anywhere in the voxel.
+  std::array<float, 2> function_range(int voxel) const {
+    return {entries_[voxel].lo, entries_[voxel].hi};
+  }
   // The base: cached f(t − 1) or the offset.
   float base(float x, float y, float z) const { return has_grid_ ? grid_(x, y, z) : offset_; }
   // s·Σ φ_j over the voxel's list (HR) or over every function (GR), in function order; `tests`
   // counts the support tests. Functions that cannot reach the voxel are left out: they would
   // add exactly 0.
   float voxel_sum(int voxel, float x, float y, float z, std::uint64_t& tests) const {
-    const std::uint32_t begin = first_[voxel], end = first_[voxel + 1];
+    const VoxelEntry& e = entries_[voxel];
+    const std::uint32_t begin = e.first, end = e.first + e.count;
     float s = 0;
     for (std::uint32_t i = begin; i < end; ++i) s += packed_[ids_[i]].value_branchless(x, y, z);
     tests += end - begin;
@@ -179,7 +192,7 @@ class RenderField::Sampler {
 
   const PackedGaussian* packed_;
   std::uint32_t all_;
-  const std::uint32_t* first_;
+  const VoxelEntry* entries_;
   const std::uint32_t* ids_;
   int n_;
   std::array<float, 3> lo_, voxel_, inv_voxel_;

@@ -63,64 +63,78 @@ RenderField RenderField::hierarchical(const Hierarchy& hierarchy, FieldSetup set
 void RenderField::index_voxels(const Hierarchy& hierarchy, double cutoff_value) {
   const std::size_t voxels = std::size_t(n_) * n_ * n_;
   voxel_range_.assign(voxels, {0, 0});
-  function_range_.assign(voxels, {0, 0});
-  voxel_first_.assign(voxels + 1, 0);
+  voxel_entry_.assign(voxels, {});
   const Box3 hb = hierarchy.bounds();
   const int hn = hierarchy.index_size();
   const auto index = hierarchy.index_grid();
   // Blocks of voxels in parallel, each with its own lists; joined in block order.
   const std::size_t block = 4096;
   std::vector<std::vector<std::uint32_t>> lists((voxels + block - 1) / block);
-  parallel_blocks(voxels, [&](std::size_t v0, std::size_t v1, std::size_t b) {
-    std::vector<std::uint32_t> leaves, ids;
-    for (std::size_t v = v0; v < v1; ++v) {
-      const std::array<int, 3> c{int(v % n_), int(v / n_ % n_), int(v / (std::size_t(n_) * n_))};
-      // The voxel grown by a margin far above the rounding of a sample's voxel lookup: a
-      // function that does not reach it is exactly 0 at every sample the lookup puts here.
-      Box3 box;
-      int h0[3], h1[3];
-      for (int a = 0; a < 3; ++a) {
-        box.lo[a] = index_bounds_.lo[a] + c[a] * double(voxel_[a]) - 1e-4 * voxel_[a];
-        box.hi[a] = index_bounds_.lo[a] + (c[a] + 1) * double(voxel_[a]) + 1e-4 * voxel_[a];
-        const double hv = hb.extent()[a] / hn;
-        h0[a] = hv > 0 ? std::clamp(int(std::floor((box.lo[a] - hb.lo[a]) / hv)), 0, hn - 1) : 0;
-        h1[a] = hv > 0 ? std::clamp(int(std::floor((box.hi[a] - hb.lo[a]) / hv)), 0, hn - 1) : 0;
-      }
-      // The hierarchy's leaves under the voxel, and their functions that reach it.
-      leaves.clear();
-      for (int k = h0[2]; k <= h1[2]; ++k)
-        for (int j = h0[1]; j <= h1[1]; ++j)
-          for (int i = h0[0]; i <= h1[0]; ++i) {
-            const std::uint32_t leaf = index[std::size_t(i) + std::size_t(hn) * (std::size_t(j) + std::size_t(hn) * k)];
-            if (std::find(leaves.begin(), leaves.end(), leaf) == leaves.end()) leaves.push_back(leaf);
+  parallel_blocks(
+      voxels,
+      [&](std::size_t v0, std::size_t v1, std::size_t b) {
+        std::vector<std::uint32_t> leaves, ids;
+        for (std::size_t v = v0; v < v1; ++v) {
+          const std::array<int, 3> c{int(v % n_), int(v / n_ % n_),
+                                     int(v / (std::size_t(n_) * n_))};
+          // The voxel grown by a margin far above the rounding of a sample's voxel lookup: a
+          // function that does not reach it is exactly 0 at every sample the lookup puts here.
+          Box3 box;
+          int h0[3], h1[3];
+          for (int a = 0; a < 3; ++a) {
+            box.lo[a] = index_bounds_.lo[a] + c[a] * double(voxel_[a]) - 1e-4 * voxel_[a];
+            box.hi[a] = index_bounds_.lo[a] + (c[a] + 1) * double(voxel_[a]) + 1e-4 * voxel_[a];
+            const double hv = hb.extent()[a] / hn;
+            h0[a] =
+                hv > 0 ? std::clamp(int(std::floor((box.lo[a] - hb.lo[a]) / hv)), 0, hn - 1) : 0;
+            h1[a] =
+                hv > 0 ? std::clamp(int(std::floor((box.hi[a] - hb.lo[a]) / hv)), 0, hn - 1) : 0;
           }
-      ids.clear();
-      for (std::uint32_t leaf : leaves)
-        for (std::uint32_t id : hierarchy.cell_functions(leaf))
-          if (reaches(packed_[id], box)) ids.push_back(id);
-      std::sort(ids.begin(), ids.end());  // function order: the global sum's order
-      ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
-      lists[b].insert(lists[b].end(), ids.begin(), ids.end());
-      voxel_first_[v + 1] = std::uint32_t(ids.size());
-      // Bounds: each function lies between 0 and its peak over the voxel (0 where truncated).
-      double lo = base_.offset, hi = base_.offset, negative = 0, positive = 0;
-      if (base_.grid) {
-        const auto r = base_.grid->range(box);
-        lo = r[0];
-        hi = r[1];
-      }
-      for (std::uint32_t id : ids)
-        (packed_[id].weight < 0 ? negative : positive) +=
-            std::copysign(peak_over(packed_[id], box), double(packed_[id].weight));
-      // Pad for float rounding of the samples and sums (the functions' and the cache's), and
-      // for a function whose float support a sample just outside the voxel's box would reach.
-      const double pad = 1e-5 * (std::abs(lo) + std::abs(hi) + positive - negative) + 4 * cutoff_value;
-      function_range_[v] = {float(negative - pad), float(positive + pad)};
-      voxel_range_[v] = {float(lo + negative - pad), float(hi + positive + pad)};
-    }
-  }, block);
-  for (std::size_t v = 0; v < voxels; ++v) voxel_first_[v + 1] += voxel_first_[v];
-  voxel_functions_.reserve(voxel_first_.back());
+          // The hierarchy's leaves under the voxel, and their functions that reach it.
+          leaves.clear();
+          for (int k = h0[2]; k <= h1[2]; ++k)
+            for (int j = h0[1]; j <= h1[1]; ++j)
+              for (int i = h0[0]; i <= h1[0]; ++i) {
+                const std::uint32_t leaf =
+                    index[std::size_t(i) +
+                          std::size_t(hn) * (std::size_t(j) + std::size_t(hn) * k)];
+                if (std::find(leaves.begin(), leaves.end(), leaf) == leaves.end())
+                  leaves.push_back(leaf);
+              }
+          ids.clear();
+          for (std::uint32_t leaf : leaves)
+            for (std::uint32_t id : hierarchy.cell_functions(leaf))
+              if (reaches(packed_[id], box)) ids.push_back(id);
+          std::sort(ids.begin(), ids.end());  // function order: the global sum's order
+          ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+          lists[b].insert(lists[b].end(), ids.begin(), ids.end());
+          voxel_entry_[v].count = std::uint32_t(ids.size());
+          // Bounds: each function lies between 0 and its peak over the voxel (0 where truncated).
+          double lo = base_.offset, hi = base_.offset, negative = 0, positive = 0;
+          if (base_.grid) {
+            const auto r = base_.grid->range(box);
+            lo = r[0];
+            hi = r[1];
+          }
+          for (std::uint32_t id : ids)
+            (packed_[id].weight < 0 ? negative : positive) +=
+                std::copysign(peak_over(packed_[id], box), double(packed_[id].weight));
+          // Pad for float rounding of the samples and sums (the functions' and the cache's), and
+          // for a function whose float support a sample just outside the voxel's box would reach.
+          const double pad =
+              1e-5 * (std::abs(lo) + std::abs(hi) + positive - negative) + 4 * cutoff_value;
+          voxel_entry_[v].lo = float(negative - pad);
+          voxel_entry_[v].hi = float(positive + pad);
+          voxel_range_[v] = {float(lo + negative - pad), float(hi + positive + pad)};
+        }
+      },
+      block);
+  std::uint32_t total = 0;
+  for (VoxelEntry& e : voxel_entry_) {
+    e.first = total;
+    total += e.count;
+  }
+  voxel_functions_.reserve(total);
   for (const auto& l : lists) voxel_functions_.insert(voxel_functions_.end(), l.begin(), l.end());
 }
 

@@ -56,14 +56,14 @@ void slice_rows(const Frame& frame, int y0, int y1, Image& image, BlockStats& st
         p.ratio = float(spacing / cos_theta / reference);
         // Plane k sits at depth d_min + (k + ½)·spacing; its point on the ray at t = depth / cos θ.
         p.first = std::max(0, int(ceil_long((hit->t_near * cos_theta - d_min) / spacing - 0.5)));
-        p.last = std::min(planes - 1, int(floor_long((hit->t_far * cos_theta - d_min) / spacing - 0.5)));
+        p.last =
+            std::min(planes - 1, int(floor_long((hit->t_far * cos_theta - d_min) / spacing - 0.5)));
       }
       pixels.push_back(p);
     }
 
   const bool hierarchical = field.is_hierarchical();
   const RenderField::Sampler sampler(field);
-  const auto function_ranges = field.function_ranges();
   std::uint64_t tests = 0, evaluated = 0, skipped = 0, culled = 0;
   // The pixels each plane starts to cover (a counting sort by first plane), and those it still
   // covers: a plane visits only the pixels its polygon would rasterise.
@@ -94,8 +94,8 @@ void slice_rows(const Frame& frame, int y0, int y1, Image& image, BlockStats& st
       const int voxel = hierarchical ? sampler.voxel_index(sampler.voxel_cell(x, y, z)) : 0;
       float value;
       // A fragment known to add nothing is not evaluated (the plane still visits it).
-      const SampleResult r = sample_value(sampler, shading, frame.empty, hierarchical, voxel, x, y, z,
-                                          function_ranges, value, tests);
+      const SampleResult r =
+          sample_value(sampler, shading, frame.empty, hierarchical, voxel, x, y, z, value, tests);
       if (r != SampleResult::Value) {
         ++(r == SampleResult::Culled ? culled : skipped);
         continue;
@@ -114,7 +114,8 @@ void slice_rows(const Frame& frame, int y0, int y1, Image& image, BlockStats& st
   stats.culled += culled;
   std::size_t i = 0;
   for (int y = y0; y < y1; ++y)
-    for (int x = 0; x < image.width; ++x) image.at(x, y) = pixels[i++].acc.over(frame.scene.background);
+    for (int x = 0; x < image.width; ++x)
+      image.at(x, y) = pixels[i++].acc.over(frame.scene.background);
 }
 
 }  // namespace funcvol::cpu_detail

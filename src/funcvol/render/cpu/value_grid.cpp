@@ -9,7 +9,8 @@ std::array<float, 2> ValueGrid::range(const Box3& box) const {
   int lo[3], hi[3];
   for (int a = 0; a < 3; ++a) {
     // Cells [c, c + 1] touched by the box, clamped like sample() clamps.
-    const double u0 = (box.lo[a] - origin[a]) / spacing[a], u1 = (box.hi[a] - origin[a]) / spacing[a];
+    const double u0 = (box.lo[a] - origin[a]) / spacing[a],
+                 u1 = (box.hi[a] - origin[a]) / spacing[a];
     lo[a] = std::clamp(int(std::floor(u0)), 0, dims[a] - 2);
     hi[a] = std::clamp(int(std::floor(u1)) + 1, lo[a] + 1, dims[a] - 1);
   }

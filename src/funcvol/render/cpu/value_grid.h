@@ -14,7 +14,7 @@ struct ValueGrid {
   std::array<int, 3> dims{0, 0, 0};  // ≥ 2 along each axis
   Vec3 origin;                       // unit coordinates of node (0, 0, 0)
   Vec3 spacing{1, 1, 1};
-  std::vector<float> values;         // dims[0]·dims[1]·dims[2]
+  std::vector<float> values;  // dims[0]·dims[1]·dims[2]
 
   std::size_t index(int i, int j, int k) const {
     return std::size_t(i) + std::size_t(dims[0]) * (std::size_t(j) + std::size_t(dims[1]) * k);
@@ -49,7 +49,8 @@ struct ValueGrid {
         if (c[a] > last_cell_[a]) c[a] = last_cell_[a];
         f[a] = u - float(c[a]);
       }
-      const float* v = values_ + (std::size_t(c[0]) + sy_ * std::size_t(c[1]) + sz_ * std::size_t(c[2]));
+      const float* v =
+          values_ + (std::size_t(c[0]) + sy_ * std::size_t(c[1]) + sz_ * std::size_t(c[2]));
       const std::size_t sy = sy_, sz = sz_;
       const float x00 = v[0] + f[0] * (v[1] - v[0]);
       const float x10 = v[sy] + f[0] * (v[sy + 1] - v[sy]);
