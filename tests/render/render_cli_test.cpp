@@ -2,6 +2,7 @@
 // are written, bad input fails with one line naming the file and leaves no output.
 #include <gtest/gtest.h>
 #include <png.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -15,20 +16,29 @@ namespace {
 
 using funcvol::testing::Result;
 
-// Frames 0 I, 1–3 P, 4 I (GOF 4) of a 16³ tornado, encoded once for the suite.
+// Frames 0 I, 1–3 P, 4 I (GOF 4) of a 16³ tornado, encoded once per process (ctest runs each
+// test in a process of its own, in parallel: the directory is the process's own).
 class RenderCli : public funcvol::testing::TempDirTest {
  protected:
-  static void SetUpTestSuite() {
-    data_ = fs::temp_directory_path() / "funcvol_RenderCli_data";
-    fs::remove_all(data_);
-    fs::create_directories(data_);
-    const std::string cli = FUNCVOL_CLI;
-    const std::string cmd = cli + " gen tornado --size 16 --steps 5 -o " + (data_ / "t").string() +
-                            " >/dev/null && " + cli + " encode " + (data_ / "t").string() + " -o " +
-                            (data_ / "t.fvol").string() + " --normalize max --gof 4 >/dev/null";
-    ASSERT_EQ(std::system(cmd.c_str()), 0);
+  void SetUp() override {
+    TempDirTest::SetUp();
+    if (data_.empty()) {
+      const fs::path dir =
+          fs::temp_directory_path() / ("funcvol_RenderCli_data_" + std::to_string(::getpid()));
+      fs::remove_all(dir);
+      fs::create_directories(dir);
+      const std::string cli = FUNCVOL_CLI;
+      const std::string cmd = cli + " gen tornado --size 16 --steps 5 -o " + (dir / "t").string() +
+                              " >/dev/null && " + cli + " encode " + (dir / "t").string() + " -o " +
+                              (dir / "t.fvol").string() + " --normalize max --gof 4 >/dev/null";
+      ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+      data_ = dir;
+    }
   }
-  static void TearDownTestSuite() { fs::remove_all(data_); }
+  static void TearDownTestSuite() {
+    if (!data_.empty()) fs::remove_all(data_);
+    data_.clear();
+  }
   static std::string file() { return (data_ / "t.fvol").string(); }
   Result run(const std::string& args) { return run_command(std::string(FUNCVOL_CLI) + " " + args); }
   std::size_t entries() const {
