@@ -46,11 +46,32 @@ target_link_libraries(funcvol
           VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::FiltersCore
           VTK::IOXML VTK::IOXMLParser VTK::IOLegacy)
 
+# The OpenGL renderer (render/gl): its own library, so the core never links GL. Headless EGL
+# (Mesa's llvmpipe without a GPU). Without EGL/OpenGL the CLI builds and says so for --backend gl.
+option(FUNCVOL_GL "Build the OpenGL renderer (EGL + OpenGL 4.5)" ON)
+if(FUNCVOL_GL)
+  find_package(OpenGL COMPONENTS OpenGL EGL)
+  if(NOT OpenGL_OpenGL_FOUND OR NOT OpenGL_EGL_FOUND)
+    message(WARNING "OpenGL/EGL not found: building without the GL renderer")
+    set(FUNCVOL_GL OFF)
+  endif()
+endif()
+if(FUNCVOL_GL)
+  file(GLOB FUNCVOL_GL_SOURCES CONFIGURE_DEPENDS src/funcvol/render/gl/*.cpp)
+  add_library(funcvol_gl STATIC ${FUNCVOL_GL_SOURCES})
+  target_compile_options(funcvol_gl PRIVATE ${FUNCVOL_WARNINGS})
+  target_compile_definitions(funcvol_gl PUBLIC FUNCVOL_HAVE_GL=1)
+  target_link_libraries(funcvol_gl PUBLIC funcvol OpenGL::OpenGL OpenGL::EGL)
+endif()
+
 file(GLOB FUNCVOL_CLI_SOURCES CONFIGURE_DEPENDS apps/funcvol/*.cpp)
 add_executable(funcvol_cli ${FUNCVOL_CLI_SOURCES})
 set_target_properties(funcvol_cli PROPERTIES OUTPUT_NAME funcvol)
 target_compile_options(funcvol_cli PRIVATE ${FUNCVOL_WARNINGS})
 target_link_libraries(funcvol_cli PRIVATE funcvol CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+if(FUNCVOL_GL)
+  target_link_libraries(funcvol_cli PRIVATE funcvol_gl)
+endif()
 
 if(FUNCVOL_BUILD_TESTS)
   enable_testing()

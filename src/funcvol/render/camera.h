@@ -52,6 +52,9 @@ class PixelRays {
     return Ray{eye_, normalized(basis_.forward + sx * basis_.right + sy * basis_.up)};
   }
   const CameraBasis& basis() const { return basis_; }
+  // tan(fov_x / 2) and tan(fov_y / 2): the image plane's half extent at unit distance.
+  double half_x() const { return half_x_; }
+  double half_y() const { return half_y_; }
   Vec3 eye() const { return eye_; }
 
  private:

@@ -56,10 +56,14 @@ struct Shading {
 // flags) each lies in, so that a ray crosses a large empty region in one jump.
 class EmptySpace {
  public:
-  EmptySpace(const RenderField& field, const Shading& shading, bool enabled) {
-    if (!field.is_hierarchical() || !enabled) return;
-    n_ = field.index_size();
-    const auto ranges = field.voxel_ranges();
+  EmptySpace(const RenderField& field, const Shading& shading, bool enabled)
+      : EmptySpace(field.voxel_ranges(), field.index_size(), shading,
+                   enabled && field.is_hierarchical()) {}
+  // From the voxel value ranges alone (n³ of them): what the GL renderer keeps of a field.
+  EmptySpace(std::span<const std::array<float, 2>> ranges, int n, const Shading& shading,
+             bool enabled) {
+    if (!enabled) return;
+    n_ = n;
     std::vector<std::uint8_t> clear(ranges.size());
     for (std::size_t v = 0; v < ranges.size(); ++v)
       clear[v] = shading.clear_values(ranges[v][0], ranges[v][1]) ? 1 : 0;

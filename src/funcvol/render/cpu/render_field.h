@@ -89,6 +89,13 @@ class RenderField {
   // Index voxels (HR only): 2^L per side over index_bounds(), x fastest.
   int index_size() const { return n_; }
   const Box3& index_bounds() const { return index_bounds_; }
+  // What a sample reads (RenderField::Sampler), for the GL renderer's textures: the leaf of each
+  // index voxel, each leaf's (first, count) in packed(), and the voxel grid in float.
+  std::span<const std::uint32_t> leaf_of_voxel() const { return leaf_of_voxel_; }
+  std::span<const std::array<std::uint32_t, 2>> leaves() const { return leaf_; }
+  const std::array<float, 3>& voxel_origin() const { return lo_; }
+  const std::array<float, 3>& voxel_size() const { return voxel_; }
+  const std::array<float, 3>& inverse_voxel_size() const { return inv_voxel_; }
   // Every value f takes inside the closed voxel lies in voxel_ranges()[v] (padded for rounding);
   // the functions' part of it, s·Σ φ_j, in function_ranges()[v].
   std::span<const std::array<float, 2>> voxel_ranges() const { return voxel_range_; }

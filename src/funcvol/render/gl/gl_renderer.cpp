@@ -1,0 +1,290 @@
+#include "funcvol/render/gl/gl_renderer.h"
+
+#include <chrono>
+#include <cmath>
+#include <vector>
+
+#include "funcvol/core/error.h"
+#include "funcvol/render/cpu/compositing.h"
+#include "funcvol/render/gl/gl_objects.h"
+#include "funcvol/render/gl/shaders.h"
+
+namespace funcvol::gl {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// A buffer texture over `bytes` of data in `format` (functions, leaves, transfer tables).
+struct BufferTexture {
+  Buffer buffer;
+  Texture texture;
+  void upload(const void* data, std::size_t bytes, GLenum format) {
+    buffer = create_buffer();
+    // An empty list still gets one element, so every sampler has storage behind it.
+    static const std::uint32_t zero[4] = {0, 0, 0, 0};
+    glNamedBufferStorage(buffer.get(), GLsizeiptr(bytes ? bytes : sizeof zero), bytes ? data : zero, 0);
+    texture = create_texture(GL_TEXTURE_BUFFER);
+    glTextureBuffer(texture.get(), format, buffer.get());
+  }
+};
+
+Texture texture_3d(GLenum internal, GLenum format, GLenum type, int nx, int ny, int nz,
+                   const void* data) {
+  Texture t = create_texture(GL_TEXTURE_3D);
+  glTextureStorage3D(t.get(), 1, internal, nx, ny, nz);
+  glTextureParameteri(t.get(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTextureParameteri(t.get(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  if (data) glTextureSubImage3D(t.get(), 0, 0, 0, 0, nx, ny, nz, format, type, data);
+  return t;
+}
+
+void set(GLuint program, const char* name, float v) { glProgramUniform1f(program, glGetUniformLocation(program, name), v); }
+void set(GLuint program, const char* name, int v) { glProgramUniform1i(program, glGetUniformLocation(program, name), v); }
+void set(GLuint program, const char* name, Vec3 v) {
+  glProgramUniform3f(program, glGetUniformLocation(program, name), float(v.x), float(v.y), float(v.z));
+}
+void set(GLuint program, const char* name, const std::array<float, 3>& v) {
+  glProgramUniform3f(program, glGetUniformLocation(program, name), v[0], v[1], v[2]);
+}
+
+}  // namespace
+
+struct GlRenderer::State {
+  Program raycast, slice;
+  VertexArray vao;
+  // The field.
+  bool uploaded = false;
+  bool hierarchical = false, has_grid = false;
+  int function_count = 0, index_n = 1;
+  std::array<float, 3> index_lo{}, voxel{}, inv_voxel{};
+  float offset = 0;
+  std::array<float, 3> grid_origin{}, grid_inverse{}, grid_top{};
+  std::array<int, 3> grid_last_cell{};
+  Box3 box;
+  Domain frame;
+  BufferTexture functions, leaves, tf_table, tf_opaque;
+  Texture leaf_of_voxel, empty_level, function_range, base_grid;
+  std::vector<std::array<float, 2>> voxel_ranges;  // per voxel: every value inside lies in it
+  // What empty_level was built for: it depends on the transfer function's transparent entries.
+  std::vector<std::uint32_t> empty_key;
+  double upload_seconds = 0;
+  // The framebuffer.
+  Framebuffer fbo;
+  Texture colour;
+  int width = 0, height = 0;
+};
+
+GlRenderer::GlRenderer() : state_(std::make_unique<State>()) {
+  state_->raycast = link_program("ray casting", vertex_shader(), raycast_shader());
+  state_->slice = link_program("slicing", vertex_shader(), slice_shader());
+  state_->vao = create_vertex_array();
+  check("creating the renderer");
+}
+
+GlRenderer::~GlRenderer() = default;
+
+void GlRenderer::upload(const RenderField& field) {
+  const auto t0 = Clock::now();
+  State& s = *state_;
+  s.frame = field.frame();
+  s.box = field.domain();
+  s.hierarchical = field.is_hierarchical();
+  const auto packed = field.packed();
+  s.function_count = int(packed.size());
+  s.functions.upload(packed.data(), packed.size_bytes(), GL_RGBA32F);
+  static_assert(sizeof(PackedGaussian) == 16 * sizeof(float));
+  if (s.hierarchical) {
+    s.index_n = field.index_size();
+    s.index_lo = field.voxel_origin();
+    s.voxel = field.voxel_size();
+    s.inv_voxel = field.inverse_voxel_size();
+    const auto leaves = field.leaves();
+    s.leaves.upload(leaves.data(), leaves.size_bytes(), GL_RG32UI);
+    const int n = s.index_n;
+    s.leaf_of_voxel = texture_3d(GL_R32UI, GL_RED_INTEGER, GL_UNSIGNED_INT, n, n, n,
+                                 field.leaf_of_voxel().data());
+    const auto ranges = field.function_ranges();
+    s.function_range = texture_3d(GL_RG32F, GL_RG, GL_FLOAT, n, n, n, ranges.data());
+    s.voxel_ranges.assign(field.voxel_ranges().begin(), field.voxel_ranges().end());
+  } else {
+    s.index_n = 1;
+    s.leaves.upload(nullptr, 0, GL_RG32UI);
+    const std::uint32_t zero = 0;
+    const float zeros[2] = {0, 0};
+    s.leaf_of_voxel = texture_3d(GL_R32UI, GL_RED_INTEGER, GL_UNSIGNED_INT, 1, 1, 1, &zero);
+    s.function_range = texture_3d(GL_RG32F, GL_RG, GL_FLOAT, 1, 1, 1, zeros);
+    s.voxel_ranges.clear();
+  }
+  const FieldBase& base = field.base();
+  s.has_grid = bool(base.grid);
+  s.offset = float(base.offset);
+  if (base.grid) {
+    const ValueGrid& g = *base.grid;
+    for (int a = 0; a < 3; ++a) {
+      s.grid_origin[a] = float(g.origin[a]);
+      s.grid_inverse[a] = float(1.0 / g.spacing[a]);
+      s.grid_top[a] = float(g.dims[a] - 1);
+      s.grid_last_cell[a] = g.dims[a] - 2;
+    }
+    s.base_grid = texture_3d(GL_R32F, GL_RED, GL_FLOAT, g.dims[0], g.dims[1], g.dims[2],
+                             g.values.data());
+  } else {
+    const float zero = 0;
+    s.base_grid = texture_3d(GL_R32F, GL_RED, GL_FLOAT, 1, 1, 1, &zero);
+  }
+  s.empty_key.clear();  // the empty-space levels are made for the next draw's transfer function
+  s.uploaded = true;
+  check("uploading the field");
+  glFinish();
+  s.upload_seconds = since(t0);
+}
+
+void GlRenderer::draw(const Scene& scene, const RenderOptions& options, GlRenderStats* stats) {
+  options.validate();
+  scene.validate();
+  State& s = *state_;
+  if (!s.uploaded) throw Error("GL renderer: draw() before upload()");
+  const bool slicing = options.method == RenderMethod::Slice;
+  // The CPU renderer's tables (render/cpu/compositing.h), uploaded as they are.
+  const cpu_detail::Shading shading(scene.transfer_function,
+                                    float(double(kReferenceSamples) / options.samples));
+  const auto& table = slicing ? shading.extinction : shading.corrected;
+  s.tf_table.upload(table.data(), table.size() * sizeof table[0], GL_RGBA32F);
+  s.tf_opaque.upload(shading.opaque_before.data(),
+                     shading.opaque_before.size() * sizeof(std::uint32_t), GL_R32UI);
+  const bool skip = options.skip_empty && s.hierarchical;
+  if (skip && s.empty_key != shading.opaque_before) {
+    const cpu_detail::EmptySpace empty(s.voxel_ranges, s.index_n, shading, true);
+    std::vector<std::uint8_t> level(s.voxel_ranges.size(), 0);
+    for (std::size_t v = 0; v < level.size(); ++v)
+      if (empty.clear(int(v))) level[v] = std::uint8_t(empty.block_level(int(v)) + 1);
+    s.empty_level = texture_3d(GL_R8UI, GL_RED_INTEGER, GL_UNSIGNED_BYTE, s.index_n, s.index_n,
+                               s.index_n, level.data());
+    s.empty_key = shading.opaque_before;
+  } else if (!s.empty_level) {
+    const std::uint8_t zero = 0;
+    s.empty_level = texture_3d(GL_R8UI, GL_RED_INTEGER, GL_UNSIGNED_BYTE, 1, 1, 1, &zero);
+  }
+  if (!s.fbo || s.width != options.width || s.height != options.height) {
+    s.colour = create_texture(GL_TEXTURE_2D);
+    glTextureStorage2D(s.colour.get(), 1, GL_RGBA32F, options.width, options.height);
+    s.fbo = create_framebuffer();
+    glNamedFramebufferTexture(s.fbo.get(), GL_COLOR_ATTACHMENT0, s.colour.get(), 0);
+    if (glCheckNamedFramebufferStatus(s.fbo.get(), GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+      throw Error("OpenGL: a " + std::to_string(options.width) + "×" +
+                  std::to_string(options.height) + " RGBA32F framebuffer is not supported");
+    s.width = options.width, s.height = options.height;
+  }
+
+  const GLuint program = slicing ? s.slice.get() : s.raycast.get();
+  const PixelRays rays(scene.camera, options.width, options.height);
+  const Vec3 eye = s.frame.unit_from_world(rays.eye());
+  const CameraBasis& basis = rays.basis();
+  set(program, "eye", eye);
+  set(program, "forward", basis.forward);
+  set(program, "right_axis", basis.right);
+  set(program, "up_axis", basis.up);
+  glProgramUniform2f(program, glGetUniformLocation(program, "half_extent"), float(rays.half_x()),
+                     float(rays.half_y()));
+  glProgramUniform2f(program, glGetUniformLocation(program, "viewport"), float(options.width),
+                     float(options.height));
+  set(program, "box_lo", s.box.lo);
+  set(program, "box_hi", s.box.hi);
+  set(program, "hierarchical", int(s.hierarchical));
+  set(program, "skip_empty", int(skip));
+  set(program, "has_grid", int(s.has_grid));
+  set(program, "function_count", s.function_count);
+  set(program, "index_n", s.index_n);
+  set(program, "index_lo", s.index_lo);
+  set(program, "voxel_size", s.voxel);
+  set(program, "inv_voxel", s.inv_voxel);
+  set(program, "base_offset", s.offset);
+  set(program, "grid_origin", s.grid_origin);
+  set(program, "grid_inverse", s.grid_inverse);
+  set(program, "grid_top", s.grid_top);
+  glProgramUniform3i(program, glGetUniformLocation(program, "grid_last_cell"), s.grid_last_cell[0],
+                     s.grid_last_cell[1], s.grid_last_cell[2]);
+  set(program, "tf_lo", shading.lo);
+  set(program, "tf_to_index", shading.to_index);
+  set(program, "tf_last", shading.last);
+
+  const GLuint textures[8] = {s.functions.texture.get(), s.leaves.texture.get(),
+                              s.leaf_of_voxel.get(),      s.empty_level.get(),
+                              s.function_range.get(),     s.base_grid.get(),
+                              s.tf_table.texture.get(),   s.tf_opaque.texture.get()};
+  glBindTextures(0, 8, textures);
+  glBindFramebuffer(GL_FRAMEBUFFER, s.fbo.get());
+  glViewport(0, 0, options.width, options.height);
+  glUseProgram(program);
+  glBindVertexArray(s.vao.get());
+  const double diagonal = length(s.box.extent());
+  const auto t0 = Clock::now();
+  if (!slicing) {
+    glDisable(GL_BLEND);
+    set(program, "step_length", float(diagonal / options.samples));
+    set(program, "stop_opacity", float(options.termination_opacity));
+    set(program, "background", Vec3{scene.background.r, scene.background.g, scene.background.b});
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+  } else {
+    // The planes span the box's depth along the view (slicing.cpp); front to back, blended
+    // under what is already there: C += (1 − A)·α·c, A += (1 − A)·α.
+    double d_min = 1e300, d_max = -1e300;
+    for (int c = 0; c < 8; ++c) {
+      const Vec3 p{c & 1 ? s.box.hi.x : s.box.lo.x, c & 2 ? s.box.hi.y : s.box.lo.y,
+                   c & 4 ? s.box.hi.z : s.box.lo.z};
+      d_min = std::min(d_min, dot(p - eye, basis.forward));
+      d_max = std::max(d_max, dot(p - eye, basis.forward));
+    }
+    const double spacing = (d_max - d_min) / options.samples;
+    set(program, "d_min", float(d_min));
+    set(program, "plane_spacing", float(spacing));
+    set(program, "reference_step", float(diagonal / kReferenceSamples));
+    set(program, "planes", options.samples);
+    const float clear[4] = {0, 0, 0, 0};
+    glClearNamedFramebufferfv(s.fbo.get(), GL_COLOR, 0, clear);
+    glEnable(GL_BLEND);
+    glBlendFunc(GL_ONE_MINUS_DST_ALPHA, GL_ONE);
+    const GLint depth = glGetUniformLocation(program, "plane_depth");
+    const GLint plane = glGetUniformLocation(program, "plane");
+    for (int k = 0; k < options.samples; ++k) {
+      glProgramUniform1f(program, depth, float(d_min + (k + 0.5) * spacing));
+      glProgramUniform1i(program, plane, k);
+      glDrawArrays(GL_TRIANGLES, 0, 3);
+    }
+    glDisable(GL_BLEND);
+  }
+  glFinish();
+  if (stats) {
+    stats->seconds = since(t0);
+    stats->upload_seconds = s.upload_seconds;
+  }
+  check("drawing");
+}
+
+Image GlRenderer::render(const Scene& scene, const RenderOptions& options, GlRenderStats* stats) {
+  draw(scene, options, stats);
+  State& s = *state_;
+  std::vector<float> rgba(std::size_t(s.width) * s.height * 4);
+  glGetTextureImage(s.colour.get(), 0, GL_RGBA, GL_FLOAT, GLsizei(rgba.size() * sizeof(float)),
+                    rgba.data());
+  check("reading the image back");
+  Image image(s.width, s.height);
+  const bool slicing = options.method == RenderMethod::Slice;
+  const Rgb bg = scene.background;
+  for (int y = 0; y < s.height; ++y)
+    for (int x = 0; x < s.width; ++x) {
+      const float* p = &rgba[(std::size_t(s.height - 1 - y) * s.width + x) * 4];  // GL: bottom row first
+      // Slicing leaves premultiplied colour and opacity: composite over the background here.
+      image.at(x, y) = slicing ? Rgb{p[0] + (1 - p[3]) * bg.r, p[1] + (1 - p[3]) * bg.g,
+                                     p[2] + (1 - p[3]) * bg.b}
+                               : Rgb{p[0], p[1], p[2]};
+    }
+  return image;
+}
+
+unsigned GlRenderer::colour_texture() const { return state_->colour.get(); }
+
+}  // namespace funcvol::gl

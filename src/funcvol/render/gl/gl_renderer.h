@@ -1,0 +1,47 @@
+// render/gl/gl_renderer: the OpenGL 4.5 volume renderer (paper §4.2–4.3, Fig. 3) — ray casting in
+// a fragment shader, and view-aligned slicing as one proxy polygon per plane blended front to
+// back — over the same RenderField and Scene as the CPU reference renderer, which it matches:
+// the field's packed functions go into a buffer texture (4 RGBA texels per function: μ and s·λ,
+// 1/(2σ²), the support box), the BSP/octree leaves into a buffer texture of (first, count) and the
+// index grid of 2^L voxels into a 3D texture (paper Fig. 6); a P-frame's cached f(t − 1) is a 3D
+// float texture sampled trilinearly, and only the P-frame's own functions are evaluated on top.
+// Transparent index voxels are skipped as the CPU renderer does. Needs a current 4.5 context
+// (gl_context.h headless, or the viewer's window). No files.
+#pragma once
+#include <memory>
+#include <string>
+
+#include "funcvol/render/cpu/cpu_renderer.h"
+#include "funcvol/render/image.h"
+#include "funcvol/render/scene.h"
+
+namespace funcvol::gl {
+
+struct GlRenderStats {
+  double upload_seconds = 0;  // textures of the last upload()
+  double seconds = 0;         // the draw, finished (glFinish), without the read-back
+};
+
+class GlRenderer {
+ public:
+  GlRenderer();  // compiles the shaders; throws Error
+  ~GlRenderer();
+  GlRenderer(const GlRenderer&) = delete;
+  GlRenderer& operator=(const GlRenderer&) = delete;
+
+  // Uploads a step's field (functions, index, cache texture). The field may go away afterwards.
+  void upload(const RenderField& field);
+  // Draws the uploaded field into an offscreen framebuffer of options.width × height and leaves
+  // it bound for reading (the viewer blits it); throws Error on bad options or before upload().
+  void draw(const Scene& scene, const RenderOptions& options, GlRenderStats* stats = nullptr);
+  // draw() and read the pixels back (row 0 at the top, like the CPU renderer).
+  Image render(const Scene& scene, const RenderOptions& options, GlRenderStats* stats = nullptr);
+  // The colour texture draw() wrote (RGBA32F), for the viewer.
+  unsigned colour_texture() const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
+
+}  // namespace funcvol::gl
