@@ -21,6 +21,9 @@ void EncodeOptions::validate() const {
     throw Error("--alpha must be in (0, 10], got " + std::to_string(settings.alpha));
   if (settings.gof < 1 || settings.gof > 1000000)
     throw Error("--gof must be in 1..10^6, got " + std::to_string(settings.gof));
+  if (pframe_joint_neighbours < 0 || pframe_joint_neighbours > 64)
+    throw Error("P-frame joint neighbours must be in 0..64, got " +
+                std::to_string(pframe_joint_neighbours));
   if (gradients.neighbours < 4 || gradients.neighbours > 256)
     throw Error("gradient neighbours must be in 4..256, got " + std::to_string(gradients.neighbours));
 }

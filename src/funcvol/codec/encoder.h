@@ -16,6 +16,11 @@ struct EncodeOptions {
   EncoderSettings settings;     // e_th, normalisation, norm, cutoff, cap (stored in the file)
   FitOptions fit_extra;         // window scale and LM iterations; e_th/norm/cutoff/cap come from settings
   GradientOptions gradients;
+  // Joint refinement of mode-1 (P-frame) fits: the residual r(t) is a scatter of small, separate
+  // corrections where the data moved, and refitting a new function together with its neighbours
+  // makes them spread and overlap more, not less (tornado 32³ × 100, DE: 0 → 6,024 functions,
+  // 2 → 6,270, 4 → 6,370, 8 → 6,485). I-frames keep fit_extra.joint_neighbours (8: 602 → 425).
+  int pframe_joint_neighbours = 0;
   void validate() const;
   FitOptions fit_options() const;
 };
