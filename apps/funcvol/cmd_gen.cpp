@@ -1,4 +1,4 @@
-// funcvol gen tornado|gaussians --size N --steps T -o DIR [--format raw|vti]
+// funcvol gen tornado|gaussians|turbulence --size N --steps T -o DIR [--format raw|vti] [--seed S]
 #include <memory>
 
 #include "commands.h"
@@ -13,28 +13,34 @@ void add_gen(CLI::App& app) {
   struct Args {
     std::string which, out, format = "raw";
     int size = 32, steps = 100;
+    std::uint64_t seed = 1;
   };
   auto args = std::make_shared<Args>();
   CLI::App* sub = app.add_subcommand(
-      "gen", "write a built-in data set: the paper's tornado, or moving Gaussians with known "
-             "parameters");
-  sub->add_option("dataset", args->which, "tornado | gaussians")
+      "gen", "write a built-in data set: the paper's tornado, synthetic turbulence (vorticity "
+             "magnitude of random Fourier modes, Kolmogorov spectrum), or moving Gaussians with "
+             "known parameters");
+  sub->add_option("dataset", args->which, "tornado | turbulence | gaussians")
       ->required()
-      ->check(CLI::IsMember({"tornado", "gaussians"}));
+      ->check(CLI::IsMember({"tornado", "turbulence", "gaussians"}));
   sub->add_option("--size", args->size, "grid points per axis (n³ points on [0,1]³)")
       ->capture_default_str()
       ->check(CLI::Range(2, 2048));
   sub->add_option("--steps", args->steps, "time steps t = 0 … steps−1")
       ->capture_default_str()
       ->check(CLI::Range(1, 100000));
+  sub->add_option("--seed", args->seed, "random modes of the turbulence (same seed, same data)")
+      ->capture_default_str();
   sub->add_option("-o,--output", args->out, "output directory")->required();
   sub->add_option("--format", args->format, "raw (series.json + float32) or vti (.vti + .pvd)")
       ->capture_default_str()
       ->check(CLI::IsMember({"raw", "vti"}));
   sub->add_flag("-f,--force", common().force, "overwrite an existing output");
   sub->callback([args] {
-    const Generator which = args->which == "tornado" ? Generator::Tornado : Generator::Gaussians;
-    auto series = generated_series(which, args->size, args->steps);
+    const Generator which = args->which == "tornado"      ? Generator::Tornado
+                            : args->which == "turbulence" ? Generator::Turbulence
+                                                          : Generator::Gaussians;
+    auto series = generated_series(which, args->size, args->steps, args->seed);
     const std::string field = series->field_name();
     Progress progress("gen", series->step_count());
     if (args->format == "raw") {

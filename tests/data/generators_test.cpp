@@ -4,8 +4,10 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 
 #include "funcvol/core/error.h"
+#include "funcvol/data/turbulence.h"
 #include <filesystem>
 #include <fstream>
 
@@ -62,6 +64,20 @@ TEST(Generators, SeriesStreamsStepsWithSharedPoints) {
   EXPECT_TRUE(a.points->grid.has_value());
   EXPECT_THROW(generated_series(Generator::Tornado, 1, 3), Error);
   EXPECT_THROW(generated_series(Generator::Tornado, 8, 0), Error);
+}
+
+TEST(Generators, TurbulenceSeriesIsTheFieldOfItsSeed) {
+  auto series = generated_series(Generator::Turbulence, 10, 4, 5);
+  EXPECT_EQ(series->field_name(), "vorticity");
+  EXPECT_NE(series->description().find("seed 5"), std::string::npos) << series->description();
+  TurbulenceOptions o;
+  o.seed = 5;
+  const auto expected = TurbulenceField(o).vorticity_magnitude(unit_grid(10), 3);
+  const Samples s = series->read_step(3);
+  ASSERT_EQ(s.values.size(), expected.size());
+  EXPECT_EQ(std::memcmp(s.values.data(), expected.data(), expected.size() * sizeof(float)), 0);
+  const Samples other = generated_series(Generator::Turbulence, 10, 4, 6)->read_step(3);
+  EXPECT_NE(std::memcmp(other.values.data(), expected.data(), expected.size() * sizeof(float)), 0);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 
 #include "funcvol/core/error.h"
 #include "funcvol/core/parallel.h"
+#include "funcvol/data/turbulence.h"
 
 namespace funcvol {
 
@@ -74,42 +75,63 @@ namespace {
 
 class GeneratedSeries final : public Series {
  public:
-  GeneratedSeries(Generator which, int size, int steps) : which_(which), size_(size), steps_(steps) {
+  GeneratedSeries(Generator which, int size, int steps, std::uint64_t seed)
+      : which_(which), size_(size), steps_(steps) {
     if (size < 2 || size > 2048)
       throw Error("--size " + std::to_string(size) + " is out of range (2..2048)");
     if (steps < 1 || steps > 100000)
       throw Error("--steps " + std::to_string(steps) + " is out of range (1..100000)");
     points_ = std::make_shared<const PointSet>(PointSet::from_grid(unit_grid(size)));
+    if (which == Generator::Turbulence) {
+      TurbulenceOptions options;
+      options.seed = seed;
+      turbulence_ = std::make_unique<TurbulenceField>(options);
+    }
   }
   std::size_t step_count() const override { return std::size_t(steps_); }
   Samples read_step(std::size_t i) override {
     if (i >= step_count()) throw Error("generated series: step " + std::to_string(i) + " out of range");
     Samples s;
     s.points = points_;
-    s.values = which_ == Generator::Tornado ? tornado_magnitude(size_, int(i))
-                                            : gaussians_field(*points_, int(i));
+    switch (which_) {
+      case Generator::Tornado: s.values = tornado_magnitude(size_, int(i)); break;
+      case Generator::Gaussians: s.values = gaussians_field(*points_, int(i)); break;
+      case Generator::Turbulence: s.values = turbulence_->vorticity_magnitude(*points_->grid, int(i)); break;
+    }
     s.time = double(i);
     s.source = description() + " step " + std::to_string(i);
     return s;
   }
   std::string field_name() const override {
-    return which_ == Generator::Tornado ? "magnitude" : "value";
+    switch (which_) {
+      case Generator::Tornado: return "magnitude";
+      case Generator::Turbulence: return "vorticity";
+      case Generator::Gaussians: break;
+    }
+    return "value";
   }
   std::string description() const override {
-    return std::string(which_ == Generator::Tornado ? "tornado" : "gaussians") + " " +
-           std::to_string(size_) + "^3 x " + std::to_string(steps_) + " (generated)";
+    const char* name = which_ == Generator::Tornado      ? "tornado"
+                       : which_ == Generator::Turbulence ? "turbulence"
+                                                         : "gaussians";
+    std::string seed;
+    if (turbulence_) seed = " seed " + std::to_string(turbulence_->options().seed);
+    return std::string(name) + " " + std::to_string(size_) + "^3 x " + std::to_string(steps_) +
+           seed + " (generated)";
   }
 
  private:
   Generator which_;
   int size_, steps_;
   std::shared_ptr<const PointSet> points_;
+  std::unique_ptr<TurbulenceField> turbulence_;
 };
 
 }  // namespace
 
-std::unique_ptr<Series> generated_series(Generator which, int size, int steps) {
-  return std::make_unique<GeneratedSeries>(which, size, steps);
+std::unique_ptr<Series> generated_series(Generator which, int size, int steps,
+                                         std::uint64_t seed) {
+  return std::make_unique<GeneratedSeries>(which, size, steps, seed);
 }
 
 }  // namespace funcvol

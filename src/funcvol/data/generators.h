@@ -1,7 +1,10 @@
 // data/generators: the built-in data sets — R. Crawfis's procedural tornado (the paper's §5 test
-// data) and analytic fields with known answers (moving, growing Gaussians) for tests. Pure
-// functions of (size, step); they know nothing of files or encoding.
+// data), synthetic turbulence (data/turbulence.h: random Fourier modes, vorticity magnitude; the
+// stand-in for the paper's 128³ turbulent vortex) and analytic fields with known answers (moving,
+// growing Gaussians) for tests. Pure functions of (size, step, seed); they know nothing of files
+// or encoding.
 #pragma once
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -24,9 +27,11 @@ double tornado_magnitude_at(Vec3 p, int t);
 std::vector<Gaussian> moving_gaussians(int t);
 std::vector<float> gaussians_field(const PointSet& points, int t);
 
-enum class Generator { Tornado, Gaussians };
+enum class Generator { Tornado, Gaussians, Turbulence };
 
-// A generated series, computed step by step on demand (streaming).
-std::unique_ptr<Series> generated_series(Generator which, int size, int steps);
+// A generated series, computed step by step on demand (streaming). `seed` picks the turbulence's
+// random modes (TurbulenceOptions::seed); the other generators have no randomness and ignore it.
+std::unique_ptr<Series> generated_series(Generator which, int size, int steps,
+                                         std::uint64_t seed = 1);
 
 }  // namespace funcvol
