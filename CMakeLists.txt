@@ -10,6 +10,13 @@ endif()
 
 option(FUNCVOL_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(FUNCVOL_BUILD_BENCH "Build the benchmarks in bench/" ON)
+# MPI (Debian: libopenmpi-dev openmpi-bin) is for `mpirun -n P funcvol encode` only; on by default
+# when found. Without it the binary builds and runs as one process (and says so under mpirun).
+# We call the C API from C++ (MPI_CXX_SKIP_MPICXX: not the deprecated C++ bindings).
+set(MPI_CXX_SKIP_MPICXX ON)
+find_package(MPI QUIET COMPONENTS CXX)
+option(FUNCVOL_MPI "Build funcvol encode with MPI (splits a series over ranks at its GOF groups)"
+       ${MPI_CXX_FOUND})
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED)
@@ -50,6 +57,15 @@ add_executable(funcvol_cli ${FUNCVOL_CLI_SOURCES})
 set_target_properties(funcvol_cli PROPERTIES OUTPUT_NAME funcvol)
 target_compile_options(funcvol_cli PRIVATE ${FUNCVOL_WARNINGS})
 target_link_libraries(funcvol_cli PRIVATE funcvol CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+if(FUNCVOL_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+  # Only apps/funcvol/mpi_job.cpp includes <mpi.h>.
+  target_link_libraries(funcvol_cli PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(funcvol_cli PRIVATE FUNCVOL_HAVE_MPI=1 OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
+  message(STATUS "funcvol: MPI on (${MPIEXEC_EXECUTABLE})")
+else()
+  message(STATUS "funcvol: MPI off")
+endif()
 
 if(FUNCVOL_BUILD_TESTS)
   enable_testing()

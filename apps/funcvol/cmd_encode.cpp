@@ -1,5 +1,7 @@
 // funcvol encode INPUT -o OUT.fvol [--error 0.05] [--normalize max|range] [--norm h1|l2]
-//                      [--stats FILE.csv|FILE.json]
+//                      [--stats FILE.csv|FILE.json] [--reproducible]
+// Under mpirun (mpi_job.h) the ranks split the series at its forced mode-3 steps and rank 0 writes
+// the one file (codec/distributed_encode).
 #include <fmt/format.h>
 
 #include <cstdio>
@@ -8,23 +10,97 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "funcvol/codec/distributed_encode.h"
 #include "funcvol/codec/encoder.h"
 #include "funcvol/core/error.h"
 #include "funcvol/io/point_files.h"
 #include "funcvol/io/container.h"
 #include "funcvol/io/series_reader.h"
+#include "mpi_job.h"
 #include "progress.h"
 #include "stats_table.h"
 
 namespace funcvol::cli {
 
-void add_encode(CLI::App& app) {
-  struct Args {
-    std::string input, out, stats, field, normalize = "range", norm = "h1", pframe_norm = "l2", temporal = "de";
-    double error = 0.05, alpha = 0.6;
-    int gof = 16;
-    std::uint32_t max_functions = 0;
+namespace {
+
+struct Args {
+  std::string input, out, stats, field, normalize = "range", norm = "h1", pframe_norm = "l2", temporal = "de";
+  double error = 0.05, alpha = 0.6;
+  int gof = 16;
+  std::uint32_t max_functions = 0;
+  bool reproducible = false;
+  std::string assignment = "round-robin";
+};
+
+// One process (job == nullptr) or one rank of an MPI job: every rank opens the input and encodes
+// its groups; only rank 0 checks and writes the outputs and prints.
+void encode_command(const Args& args, MpiJob* job) {
+  const bool root = !job || job->rank() == 0;
+  EncodeOptions options;
+  options.settings.e_th = args.error;
+  options.settings.normalize = args.normalize == "max" ? Normalize::Max : Normalize::Range;
+  options.settings.norm = args.norm == "h1" ? Norm::H1 : Norm::L2;
+  options.settings.pframe_norm = args.pframe_norm == "h1" ? Norm::H1 : Norm::L2;
+  options.settings.temporal = args.temporal;
+  options.settings.alpha = args.alpha;
+  options.settings.gof = args.gof;
+  options.settings.max_functions = args.max_functions;
+  options.validate();
+  if (!args.stats.empty() && !stats_format_known(args.stats))
+    throw Error(args.stats + ": --stats must end in .csv or .json");
+  // Refuse before any work if an output exists (rank 0 writes them).
+  if (root) {
+    refuse_existing(args.out);
+    refuse_existing(args.stats);
+  }
+  auto series = open_series(args.input, ReadOptions{args.field});
+  std::unique_ptr<ContainerWriter> writer;
+  std::vector<StatsRow> rows;
+  Progress progress("encode", root ? series->step_count() : 0);
+  EncodeCallbacks callbacks;
+  callbacks.begin = [&](const SequenceInfo& info) {
+    SequenceInfo i = info;
+    i.field = args.field.empty() ? series->field_name() : args.field;
+    writer = std::make_unique<ContainerWriter>(args.out, i, common().force);
   };
+  std::size_t done = 0;
+  callbacks.frame = [&](const Frame& frame, const StepReport& report) {
+    if (args.reproducible) {
+      Frame untimed = frame;
+      untimed.stats.seconds = 0;
+      writer->write_frame(untimed);
+    } else {
+      writer->write_frame(frame);
+    }
+    rows.push_back(StatsRow{report.step, frame, report.fit});
+    if (!frame.stats.met_threshold)
+      std::fprintf(stderr, "\rfuncvol: warning: step %zu: e_max %.4g ≥ e_th %.4g (%s)\n",
+                   report.step, frame.stats.e_max_curr, args.error, report.fit.brief().c_str());
+    progress.update(++done, fmt::format("{} functions", frame.functions.size()));
+  };
+  DistributedOptions distributed;
+  distributed.assignment =
+      args.assignment == "blocks" ? GroupAssignment::Blocks : GroupAssignment::RoundRobin;
+  const EncodeSummary summary =
+      job ? encode_series_distributed(*series, options, callbacks, *job, distributed).summary
+          : encode_series(*series, options, callbacks);
+  if (!root) return;
+  writer->finish();
+  progress.done();
+  const std::string line = summary.brief(writer->bytes_written());
+  if (!args.stats.empty()) write_stats(args.stats, rows, line, common().force);
+  std::printf("%s\n", line.c_str());
+  if (summary.steps_over_threshold > 0)
+    throw Error(fmt::format("{}: {} of {} steps did not meet e_th = {} (function cap {}); the "
+                            "file is written, see the warnings above",
+                            args.out, summary.steps_over_threshold, summary.steps, args.error,
+                            args.max_functions));
+}
+
+}  // namespace
+
+void add_encode(CLI::App& app) {
   auto args = std::make_shared<Args>();
   CLI::App* sub = app.add_subcommand("encode", "encode a series as Gaussian basis functions");
   sub->add_option("input", args->input,
@@ -59,53 +135,31 @@ void add_encode(CLI::App& app) {
   sub->add_option("--max-functions", args->max_functions,
                   "cap per step (0 = number of points); hitting it fails the step loudly");
   sub->add_option("--stats", args->stats, "write per-step statistics (.csv or .json)");
+  sub->add_flag("--reproducible", args->reproducible,
+                "store 0 as each step's encode time in the file, so that the same input gives the "
+                "same bytes (any --threads, any number of MPI ranks); --stats keeps the times");
+  sub->add_option("--mpi-assign", args->assignment,
+                  "under mpirun: groups of GOF steps to ranks round-robin (less buffering on rank "
+                  "0) or in contiguous blocks")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"round-robin", "blocks"}));
   sub->add_flag("-f,--force", common().force, "overwrite existing outputs");
   sub->callback([args] {
-    EncodeOptions options;
-    options.settings.e_th = args->error;
-    options.settings.normalize = args->normalize == "max" ? Normalize::Max : Normalize::Range;
-    options.settings.norm = args->norm == "h1" ? Norm::H1 : Norm::L2;
-    options.settings.pframe_norm = args->pframe_norm == "h1" ? Norm::H1 : Norm::L2;
-    options.settings.temporal = args->temporal;
-    options.settings.alpha = args->alpha;
-    options.settings.gof = args->gof;
-    options.settings.max_functions = args->max_functions;
-    options.validate();
-    if (!args->stats.empty() && !stats_format_known(args->stats))
-      throw Error(args->stats + ": --stats must end in .csv or .json");
-    // Refuse before any work if an output exists.
-    refuse_existing(args->out);
-    refuse_existing(args->stats);
-    auto series = open_series(args->input, ReadOptions{args->field});
-    std::unique_ptr<ContainerWriter> writer;
-    std::vector<StatsRow> rows;
-    Progress progress("encode", series->step_count());
-    EncodeCallbacks callbacks;
-    callbacks.begin = [&](const SequenceInfo& info) {
-      SequenceInfo i = info;
-      i.field = args->field.empty() ? series->field_name() : args->field;
-      writer = std::make_unique<ContainerWriter>(args->out, i, common().force);
-    };
-    std::size_t done = 0;
-    callbacks.frame = [&](const Frame& frame, const StepReport& report) {
-      writer->write_frame(frame);
-      rows.push_back(StatsRow{report.step, frame, report.fit});
-      if (!frame.stats.met_threshold)
-        std::fprintf(stderr, "\rfuncvol: warning: step %zu: e_max %.4g ≥ e_th %.4g (%s)\n",
-                     report.step, frame.stats.e_max_curr, args->error, report.fit.brief().c_str());
-      progress.update(++done, fmt::format("{} functions", frame.functions.size()));
-    };
-    const EncodeSummary summary = encode_series(*series, options, callbacks);
-    writer->finish();
-    progress.done();
-    const std::string line = summary.brief(writer->bytes_written());
-    if (!args->stats.empty()) write_stats(args->stats, rows, line, common().force);
-    std::printf("%s\n", line.c_str());
-    if (summary.steps_over_threshold > 0)
-      throw Error(fmt::format("{}: {} of {} steps did not meet e_th = {} (function cap {}); the "
-                              "file is written, see the warnings above",
-                              args->out, summary.steps_over_threshold, summary.steps, args->error,
-                              args->max_functions));
+    // Join the MPI job first: every rank must reach the same collective steps. A failure on a
+    // worker goes to rank 0, which prints it and ends the job (no rank writes anything but 0).
+    std::unique_ptr<MpiJob> job = join_mpi_job();
+    if (!job || job->size() == 1) return encode_command(*args, nullptr);
+    try {
+      encode_command(*args, job.get());
+      job->barrier();
+    } catch (const std::exception& e) {
+      if (job->rank() != 0) {
+        report_worker_error(*job, e.what());
+        job->wait_for_abort();
+      }
+      std::fprintf(stderr, "funcvol: %s\n", e.what());
+      job->abort(1);
+    }
   });
 }
 

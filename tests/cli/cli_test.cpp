@@ -51,6 +51,19 @@ TEST_F(Cli, ResultsDoNotDependOnTheThreadCount) {
   }
 }
 
+// --reproducible stores 0 for the per-step encode times, the file's only varying bytes: two
+// encodes of the same input, with different thread counts, are then the same file. Without it
+// they differ (the times are real).
+TEST_F(Cli, ReproducibleEncodesAreByteIdentical) {
+  ASSERT_EQ(run("gen gaussians --size 10 --steps 3 -o " + p("g")).code, 0);
+  ASSERT_EQ(run("--threads 1 encode " + p("g") + " -o " + p("a.fvol") + " --reproducible").code, 0);
+  ASSERT_EQ(run("--threads 2 encode " + p("g") + " -o " + p("b.fvol") + " --reproducible").code, 0);
+  ASSERT_EQ(run("--threads 2 encode " + p("g") + " -o " + p("c.fvol")).code, 0);
+  EXPECT_TRUE(slurp(p("a.fvol")) == slurp(p("b.fvol")));
+  EXPECT_FALSE(slurp(p("a.fvol")) == slurp(p("c.fvol")));
+  for (const funcvol::Frame& f : funcvol::read_sequence(p("a.fvol")).frames) EXPECT_EQ(f.stats.seconds, 0);
+}
+
 // Streaming: the encoder holds one step (plus f(t−1)), so 40 steps of 64,000 points need no more
 // memory than 4 do. Stated bound: peak(40 steps) ≤ peak(4 steps) · 1.1 + 4 MB. Keeping every
 // step's values and gradients would add ≥ 40 × 64,000 × 16 bytes ≈ 41 MB and fail it.

@@ -94,56 +94,68 @@ std::string EncodeSummary::brief(std::uint64_t file_bytes) const {
                      psnr, seconds, double(peak_memory) / (1 << 20));
 }
 
+void SummaryTally::add(const Frame& frame, const StepReport& report) {
+  const std::uint64_t n = frame.stats.points;
+  s_.functions += frame.functions.size();
+  s_.points += n;
+  s_.input_bytes += n * 4;
+  s_.e_max = std::max(s_.e_max, frame.stats.e_max_curr);
+  sum_sq_unit_ += frame.stats.e_rms_curr * frame.stats.e_rms_curr * double(n);
+  sum_sq_data_ += report.sum_sq_data;
+  lo_ = std::min(lo_, report.value_min);
+  hi_ = std::max(hi_, report.value_max);
+  if (!frame.stats.met_threshold) ++s_.steps_over_threshold;
+  ++s_.steps;
+}
+
+EncodeSummary SummaryTally::summary(double seconds, std::uint64_t peak_memory) const {
+  EncodeSummary s = s_;
+  if (s.points > 0) {
+    s.e_rms = std::sqrt(sum_sq_unit_ / double(s.points));
+    const double rms_data = std::sqrt(sum_sq_data_ / double(s.points));
+    s.psnr = rms_data > 0 ? 20 * std::log10((hi_ - lo_) / rms_data) : 999;
+  }
+  s.seconds = seconds;
+  s.peak_memory = peak_memory;
+  return s;
+}
+
+SequenceInfo sequence_info(const Series& series, const Samples& first, const EncodeOptions& options) {
+  SequenceInfo info;
+  info.world_bounds = first.points->bounds();
+  info.domain = Domain::fit(info.world_bounds);
+  info.settings = options.settings;
+  info.source = series.description();
+  info.points_per_step = first.size();
+  if (first.points->grid) info.grids.push_back(*first.points->grid);
+  info.program_version = FUNCVOL_VERSION;
+  info.input_bytes = std::uint64_t(first.size()) * 4 * series.step_count();
+  return info;
+}
+
 EncodeSummary encode_series(Series& series, const EncodeOptions& options,
                             const EncodeCallbacks& callbacks) {
   options.validate();
   const auto t0 = std::chrono::steady_clock::now();
-  EncodeSummary summary;
   const std::size_t steps = series.step_count();
   if (steps == 0) throw Error(series.description() + ": the series has no steps");
-  Domain domain;
   std::unique_ptr<TemporalEncoder> encoder;
-  double sum_sq_unit = 0, sum_sq_data = 0, lo = 1e300, hi = -1e300;
+  SummaryTally tally;
   for (std::size_t t = 0; t < steps; ++t) {
     Samples samples = series.read_step(t);
     samples.validate();
     if (t == 0) {
-      SequenceInfo info;
-      info.world_bounds = samples.points->bounds();
-      info.domain = domain = Domain::fit(info.world_bounds);
-      info.settings = options.settings;
-      info.source = series.description();
-      info.points_per_step = samples.size();
-      if (samples.points->grid) info.grids.push_back(*samples.points->grid);
-      info.program_version = FUNCVOL_VERSION;
-      info.input_bytes = std::uint64_t(samples.size()) * 4 * steps;
+      const SequenceInfo info = sequence_info(series, samples, options);
       if (callbacks.begin) callbacks.begin(info);
-    }
-    for (float v : samples.values) {
-      lo = std::min<double>(lo, v);
-      hi = std::max<double>(hi, v);
+      encoder = std::make_unique<TemporalEncoder>(info.domain, options);
     }
     StepReport report;
-    report.step = t;
-    const std::size_t n = samples.size();
-    if (!encoder) encoder = std::make_unique<TemporalEncoder>(domain, options);
     Frame frame = encoder->encode(std::move(samples), &report);
-    summary.functions += frame.functions.size();
-    summary.points += n;
-    summary.input_bytes += std::uint64_t(n) * 4;
-    summary.e_max = std::max(summary.e_max, frame.stats.e_max_curr);
-    sum_sq_unit += frame.stats.e_rms_curr * frame.stats.e_rms_curr * double(n);
-    sum_sq_data += report.sum_sq_data;
-    if (!frame.stats.met_threshold) ++summary.steps_over_threshold;
-    ++summary.steps;
+    tally.add(frame, report);
     if (callbacks.frame) callbacks.frame(frame, report);
   }
-  summary.e_rms = std::sqrt(sum_sq_unit / double(summary.points));
-  const double rms_data = std::sqrt(sum_sq_data / double(summary.points));
-  summary.psnr = rms_data > 0 ? 20 * std::log10((hi - lo) / rms_data) : 999;
-  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  summary.peak_memory = peak_resident_bytes();
-  return summary;
+  return tally.summary(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
+                       peak_resident_bytes());
 }
 
 }  // namespace funcvol

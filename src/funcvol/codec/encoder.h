@@ -31,6 +31,7 @@ struct StepReport {
   std::size_t step = 0;
   FitReport fit;
   double sum_sq_data = 0;  // Σ (y − f)² over the step's points, in data units
+  double value_min = 0, value_max = 0;  // of the step's input values (PSNR over the series)
 };
 
 struct ErrorMeasure {
@@ -61,6 +62,24 @@ struct EncodeSummary {
   // zfp-style one line: steps= functions= bytes= ratio= emax= rms= psnr= s= peak_mb=
   std::string brief(std::uint64_t file_bytes) const;
 };
+
+// The summary of a series from its frames, added in step order: the sums run in one fixed order,
+// so an encode split over workers (codec/distributed_encode) reports the same figures, bit for
+// bit, as one process.
+class SummaryTally {
+ public:
+  void add(const Frame& frame, const StepReport& report);
+  // seconds and peak_memory are the caller's: wall time of the whole encode, peak over processes.
+  EncodeSummary summary(double seconds, std::uint64_t peak_memory) const;
+
+ private:
+  EncodeSummary s_;
+  double sum_sq_unit_ = 0, sum_sq_data_ = 0, lo_ = 1e300, hi_ = -1e300;
+};
+
+// The container's metadata, from the series and its first step (paper §3: the unit domain is
+// fitted to step 0's bounds and kept for the whole series).
+SequenceInfo sequence_info(const Series& series, const Samples& first, const EncodeOptions& options);
 
 struct EncodeCallbacks {
   // Called once, after the first step is read, with the metadata the container needs first.

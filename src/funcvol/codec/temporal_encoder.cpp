@@ -1,6 +1,9 @@
 #include "funcvol/codec/temporal_encoder.h"
 
+#include <algorithm>
 #include <chrono>
+#include <stdexcept>
+#include <string>
 #include <cmath>
 
 #include "funcvol/codec/unit_step.h"
@@ -16,9 +19,13 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 }  // namespace
 
-TemporalEncoder::TemporalEncoder(const Domain& domain, const EncodeOptions& options)
-    : domain_(domain), options_(options) {
+TemporalEncoder::TemporalEncoder(const Domain& domain, const EncodeOptions& options,
+                                 std::size_t first_step)
+    : domain_(domain), options_(options), t_(first_step) {
   options_.validate();
+  if (options_.settings.temporal != "ie" && first_step % std::size_t(options_.settings.gof) != 0)
+    throw std::logic_error("TemporalEncoder: first step " + std::to_string(first_step) +
+                           " is not a multiple of GOF " + std::to_string(options_.settings.gof));
 }
 
 Frame TemporalEncoder::encode(Samples samples, StepReport* report) {
@@ -33,6 +40,11 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report) {
   StepReport local;
   StepReport& rep = report ? *report : local;
   rep.step = t_;
+  if (!samples.values.empty()) {
+    const auto [lo, hi] = std::minmax_element(samples.values.begin(), samples.values.end());
+    rep.value_min = *lo;
+    rep.value_max = *hi;
+  }
 
   // Forced mode 3: the first step, every GOF-th step (so each GOF block is independent of the
   // others and can be encoded apart), independent encoding, or a step whose

@@ -16,8 +16,11 @@ namespace funcvol {
 
 class TemporalEncoder {
  public:
-  TemporalEncoder(const Domain& domain, const EncodeOptions& options);
-  // Encodes step t (t counts from 0 and must increase by one per call).
+  // first_step: the step of the first call; it must be a forced mode-3 step (0, a multiple of
+  // GOF, or any step with --temporal ie), so that an encoder started there makes the same frames
+  // as one that ran through all earlier steps (codec/group_plan).
+  TemporalEncoder(const Domain& domain, const EncodeOptions& options, std::size_t first_step = 0);
+  // Encodes step t (t counts from first_step and must increase by one per call).
   Frame encode(Samples samples, StepReport* report = nullptr);
 
  private:

@@ -1,7 +1,8 @@
 // io/byte_buffer: little-endian fixed-width encoding into a byte vector, and a bounds-checked
-// cursor that decodes it. Internal to io/ (binary formats such as the .fvol container). It knows
-// nothing of sections or files; byte order is spelled out with shifts rather than memcpy so that a
-// file is the same bytes whatever the host's endianness.
+// cursor that decodes it. For binary formats: io/'s (the .fvol container) and the frame messages
+// between ranks (codec/frame_message). It knows nothing of sections or files; byte order is
+// spelled out with shifts rather than memcpy so that a file is the same bytes whatever the host's
+// endianness.
 #pragma once
 #include <bit>
 #include <cstdint>

@@ -1,0 +1,69 @@
+#include "funcvol/codec/frame_message.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+#include "funcvol/core/error.h"
+
+namespace funcvol {
+namespace {
+
+template <class T>
+bool same_bits(const T& a, const T& b) {
+  return std::memcmp(&a, &b, sizeof(T)) == 0;
+}
+
+TEST(FrameMessage, RoundTripsEveryFieldBitForBit) {
+  Frame f;
+  f.type = FrameType::P;
+  f.mode = Mode::Residual;
+  f.time = 0.1 + 0.2;
+  f.offset = -0.0;
+  f.scale = 3.7e-300;  // denormal-adjacent values must survive
+  f.stats = {0.07, 0.031, 0.0499999, 0.012, 1.25, 32768, 412, false};
+  f.functions = {{0.5f, {0.1f, 0.2f, 0.3f}, {0.01f, 0.02f, 0.03f}},
+                 {-1e-38f, {1.f / 3, -0.f, 2.f}, {1e-7f, 5.f, 0.25f}}};
+  StepReport rep;
+  rep.step = 12345;
+  rep.fit = {FitStatus::FunctionCap, 17, 3, 9, 123456789012ull, 2, 0.051, 0.75};
+  rep.sum_sq_data = 1.0 / 7;
+  rep.value_min = -2.5;
+  rep.value_max = std::numeric_limits<double>::max();
+  const StepMessage m = decode_step_message(encode_step_message(f, rep), "test");
+  EXPECT_EQ(m.report.step, 12345u);
+  EXPECT_EQ(m.frame.type, f.type);
+  EXPECT_EQ(m.frame.mode, f.mode);
+  EXPECT_TRUE(same_bits(m.frame.time, f.time));
+  EXPECT_TRUE(same_bits(m.frame.offset, f.offset));  // −0 stays −0
+  EXPECT_TRUE(same_bits(m.frame.scale, f.scale));
+  EXPECT_TRUE(same_bits(m.frame.stats.e_max_curr, f.stats.e_max_curr));
+  EXPECT_TRUE(same_bits(m.frame.stats.seconds, f.stats.seconds));
+  EXPECT_EQ(m.frame.stats.points, 32768u);
+  EXPECT_EQ(m.frame.stats.evaluated, 412u);
+  EXPECT_FALSE(m.frame.stats.met_threshold);
+  ASSERT_EQ(m.frame.functions.size(), 2u);
+  EXPECT_EQ(std::memcmp(m.frame.functions.data(), f.functions.data(), 2 * sizeof(Gaussian)), 0);
+  EXPECT_EQ(m.report.fit.status, FitStatus::FunctionCap);
+  EXPECT_EQ(m.report.fit.joint_points, 123456789012ull);
+  EXPECT_EQ(m.report.fit.spikes, 3u);
+  EXPECT_TRUE(same_bits(m.report.sum_sq_data, rep.sum_sq_data));
+  EXPECT_EQ(m.report.value_max, rep.value_max);
+}
+
+TEST(FrameMessage, ShortOrInconsistentMessagesAreErrors) {
+  Frame f;
+  f.functions.resize(3, Gaussian{1.f, {0, 0, 0}, {1, 1, 1}});
+  auto bytes = encode_step_message(f, StepReport{});
+  auto cut = bytes;
+  cut.resize(cut.size() - 5);
+  EXPECT_THROW(decode_step_message(cut, "from rank 1"), Error);
+  auto bad = bytes;
+  bad[0] ^= 0xff;
+  EXPECT_THROW(decode_step_message(bad, "from rank 1"), Error);
+}
+
+}  // namespace
+}  // namespace funcvol
