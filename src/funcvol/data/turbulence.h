@@ -33,12 +33,13 @@ namespace funcvol {
 
 struct TurbulenceOptions {
   std::uint64_t seed = 1;
-  int shells = 6;           // S
-  int modes_per_shell = 16;  // M
-  // Wavenumbers in radians per unit length on [0,1]³: wavelengths 1 … 1/6 of the domain, which a
-  // 128³ grid resolves with ≥ 21 points per wavelength.
+  int shells = 4;           // S
+  int modes_per_shell = 8;  // M
+  // Wavenumbers in radians per unit length on [0,1]³: wavelengths 1 … 1/4 of the domain, which a
+  // 32³ grid resolves with ≥ 8 points per wavelength. One 128³ step then needs ~1,300 functions at
+  // e_th 5 % (the paper's vortex: ~4,250 per step with IE); larger k_max/k_min gives more.
   double k_min = 2 * 3.14159265358979323846;
-  double k_max = 6 * 2 * 3.14159265358979323846;
+  double k_max = 4 * 2 * 3.14159265358979323846;
   double drift = 0.03;  // phase drift of the largest eddies, radians per step
   void validate() const;
 };
