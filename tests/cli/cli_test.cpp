@@ -17,6 +17,7 @@
 
 #include "cli/cli_support.h"
 #include "funcvol/data/generators.h"
+#include "funcvol/data/turbulence.h"
 #include "funcvol/io/container.h"
 
 namespace fs = std::filesystem;
@@ -113,6 +114,22 @@ TEST_F(Cli, HelpAndVersionExitZero) {
   EXPECT_EQ(run("--version").code, 0);
   EXPECT_EQ(run("").code, 2);  // a subcommand is required
   EXPECT_EQ(run("encode").code, 2);
+}
+
+// gen turbulence: the same --seed writes the same bytes, another seed other data, and the values
+// are the generator's |ω| (data/turbulence.h) at the grid points.
+TEST_F(Cli, GenTurbulenceIsDeterministicPerSeed) {
+  ASSERT_EQ(run("gen turbulence --size 9 --steps 2 --seed 3 -o " + p("a")).code, 0);
+  ASSERT_EQ(run("--threads 1 gen turbulence --size 9 --steps 2 --seed 3 -o " + p("b")).code, 0);
+  ASSERT_EQ(run("gen turbulence --size 9 --steps 2 --seed 4 -o " + p("c")).code, 0);
+  const std::string a = slurp(p("a") + "/vorticity_0001.f32");
+  ASSERT_EQ(a.size(), 9u * 9 * 9 * 4);
+  EXPECT_TRUE(a == slurp(p("b") + "/vorticity_0001.f32"));
+  EXPECT_FALSE(a == slurp(p("c") + "/vorticity_0001.f32"));
+  funcvol::TurbulenceOptions o;
+  o.seed = 3;
+  const auto expected = funcvol::TurbulenceField(o).vorticity_magnitude(funcvol::unit_grid(9), 1);
+  EXPECT_EQ(std::memcmp(a.data(), expected.data(), a.size()), 0);
 }
 
 TEST_F(Cli, GenEncodeInfoVerifyEvalExportOnTheTornado) {
