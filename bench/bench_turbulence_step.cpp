@@ -5,6 +5,7 @@
 //
 //   bench_turbulence_step [--size 128] [--step 0] [--seed 1] [--threads T] [--l2]
 //                         [--shells S] [--modes M] [--kmax CYCLES] [--error E]
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -58,5 +59,8 @@ int main(int argc, char** argv) {
               f.stats.e_max_curr, f.stats.e_rms_curr, f.stats.seconds,
               1000 * f.stats.seconds / double(std::max<std::size_t>(1, f.functions.size())),
               double(peak_resident_bytes()) / (1 << 20));
+  std::printf("%u joint refinements, %u pruned, %.0f points per function\n", report.fit.joint_fits,
+              report.fit.pruned,
+              double(report.fit.joint_points) / std::max(1u, report.fit.functions + report.fit.pruned));
   std::printf("paper (vortex 128^3, Table 1): 339,748 functions / 80 steps IE = ~4,250 per step\n");
 }

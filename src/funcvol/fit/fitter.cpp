@@ -177,7 +177,8 @@ Fitter::Guess Fitter::initial_guess(std::size_t k) const {
 
 
 Gaussian Fitter::optimise(const Guess& guess, double* cost_before, double* cost_after) {
-  std::vector<WindowPoint> points;
+  std::vector<WindowPoint>& points = window_;
+  points.clear();
   double r_window_max = 0;
   index_.for_each_bucket(guess.window, [&](std::size_t b) {
     for (std::size_t q = index_.bucket_begin(b); q < index_.bucket_end(b); ++q) {

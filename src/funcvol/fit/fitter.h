@@ -14,6 +14,7 @@
 
 #include "funcvol/codec/sequence.h"
 #include "funcvol/core/gaussian.h"
+#include "funcvol/fit/gaussian_cost.h"
 #include "funcvol/fit/max_tracker.h"
 #include "funcvol/fit/point_index.h"
 #include "funcvol/fit/support_grid.h"
@@ -117,6 +118,10 @@ class Fitter {
   std::vector<Vec3f> gr_;    // ∇r (H1 only)
   MaxTracker tracker_;
   double threshold_ = 0.05;
+  // The points of the current LM window (optimise, refit_group), reused from function to function:
+  // at 128³ a window holds up to ~10⁵ points before thinning, and a fresh vector per function made
+  // the kernel's page-fault handling ~17 % of an I-frame's time (perf, tornado 128³).
+  std::vector<WindowPoint> window_;
 };
 
 }  // namespace funcvol

@@ -80,7 +80,8 @@ bool Fitter::refit_group(std::vector<Gaussian>& fns, std::vector<std::size_t> se
     all.expand(removed_support.hi);
   }
   const bool h1 = !gr_.empty();
-  std::vector<WindowPoint> points;
+  std::vector<WindowPoint>& points = window_;
+  points.clear();
   double t_max = 0;
   if (!set.empty() && !all.empty()) {
     index_.for_each_bucket(all, [&](std::size_t b) {
