@@ -5,6 +5,7 @@
 //
 //   bench_turbulence_step [--size 128] [--step 0] [--seed 1] [--threads T] [--l2]
 //                         [--shells S] [--modes M] [--kmax CYCLES] [--error E]
+//                         [--joint NEIGHBOURS] [--fit-points N]   (FitOptions, to see what costs)
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -34,6 +35,8 @@ int main(int argc, char** argv) {
     else if (a == "--modes" && value) turbulence.modes_per_shell = std::atoi(argv[++i]);
     else if (a == "--kmax" && value) turbulence.k_max = turbulence.k_min * std::atof(argv[++i]);
     else if (a == "--error" && value) options.settings.e_th = std::atof(argv[++i]);
+    else if (a == "--joint" && value) options.fit_extra.joint_neighbours = std::atoi(argv[++i]);
+    else if (a == "--fit-points" && value) options.fit_extra.max_fit_points = std::uint32_t(std::atoi(argv[++i]));
     else if (a == "--l2") options.settings.norm = Norm::L2;
     else {
       std::fprintf(stderr, "bench_turbulence_step: unknown argument '%s'\n", a.c_str());
@@ -47,10 +50,11 @@ int main(int argc, char** argv) {
   s.values = field.vorticity_magnitude(*s.points->grid, step);
   const Domain domain = Domain::fit(s.points->bounds());
   std::printf("turbulence %d^3 step %d seed %llu (%d shells x %d modes, k_max/k_min %.3g), "
-              "normalize max, norm %s, e_th %g, %d threads\n",
+              "normalize max, norm %s, e_th %g, %d threads, joint %d, fit points %u\n",
               size, step, static_cast<unsigned long long>(turbulence.seed), turbulence.shells,
               turbulence.modes_per_shell, turbulence.k_max / turbulence.k_min,
-              to_string(options.settings.norm), options.settings.e_th, resolve_threads(threads));
+              to_string(options.settings.norm), options.settings.e_th, resolve_threads(threads),
+              options.fit_extra.joint_neighbours, options.fit_extra.max_fit_points);
   StepReport report;
   const Frame f = encode_independent(s, domain, options, &report);
   std::printf("%9s %8s %8s %9s %9s %10s %8s\n", "functions", "spikes", "e_max", "e_rms", "seconds",

@@ -184,13 +184,15 @@ TEST_F(DistributedEncode, ThreeRanksMakeTheFramesOfOneProcessInOrder) {
   expect_same(one, three);
 }
 
-TEST_F(DistributedEncode, BlocksAndIndependentStepsToo) {
+TEST_F(DistributedEncode, BlocksIndependentStepsAndIdleRanksToo) {
   DistributedOptions blocks;
   blocks.assignment = GroupAssignment::Blocks;
   const EncodeOptions de = small_options("de", 2);
   expect_same(run_single(de), run_distributed(2, de, blocks));
   const EncodeOptions ie = small_options("ie", 16);
   expect_same(run_single(ie), run_distributed(4, ie, {}));
+  const EncodeOptions one_group = small_options("de", 16);  // ranks 1 and 2 have nothing to do
+  expect_same(run_single(one_group), run_distributed(3, one_group, {}));
 }
 
 // The lookahead bounds what rank 0 buffers: at most lookahead groups of GOF frames.
