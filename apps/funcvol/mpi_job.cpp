@@ -1,9 +1,12 @@
 #include "mpi_job.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <deque>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "funcvol/core/error.h"
 

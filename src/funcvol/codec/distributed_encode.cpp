@@ -1,7 +1,9 @@
 #include "funcvol/codec/distributed_encode.h"
 
+#include <algorithm>
 #include <chrono>
 #include <map>
+#include <optional>
 #include <string>
 
 #include "funcvol/codec/frame_message.h"
