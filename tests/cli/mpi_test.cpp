@@ -34,6 +34,7 @@ class MpiEncode : public funcvol::testing::TempDirTest {
     if (geteuid() == 0) launcher += " --allow-run-as-root";
     return run_command(launcher + " " + FUNCVOL_CLI + " --threads 1 " + args);
 #else
+    (void)args;
     return {};
 #endif
   }
