@@ -3,6 +3,7 @@
 #pragma once
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -24,13 +25,15 @@ inline std::string slurp(const std::filesystem::path& p) {
   return ss.str();
 }
 
-// A test fixture with a directory of its own (removed afterwards) and a command runner.
+// A test fixture with a directory of its own (removed afterwards) and a command runner. The
+// process id in the name keeps two checkouts' ctest runs on one machine out of each other's way.
 class TempDirTest : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = std::filesystem::temp_directory_path() /
            ("funcvol_" + std::string(::testing::UnitTest::GetInstance()->current_test_suite()->name()) +
-            "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+            "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name() + "_" +
+            std::to_string(getpid()));
     std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_);
   }
