@@ -1,6 +1,7 @@
 // render/cpu/compositing (internal to the CPU renderer): the transfer function as the inner loop
-// reads it, the empty space it leaves, and front-to-back compositing. Opacity from the table is per reference step
-// (transfer_function.h); a sample standing for a segment of `ratio` reference steps gets
+// reads it, the empty space it leaves, and front-to-back compositing. Opacity from the table is per
+// reference step (transfer_function.h); a sample standing for a segment of `ratio` reference steps
+// gets
 //   α' = 1 − (1 − α)^ratio = 1 − exp(−τ · ratio),   τ = −ln(1 − α)
 // (the usual opacity correction), with τ interpolated between table entries — zero exactly where
 // the table's α is zero, so TransferFunction::transparent() still tells which samples add nothing.
@@ -19,7 +20,7 @@ namespace funcvol::cpu_detail {
 
 // The transfer function as the inner loop reads it.
 struct Shading {
-  float lo = 0, to_index = 1, last = 1;        // table position = clamp((v − lo)·to_index, 0, last)
+  float lo = 0, to_index = 1, last = 1;  // table position = clamp((v − lo)·to_index, 0, last)
   std::vector<std::array<float, 4>> extinction;  // r, g, b, τ: any ratio (slicing, per pixel)
   std::vector<std::array<float, 4>> corrected;   // r, g, b, α' at `fixed_ratio` (ray casting)
   std::vector<std::uint32_t> opaque_before;      // entries with α > 0 among [0, i)
@@ -67,24 +68,34 @@ class EmptySpace {
     std::vector<std::uint8_t> clear(ranges.size());
     for (std::size_t v = 0; v < ranges.size(); ++v)
       clear[v] = shading.clear_values(ranges[v][0], ranges[v][1]) ? 1 : 0;
-    // level_[v] = 1 + the largest m whose block around v is all clear; 0: v is not clear.
-    level_.assign(clear.begin(), clear.end());
-    std::vector<std::uint8_t> finer = clear;
-    for (int m = 1, size = n_ / 2; size >= 1; ++m, size /= 2) {
+    // A min-mip: mip[m] flags the clear blocks of 2^m voxels per side (mip[0] the voxels).
+    std::vector<std::vector<std::uint8_t>> mip{std::move(clear)};
+    for (int size = n_ / 2; size >= 1; size /= 2) {
       const int f = size * 2;
-      std::vector<std::uint8_t> coarse(std::size_t(size) * size * size, 1);
-      for (int z = 0; z < f; ++z)
-        for (int y = 0; y < f; ++y)
-          for (int x = 0; x < f; ++x)
-            if (!finer[index(x, y, z, f)]) coarse[index(x / 2, y / 2, z / 2, size)] = 0;
-      for (int z = 0; z < n_; ++z)
-        for (int y = 0; y < n_; ++y)
-          for (int x = 0; x < n_; ++x) {
-            std::uint8_t& l = level_[index(x, y, z, n_)];
-            if (l == m && coarse[index(x >> m, y >> m, z >> m, size)]) l = std::uint8_t(m + 1);
+      const std::vector<std::uint8_t>& finer = mip.back();
+      std::vector<std::uint8_t> coarse(std::size_t(size) * size * size);
+      for (int z = 0; z < size; ++z)
+        for (int y = 0; y < size; ++y)
+          for (int x = 0; x < size; ++x) {
+            std::uint8_t all = 1;
+            for (int c = 0; c < 8; ++c)
+              all &= finer[index(2 * x + (c & 1), 2 * y + (c >> 1 & 1), 2 * z + (c >> 2), f)];
+            coarse[index(x, y, z, size)] = all;
           }
-      finer = std::move(coarse);
+      mip.push_back(std::move(coarse));
     }
+    // level_[v] = 1 + the largest m whose block around v is all clear; 0: v is not clear.
+    level_.assign(mip[0].size(), 0);
+    for (int z = 0; z < n_; ++z)
+      for (int y = 0; y < n_; ++y)
+        for (int x = 0; x < n_; ++x) {
+          const std::size_t v = index(x, y, z, n_);
+          if (!mip[0][v]) continue;
+          int m = 1;
+          while (m < int(mip.size()) && mip[std::size_t(m)][index(x >> m, y >> m, z >> m, n_ >> m)])
+            ++m;
+          level_[v] = std::uint8_t(m);
+        }
   }
   bool enabled() const { return !level_.empty(); }
   bool clear(int voxel) const { return !level_.empty() && level_[std::size_t(voxel)] != 0; }
@@ -154,10 +165,8 @@ struct BlockStats {
 // function. Global: every function, always.
 enum class SampleResult : std::uint8_t { Value, Skipped, Culled };
 inline SampleResult sample_value(const RenderField::Sampler& field, const Shading& shading,
-                                 const EmptySpace& empty, bool hierarchical, int voxel,
-                                 float x, float y, float z,
-                                 std::span<const std::array<float, 2>> function_ranges,
-                                 float& value, std::uint64_t& tests) {
+                                 const EmptySpace& empty, bool hierarchical, int voxel, float x,
+                                 float y, float z, float& value, std::uint64_t& tests) {
   if (!hierarchical) {
     value = field.base(x, y, z) + field.all_sum(x, y, z, tests);
     return SampleResult::Value;
@@ -165,10 +174,10 @@ inline SampleResult sample_value(const RenderField::Sampler& field, const Shadin
   if (empty.clear(voxel)) return SampleResult::Skipped;
   const float base = field.base(x, y, z);
   if (field.has_grid() && empty.enabled()) {
-    const std::array<float, 2> r = function_ranges[std::size_t(voxel)];
+    const std::array<float, 2> r = field.function_range(voxel);
     if (shading.clear_values(base + r[0], base + r[1])) return SampleResult::Culled;
   }
-  value = base + field.leaf_sum(voxel, x, y, z, tests);
+  value = base + field.voxel_sum(voxel, x, y, z, tests);
   return SampleResult::Value;
 }
 

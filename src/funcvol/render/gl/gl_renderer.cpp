@@ -41,6 +41,8 @@ Texture texture_3d(GLenum internal, GLenum format, GLenum type, int nx, int ny, 
   return t;
 }
 
+int n_of(const RenderField& field) { return field.index_size(); }
+
 void set(GLuint program, const char* name, float v) { glProgramUniform1f(program, glGetUniformLocation(program, name), v); }
 void set(GLuint program, const char* name, int v) { glProgramUniform1i(program, glGetUniformLocation(program, name), v); }
 void set(GLuint program, const char* name, Vec3 v) {
@@ -65,8 +67,8 @@ struct GlRenderer::State {
   std::array<int, 3> grid_last_cell{};
   Box3 box;
   Domain frame;
-  BufferTexture functions, leaves, tf_table, tf_opaque;
-  Texture leaf_of_voxel, empty_level, function_range, base_grid;
+  BufferTexture functions, voxel_functions, tf_table, tf_opaque;
+  Texture voxel_entry, empty_level, base_grid;
   std::vector<std::array<float, 2>> voxel_ranges;  // per voxel: every value inside lies in it
   // What empty_level was built for: it depends on the transfer function's transparent entries.
   std::vector<std::uint32_t> empty_key;
@@ -101,21 +103,19 @@ void GlRenderer::upload(const RenderField& field) {
     s.index_lo = field.voxel_origin();
     s.voxel = field.voxel_size();
     s.inv_voxel = field.inverse_voxel_size();
-    const auto leaves = field.leaves();
-    s.leaves.upload(leaves.data(), leaves.size_bytes(), GL_RG32UI);
-    const int n = s.index_n;
-    s.leaf_of_voxel = texture_3d(GL_R32UI, GL_RED_INTEGER, GL_UNSIGNED_INT, n, n, n,
-                                 field.leaf_of_voxel().data());
-    const auto ranges = field.function_ranges();
-    s.function_range = texture_3d(GL_RG32F, GL_RG, GL_FLOAT, n, n, n, ranges.data());
+    // Per voxel (first, count, lo, hi): its list in voxel_functions and the bounds of its sum.
+    const auto entries = field.voxel_entries();
+    static_assert(sizeof(RenderField::VoxelEntry) == 16);
+    s.voxel_entry = texture_3d(GL_RGBA32UI, GL_RGBA_INTEGER, GL_UNSIGNED_INT, n_of(field),
+                               n_of(field), n_of(field), entries.data());
+    const auto ids = field.voxel_functions();
+    s.voxel_functions.upload(ids.data(), ids.size_bytes(), GL_R32UI);
     s.voxel_ranges.assign(field.voxel_ranges().begin(), field.voxel_ranges().end());
   } else {
     s.index_n = 1;
-    s.leaves.upload(nullptr, 0, GL_RG32UI);
-    const std::uint32_t zero = 0;
-    const float zeros[2] = {0, 0};
-    s.leaf_of_voxel = texture_3d(GL_R32UI, GL_RED_INTEGER, GL_UNSIGNED_INT, 1, 1, 1, &zero);
-    s.function_range = texture_3d(GL_RG32F, GL_RG, GL_FLOAT, 1, 1, 1, zeros);
+    s.voxel_functions.upload(nullptr, 0, GL_R32UI);
+    const std::uint32_t zeros[4] = {0, 0, 0, 0};
+    s.voxel_entry = texture_3d(GL_RGBA32UI, GL_RGBA_INTEGER, GL_UNSIGNED_INT, 1, 1, 1, zeros);
     s.voxel_ranges.clear();
   }
   const FieldBase& base = field.base();
@@ -211,11 +211,11 @@ void GlRenderer::draw(const Scene& scene, const RenderOptions& options, GlRender
   set(program, "tf_to_index", shading.to_index);
   set(program, "tf_last", shading.last);
 
-  const GLuint textures[8] = {s.functions.texture.get(), s.leaves.texture.get(),
-                              s.leaf_of_voxel.get(),      s.empty_level.get(),
-                              s.function_range.get(),     s.base_grid.get(),
-                              s.tf_table.texture.get(),   s.tf_opaque.texture.get()};
-  glBindTextures(0, 8, textures);
+  const GLuint textures[7] = {s.functions.texture.get(), s.voxel_functions.texture.get(),
+                              s.voxel_entry.get(),        s.empty_level.get(),
+                              s.base_grid.get(),          s.tf_table.texture.get(),
+                              s.tf_opaque.texture.get()};
+  glBindTextures(0, 7, textures);
   glBindFramebuffer(GL_FRAMEBUFFER, s.fbo.get());
   glViewport(0, 0, options.width, options.height);
   glUseProgram(program);

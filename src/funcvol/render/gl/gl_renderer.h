@@ -2,9 +2,12 @@
 // a fragment shader, and view-aligned slicing as one proxy polygon per plane blended front to
 // back — over the same RenderField and Scene as the CPU reference renderer, which it matches:
 // the field's packed functions go into a buffer texture (4 RGBA texels per function: μ and s·λ,
-// 1/(2σ²), the support box), the BSP/octree leaves into a buffer texture of (first, count) and the
-// index grid of 2^L voxels into a 3D texture (paper Fig. 6); a P-frame's cached f(t − 1) is a 3D
-// float texture sampled trilinearly, and only the P-frame's own functions are evaluated on top.
+// 1/(2σ²), the support box); the hierarchy's index grid (paper Fig. 6: 2^L_max voxels per side)
+// into a 3D texture whose texel gives the voxel's list — the functions of its BSP/octree leaf
+// that reach it — in a buffer texture of indices, and the bounds of their sum; a P-frame's cached
+// f(t − 1) is a 3D float texture sampled trilinearly, and only the P-frame's own functions are
+// evaluated on top. The cache itself is kept by the CPU's PFrameCache (exact double sums) and
+// uploaded when it changes, so both renderers draw the same f(t − 1).
 // Transparent index voxels are skipped as the CPU renderer does. Needs a current 4.5 context
 // (gl_context.h headless, or the viewer's window). No files.
 #pragma once

@@ -17,13 +17,14 @@ void main() {
 
 const char* kCommon = R"(#version 450 core
 layout(binding = 0) uniform samplerBuffer functions;    // 4 texels per function (PackedGaussian)
-layout(binding = 1) uniform usamplerBuffer leaves;      // (first, count) per leaf
-layout(binding = 2) uniform usampler3D leaf_of_voxel;   // the BSP/octree index (paper Fig. 6)
+layout(binding = 1) uniform usamplerBuffer voxel_functions;  // per-voxel lists of function indices
+// The index grid (paper Fig. 6, per voxel of the BSP/octree's finest level): the voxel's list
+// (first, count) in voxel_functions and the bounds of s·Σφ inside it (float bits).
+layout(binding = 2) uniform usampler3D voxel_entry;
 layout(binding = 3) uniform usampler3D empty_level;     // 0: not clear; else 1 + clear block level
-layout(binding = 4) uniform sampler3D function_range;   // s·Σφ bounds per voxel
-layout(binding = 5) uniform sampler3D base_grid;        // cached f(t − 1) (paper §4.3)
-layout(binding = 6) uniform samplerBuffer tf_table;     // r, g, b, α' (ray casting) or τ (slicing)
-layout(binding = 7) uniform usamplerBuffer tf_opaque;   // entries with α > 0 among [0, i)
+layout(binding = 4) uniform sampler3D base_grid;        // cached f(t − 1) (paper §4.3)
+layout(binding = 5) uniform samplerBuffer tf_table;     // r, g, b, α' (ray casting) or τ (slicing)
+layout(binding = 6) uniform usamplerBuffer tf_opaque;   // entries with α > 0 among [0, i)
 
 uniform vec3 eye, forward, right_axis, up_axis;  // unit frame
 uniform vec2 half_extent, viewport;
@@ -100,10 +101,11 @@ ivec3 voxel_cell(vec3 p) {
   return clamp(ivec3((p - index_lo) * inv_voxel), ivec3(0), ivec3(index_n - 1));
 }
 
-float leaf_sum(ivec3 c, vec3 p) {
-  uint leaf = texelFetch(leaf_of_voxel, c, 0).r;
-  uvec2 l = texelFetch(leaves, int(leaf)).xy;
-  return sum_range(int(l.x), int(l.y), p);
+// RenderField::Sampler::voxel_sum(): the voxel's own list, in function order.
+float voxel_sum(uvec4 e, vec3 p) {
+  float s = 0.0;
+  for (uint i = e.x; i < e.x + e.y; ++i) s += phi(int(texelFetch(voxel_functions, int(i)).r), p);
+  return s;
 }
 
 // Shading::position() and clear_values().
@@ -133,11 +135,10 @@ bool sample_value(vec3 p, ivec3 c, out float value) {
   }
   if (skip_empty && texelFetch(empty_level, c, 0).r != 0u) return false;
   float b = base_value(p);
-  if (has_grid && skip_empty) {
-    vec2 r = texelFetch(function_range, c, 0).rg;
-    if (clear_values(b + r.x, b + r.y)) return false;
-  }
-  value = b + leaf_sum(c, p);
+  uvec4 e = texelFetch(voxel_entry, c, 0);
+  if (has_grid && skip_empty && clear_values(b + uintBitsToFloat(e.z), b + uintBitsToFloat(e.w)))
+    return false;
+  value = b + voxel_sum(e, p);
   return true;
 }
 )";
