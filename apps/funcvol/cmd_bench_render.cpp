@@ -17,6 +17,7 @@
 #include "funcvol/core/error.h"
 #include "funcvol/core/parallel.h"
 #include "funcvol/io/container.h"
+#include "render_backend.h"
 #include "render_setup.h"
 
 namespace funcvol::cli {
@@ -57,12 +58,14 @@ struct Timing {
 };
 
 // Renders until `min_seconds` have passed (at least once); fps = runs / time.
-Timing time_render(const Scene& scene, const RenderField& field, const RenderOptions& options,
-                   double min_seconds) {
+Timing time_render(RenderBackend& backend, const Scene& scene, const RenderField& field,
+                   const RenderOptions& options, double min_seconds) {
   Timing t;
   double total = 0;
+  backend.set_field(field);  // GL: the upload is not timed (it happens once per step)
+  backend.render(scene, options, &t.stats);  // warm-up: GL compiles and caches lazily
   do {
-    render_cpu(scene, field, options, &t.stats);
+    backend.render(scene, options, &t.stats);
     total += t.stats.seconds;
     ++t.runs;
   } while (total < min_seconds);
@@ -112,11 +115,13 @@ void add_bench_render(CLI::App& app) {
     if (!hr.hierarchy) hr.hierarchy = HierarchyType::Bsp;  // HR needs a hierarchy
     gr.hierarchy = std::nullopt;
     StepFieldBuilder hr_de(hr), gr_de(gr), hr_ie(hr);
+    const auto backend = make_render_backend(ra.backend);
 
     std::printf("funcvol bench-render: %s%s%s\n", args->file.c_str(), ie ? ", IE " : "",
                 args->ie.c_str());
-    std::printf("backend: cpu (reference renderer), %d threads, %s (%u hardware threads)\n",
-                default_threads(), cpu_model().c_str(), std::thread::hardware_concurrency());
+    std::printf("backend: %s; CPU: %d threads, %s (%u hardware threads)\n",
+                backend->description().c_str(), default_threads(), cpu_model().c_str(),
+                std::thread::hardware_concurrency());
     std::printf(
         "viewport %dx%d, %d slices / %d ray samples, hierarchy %s (M_max %d, L_max %d), "
         "P-frame cache %s, tf %s, early termination at %.2f\n",
@@ -133,15 +138,15 @@ void add_bench_render(CLI::App& app) {
     for (std::size_t t : args->steps) {
       const Scene scene = make_scene(ra, de.info, value_range(de, t, t));
       const StepField g = gr_de.build(de, t), h = hr_de.build(de, t);
-      const Timing gs = time_render(scene, g.field, slice, args->min_seconds);
-      const Timing hs = time_render(scene, h.field, slice, args->min_seconds);
-      const Timing gray = time_render(scene, g.field, ray, args->min_seconds);
-      const Timing hray = time_render(scene, h.field, ray, args->min_seconds);
+      const Timing gs = time_render(*backend, scene, g.field, slice, args->min_seconds);
+      const Timing hs = time_render(*backend, scene, h.field, slice, args->min_seconds);
+      const Timing gray = time_render(*backend, scene, g.field, ray, args->min_seconds);
+      const Timing hray = time_render(*backend, scene, h.field, ray, args->min_seconds);
       std::string ie_functions = "-", ie_fps = "-";
       std::optional<Timing> is;
       if (ie) {
         const StepField i = hr_ie.build(*ie, t);
-        is = time_render(scene, i.field, slice, args->min_seconds);
+        is = time_render(*backend, scene, i.field, slice, args->min_seconds);
         ie_functions = std::to_string(i.functions);
         ie_fps = fmt::format("{:.2f}", is->fps);
       }

@@ -15,6 +15,7 @@
 #include "funcvol/core/error.h"
 #include "funcvol/io/container.h"
 #include "funcvol/io/png_writer.h"
+#include "render_backend.h"
 #include "render_setup.h"
 
 namespace funcvol::cli {
@@ -99,12 +100,14 @@ void add_render(CLI::App& app) {
         make_scene(args->render, sequence.info, value_range(sequence, range.first, range.last));
     const RenderOptions options = render_options(args->render);
     StepFieldBuilder builder(step_field_options(args->render));
+    const auto backend = make_render_backend(args->render.backend);
     std::vector<std::string> written;
     try {
       for (std::size_t t = range.first; t <= range.last; ++t) {
         const StepField step_field = builder.build(sequence, t);
         RenderStats stats;
-        const Image image = render_cpu(scene, step_field.field, options, &stats);
+        backend->set_field(step_field.field);
+        const Image image = backend->render(scene, options, &stats);
         const std::string& out = outputs[t - range.first];
         write_png(out, image.width, image.height, image.to_rgb8(), common().force);
         written.push_back(out);

@@ -15,12 +15,9 @@ namespace {
 class CpuBackend : public RenderBackend {
  public:
   void set_field(const RenderField& field) override { field_ = &field; }
-  Image render(const Scene& scene, const RenderOptions& options, double* seconds) override {
+  Image render(const Scene& scene, const RenderOptions& options, RenderStats* stats) override {
     if (!field_) throw Error("render: no field");
-    RenderStats stats;
-    Image image = render_cpu(scene, *field_, options, &stats);
-    if (seconds) *seconds = stats.seconds;
-    return image;
+    return render_cpu(scene, *field_, options, stats);
   }
   std::string description() const override { return "cpu (reference renderer)"; }
 
@@ -32,10 +29,10 @@ class CpuBackend : public RenderBackend {
 class GlBackend : public RenderBackend {
  public:
   void set_field(const RenderField& field) override { renderer_.upload(field); }
-  Image render(const Scene& scene, const RenderOptions& options, double* seconds) override {
-    gl::GlRenderStats stats;
-    Image image = renderer_.render(scene, options, &stats);
-    if (seconds) *seconds = stats.seconds;
+  Image render(const Scene& scene, const RenderOptions& options, RenderStats* stats) override {
+    gl::GlRenderStats gl_stats;
+    Image image = renderer_.render(scene, options, &gl_stats);
+    if (stats) *stats = RenderStats{}, stats->seconds = gl_stats.seconds;
     return image;
   }
   std::string description() const override {

@@ -13,9 +13,9 @@ class RenderBackend {
   virtual ~RenderBackend() = default;
   // Makes `field` the one drawn next (the GL backend uploads its textures; timed apart).
   virtual void set_field(const RenderField& field) = 0;
-  // Draws the field last set; `seconds` gets the draw time alone (GL: until glFinish, without
-  // the read-back).
-  virtual Image render(const Scene& scene, const RenderOptions& options, double* seconds) = 0;
+  // Draws the field last set (it must still live). `stats`: the CPU renderer's counts; the GL
+  // backend fills only `seconds`, the draw until glFinish, without the read-back.
+  virtual Image render(const Scene& scene, const RenderOptions& options, RenderStats* stats) = 0;
   // "cpu (reference renderer)" / "gl: llvmpipe (LLVM 15.0.6, 256 bits), OpenGL 4.5 …".
   virtual std::string description() const = 0;
 };

@@ -56,9 +56,8 @@ void add_render_options(CLI::App* sub, RenderArgs& a, bool with_method) {
 }
 
 void check_render_args(const RenderArgs& a) {
-  if (a.backend == "gl")
-    throw Error("--backend gl: gl backend not built (this build has the cpu renderer only)");
-  if (a.backend != "cpu") throw Error("--backend " + a.backend + ": unknown backend (cpu or gl)");
+  if (a.backend != "cpu" && a.backend != "gl")
+    throw Error("--backend " + a.backend + ": unknown backend (cpu or gl)");
   if (!a.range.empty() && !(a.range[1] > a.range[0]))
     throw Error(fmt::format("--range {:g} {:g}: LO must be below HI", a.range[0], a.range[1]));
   render_options(a).validate();

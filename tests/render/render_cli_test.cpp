@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <unistd.h>
 
 #include "cli/cli_support.h"
 #include "funcvol/render/image.h"
@@ -19,7 +20,7 @@ using funcvol::testing::Result;
 class RenderCli : public funcvol::testing::TempDirTest {
  protected:
   static void SetUpTestSuite() {
-    data_ = fs::temp_directory_path() / "funcvol_RenderCli_data";
+    data_ = fs::temp_directory_path() / ("funcvol_RenderCli_data_" + std::to_string(getpid()));
     fs::remove_all(data_);
     fs::create_directories(data_);
     const std::string cli = FUNCVOL_CLI;
@@ -112,10 +113,29 @@ TEST_F(RenderCli, AParaViewPresetFileIsUsed) {
   EXPECT_GT(c.r, c.b + 0.2f);
 }
 
-TEST_F(RenderCli, BadOptionsAndTheGlBackendFailBeforeAnyWork) {
-  const Result gl = run("render " + file() + " --step 1 --backend gl -o " + p("x.png"));
-  EXPECT_EQ(gl.code, 1);
-  EXPECT_NE(gl.err.find("gl backend not built"), std::string::npos) << gl.err;
+#ifdef FUNCVOL_TEST_GL
+// The GL backend (headless EGL: llvmpipe here) draws what the CPU reference renderer draws, as
+// PNG files, for ray casting and slicing of a P-frame through the cache: ≥ 35 dB (8-bit PNGs).
+TEST_F(RenderCli, GlBackendDrawsTheCpuPicture) {
+  for (const std::string method : {"raycast", "slice"}) {
+    const std::string common = " --step 2 --size 64 --samples 96 --method " + method;
+    const Result cpu = run("render " + file() + common + " --backend cpu -o " + p("cpu.png"));
+    const Result gl = run("render " + file() + common + " --backend gl -o " + p("gl.png"));
+    ASSERT_EQ(cpu.code, 0) << cpu.err;
+    ASSERT_EQ(gl.code, 0) << gl.err;
+    const double db = funcvol::psnr(read_png(p("cpu.png")), read_png(p("gl.png")));
+    std::printf("%s: PSNR %.1f dB\n", method.c_str(), db);
+    EXPECT_GE(db, 35.0) << method;
+    fs::remove(p("cpu.png"));
+    fs::remove(p("gl.png"));
+  }
+}
+#endif
+
+TEST_F(RenderCli, BadOptionsAndAnUnknownBackendFailBeforeAnyWork) {
+  const Result bad = run("render " + file() + " --step 1 --backend vulkan -o " + p("x.png"));
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_NE(bad.err.find("--backend vulkan: unknown backend"), std::string::npos) << bad.err;
   EXPECT_EQ(run("render " + file() + " --step 1 --elevation 90 -o " + p("x.png")).code, 1);
   EXPECT_EQ(run("render " + file() + " --step 1 --range 2 1 -o " + p("x.png")).code, 1);
   EXPECT_EQ(run("render " + file() + " --steps 1:2 -o " + p("nopattern.png")).code, 1);
