@@ -90,6 +90,10 @@ class RenderField {
   // Index voxels (HR only): 2^L_max per side over index_bounds() (the data box), x fastest.
   int index_size() const { return n_; }
   const Box3& index_bounds() const { return index_bounds_; }
+  // The voxel grid in float, as RenderField::Sampler reads it (and the GL renderer uploads it).
+  const std::array<float, 3>& voxel_origin() const { return lo_; }
+  const std::array<float, 3>& voxel_size() const { return voxel_; }
+  const std::array<float, 3>& inverse_voxel_size() const { return inv_voxel_; }
   // Every value f takes inside the closed voxel lies in voxel_ranges()[v] (padded for rounding).
   std::span<const std::array<float, 2>> voxel_ranges() const { return voxel_range_; }
   // What a sample in voxel v reads, in one 16-byte record: its functions
@@ -98,6 +102,8 @@ class RenderField {
     std::uint32_t first = 0, count = 0;
     float lo = 0, hi = 0;
   };
+  std::span<const VoxelEntry> voxel_entries() const { return voxel_entry_; }  // n³, x fastest
+  std::span<const std::uint32_t> voxel_functions() const { return voxel_functions_; }
   // Σ over voxels of the functions listed for them (the per-voxel lists' length).
   std::size_t voxel_list_entries() const { return voxel_functions_.size(); }
 
