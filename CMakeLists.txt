@@ -64,6 +64,24 @@ if(FUNCVOL_GL)
   target_link_libraries(funcvol_gl PUBLIC funcvol OpenGL::OpenGL OpenGL::EGL)
 endif()
 
+# The interactive viewer (apps/viewer): GLFW and Dear ImGui (Debian: libglfw3-dev, libimgui-dev)
+# over the GL renderer. Without them the CLI builds and `funcvol view` says it has no viewer.
+option(FUNCVOL_VIEWER "Build the interactive viewer, funcvol view (GLFW + Dear ImGui)" ON)
+if(FUNCVOL_VIEWER)
+  pkg_check_modules(GLFW3 IMPORTED_TARGET glfw3)
+  pkg_check_modules(IMGUI IMPORTED_TARGET imgui)
+  find_path(IMGUI_BACKEND_SOURCES imgui_impl_glfw.cpp
+            PATHS /usr/share/doc/libimgui-dev/examples/backends NO_DEFAULT_PATH)
+  find_path(IMGUI_BACKEND_HEADERS imgui_impl_glfw.h PATH_SUFFIXES imgui/backends)
+  if(NOT FUNCVOL_GL OR NOT GLFW3_FOUND OR NOT IMGUI_FOUND OR NOT IMGUI_BACKEND_SOURCES
+     OR NOT IMGUI_BACKEND_HEADERS)
+    message(WARNING "GLFW, Dear ImGui (with its backend sources) or the GL renderer not found: "
+                    "building without the viewer")
+    set(FUNCVOL_VIEWER OFF)
+  endif()
+endif()
+add_subdirectory(apps/viewer)
+
 file(GLOB FUNCVOL_CLI_SOURCES CONFIGURE_DEPENDS apps/funcvol/*.cpp)
 add_executable(funcvol_cli ${FUNCVOL_CLI_SOURCES})
 set_target_properties(funcvol_cli PROPERTIES OUTPUT_NAME funcvol)
@@ -71,6 +89,9 @@ target_compile_options(funcvol_cli PRIVATE ${FUNCVOL_WARNINGS})
 target_link_libraries(funcvol_cli PRIVATE funcvol CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
 if(FUNCVOL_GL)
   target_link_libraries(funcvol_cli PRIVATE funcvol_gl)
+endif()
+if(FUNCVOL_VIEWER)
+  target_link_libraries(funcvol_cli PRIVATE funcvol_viewer)
 endif()
 
 if(FUNCVOL_BUILD_TESTS)

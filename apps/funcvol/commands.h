@@ -18,6 +18,7 @@ void add_slice(CLI::App& app);
 void add_hierarchy(CLI::App& app);
 void add_render(CLI::App& app);
 void add_bench_render(CLI::App& app);
+void add_view(CLI::App& app);
 
 // Options shared by subcommands that write: refuse to overwrite unless --force.
 struct Common {

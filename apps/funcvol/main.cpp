@@ -37,6 +37,7 @@ int main(int argc, char** argv) {
   cli::add_hierarchy(app);
   cli::add_render(app);
   cli::add_bench_render(app);
+  cli::add_view(app);
   // Subcommands run from their callbacks, inside parse().
   app.parse_complete_callback([] { set_default_threads(cli::common().threads); });
   try {

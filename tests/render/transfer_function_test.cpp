@@ -16,6 +16,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
 class ParaViewPresetFile : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -146,6 +151,41 @@ TEST_F(ParaViewPresetFile, BrokenFilesAreRefusedWithTheFileNamed) {
   EXPECT_THROW(TransferFunction::load_paraview(dir_ / "missing.json", 0, 1), Error);
   const fs::path p = write("[{\"Name\": \"a\", \"RGBPoints\": [0, 0, 0, 0]}]");
   EXPECT_THROW(TransferFunction::load_paraview(p, 0, 1, "b"), Error);
+}
+
+// save_paraview → load_paraview over the same range gives the same table, for a preset whose
+// colours start inside the range (tornado) and for hand-made points; the file is plain ParaView
+// JSON with its positions in data values.
+TEST_F(ParaViewPresetFile, SavedPresetLoadsBackToTheSameTable) {
+  const ColourPoint colour[] = {{0.1, {0.2f, 0.3f, 0.4f}}, {0.7, {1, 0.5f, 0}}};
+  const OpacityPoint opacity[] = {{0, 0}, {0.3, 0.05}, {0.9, 0.6}};
+  for (const TransferFunction& tf :
+       {TransferFunction::preset("tornado", 3, 11),
+        TransferFunction("edited", colour, opacity, -2, 5)}) {
+    const fs::path p = dir_ / (tf.name() + ".json");
+    tf.save_paraview(p);
+    const TransferFunction back = TransferFunction::load_paraview(p, tf.lo(), tf.hi());
+    EXPECT_EQ(back.name(), tf.name());
+    ASSERT_EQ(back.table().size(), tf.table().size());
+    for (std::size_t i = 0; i < tf.table().size(); ++i) {
+      const Rgba a = tf.table()[i], b = back.table()[i];
+      EXPECT_NEAR(a.r, b.r, 1e-6) << tf.name() << " entry " << i;
+      EXPECT_NEAR(a.g, b.g, 1e-6);
+      EXPECT_NEAR(a.b, b.b, 1e-6);
+      EXPECT_NEAR(a.a, b.a, 1e-6);
+    }
+    const std::string text = read_text(p);
+    EXPECT_NE(text.find("\"RGBPoints\""), std::string::npos);
+  }
+  // Positions are data values: the edited function's last opacity point sits at −2 + 0.9·7.
+  const fs::path p = dir_ / "edited.json";
+  const std::string text = read_text(p);
+  EXPECT_NE(text.find("4.3"), std::string::npos) << text;
+  TransferFunction::preset("grayscale", 0, 1).save_paraview(dir_ / "g.json");
+  EXPECT_THROW(TransferFunction::preset("grayscale", 0, 1).save_paraview(dir_ / "g.json", false),
+               Error);
+  EXPECT_THROW(TransferFunction::preset("grayscale", 0, 1).save_paraview(dir_ / "no/such/g.json"),
+               Error);
 }
 
 }  // namespace

@@ -1,12 +1,13 @@
-// TransferFunction::load_paraview: ParaView's colormap-preset JSON (what "Save as preset" / the
-// presets manager exports). Every number is checked before use; a problem is one Error line
-// naming the file.
+// TransferFunction::load_paraview / save_paraview: ParaView's colormap-preset JSON (what "Save as
+// preset" / the presets manager exports). Every number is checked before use; a problem is one
+// Error line naming the file.
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "funcvol/core/error.h"
+#include "funcvol/io/atomic_file.h"
 #include "funcvol/render/transfer_function.h"
 
 namespace funcvol {
@@ -90,6 +91,28 @@ TransferFunction TransferFunction::load_paraview(const std::filesystem::path& fi
     }
   }
   return TransferFunction(label, colour, opacity, lo, hi);
+}
+
+void TransferFunction::save_paraview(const std::filesystem::path& file, bool overwrite) const {
+  const auto data = [&](double x) { return lo_ + x * (hi_ - lo_); };
+  // load_paraview maps the RGBPoints' first and last positions onto [lo, hi]: pin them there, or
+  // a preset whose colours start inside the range (tornado: at 45 %) would come back stretched.
+  std::vector<ColourPoint> colour = colour_;
+  if (colour.front().x > 0) colour.insert(colour.begin(), {0.0, colour.front().colour});
+  if (colour.back().x < 1) colour.push_back({1.0, colour.back().colour});
+  json rgb = json::array(), points = json::array();
+  for (const ColourPoint& p : colour)
+    for (double v : {data(p.x), double(p.colour.r), double(p.colour.g), double(p.colour.b)})
+      rgb.push_back(v);
+  // ParaView's midpoint 0.5 and sharpness 0 are its linear ramp, which is what we interpolate.
+  for (const OpacityPoint& p : opacity_)
+    for (double v : {data(p.x), p.alpha, 0.5, 0.0}) points.push_back(v);
+  const json doc = json::array(
+      {{{"Name", name_}, {"ColorSpace", "RGB"}, {"RGBPoints", rgb}, {"Points", points}}});
+  const std::string text = doc.dump(1) + "\n";
+  AtomicFile out(file, overwrite);
+  out.write({reinterpret_cast<const std::uint8_t*>(text.data()), text.size()});
+  out.commit();
 }
 
 }  // namespace funcvol

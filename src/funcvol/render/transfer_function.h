@@ -4,7 +4,7 @@
 // and what a GL renderer would upload as a 1D texture. Opacity is per *reference step* — a segment
 // of 1/kReferenceSamples of the rendered box's diagonal — so a renderer corrects it for its own
 // step length (1 − (1 − α)^(Δ/Δ_ref)) and a picture does not change with the sample count.
-// No rendering here; the only I/O is reading a preset file.
+// No rendering here; the only I/O is reading and writing a preset file.
 #pragma once
 #include <array>
 #include <cstdint>
@@ -68,11 +68,21 @@ class TransferFunction {
                                         std::string_view name = {});
   // A --tf argument: a preset name, or a path ending in .json.
   static TransferFunction from_argument(const std::string& argument, double lo, double hi);
+  // Writes this function as a one-preset ParaView colormap file that load_paraview (and ParaView)
+  // reads back: "RGBPoints" and "Points" in data values over [lo, hi]. Colour points are given
+  // ends at lo and hi (the end colours held, as they are here), because a reader stretches the
+  // RGBPoints' own span onto the data range. Atomic; throws Error "FILE: problem", or when FILE
+  // exists and !overwrite.
+  void save_paraview(const std::filesystem::path& file, bool overwrite = true) const;
 
   const std::string& name() const { return name_; }
   double lo() const { return lo_; }
   double hi() const { return hi_; }
   std::span<const Rgba> table() const { return table_; }
+  // The control points it was built from (what an editor shows and changes).
+  std::span<const ColourPoint> colour_points() const { return colour_; }
+  std::span<const OpacityPoint> opacity_points() const { return opacity_; }
+  int table_size() const { return size_; }
   // Same control points over a new value range.
   void set_range(double lo, double hi);
 
