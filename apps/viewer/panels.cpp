@@ -73,7 +73,7 @@ void Viewer::time_panel() {
   ImGui::Text("e_max %.4f  e_RMS %.4f%s", f.stats.e_max_curr, f.stats.e_rms_curr,
               f.stats.met_threshold ? "" : "  (above e_th)");
   if (s.type == FrameType::P && step_.options().use_cache)
-    ImGui::Text("cache %s", s.cache.brief().c_str());
+    ImGui::TextWrapped("cache %s", s.cache.brief().c_str());
   ImGui::Text("field built in %.3f s", s.seconds);
   ImGui::Text("drawn %dx%d x %d in %.1f ms%s", drawn_.width, drawn_.height, drawn_.samples,
               1e3 * draw_seconds_, drawn_.full ? "" : " (reduced)");
@@ -142,9 +142,11 @@ void Viewer::render_panel() {
       message_ = e.what();
     }
   }
-  ImGui::TextDisabled("drag: orbit   shift/right drag: pan   wheel: zoom");
-  ImGui::TextDisabled("R: reset view   space: play   arrows: step   H: panels");
-  ImGui::TextDisabled("%s", window_.renderer().c_str());
+  ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
+  ImGui::TextWrapped("drag: orbit, shift/right drag: pan, wheel: zoom; R: reset the view, "
+                     "S: screenshot, space: play, arrows: step, H: hide the panels");
+  ImGui::TextWrapped("%s", window_.renderer().c_str());
+  ImGui::PopStyleColor();
 }
 
 }  // namespace funcvol::viewer

@@ -10,12 +10,32 @@ DrawSize full_size(int width, int height, int samples) {
   return {width, height, samples, 1, true};
 }
 
-DrawSize reduced(int width, int height, int samples, int k, int min_samples) {
+DrawSize reduced(int width, int height, int samples, int k, int divisor, int min_samples) {
   return {std::max(1, width / k), std::max(1, height / k),
-          std::max(std::min(samples, min_samples), samples / 2), k, false};
+          std::max(std::min(samples, min_samples), samples / divisor), k, false};
 }
 
+// From the least reduction to the most; each step at most quarters the work, so the size picked
+// is never far below what would fit.
+struct Level {
+  int k, divisor;
+};
+constexpr Level kLadder[] = {{1, 2}, {2, 2}, {3, 2}, {4, 2},  {6, 2},
+                             {8, 2}, {8, 4}, {12, 4}, {16, 4}};
+
 }  // namespace
+
+double QualityControl::budget() const {
+  const double frame = 1.0 / std::max(1.0, options_.target_fps);
+  // Never less than a third of the frame: on a machine where the panels alone cost a frame, the
+  // volume still gets drawn at some size.
+  return std::max(frame / 3, frame - overhead_);
+}
+
+void QualityControl::record_frame(double frame_seconds, double drawing_seconds) {
+  const double rest = std::max(0.0, frame_seconds - drawing_seconds);
+  overhead_ = 0.8 * overhead_ + 0.2 * rest;
+}
 
 double QualityControl::predict(int width, int height, int samples, int key) const {
   const auto it = cost_.find(key);
@@ -26,16 +46,19 @@ DrawSize QualityControl::interactive_size(int width, int height, int samples, in
   const int k_max = std::max(1, options_.max_reduction);
   // Nothing measured yet: half of each side, the suggestion, until the first timing.
   if (!cost_.contains(key))
-    return reduced(width, height, samples, std::min(2, k_max), options_.min_samples);
-  const double budget = 1.0 / std::max(1.0, options_.target_fps);
-  auto predicted = [&](const DrawSize& d) { return predict(d.width, d.height, d.samples, key); };
+    return reduced(width, height, samples, std::min(2, k_max), 2, options_.min_samples);
+  auto fits = [&](const DrawSize& d) {
+    return predict(d.width, d.height, d.samples, key) <= budget();
+  };
   // A fast machine (a GPU) keeps the full picture while the user drags.
-  if (predicted(full_size(width, height, samples)) <= budget) return full_size(width, height, samples);
-  for (int k = 1; k < k_max; ++k) {
-    const DrawSize d = reduced(width, height, samples, k, options_.min_samples);
-    if (predicted(d) <= budget) return d;
+  if (fits(full_size(width, height, samples))) return full_size(width, height, samples);
+  DrawSize d = reduced(width, height, samples, 1, 2, options_.min_samples);
+  for (const Level& level : kLadder) {
+    if (level.k > k_max) break;
+    d = reduced(width, height, samples, level.k, level.divisor, options_.min_samples);
+    if (fits(d)) break;
   }
-  return reduced(width, height, samples, k_max, options_.min_samples);
+  return d;
 }
 
 std::optional<DrawSize> QualityControl::plan(double now, bool changed, bool interacting,

@@ -1,7 +1,8 @@
 // viewer/quality: how big to draw, so that the viewer stays interactive on a software rasteriser
 // (issue #6: ≥ 15 fps on llvmpipe without a GPU). While the user drags, zooms, moves a slider or
-// plays, the volume is drawn at a reduced size (every side divided by k) with half the samples,
-// k picked from the measured cost of earlier drawings so that a frame fits the target; once the
+// plays, the volume is drawn at a reduced size (every side divided by k) with half the samples
+// (a quarter at the smallest sizes), the largest such size that the measured cost of earlier
+// drawings says fits the frame budget; once the
 // view has rested for a moment it is drawn once at full size and samples (refine.h spreads that
 // drawing over frames), and then not again until something changes (an idle viewer costs no CPU,
 // which matters on a shared machine). The cost per pixel·sample is kept per kind of drawing —
@@ -18,7 +19,7 @@ struct QualityOptions {
   bool adaptive = true;       // off: every drawing at full size and samples
   double target_fps = 20;     // interactive frames aim here, above the issue's 15 for headroom
   double rest_seconds = 0.2;  // no interaction for this long: refine
-  int max_reduction = 8;      // the smallest interactive picture is 1/8 of each side
+  int max_reduction = 16;     // the smallest interactive picture is 1/16 of each side
   int min_samples = 16;       // reduced samples never go below this
 };
 
@@ -43,6 +44,11 @@ class QualityControl {
   // The seconds the drawing `size` of kind `key` took: feeds the cost model (seconds per
   // pixel·sample).
   void record(const DrawSize& size, double seconds, int key = 0);
+  // A frame's work (events, panels, presenting) besides `drawing` seconds of volume drawing: the
+  // volume gets what is left of the frame budget.
+  void record_frame(double frame_seconds, double drawing_seconds);
+  // Seconds a drawing may take while interacting: 1 / target_fps less the rest of a frame.
+  double budget() const;
 
   QualityOptions& options() { return options_; }
   const QualityOptions& options() const { return options_; }
@@ -57,6 +63,7 @@ class QualityControl {
  private:
   QualityOptions options_;
   std::map<int, double> cost_;  // seconds per pixel·sample, smoothed, per key
+  double overhead_ = 0;         // seconds of a frame besides the drawing, smoothed
   double last_activity_ = -1e300;
   bool refine_pending_ = false;
 };

@@ -28,7 +28,7 @@ bool BandedRefine::step(gl::GlRenderer& renderer, const Scene& scene, double bud
   while (done_ < height_) {
     // Rows that fit what is left of the budget, from the measured cost per row.
     if (seconds_per_row_ > 0)
-      band_ = std::clamp(int((budget - elapsed()) / seconds_per_row_), 4, height_);
+      band_ = std::clamp(int((budget - elapsed()) / seconds_per_row_), 2, height_);
     const int band = std::min(band_, height_ - done_);
     glScissor(0, done_, options_.width, band);
     gl::GlRenderStats stats;
@@ -37,7 +37,7 @@ bool BandedRefine::step(gl::GlRenderer& renderer, const Scene& scene, double bud
     seconds_per_row_ = seconds_per_row_ > 0 ? 0.5 * seconds_per_row_ + 0.5 * per_row : per_row;
     done_ += band;
     drawn += band;
-    if (elapsed() + seconds_per_row_ * 4 > budget) break;
+    if (elapsed() + seconds_per_row_ * 2 > budget) break;
   }
   glDisable(GL_SCISSOR_TEST);
   const double spent = elapsed();

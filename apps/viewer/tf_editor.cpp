@@ -174,7 +174,9 @@ void Viewer::opacity_curve() {
                         ImVec2(strip.x + (i + 1) * entry + 1, strip.y + kStripHeight),
                         rgba(table[i]));
   ImGui::Dummy(ImVec2(size.x, kStripHeight));
-  ImGui::TextDisabled("click: add or drag a point   right click: remove");
+  ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
+  ImGui::TextWrapped("click: add or drag a point; right click: remove it");
+  ImGui::PopStyleColor();
 }
 
 }  // namespace funcvol::viewer

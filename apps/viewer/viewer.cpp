@@ -71,6 +71,7 @@ void Viewer::frame() {
   const double now = window_.time();
   const double seconds = now - last_time_;
   last_time_ = now;
+  frame_drawing_ = 0;
 
   window_.begin_frame();
   bool interacting = handle_input();
@@ -90,6 +91,9 @@ void Viewer::frame() {
   if (width != width_ || height != height_) redraw_ = true;
   if (width > 0 && height > 0) draw(width, height, interacting, now);  // 0 × 0: minimised
   window_.draw_ui();
+  // What the frame cost besides the volume (panels, playback, presenting; not the swap, which may
+  // wait for the display): the next interactive drawing gets the rest of the frame budget.
+  if (busy) quality_.record_frame(window_.time() - now, frame_drawing_);
   if (!window_shot_.empty()) {  // the window as the user sees it, panels and all
     int w = 0, h = 0;
     const std::vector<std::uint8_t> rgb = window_.read_back(w, h);
@@ -102,23 +106,32 @@ void Viewer::frame() {
 
 bool Viewer::handle_input() {
   const ImGuiIO& io = ImGui::GetIO();
-  bool dragging = false;
-  if (!io.WantCaptureMouse) {
-    const bool pan = io.MouseDown[1] || io.MouseDown[2] || (io.MouseDown[0] && io.KeyShift);
-    const bool turn = io.MouseDown[0] && !io.KeyShift;
-    dragging = pan || turn;
-    const ImVec2 d = io.MouseDelta;
-    if (dragging && (d.x != 0 || d.y != 0)) {
-      if (pan)
-        orbit_.pan(d.x, d.y, int(io.DisplaySize.y));
+  // A drag starts where a button went down over the volume (not over a panel) and follows the
+  // mouse from there: motion before the press is not part of it, even when a slow frame delivers
+  // the motion and the press together, and the motion that comes with the release still counts.
+  const bool pressed = io.MouseClicked[0] || io.MouseClicked[1] || io.MouseClicked[2];
+  if (pressed && !io.WantCaptureMouse && !drag_.active) {
+    drag_.active = true;
+    drag_.pan = !io.MouseClicked[0] || io.KeyShift;  // right or middle button, or shift
+    drag_.x = io.MousePos.x;
+    drag_.y = io.MousePos.y;
+  } else if (drag_.active) {
+    const double dx = io.MousePos.x - drag_.x, dy = io.MousePos.y - drag_.y;
+    drag_.x = io.MousePos.x;
+    drag_.y = io.MousePos.y;
+    if (dx != 0 || dy != 0) {
+      if (drag_.pan)
+        orbit_.pan(dx, dy, int(io.DisplaySize.y));
       else
-        orbit_.orbit(d.x, d.y);
+        orbit_.orbit(dx, dy);
       redraw_ = true;
     }
-    if (io.MouseWheel != 0) {
-      orbit_.zoom(io.MouseWheel);
-      redraw_ = dragging = true;
-    }
+    if (!io.MouseDown[0] && !io.MouseDown[1] && !io.MouseDown[2]) drag_.active = false;
+  }
+  bool dragging = drag_.active;
+  if (io.MouseWheel != 0 && !io.WantCaptureMouse) {
+    orbit_.zoom(io.MouseWheel);
+    redraw_ = dragging = true;
   }
   if (window_.key_pressed(GLFW_KEY_R)) {
     orbit_.reset();
@@ -181,13 +194,12 @@ void Viewer::apply_changes() {
 void Viewer::draw(int width, int height, bool interacting, double now) {
   const int key = cost_key();
   const int samples = render_options_.samples;
-  const double budget = 1.0 / std::max(1.0, quality_.options().target_fps);
   if (const auto size = quality_.plan(now, redraw_, interacting, width, height, samples, key)) {
     refine_.cancel();
     showing_held_ = false;
     const double predicted = quality_.predict(width, height, samples, key);
     if (size->full && quality_.options().adaptive && drawn_.width > 0 &&
-        (predicted < 0 || predicted > budget)) {
+        (predicted < 0 || predicted > quality_.budget())) {
       // Too slow for one frame: keep showing the reduced picture while bands replace it.
       presenter_.hold(renderer_.colour_texture(), drawn_.width, drawn_.height,
                       drawn_method_ == RenderMethod::Slice);
@@ -206,8 +218,9 @@ void Viewer::draw(int width, int height, bool interacting, double now) {
   if (refine_.active()) {
     double seconds = 0;
     int rows = 0;
-    const bool done = refine_.step(renderer_, scene_, budget, &seconds, &rows);
+    const bool done = refine_.step(renderer_, scene_, quality_.budget(), &seconds, &rows);
     if (rows > 0) quality_.record({width, rows, samples, 1, true}, seconds, key);
+    frame_drawing_ += seconds;
     if (done) {
       showing_held_ = false;
       drawn_ = {width, height, samples, 1, true};
@@ -236,6 +249,7 @@ void Viewer::draw_volume(const DrawSize& size, int key) {
   gl::GlRenderStats stats;
   renderer_.draw(scene_, options, &stats);
   quality_.record(size, stats.seconds, key);
+  frame_drawing_ += stats.seconds;
   drawn_ = size;
   drawn_method_ = options.method;
   draw_seconds_ = stats.seconds;

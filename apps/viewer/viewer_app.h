@@ -77,11 +77,16 @@ class Viewer {
   DrawSize drawn_;                  // what the renderer's texture holds
   RenderMethod drawn_method_ = RenderMethod::RayCast;
   double draw_seconds_ = 0;
+  double frame_drawing_ = 0;        // seconds of volume drawing in this frame
   bool show_panels_ = true;
   bool open_all_panels_ = false;    // open every panel section in the next frame
   bool busy_ = true;                // polling (not waiting for events): fps means something
   int dragged_point_ = -1;          // the opacity point under the mouse button
 
+  struct MouseDrag {
+    bool active = false, pan = false;
+    double x = 0, y = 0;  // where the mouse was at the last frame of the drag
+  } drag_;
   // A scripted drag: `drag N DX DY` spreads (DX, DY) over N frames.
   int drag_frames_ = 0;
   double drag_dx_ = 0, drag_dy_ = 0;

@@ -159,7 +159,16 @@ std::string Viewer::status_line() const {
                 step_.options().hierarchy ? to_string(*step_.options().hierarchy) : "global",
                 drawn_.width, drawn_.height, drawn_.samples, drawn_.full ? "" : " (reduced)",
                 draw_seconds_, fps_, draws_per_second_);
-  return line;
+  std::string text = line;
+  const Camera& camera = orbit_.camera();
+  std::snprintf(line, sizeof line, ", camera azimuth %.1f elevation %.1f distance %.3f", camera.azimuth,
+                camera.elevation, camera.distance);
+  text += line;
+  if (playback_.playing()) {
+    std::snprintf(line, sizeof line, ", playing at %.1f steps/s", playback_.achieved_speed());
+    text += line;
+  }
+  return text;
 }
 
 }  // namespace funcvol::viewer

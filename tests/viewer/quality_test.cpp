@@ -56,10 +56,13 @@ TEST(QualityControl, ReductionFollowsTheMeasuredCostToMeetTheTargetFrameRate) {
   EXPECT_FALSE(d.full);
   const double predicted = 1.0 * d.width * d.height * d.samples / (600.0 * 600 * 256);
   EXPECT_LE(predicted, 0.05);
-  // …and it is the largest such size: one step less reduction would not fit.
-  ASSERT_GT(d.reduction, 1);
-  const int w = 600 / (d.reduction - 1);
-  EXPECT_GT(1.0 * w * w * 128 / (600.0 * 600 * 256), 0.05);
+  // …and not much smaller than what fits: each step down the ladder at most quarters the work.
+  EXPECT_GT(predicted, 0.05 / 4);
+  // The rest of a frame (panels, presenting) comes off the budget: 30 ms of it leave 20 ms.
+  for (int i = 0; i < 50; ++i) q.record_frame(0.04, 0.01);
+  EXPECT_NEAR(q.budget(), 0.02, 1e-3);
+  const DrawSize smaller = q.interactive_size(600, 600, 256);
+  EXPECT_LT(smaller.width * smaller.height * smaller.samples, d.width * d.height * d.samples);
   // A fast machine keeps the full picture while interacting.
   QualityControl fast;
   fast.record({600, 600, 256, 1, true}, 0.004);
