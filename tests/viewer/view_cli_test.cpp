@@ -212,6 +212,12 @@ TEST_F(ViewCommand, WithoutADisplayItSaysSo) {
                                std::string(FUNCVOL_CLI) + " view " + p("s.fvol"));
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("xvfb-run"), std::string::npos) << r.err;
+  // A display that is not there: GLFW's own reason, on one line.
+  const Result gone = run_command("env DISPLAY=:4093 timeout 60 " + std::string(FUNCVOL_CLI) +
+                                  " view " + p("s.fvol"));
+  EXPECT_EQ(gone.code, 1);
+  EXPECT_NE(gone.err.find("cannot initialise GLFW"), std::string::npos) << gone.err;
+  EXPECT_EQ(std::count(gone.err.begin(), gone.err.end(), '\n'), 1) << gone.err;
 }
 
 TEST_F(ViewCommand, HelpListsTheViewerOptions) {
