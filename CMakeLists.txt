@@ -10,6 +10,13 @@ endif()
 
 option(FUNCVOL_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(FUNCVOL_BUILD_BENCH "Build the benchmarks in bench/" ON)
+# MPI (Debian: libopenmpi-dev openmpi-bin) is for `mpirun -n P funcvol encode` only; on by default
+# when found. Without it the binary builds and runs as one process (and says so under mpirun).
+# We call the C API from C++ (MPI_CXX_SKIP_MPICXX: not the deprecated C++ bindings).
+set(MPI_CXX_SKIP_MPICXX ON)
+find_package(MPI QUIET COMPONENTS CXX)
+option(FUNCVOL_MPI "Build funcvol encode with MPI (splits a series over ranks at its GOF groups)"
+       ${MPI_CXX_FOUND})
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED)
@@ -46,11 +53,62 @@ target_link_libraries(funcvol
           VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::FiltersCore
           VTK::IOXML VTK::IOXMLParser VTK::IOLegacy)
 
+# The OpenGL renderer (render/gl): its own library, so the core never links GL. Headless EGL
+# (Mesa's llvmpipe without a GPU). Without EGL/OpenGL the CLI builds and says so for --backend gl.
+option(FUNCVOL_GL "Build the OpenGL renderer (EGL + OpenGL 4.5)" ON)
+if(FUNCVOL_GL)
+  find_package(OpenGL COMPONENTS OpenGL EGL)
+  if(NOT OpenGL_OpenGL_FOUND OR NOT OpenGL_EGL_FOUND)
+    message(WARNING "OpenGL/EGL not found: building without the GL renderer")
+    set(FUNCVOL_GL OFF)
+  endif()
+endif()
+if(FUNCVOL_GL)
+  file(GLOB FUNCVOL_GL_SOURCES CONFIGURE_DEPENDS src/funcvol/render/gl/*.cpp)
+  add_library(funcvol_gl STATIC ${FUNCVOL_GL_SOURCES})
+  target_compile_options(funcvol_gl PRIVATE ${FUNCVOL_WARNINGS})
+  target_compile_definitions(funcvol_gl PUBLIC FUNCVOL_HAVE_GL=1)
+  target_link_libraries(funcvol_gl PUBLIC funcvol OpenGL::OpenGL OpenGL::EGL)
+endif()
+
+# The interactive viewer (apps/viewer): GLFW and Dear ImGui (Debian: libglfw3-dev, libimgui-dev)
+# over the GL renderer. Without them the CLI builds and `funcvol view` says it has no viewer.
+option(FUNCVOL_VIEWER "Build the interactive viewer, funcvol view (GLFW + Dear ImGui)" ON)
+if(FUNCVOL_VIEWER)
+  pkg_check_modules(GLFW3 IMPORTED_TARGET glfw3)
+  pkg_check_modules(IMGUI IMPORTED_TARGET imgui)
+  find_path(IMGUI_BACKEND_SOURCES imgui_impl_glfw.cpp
+            PATHS /usr/share/doc/libimgui-dev/examples/backends NO_DEFAULT_PATH)
+  find_path(IMGUI_BACKEND_HEADERS imgui_impl_glfw.h PATH_SUFFIXES imgui/backends)
+  if(NOT FUNCVOL_GL OR NOT GLFW3_FOUND OR NOT IMGUI_FOUND OR NOT IMGUI_BACKEND_SOURCES
+     OR NOT IMGUI_BACKEND_HEADERS)
+    message(WARNING "GLFW, Dear ImGui (with its backend sources) or the GL renderer not found: "
+                    "building without the viewer")
+    set(FUNCVOL_VIEWER OFF)
+  endif()
+endif()
+add_subdirectory(apps/viewer)
+
 file(GLOB FUNCVOL_CLI_SOURCES CONFIGURE_DEPENDS apps/funcvol/*.cpp)
 add_executable(funcvol_cli ${FUNCVOL_CLI_SOURCES})
 set_target_properties(funcvol_cli PROPERTIES OUTPUT_NAME funcvol)
 target_compile_options(funcvol_cli PRIVATE ${FUNCVOL_WARNINGS})
 target_link_libraries(funcvol_cli PRIVATE funcvol CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+if(FUNCVOL_GL)
+  target_link_libraries(funcvol_cli PRIVATE funcvol_gl)
+endif()
+if(FUNCVOL_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+  # Only apps/funcvol/mpi_job.cpp includes <mpi.h>.
+  target_link_libraries(funcvol_cli PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(funcvol_cli PRIVATE FUNCVOL_HAVE_MPI=1 OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
+  message(STATUS "funcvol: MPI on (${MPIEXEC_EXECUTABLE})")
+else()
+  message(STATUS "funcvol: MPI off")
+endif()
+if(FUNCVOL_VIEWER)
+  target_link_libraries(funcvol_cli PRIVATE funcvol_viewer)
+endif()
 
 if(FUNCVOL_BUILD_TESTS)
   enable_testing()
