@@ -5,49 +5,12 @@
 
 #include <gtest/gtest.h>
 
-#include <random>
-
 #include "funcvol/render/cpu/step_field.h"
 #include "funcvol/render/gl/gl_context.h"
+#include "render/render_test_support.h"
 
 namespace funcvol {
 namespace {
-
-std::vector<Gaussian> random_gaussians(int n, unsigned seed, float s_lo, float s_hi, float w_lo) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<float> u(0.1f, 0.9f), s(s_lo, s_hi), w(w_lo, 1.0f);
-  std::vector<Gaussian> gs;
-  for (int i = 0; i < n; ++i) gs.push_back({w(rng), {u(rng), u(rng), u(rng)}, {s(rng), s(rng), s(rng)}});
-  return gs;
-}
-
-// An I-frame and two P-frames on the world box [−1, 3]³ with a 33³ input grid (the cache's).
-Sequence sequence() {
-  Sequence s;
-  s.info.domain.origin = {-1, -1, -1};
-  s.info.domain.scale = 4;
-  s.info.world_bounds.expand({-1, -1, -1});
-  s.info.world_bounds.expand({3, 3, 3});
-  Grid g;
-  g.dims = {33, 33, 33};
-  g.origin = {-1, -1, -1};
-  g.spacing = {4.0 / 32, 4.0 / 32, 4.0 / 32};
-  s.info.grids = {g};
-  Frame i;
-  i.offset = 2;
-  i.scale = 5;
-  i.functions = random_gaussians(60, 7, 0.05f, 0.2f, -0.2f);
-  s.frames.push_back(i);
-  for (unsigned p = 1; p <= 2; ++p) {
-    Frame f;
-    f.type = FrameType::P;
-    f.mode = Mode::Residual;
-    f.functions = random_gaussians(12, 7 + 31 * p, 0.04f, 0.1f, -0.6f);
-    for (Gaussian& x : f.functions) x.weight *= 0.3f;
-    s.frames.push_back(f);
-  }
-  return s;
-}
 
 struct Case {
   const char* name;
@@ -69,7 +32,8 @@ std::unique_ptr<gl::HeadlessContext> GlMatchesCpu::context_;
 // early ray termination, which blending cannot do (the CPU stops at 99 % opacity).
 TEST_P(GlMatchesCpu, WithinStatedPsnr) {
   const Case c = GetParam();
-  const Sequence s = sequence();
+  // An I-frame of 60 functions and two P-frames of 12 on [−1, 3]³ with a 49³ grid (the cache's).
+  const Sequence s = testing::synthetic_sequence(60, 2, 12, 7);
   StepFieldOptions field_options;
   if (!c.hierarchical) field_options.hierarchy.reset();
   field_options.max_per_cell = 8;
