@@ -168,7 +168,10 @@ void add_bench_render(CLI::App& app) {
           h.type == FrameType::P ? h.cache.brief() : "not needed",
           double(h.field.voxel_list_entries()) / std::pow(double(h.field.index_size()), 3));
       auto line = [&](const char* name, const Timing& x) {
-        details += fmt::format("  {:<14} {:>3} runs  {}\n", name, x.runs, x.stats.brief());
+        // The GL backend counts nothing per sample: only its draw time is known.
+        const std::string what = ra.backend == "gl" ? fmt::format("s={:.4f}", x.stats.seconds)
+                                                    : x.stats.brief();
+        details += fmt::format("  {:<14} {:>3} runs  {}\n", name, x.runs, what);
       };
       line("GR-DE slice", gs);
       line("HR-DE slice", hs);
