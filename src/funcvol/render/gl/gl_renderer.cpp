@@ -72,6 +72,8 @@ struct GlRenderer::State {
   std::vector<std::array<float, 2>> voxel_ranges;  // per voxel: every value inside lies in it
   // What empty_level was built for: it depends on the transfer function's transparent entries.
   std::vector<std::uint32_t> empty_key;
+  std::vector<std::array<float, 4>> tf_uploaded;     // what tf_table holds
+  std::vector<std::uint32_t> opaque_uploaded;        // what tf_opaque holds
   double upload_seconds = 0;
   // The framebuffer.
   Framebuffer fbo;
@@ -152,9 +154,17 @@ void GlRenderer::draw(const Scene& scene, const RenderOptions& options, GlRender
   const cpu_detail::Shading shading(scene.transfer_function,
                                     float(double(kReferenceSamples) / options.samples));
   const auto& table = slicing ? shading.extinction : shading.corrected;
-  s.tf_table.upload(table.data(), table.size() * sizeof table[0], GL_RGBA32F);
-  s.tf_opaque.upload(shading.opaque_before.data(),
-                     shading.opaque_before.size() * sizeof(std::uint32_t), GL_R32UI);
+  // Re-uploaded only when they change (a new transfer function, sample count or method), not on
+  // every frame of a playback.
+  if (table != s.tf_uploaded) {
+    s.tf_table.upload(table.data(), table.size() * sizeof table[0], GL_RGBA32F);
+    s.tf_uploaded = table;
+  }
+  if (shading.opaque_before != s.opaque_uploaded) {
+    s.tf_opaque.upload(shading.opaque_before.data(),
+                       shading.opaque_before.size() * sizeof(std::uint32_t), GL_R32UI);
+    s.opaque_uploaded = shading.opaque_before;
+  }
   const bool skip = options.skip_empty && s.hierarchical;
   if (skip && s.empty_key != shading.opaque_before) {
     const cpu_detail::EmptySpace empty(s.voxel_ranges, s.index_n, shading, true);
