@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
     else if (a == "--kmax" && value) turbulence.k_max = turbulence.k_min * std::atof(argv[++i]);
     else if (a == "--error" && value) options.settings.e_th = std::atof(argv[++i]);
     else if (a == "--joint" && value) options.fit_extra.joint_neighbours = std::atoi(argv[++i]);
+    else if (a == "--min-cosine" && value) options.fit_extra.joint_min_cosine = std::atof(argv[++i]);
     else if (a == "--fit-points" && value) options.fit_extra.max_fit_points = std::uint32_t(std::atoi(argv[++i]));
     else if (a == "--l2") options.settings.norm = Norm::L2;
     else {
@@ -66,5 +67,14 @@ int main(int argc, char** argv) {
   std::printf("%u joint refinements, %u pruned, %.0f points per function\n", report.fit.joint_fits,
               report.fit.pruned,
               double(report.fit.joint_points) / std::max(1u, report.fit.functions + report.fit.pruned));
+  std::printf("single LM: %llu fits, %.1f iterations and %.0f points per fit\n",
+              static_cast<unsigned long long>(report.fit.lm_fits),
+              double(report.fit.lm_iterations) / double(std::max<std::uint64_t>(1, report.fit.lm_fits)),
+              double(report.fit.lm_points) / double(std::max<std::uint64_t>(1, report.fit.lm_fits)));
+  const FitReport& fr = report.fit;
+  std::printf("seconds by phase: single LM %.2f, add %.2f, joint gather %.2f, joint LM %.2f, "
+              "joint apply %.2f, prune %.2f\n",
+              fr.seconds_single, fr.seconds_add, fr.seconds_joint_gather, fr.seconds_joint_lm,
+              fr.seconds_joint_apply, fr.seconds_prune);
   std::printf("paper (vortex 128^3, Table 1): 339,748 functions / 80 steps IE = ~4,250 per step\n");
 }

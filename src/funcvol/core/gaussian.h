@@ -46,8 +46,9 @@ struct Gaussian {
     return double(weight) * std::exp(-0.5 * q);
   }
   // ∇φ(x) = −φ(x) (x_a − μ_a)/σ_a² ; untruncated.
-  Vec3 gradient(Vec3 x) const {
-    double v = value(x);
+  Vec3 gradient(Vec3 x) const { return gradient_from_value(x, value(x)); }
+  // ∇φ(x) given v = value(x): one exponential for both (bit-identical to gradient(x)).
+  Vec3 gradient_from_value(Vec3 x, double v) const {
     Vec3 g;
     for (int a = 0; a < 3; ++a) {
       double s = double(sigma[a]);

@@ -48,6 +48,11 @@ struct Box3 {
       if (o.hi[a] < lo[a] || o.lo[a] > hi[a]) return false;
     return !empty() && !o.empty();
   }
+  bool contains(const Box3& o) const {
+    for (int a = 0; a < 3; ++a)
+      if (o.lo[a] < lo[a] || o.hi[a] > hi[a]) return false;
+    return !o.empty();
+  }
   Vec3 extent() const { return hi - lo; }
   Vec3 centre() const { return 0.5 * (lo + hi); }
 };

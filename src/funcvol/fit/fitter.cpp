@@ -1,7 +1,5 @@
 #include "funcvol/fit/fitter.h"
 
-#include <ceres/tiny_solver.h>
-
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -9,6 +7,8 @@
 #include "funcvol/core/error.h"
 #include "funcvol/core/parallel.h"
 #include "funcvol/fit/gaussian_cost.h"
+#include "funcvol/fit/lm7.h"
+#include "funcvol/fit/phase_timer.h"
 
 namespace funcvol {
 
@@ -20,10 +20,15 @@ void FitOptions::validate() const {
     throw Error("window scale must be in [1, 8], got " + std::to_string(window_scale));
   if (!(gradient_length >= 0 && gradient_length <= 10))
     throw Error("gradient length must be in [0, 10], got " + std::to_string(gradient_length));
+  if (!(lm_relative_tolerance >= 0 && lm_relative_tolerance < 1))
+    throw Error("LM relative tolerance must be in [0, 1), got " +
+                std::to_string(lm_relative_tolerance));
   if (lm_iterations < 1 || lm_iterations > 10000)
     throw Error("LM iterations must be in 1..10000, got " + std::to_string(lm_iterations));
   if (joint_neighbours < 0 || joint_neighbours > 32)
     throw Error("joint neighbours must be in 0..32, got " + std::to_string(joint_neighbours));
+  if (!(joint_min_cosine >= 0 && joint_min_cosine < 1))
+    throw Error("joint minimum cosine must be in [0, 1), got " + std::to_string(joint_min_cosine));
   if (!(joint_size_ratio >= 1))
     throw Error("joint size ratio must be ≥ 1, got " + std::to_string(joint_size_ratio));
   if (joint_iterations < 1 || joint_iterations > 10000)
@@ -91,25 +96,79 @@ double Fitter::residual_rms() const {
 void Fitter::add(const Gaussian& g) { apply(g, 1.0); }
 
 void Fitter::apply(const Gaussian& g, double sign) {
-  const Box3 support = g.support(options_.cutoff);
-  if (support.empty()) return;
+  const Term term{g, sign};
+  apply(std::span<const Term>(&term, 1));
+}
+
+void Fitter::apply(std::span<const Term> terms) {
+  // One pass over the union of the supports; at each point the terms are applied in their order,
+  // so the result is bit-identical to applying them one after another.
+  std::vector<Box3> supports;
+  Box3 all;
+  for (const Term& t : terms) {
+    supports.push_back(t.g.support(options_.cutoff));
+    if (supports.back().empty()) continue;
+    all.expand(supports.back().lo);
+    all.expand(supports.back().hi);
+  }
+  if (all.empty()) return;
   std::vector<std::size_t> buckets;
   std::size_t points = 0;
-  index_.for_each_bucket(support, [&](std::size_t b) {
+  index_.for_each_bucket(all, [&](std::size_t b) {
     buckets.push_back(b);
     points += index_.bucket_end(b) - index_.bucket_begin(b);
   });
+  // Each term with its constants hoisted: −sign·λ, μ, 1/σ, 1/σ² (multiplications instead of the
+  // six divisions of Gaussian::value + gradient; the values differ from those by rounding only,
+  // which the threshold's margin covers, see the constructor).
+  struct Hoisted {
+    double minus_lambda, mu[3], inv_s[3], inv_s2[3];
+  };
+  std::vector<Hoisted> hoisted(terms.size());
+  for (std::size_t t = 0; t < terms.size(); ++t) {
+    const Gaussian& g = terms[t].g;
+    Hoisted& c = hoisted[t];
+    c.minus_lambda = -terms[t].sign * double(g.weight);
+    for (int a = 0; a < 3; ++a) {
+      c.mu[a] = double(g.center[a]);
+      c.inv_s[a] = 1.0 / double(g.sigma[a]);
+      c.inv_s2[a] = c.inv_s[a] * c.inv_s[a];
+    }
+  }
   const bool h1 = !gr_.empty();
   auto update = [&](std::size_t i0, std::size_t i1, std::size_t) {
+    // Per bucket, the terms that reach its cell, and whether each needs a test per point (the
+    // cell straddles the support's edge) or holds for all of its points.
+    std::vector<std::pair<std::uint32_t, bool>> active;
     for (std::size_t i = i0; i < i1; ++i) {
       const std::size_t b = buckets[i];
+      const Box3 cell = index_.bucket_box(b);
+      active.clear();
+      for (std::size_t t = 0; t < terms.size(); ++t)
+        if (supports[t].overlaps(cell))
+          active.emplace_back(std::uint32_t(t), !supports[t].contains(cell));
+      if (active.empty()) continue;
       for (std::size_t k = index_.bucket_begin(b); k < index_.bucket_end(b); ++k) {
-        if (!support.contains(x_[k])) continue;
-        r_[k] -= sign * g.value(x_[k]);
-        if (h1) {
-          const Vec3 d = sign * g.gradient(x_[k]);
-          gr_[k] = {float(gr_[k].x - d.x), float(gr_[k].y - d.y), float(gr_[k].z - d.z)};
+        const Vec3 x = x_[k];
+        double r = r_[k];
+        Vec3 gr = h1 ? to_double(gr_[k]) : Vec3{};
+        for (const auto& [t, test] : active) {
+          if (test && !supports[t].contains(x)) continue;
+          // r −= sign·φ(x), ∇r −= sign·∇φ(x): one exponential for both.
+          const Hoisted& c = hoisted[t];
+          double d[3], q = 0;
+          for (int a = 0; a < 3; ++a) {
+            d[a] = x[a] - c.mu[a];
+            const double u = d[a] * c.inv_s[a];
+            q += u * u;
+          }
+          const double v = c.minus_lambda * std::exp(-0.5 * q);  // −sign·φ(x)
+          r += v;
+          if (h1)  // −sign·∇φ = sign·φ·d/σ² = −v·d/σ²
+            for (int a = 0; a < 3; ++a) gr[a] = double(float(gr[a] - v * d[a] * c.inv_s2[a]));
         }
+        r_[k] = r;
+        if (h1) gr_[k] = to_float(gr);
       }
     }
   };
@@ -205,15 +264,18 @@ Gaussian Fitter::optimise(const Guess& guess, double* cost_before, double* cost_
   const double gradient_weight = options_.gradient_length > 0 ? options_.gradient_length : h;
   GaussianCost cost(points, bounds, options_.norm == Norm::H1, gradient_weight);
   *cost_before = cost.cost_without_function();
-  using Solver = ceres::TinySolver<GaussianCost>;
-  Solver solver;
-  solver.options.max_num_iterations = options_.lm_iterations;
-  Solver::Parameters p;
-  bounds.free(theta0, p.data());
-  solver.Solve(cost, &p);
-  *cost_after = solver.summary.final_cost;
+  Lm7Options lm;
+  lm.max_iterations = options_.lm_iterations;
+  lm.function_tolerance = options_.lm_relative_tolerance * *cost_before;
+  double p[7];
+  bounds.free(theta0, p);
+  const Lm7Summary summary = solve_lm7(cost, p, lm);
+  *cost_after = summary.final_cost;
+  ++lm_counts_.lm_fits;
+  lm_counts_.lm_iterations += std::uint64_t(summary.iterations);
+  lm_counts_.lm_points += points.size();
   double theta[7];
-  bounds.natural(p.data(), theta);
+  bounds.natural(p, theta);
   Gaussian g;
   g.weight = float(theta[0]);
   g.center = {float(theta[1]), float(theta[2]), float(theta[3])};
@@ -244,6 +306,7 @@ Gaussian Fitter::refine(const Gaussian& start) {
 FitReport Fitter::run(std::vector<Gaussian>& out) {
   const auto t0 = std::chrono::steady_clock::now();
   FitReport report;
+  lm_counts_ = {};
   const std::uint64_t cap = options_.max_functions ? options_.max_functions : r_.size();
   const std::size_t first = out.size();
   std::vector<char> frozen;  // spikes are not refined jointly
@@ -258,10 +321,17 @@ FitReport Fitter::run(std::vector<Gaussian>& out) {
     const std::size_t k = tracker_.top().point;
     const double r0 = std::abs(r_[k]);
     double before = 0, after = 0;
-    Gaussian g = optimise(initial_guess(k), &before, &after);
+    Gaussian g;
+    {
+      PhaseTimer timer(lm_counts_.seconds_single);
+      g = optimise(initial_guess(k), &before, &after);
+    }
     bool use_spike = !(after < before) || !std::isfinite(after);
     if (!use_spike) {
-      add(g);
+      {
+        PhaseTimer timer(lm_counts_.seconds_add);
+        add(g);
+      }
       out.push_back(g);
       frozen.push_back(0);
       ++report.functions;
@@ -290,7 +360,14 @@ FitReport Fitter::run(std::vector<Gaussian>& out) {
       ++report.spikes;
     }
   }
-  if (options_.prune && report.status == FitStatus::Converged) prune(out, first, frozen, report);
+  if (options_.prune && report.status == FitStatus::Converged) {
+    FitReport phases = lm_counts_;
+    {
+      PhaseTimer timer(phases.seconds_prune);
+      prune(out, first, frozen, report);
+    }
+    lm_counts_ = phases;  // pruning's gathers and applies are pruning's
+  }
   // A function whose |λ| ended at or below the cutoff is zero everywhere (truncated, gaussian.h):
   // it changes no point, so it goes (tornado 32³ × 100, DE: 3 of 6,488).
   for (std::size_t i = out.size(); i-- > first;) {
@@ -303,6 +380,15 @@ FitReport Fitter::run(std::vector<Gaussian>& out) {
   report.spikes = 0;
   for (char f : frozen) report.spikes += f;
   report.residual_max = residual_max();
+  report.lm_fits = lm_counts_.lm_fits;
+  report.lm_iterations = lm_counts_.lm_iterations;
+  report.lm_points = lm_counts_.lm_points;
+  report.seconds_single = lm_counts_.seconds_single;
+  report.seconds_add = lm_counts_.seconds_add;
+  report.seconds_joint_gather = lm_counts_.seconds_joint_gather;
+  report.seconds_joint_lm = lm_counts_.seconds_joint_lm;
+  report.seconds_joint_apply = lm_counts_.seconds_joint_apply;
+  report.seconds_prune = lm_counts_.seconds_prune;
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return report;
 }

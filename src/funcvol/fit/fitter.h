@@ -28,6 +28,10 @@ struct FitOptions {
   std::uint32_t max_functions = 0; // cap per fit; 0 = number of points. Hitting it is reported.
   double window_scale = 1.5;       // fit window = window_scale × the initial support
   int lm_iterations = 50;
+  // LM stops when a step changes the cost by less than this fraction of the window's cost with
+  // no function (TinySolver's absolute 1e-6 made ~22 iterations per fit where ~12 do: turbulence
+  // 64³, 1,107 → 1,115 functions, single-function LM 4.9 → 2.2 s; tornado t = 0, 415 → 412).
+  double lm_relative_tolerance = 1e-4;
   // LM sees at most this many points of a window (evenly thinned; 0 = all). Bounds the cost of
   // fitting a large function; every point of its support is still updated and checked.
   std::uint32_t max_fit_points = 8192;
@@ -42,6 +46,9 @@ struct FitOptions {
   // Neighbours whose support box is more than this many times the new one's (by volume) stay
   // fixed, so that one refinement never touches much more than the new function's neighbourhood.
   double joint_size_ratio = 4;
+  // Neighbours whose overlap with the new function, as a cosine ∫φφ_j/√(∫φ²∫φ_j²), is below
+  // this stay fixed: refitting them changes little and costs a pass over their whole support.
+  double joint_min_cosine = 0;
   // After convergence, try to remove each function (weakest first); it stays out only where
   // e_max < e_th still holds on every point it touched.
   bool prune = true;
@@ -61,6 +68,14 @@ struct FitReport {
   std::uint32_t pruned = 0;     // removed again by the pruning pass (not counted in functions)
   double residual_max = 0;      // max |r| after the run (normalised)
   double seconds = 0;
+  // Work counters for benchmarks (not part of a frame message).
+  std::uint64_t lm_fits = 0;       // single-function LM runs (one per insertion)
+  std::uint64_t lm_iterations = 0; // their iterations together
+  std::uint64_t lm_points = 0;     // their window points together (after thinning)
+  // Seconds by phase: single-function guess + LM, adding it, gathering the joint windows, joint
+  // LM, applying joint results, pruning (apply and gathers inside pruning count as pruning).
+  double seconds_single = 0, seconds_add = 0, seconds_joint_gather = 0, seconds_joint_lm = 0,
+         seconds_joint_apply = 0, seconds_prune = 0;
   std::string brief() const;
 };
 
@@ -96,6 +111,12 @@ class Fitter {
   void refresh_bucket(std::size_t bucket);
   // r −= sign·φ (and ∇r) over φ's support.
   void apply(const Gaussian& g, double sign);
+  struct Term {
+    Gaussian g;
+    double sign;
+  };
+  // All terms in one pass over the union of their supports (same result as one by one).
+  void apply(std::span<const Term> terms);
   // Up to joint_neighbours functions in [first, size) other than `exclude`, not frozen, whose
   // supports overlap g's most (size-limited by joint_size_ratio).
   std::vector<std::size_t> neighbours(const std::vector<Gaussian>& fns, std::size_t first,
@@ -122,6 +143,7 @@ class Fitter {
   // at 128³ a window holds up to ~10⁵ points before thinning, and a fresh vector per function made
   // the kernel's page-fault handling ~17 % of an I-frame's time (perf, tornado 128³).
   std::vector<WindowPoint> window_;
+  FitReport lm_counts_;  // lm_* counters of the current run
 };
 
 }  // namespace funcvol

@@ -5,10 +5,12 @@
 
 #include <cmath>
 #include <algorithm>
+#include <optional>
 
 #include "funcvol/core/parallel.h"
 #include "funcvol/fit/gaussian_cost.h"
 #include "funcvol/fit/joint_fit.h"
+#include "funcvol/fit/phase_timer.h"
 
 namespace funcvol {
 
@@ -21,6 +23,17 @@ double overlap(const Gaussian& a, const Gaussian& b) {
     const double sa = a.sigma[k], sb = b.sigma[k], s2 = sa * sa + sb * sb;
     const double d = double(a.center[k]) - double(b.center[k]);
     v *= sa * sb / std::sqrt(s2) * std::exp(-0.5 * d * d / s2);
+  }
+  return v;
+}
+
+// ∫φ_a φ_b / √(∫φ_a² ∫φ_b²) ∈ [0, 1]: the overlap as a cosine, free of λ and of size.
+double overlap_cosine(const Gaussian& a, const Gaussian& b) {
+  double v = 1;
+  for (int k = 0; k < 3; ++k) {
+    const double sa = a.sigma[k], sb = b.sigma[k], s2 = sa * sa + sb * sb;
+    const double d = double(a.center[k]) - double(b.center[k]);
+    v *= std::sqrt(2 * sa * sb / s2) * std::exp(-0.5 * d * d / s2);
   }
   return v;
 }
@@ -46,6 +59,7 @@ std::vector<std::size_t> Fitter::neighbours(const std::vector<Gaussian>& fns, st
     if (j < first || j >= fns.size() || j == exclude || frozen[j - first]) return;
     const Box3 sj = fns[j].support(cutoff);
     if (!sj.overlaps(s0) || volume(sj) > v_max) return;
+    if (overlap_cosine(g, fns[j]) < options_.joint_min_cosine) return;
     cand.emplace_back(-overlap(g, fns[j]), j);
   };
   // The grid only narrows the candidates; the tests and the order (by overlap, then index) are
@@ -83,30 +97,82 @@ bool Fitter::refit_group(std::vector<Gaussian>& fns, std::vector<std::size_t> se
   std::vector<WindowPoint>& points = window_;
   points.clear();
   double t_max = 0;
+  // The fit sees every stride-th point of the union of the supports (in bucket order, as thin()
+  // would keep them), so count first and evaluate only the points it keeps: at 128³ a union
+  // holds ~10⁵ points for a fit of ≤ max_fit_points. Without a set (pruning alone) nothing is
+  // fitted and nothing is gathered.
+  std::optional<PhaseTimer> gather_timer(std::in_place, lm_counts_.seconds_joint_gather);
   if (!set.empty() && !all.empty()) {
-    index_.for_each_bucket(all, [&](std::size_t b) {
-      for (std::size_t q = index_.bucket_begin(b); q < index_.bucket_end(b); ++q) {
-        const Vec3 x = x_[q];
-        WindowPoint w{x, r_[q], h1 ? to_double(gr_[q]) : Vec3{}};
-        bool inside = false;
-        for (std::size_t s = 0; s < set.size(); ++s) {
-          if (!supp[s].contains(x)) continue;
-          inside = true;
-          w.r += old[s].value(x);
-          if (h1) w.grad_r = w.grad_r + old[s].gradient(x);
-        }
-        if (removed && removed_support.contains(x)) {
-          inside = true;
-          w.r += removed->value(x);
-          if (h1) w.grad_r = w.grad_r + removed->gradient(x);
-        }
-        if (!inside) continue;
-        points.push_back(w);
-        t_max = std::max(t_max, std::abs(w.r));
+    // The supports to gather from: the set's, then the removed function's.
+    std::vector<Box3> boxes(supp.begin(), supp.end());
+    std::vector<const Gaussian*> fn;
+    for (const Gaussian& g : old) fn.push_back(&g);
+    if (removed && !removed_support.empty()) {
+      boxes.push_back(removed_support);
+      fn.push_back(removed);
+    }
+    std::vector<std::size_t> buckets;
+    index_.for_each_bucket(all, [&](std::size_t b) { buckets.push_back(b); });
+    // Per bucket: the supports reaching its cell (and whether a point needs testing).
+    auto reaching = [&](std::size_t b, std::vector<std::pair<std::uint32_t, bool>>& out) {
+      out.clear();
+      const Box3 cell = index_.bucket_box(b);
+      for (std::size_t s = 0; s < boxes.size(); ++s)
+        if (boxes[s].overlaps(cell)) out.emplace_back(std::uint32_t(s), !boxes[s].contains(cell));
+    };
+    auto inside = [&](const Vec3& x, const std::vector<std::pair<std::uint32_t, bool>>& reach) {
+      for (const auto& [s, test] : reach)
+        if (!test || boxes[s].contains(x)) return true;
+      return false;
+    };
+    // Pass 1: points inside some support, per bucket.
+    std::vector<std::size_t> offset(buckets.size() + 1, 0);
+    parallel_blocks(buckets.size(), [&](std::size_t i0, std::size_t i1, std::size_t) {
+      std::vector<std::pair<std::uint32_t, bool>> reach;
+      for (std::size_t i = i0; i < i1; ++i) {
+        const std::size_t b = buckets[i];
+        reaching(b, reach);
+        std::size_t c = 0;
+        for (std::size_t q = index_.bucket_begin(b); q < index_.bucket_end(b); ++q)
+          c += !reach.empty() && inside(x_[q], reach);
+        offset[i + 1] = c;
       }
-    });
+    }, 1024);
+    for (std::size_t i = 0; i < buckets.size(); ++i) offset[i + 1] += offset[i];
+    const std::size_t count = offset.back();
+    const std::size_t limit = options_.max_fit_points;
+    const std::size_t stride = limit == 0 || count <= limit ? 1 : (count + limit - 1) / limit;
+    // Pass 2: every stride-th of them (the inside point numbered n goes to n / stride).
+    points.resize((count + stride - 1) / stride);
+    std::vector<double> block_max((buckets.size() + 1023) / 1024, 0.0);
+    parallel_blocks(buckets.size(), [&](std::size_t i0, std::size_t i1, std::size_t bi) {
+      std::vector<std::pair<std::uint32_t, bool>> reach;
+      double m = 0;
+      for (std::size_t i = i0; i < i1; ++i) {
+        if (offset[i + 1] == offset[i]) continue;
+        const std::size_t b = buckets[i];
+        reaching(b, reach);
+        std::size_t n = offset[i];
+        for (std::size_t q = index_.bucket_begin(b); q < index_.bucket_end(b); ++q) {
+          const Vec3 x = x_[q];
+          if (!inside(x, reach)) continue;
+          if (n++ % stride != 0) continue;
+          WindowPoint w{x, r_[q], h1 ? to_double(gr_[q]) : Vec3{}};
+          for (const auto& [s, test] : reach) {
+            if (test && !boxes[s].contains(x)) continue;
+            const double v = fn[s]->value(x);
+            w.r += v;
+            if (h1) w.grad_r = w.grad_r + fn[s]->gradient_from_value(x, v);
+          }
+          points[(n - 1) / stride] = w;
+          m = std::max(m, std::abs(w.r));
+        }
+      }
+      block_max[bi] = m;
+    }, 1024);
+    for (double m : block_max) t_max = std::max(t_max, m);
   }
-  thin(points, options_.max_fit_points);
+  gather_timer.reset();
   if (points_seen) *points_seen += points.size();
   std::vector<Gaussian> fitted = old;
   bool changed = false;
@@ -125,17 +191,21 @@ bool Fitter::refit_group(std::vector<Gaussian>& fns, std::vector<std::size_t> se
       }
     }
     const double gradient_weight = options_.gradient_length > 0 ? options_.gradient_length : h;
+    PhaseTimer timer(lm_counts_.seconds_joint_lm);
     const JointFitResult res =
         joint_fit(points, fitted, bounds, h1, gradient_weight, options_.joint_iterations, cutoff);
     changed = res.cost_after < res.cost_before;
   }
   if (!removed) {
     if (!changed) return false;
+    std::vector<Term> terms;
     for (std::size_t s = 0; s < set.size(); ++s) {
-      apply(old[s], -1.0);
-      apply(fitted[s], 1.0);
+      terms.push_back({old[s], -1.0});
+      terms.push_back({fitted[s], 1.0});
       fns[set[s]] = fitted[s];
     }
+    PhaseTimer timer(lm_counts_.seconds_joint_apply);
+    apply(terms);
     return true;
   }
   // Removal: accept only if every point it touches stays under the threshold. Save the points
@@ -158,12 +228,13 @@ bool Fitter::refit_group(std::vector<Gaussian>& fns, std::vector<std::size_t> se
       if (h1) saved_g.push_back(gr_[q]);
     }
   });
-  apply(*removed, -1.0);
+  std::vector<Term> terms{{*removed, -1.0}};
   if (changed)
     for (std::size_t s = 0; s < set.size(); ++s) {
-      apply(old[s], -1.0);
-      apply(fitted[s], 1.0);
+      terms.push_back({old[s], -1.0});
+      terms.push_back({fitted[s], 1.0});
     }
+  apply(terms);
   double worst = 0;
   for (std::size_t b : saved_buckets)
     for (std::size_t q = index_.bucket_begin(b); q < index_.bucket_end(b); ++q)

@@ -47,6 +47,9 @@ class GaussianCost {
   bool operator()(const double* p, double* residuals, double* jacobian) const;
   // ½ Σ residual² with no function at all (λ = 0): what a new function must beat.
   double cost_without_function() const;
+  // ½ Σ residual² at p and, if jtj/jtr are given, the normal equations JᵀJ (7×7, row-major) and
+  // Jᵀr of the residuals above, summed point by point (no Jacobian stored). NaN if not finite.
+  double normal_equations(const double* p, double* jtj, double* jtr) const;
 
  private:
   std::span<const WindowPoint> points_;

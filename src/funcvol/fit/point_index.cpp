@@ -35,6 +35,12 @@ PointIndex::PointIndex(std::span<const Vec3f> points, double per_bucket) {
     total = std::size_t(dims_[0]) * dims_[1] * dims_[2];
   }
   for (int a = 0; a < 3; ++a) size_[a] = e[a] > 0 ? e[a] / dims_[a] : 1.0;
+  // float positions are within 2^-24 relative of the callers' doubles; cells are computed in
+  // double. 2^-20 of the largest coordinate (and of a cell) is a safe margin for bucket_box().
+  double largest = 0;
+  for (int a = 0; a < 3; ++a)
+    largest = std::max({largest, std::abs(bounds_.lo[a]), std::abs(bounds_.hi[a]), size_[a]});
+  margin_ = std::ldexp(largest, -20);
 
   // Counting sort of the points into buckets (stable: input order within a bucket).
   std::vector<std::uint32_t> bucket(n);

@@ -41,6 +41,18 @@ class PointIndex {
         for (int i = lo[0]; i <= hi[0]; ++i) fn(bucket_id(i, j, k));
   }
   const std::array<int, 3>& dims() const { return dims_; }
+  // A box that holds every point of bucket b (its cell, grown by a margin that covers the
+  // float → double difference of the positions the index was built from).
+  Box3 bucket_box(std::size_t b) const {
+    const std::size_t i = b % std::size_t(dims_[0]), jk = b / std::size_t(dims_[0]);
+    const std::size_t c[3] = {i, jk % std::size_t(dims_[1]), jk / std::size_t(dims_[1])};
+    Box3 box;
+    for (int a = 0; a < 3; ++a) {
+      box.lo[a] = bounds_.lo[a] + double(c[a]) * size_[a] - margin_;
+      box.hi[a] = bounds_.lo[a] + double(c[a] + 1) * size_[a] + margin_;
+    }
+    return box;
+  }
   double bucket_size(int axis) const { return size_[axis]; }
 
  private:
@@ -48,6 +60,7 @@ class PointIndex {
   std::array<int, 3> dims_{1, 1, 1};
   std::array<double, 3> size_{1, 1, 1};
   double spacing_ = 1;
+  double margin_ = 0;
   std::vector<std::uint32_t> start_;  // bucket b holds positions [start_[b], start_[b+1])
   std::vector<std::uint32_t> order_;
 };
