@@ -3,6 +3,7 @@
 // recomputation, and gives bit-identical output for 1 and 2 threads.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <vector>
@@ -62,8 +63,10 @@ Errors brute_force(const Problem& p, const std::vector<Gaussian>& fns, double cu
 }
 
 std::vector<Gaussian> fit(const Problem& p, const FitOptions& o, FitReport* report = nullptr,
-                          double* tracked_max = nullptr, double* tracked_rms = nullptr) {
-  Fitter f(p.x, p.y, p.grad, o);
+                          double* tracked_max = nullptr, double* tracked_rms = nullptr,
+                          std::array<int, 3> grid = {0, 0, 0}) {
+  Fitter f(p.x, p.y, p.grad, o, grid);
+  EXPECT_EQ(f.on_grid(), grid[0] > 0);
   std::vector<Gaussian> out;
   FitReport r = f.run(out);
   if (report) *report = r;
@@ -122,6 +125,46 @@ TEST(Fitter, SameOutputForOneAndTwoThreads) {
   const auto a = fit(p, o);
   set_default_threads(2);
   const auto b = fit(p, o);
+  set_default_threads(0);
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_GT(a.size(), 0u);
+  EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(Gaussian)), 0);
+}
+
+TEST(Fitter, OnAGridSeparableUpdatesMeetThresholdAndBookkeepingIsExact) {
+  // The separable (tabulated) residual updates against brute-force Gaussian::value sums.
+  const Problem p = tornado(32);
+  FitOptions o;
+  FitReport grid_report, scattered_report;
+  double tracked_max = 0, tracked_rms = 0;
+  const auto fns = fit(p, o, &grid_report, &tracked_max, &tracked_rms, {32, 32, 32});
+  ASSERT_EQ(grid_report.status, FitStatus::Converged);
+  const Errors e = brute_force(p, fns, o.cutoff);
+  EXPECT_LT(e.max, o.e_th);
+  EXPECT_NEAR(tracked_max, e.max, 1e-9);
+  EXPECT_NEAR(tracked_rms, e.rms, 1e-9);
+  // Rounding differs from the direct path, the result hardly.
+  const auto direct = fit(p, o, &scattered_report);
+  EXPECT_NEAR(double(fns.size()), double(direct.size()), 0.1 * double(direct.size()));
+}
+
+TEST(Fitter, GridLayoutIsCheckedNotTrusted) {
+  Problem p = tornado(16);
+  FitOptions o;
+  EXPECT_TRUE(Fitter(p.x, p.y, p.grad, o, {16, 16, 16}).on_grid());
+  EXPECT_FALSE(Fitter(p.x, p.y, p.grad, o, {8, 32, 16}).on_grid());   // other dimensions
+  EXPECT_FALSE(Fitter(p.x, p.y, p.grad, o, {16, 16, 15}).on_grid());  // other count
+  p.x[1000].y += 1e-12;                                               // one point off its line
+  EXPECT_FALSE(Fitter(p.x, p.y, p.grad, o, {16, 16, 16}).on_grid());
+}
+
+TEST(Fitter, OnAGridSameOutputForOneAndTwoThreads) {
+  const Problem p = tornado(16);
+  FitOptions o;
+  set_default_threads(1);
+  const auto a = fit(p, o, nullptr, nullptr, nullptr, {16, 16, 16});
+  set_default_threads(2);
+  const auto b = fit(p, o, nullptr, nullptr, nullptr, {16, 16, 16});
   set_default_threads(0);
   ASSERT_EQ(a.size(), b.size());
   ASSERT_GT(a.size(), 0u);

@@ -64,14 +64,14 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report) {
     const bool p_h1 = pfit.norm == Norm::H1;
     UnitStep unit = make_unit_step(samples, domain_, group_, h1 || p_h1);
     // (A fitter with the L2 norm ignores the gradients.)
-    auto residual = std::make_unique<Fitter>(unit.x, unit.y, unit.gradient, pfit);
+    auto residual = std::make_unique<Fitter>(unit.x, unit.y, unit.gradient, pfit, unit.grid_dims);
     for (const Gaussian& g : previous_) residual->add(g);
     frame.stats.e_max_prev = residual->residual_max() / q;  // Eq. 4, in step t's normalisation
     frame.stats.e_rms_prev = residual->residual_rms() / q;  // Eq. 5
     if (frame.stats.e_max_prev < set.e_th) {
       // Mode 2 (I-frame in the group's units, so f(t−1)'s functions are valid warm starts).
       residual.reset();
-      Fitter fitter(unit.x, unit.y, unit.gradient, fit);
+      Fitter fitter(unit.x, unit.y, unit.gradient, fit, unit.grid_dims);
       frame.type = FrameType::I;
       frame.mode = Mode::Reoptimise;
       for (const Gaussian& g : previous_) {
@@ -98,7 +98,7 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report) {
     frame.mode = Mode::Independent;
     fit.e_th = set.e_th;
     UnitStep unit = make_unit_step(samples, domain_, own, h1);
-    Fitter fitter(unit.x, unit.y, unit.gradient, fit);
+    Fitter fitter(unit.x, unit.y, unit.gradient, fit, unit.grid_dims);
     rep.fit = fitter.run(frame.functions);
     previous_ = frame.functions;
     group_ = own;

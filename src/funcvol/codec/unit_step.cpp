@@ -26,6 +26,7 @@ UnitStep make_unit_step(const Samples& samples, const Domain& domain, const Norm
       }
     }
   });
+  if (samples.points->grid) u.grid_dims = samples.points->grid->dims;
   return u;
 }
 

@@ -1,6 +1,7 @@
 // codec/unit_step: one step's samples as the fitter sees them — positions in unit coordinates,
 // values normalised by a given (offset, scale), gradients in those units (paper Eq. 8 needs them).
 #pragma once
+#include <array>
 #include <vector>
 
 #include "funcvol/codec/encoder.h"
@@ -11,6 +12,7 @@ struct UnitStep {
   std::vector<Vec3> x;
   std::vector<double> y;
   std::vector<Vec3f> gradient;  // empty unless asked for
+  std::array<int, 3> grid_dims{0, 0, 0};  // the samples' grid, if they are one (for the Fitter)
 };
 
 // samples.gradients must be filled when with_gradients is true.

@@ -43,8 +43,40 @@ std::string FitReport::brief() const {
   return s.str();
 }
 
+namespace {
+
+// The axes of a grid of `dims` if the positions are exactly that grid (x fastest, ascending
+// coordinates per axis, each point's coordinates those of its indices); empty otherwise.
+GridAxes grid_axes(std::span<const Vec3> x, std::array<int, 3> dims) {
+  GridAxes g;
+  const std::size_t nx = std::size_t(std::max(dims[0], 0)), ny = std::size_t(std::max(dims[1], 0)),
+                    nz = std::size_t(std::max(dims[2], 0));
+  if (nx * ny * nz == 0 || nx * ny * nz != x.size() || std::max({nx, ny, nz}) > 65535) return g;
+  for (std::size_t i = 0; i < nx; ++i) g.axis[0].push_back(x[i].x);
+  for (std::size_t j = 0; j < ny; ++j) g.axis[1].push_back(x[nx * j].y);
+  for (std::size_t k = 0; k < nz; ++k) g.axis[2].push_back(x[nx * ny * k].z);
+  for (const auto& ax : g.axis)
+    for (std::size_t i = 1; i < ax.size(); ++i)
+      if (!(ax[i] > ax[i - 1])) return {};
+  const bool exact = parallel_reduce(
+      x.size(), true,
+      [&](std::size_t b0, std::size_t b1) {
+        for (std::size_t n = b0; n < b1; ++n) {
+          const std::size_t i = n % nx, j = (n / nx) % ny, k = n / (nx * ny);
+          if (x[n].x != g.axis[0][i] || x[n].y != g.axis[1][j] || x[n].z != g.axis[2][k])
+            return false;
+        }
+        return true;
+      },
+      [](bool a, bool b) { return a && b; });
+  return exact ? g : GridAxes{};
+}
+
+}  // namespace
+
 Fitter::Fitter(std::span<const Vec3> unit_positions, std::span<const double> targets,
-               std::span<const Vec3f> target_gradients, const FitOptions& options)
+               std::span<const Vec3f> target_gradients, const FitOptions& options,
+               std::array<int, 3> grid_dims)
     : options_(options) {
   options_.validate();
   const std::size_t n = unit_positions.size();
@@ -65,6 +97,17 @@ Fitter::Fitter(std::span<const Vec3> unit_positions, std::span<const double> tar
       if (h1) gr_[k] = target_gradients[order[k]];
     }
   });
+  grid_ = grid_axes(unit_positions, grid_dims);
+  if (!grid_.empty()) {
+    cell_.resize(n);
+    const std::size_t nx = grid_.axis[0].size(), ny = grid_.axis[1].size();
+    parallel_blocks(n, [&](std::size_t b0, std::size_t b1, std::size_t) {
+      for (std::size_t k = b0; k < b1; ++k) {
+        const std::size_t m = order[k];
+        cell_[k] = {std::uint16_t(m % nx), std::uint16_t((m / nx) % ny), std::uint16_t(m / (nx * ny))};
+      }
+    });
+  }
   tracker_ = MaxTracker(index_.bucket_count());
   for (std::size_t b = 0; b < index_.bucket_count(); ++b) refresh_bucket(b);
   // A hair under e_th so that round-off between this residual and a decoder's sum cannot push a
@@ -101,8 +144,8 @@ void Fitter::apply(const Gaussian& g, double sign) {
 }
 
 void Fitter::apply(std::span<const Term> terms) {
-  // One pass over the union of the supports; at each point the terms are applied in their order,
-  // so the result is bit-identical to applying them one after another.
+  // One pass over the union of the supports; at each point the terms are applied in their order
+  // (∇r summed in double and stored as float once).
   std::vector<Box3> supports;
   Box3 all;
   for (const Term& t : terms) {
@@ -118,23 +161,9 @@ void Fitter::apply(std::span<const Term> terms) {
     buckets.push_back(b);
     points += index_.bucket_end(b) - index_.bucket_begin(b);
   });
-  // Each term with its constants hoisted: −sign·λ, μ, 1/σ, 1/σ² (multiplications instead of the
-  // six divisions of Gaussian::value + gradient; the values differ from those by rounding only,
-  // which the threshold's margin covers, see the constructor).
-  struct Hoisted {
-    double minus_lambda, mu[3], inv_s[3], inv_s2[3];
-  };
-  std::vector<Hoisted> hoisted(terms.size());
-  for (std::size_t t = 0; t < terms.size(); ++t) {
-    const Gaussian& g = terms[t].g;
-    Hoisted& c = hoisted[t];
-    c.minus_lambda = -terms[t].sign * double(g.weight);
-    for (int a = 0; a < 3; ++a) {
-      c.mu[a] = double(g.center[a]);
-      c.inv_s[a] = 1.0 / double(g.sigma[a]);
-      c.inv_s2[a] = c.inv_s[a] * c.inv_s[a];
-    }
-  }
+  std::vector<TermEval> eval;
+  for (std::size_t t = 0; t < terms.size(); ++t)
+    eval.emplace_back(terms[t].g, terms[t].sign, supports[t], on_grid() ? &grid_ : nullptr);
   const bool h1 = !gr_.empty();
   auto update = [&](std::size_t i0, std::size_t i1, std::size_t) {
     // Per bucket, the terms that reach its cell, and whether each needs a test per point (the
@@ -154,18 +183,11 @@ void Fitter::apply(std::span<const Term> terms) {
         Vec3 gr = h1 ? to_double(gr_[k]) : Vec3{};
         for (const auto& [t, test] : active) {
           if (test && !supports[t].contains(x)) continue;
-          // r −= sign·φ(x), ∇r −= sign·∇φ(x): one exponential for both.
-          const Hoisted& c = hoisted[t];
-          double d[3], q = 0;
-          for (int a = 0; a < 3; ++a) {
-            d[a] = x[a] - c.mu[a];
-            const double u = d[a] * c.inv_s[a];
-            q += u * u;
-          }
-          const double v = c.minus_lambda * std::exp(-0.5 * q);  // −sign·φ(x)
+          // r −= sign·φ(x), ∇r −= sign·∇φ(x).
+          const double v = eval[t].value(x, on_grid() ? &cell_[k] : nullptr);
           r += v;
-          if (h1)  // −sign·∇φ = sign·φ·d/σ² = −v·d/σ²
-            for (int a = 0; a < 3; ++a) gr[a] = double(float(gr[a] - v * d[a] * c.inv_s2[a]));
+          if (h1)
+            for (int a = 0; a < 3; ++a) gr[a] += eval[t].gradient(x, v, a);
         }
         r_[k] = r;
         if (h1) gr_[k] = to_float(gr);

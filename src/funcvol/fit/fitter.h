@@ -7,6 +7,7 @@
 // residual is updated only where a changed function reaches (old and new support). Works in unit coordinates and normalised values;
 // knows nothing of files, frames or time (codec/ does that).
 #pragma once
+#include <array>
 #include <cstdint>
 #include <span>
 #include <string>
@@ -18,6 +19,7 @@
 #include "funcvol/fit/max_tracker.h"
 #include "funcvol/fit/point_index.h"
 #include "funcvol/fit/support_grid.h"
+#include "funcvol/fit/term_eval.h"
 
 namespace funcvol {
 
@@ -35,6 +37,8 @@ struct FitOptions {
   // LM sees at most this many points of a window (evenly thinned; 0 = all). Bounds the cost of
   // fitting a large function; every point of its support is still updated and checked.
   std::uint32_t max_fit_points = 8192;
+  // The same for the joint refinement's window (the union of the set's supports); 0 = as above.
+  std::uint32_t joint_fit_points = 0;
   // H1 derivatives are taken per this length (0 = the points' spacing h, so the cost does not
   // change with the grid's resolution; 1 = per unit-cube edge).
   double gradient_length = 0;
@@ -83,8 +87,14 @@ class Fitter {
  public:
   // unit_positions: points in unit coordinates; targets: normalised values to fit;
   // target_gradients: their gradients in unit coordinates (may be empty for L2).
+  // grid_dims: when the points are a grid of these dimensions in input order (x fastest, as
+  // Samples grids are), residual updates evaluate functions separably (term_eval.h); the layout
+  // is checked point by point and ignored if it does not hold. {0, 0, 0}: scattered points.
   Fitter(std::span<const Vec3> unit_positions, std::span<const double> targets,
-         std::span<const Vec3f> target_gradients, const FitOptions& options);
+         std::span<const Vec3f> target_gradients, const FitOptions& options,
+         std::array<int, 3> grid_dims = {0, 0, 0});
+  // Whether the separable grid evaluation is in use.
+  bool on_grid() const { return !grid_.empty(); }
 
   // Subtract φ from the residual at the points inside its support (truncated sum, see gaussian.h).
   void add(const Gaussian& g);
@@ -129,6 +139,9 @@ class Fitter {
   // restores the residual exactly. Returns whether something changed.
   bool refit_group(std::vector<Gaussian>& fns, std::vector<std::size_t> set,
                    const Gaussian* removed, std::uint64_t* points_seen);
+  // Takes g out of the residual if every point of its support stays under the threshold (a
+  // read-only check first, stopping at the first point that would not); returns whether it did.
+  bool try_remove(const Gaussian& g);
   void prune(std::vector<Gaussian>& fns, std::size_t first, std::vector<char>& frozen,
              FitReport& report);
 
@@ -138,6 +151,8 @@ class Fitter {
   std::vector<double> r_;    // residual r = target − Σφ, bucket order
   std::vector<Vec3f> gr_;    // ∇r (H1 only)
   MaxTracker tracker_;
+  GridAxes grid_;               // empty unless the points are a checked grid
+  std::vector<GridCell> cell_;  // grid indices, bucket order (on_grid() only)
   double threshold_ = 0.05;
   // The points of the current LM window (optimise, refit_group), reused from function to function:
   // at 128³ a window holds up to ~10⁵ points before thinning, and a fresh vector per function made

@@ -125,7 +125,8 @@ bool Fitter::refit_group(std::vector<Gaussian>& fns, std::vector<std::size_t> se
         if (!test || boxes[s].contains(x)) return true;
       return false;
     };
-    // Pass 1: points inside some support, per bucket.
+    // Pass 1: points inside some support, per bucket (exactly: thinning by an upper bound, the
+    // points of the cells reached, thinned small windows that fit whole; tornado 412 → 438).
     std::vector<std::size_t> offset(buckets.size() + 1, 0);
     parallel_blocks(buckets.size(), [&](std::size_t i0, std::size_t i1, std::size_t) {
       std::vector<std::pair<std::uint32_t, bool>> reach;
@@ -133,14 +134,16 @@ bool Fitter::refit_group(std::vector<Gaussian>& fns, std::vector<std::size_t> se
         const std::size_t b = buckets[i];
         reaching(b, reach);
         std::size_t c = 0;
-        for (std::size_t q = index_.bucket_begin(b); q < index_.bucket_end(b); ++q)
-          c += !reach.empty() && inside(x_[q], reach);
+        if (!reach.empty())
+          for (std::size_t q = index_.bucket_begin(b); q < index_.bucket_end(b); ++q)
+            c += inside(x_[q], reach);
         offset[i + 1] = c;
       }
     }, 1024);
     for (std::size_t i = 0; i < buckets.size(); ++i) offset[i + 1] += offset[i];
     const std::size_t count = offset.back();
-    const std::size_t limit = options_.max_fit_points;
+    const std::size_t limit =
+        options_.joint_fit_points ? options_.joint_fit_points : options_.max_fit_points;
     const std::size_t stride = limit == 0 || count <= limit ? 1 : (count + limit - 1) / limit;
     // Pass 2: every stride-th of them (the inside point numbered n goes to n / stride).
     points.resize((count + stride - 1) / stride);
@@ -255,6 +258,31 @@ bool Fitter::refit_group(std::vector<Gaussian>& fns, std::vector<std::size_t> se
   return false;
 }
 
+bool Fitter::try_remove(const Gaussian& g) {
+  const Box3 support = g.support(options_.cutoff);
+  if (support.empty()) return true;  // zero everywhere: nothing to take out
+  // Removing g is the term −(−1)·φ = +φ: the same TermEval as apply(g, −1.0), so the values
+  // checked here are the values apply() then writes.
+  const TermEval term(g, -1.0, support, on_grid() ? &grid_ : nullptr);
+  auto fails = [&](std::size_t b) {
+    for (std::size_t k = index_.bucket_begin(b); k < index_.bucket_end(b); ++k) {
+      if (!support.contains(x_[k])) continue;
+      if (std::abs(r_[k] + term.value(x_[k], on_grid() ? &cell_[k] : nullptr)) >= threshold_)
+        return true;
+    }
+    return false;
+  };
+  // Where φ is largest first: most functions cannot go, and show it at their centre.
+  const Vec3 c = to_double(g.center);
+  bool failed = false;
+  index_.for_each_bucket(Box3{c, c}, [&](std::size_t b) { failed = failed || fails(b); });
+  if (failed) return false;
+  index_.for_each_bucket(support, [&](std::size_t b) { failed = failed || fails(b); });
+  if (failed) return false;
+  apply(g, -1.0);
+  return true;
+}
+
 void Fitter::prune(std::vector<Gaussian>& fns, std::size_t first, std::vector<char>& frozen,
                    FitReport& report) {
   // Weakest first: |λ|·σxσyσz is proportional to a function's integral.
@@ -274,7 +302,9 @@ void Fitter::prune(std::vector<Gaussian>& fns, std::size_t first, std::vector<ch
       for (std::size_t t = 0; t < skip.size(); ++t) skip[t] |= gone[t];
       set = neighbours(fns, first, g, j, skip);
     }
-    if (refit_group(fns, set, &g, &report.joint_points)) {
+    const bool removed = options_.prune_refit ? refit_group(fns, set, &g, &report.joint_points)
+                                              : try_remove(g);
+    if (removed) {
       gone[j - first] = 1;
       ++report.pruned;
     }

@@ -97,12 +97,16 @@ class Problem {
             const double* jv = &jb[std::size_t(v) * 28];
             const int fv = active[v];
             // fu < fv because active is in function order: block (fu, fv) is upper.
+            double* block = &out.a[std::size_t(7 * fu) * n + 7 * fv];
+            if (rows_ == 4) {  // fixed sizes: Eigen's vectorised 7×4 · 4×7 product
+              using Rows = Eigen::Matrix<double, 4, 7, Eigen::RowMajor>;
+              Eigen::Map<Eigen::Matrix<double, 7, 7, Eigen::RowMajor>, 0, Eigen::OuterStride<>>
+                  a_uv(block, 7, 7, Eigen::OuterStride<>(n));
+              a_uv.noalias() += Eigen::Map<const Rows>(ju).transpose() * Eigen::Map<const Rows>(jv);
+              continue;
+            }
             for (int c = 0; c < 7; ++c)
-              for (int d = 0; d < 7; ++d) {
-                double s = 0;
-                for (int k = 0; k < rows_; ++k) s += ju[7 * k + c] * jv[7 * k + d];
-                out.a[std::size_t(7 * fu + c) * n + 7 * fv + d] += s;
-              }
+              for (int d = 0; d < 7; ++d) block[std::size_t(c) * n + d] += ju[c] * jv[d];
           }
         }
       }
