@@ -71,7 +71,9 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report) {
     if (frame.stats.e_max_prev < set.e_th) {
       // Mode 2 (I-frame in the group's units, so f(t−1)'s functions are valid warm starts).
       residual.reset();
-      Fitter fitter(unit.x, unit.y, unit.gradient, fit, unit.grid_dims);
+      std::vector<Vec3f>().swap(samples.gradients);  // copied into unit
+      Fitter fitter(std::move(unit.x), std::move(unit.y), std::move(unit.gradient), fit,
+                    unit.grid_dims);
       frame.type = FrameType::I;
       frame.mode = Mode::Reoptimise;
       for (const Gaussian& g : previous_) {
@@ -87,6 +89,8 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report) {
       // Mode 1 (P-frame): encode only the residual; the frame stores only its new functions.
       frame.type = FrameType::P;
       frame.mode = Mode::Residual;
+      unit = UnitStep{};  // the residual fitter holds its own copy (memory of large steps)
+      std::vector<Vec3f>().swap(samples.gradients);
       rep.fit = residual->run(frame.functions);
       previous_.insert(previous_.end(), frame.functions.begin(), frame.functions.end());
     } else {
@@ -98,7 +102,9 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report) {
     frame.mode = Mode::Independent;
     fit.e_th = set.e_th;
     UnitStep unit = make_unit_step(samples, domain_, own, h1);
-    Fitter fitter(unit.x, unit.y, unit.gradient, fit, unit.grid_dims);
+    std::vector<Vec3f>().swap(samples.gradients);  // copied into unit (memory of large steps)
+    Fitter fitter(std::move(unit.x), std::move(unit.y), std::move(unit.gradient), fit,
+                  unit.grid_dims);
     rep.fit = fitter.run(frame.functions);
     previous_ = frame.functions;
     group_ = own;

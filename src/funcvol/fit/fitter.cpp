@@ -78,25 +78,34 @@ Fitter::Fitter(std::span<const Vec3> unit_positions, std::span<const double> tar
                std::span<const Vec3f> target_gradients, const FitOptions& options,
                std::array<int, 3> grid_dims)
     : options_(options) {
+  build(unit_positions, targets, target_gradients, grid_dims, nullptr, nullptr, nullptr);
+}
+
+Fitter::Fitter(std::vector<Vec3>&& unit_positions, std::vector<double>&& targets,
+               std::vector<Vec3f>&& target_gradients, const FitOptions& options,
+               std::array<int, 3> grid_dims)
+    : options_(options) {
+  build(unit_positions, targets, target_gradients, grid_dims, &unit_positions, &targets,
+        &target_gradients);
+}
+
+void Fitter::build(std::span<const Vec3> unit_positions, std::span<const double> targets,
+                   std::span<const Vec3f> target_gradients, std::array<int, 3> grid_dims,
+                   std::vector<Vec3>* own_positions, std::vector<double>* own_targets,
+                   std::vector<Vec3f>* own_gradients) {
   options_.validate();
   const std::size_t n = unit_positions.size();
   if (targets.size() != n) throw Error("fitter: positions and values differ in count");
   const bool h1 = options_.norm == Norm::H1;
   if (h1 && target_gradients.size() != n) throw Error("fitter: the H1 norm needs gradients");
-  std::vector<Vec3f> as_float(n);
-  for (std::size_t i = 0; i < n; ++i) as_float[i] = to_float(unit_positions[i]);
-  index_ = PointIndex(as_float, 8.0);
-  x_.resize(n);
-  r_.resize(n);
-  if (h1) gr_.resize(n);
+  {
+    std::vector<Vec3f> as_float(n);
+    parallel_blocks(n, [&](std::size_t b0, std::size_t b1, std::size_t) {
+      for (std::size_t i = b0; i < b1; ++i) as_float[i] = to_float(unit_positions[i]);
+    });
+    index_ = PointIndex(as_float, 8.0);
+  }
   const auto& order = index_.order();
-  parallel_blocks(n, [&](std::size_t b0, std::size_t b1, std::size_t) {
-    for (std::size_t k = b0; k < b1; ++k) {
-      x_[k] = unit_positions[order[k]];
-      r_[k] = targets[order[k]];
-      if (h1) gr_[k] = target_gradients[order[k]];
-    }
-  });
   grid_ = grid_axes(unit_positions, grid_dims);
   if (!grid_.empty()) {
     cell_.resize(n);
@@ -108,6 +117,19 @@ Fitter::Fitter(std::span<const Vec3> unit_positions, std::span<const double> tar
       }
     });
   }
+  // Into bucket order, one array at a time; inputs handed over are freed as soon as copied, so
+  // that a 25 M-point step never holds two copies of everything.
+  auto permute = [&](auto& out, auto in, auto* own) {
+    out.resize(n);
+    parallel_blocks(n, [&](std::size_t b0, std::size_t b1, std::size_t) {
+      for (std::size_t k = b0; k < b1; ++k) out[k] = in[order[k]];
+    });
+    if (own) std::decay_t<decltype(*own)>().swap(*own);
+  };
+  permute(x_, unit_positions, own_positions);
+  permute(r_, targets, own_targets);
+  if (h1) permute(gr_, target_gradients, own_gradients);
+  else if (own_gradients) std::vector<Vec3f>().swap(*own_gradients);
   tracker_ = MaxTracker(index_.bucket_count());
   for (std::size_t b = 0; b < index_.bucket_count(); ++b) refresh_bucket(b);
   // A hair under e_th so that round-off between this residual and a decoder's sum cannot push a

@@ -93,6 +93,11 @@ class Fitter {
   Fitter(std::span<const Vec3> unit_positions, std::span<const double> targets,
          std::span<const Vec3f> target_gradients, const FitOptions& options,
          std::array<int, 3> grid_dims = {0, 0, 0});
+  // The same, taking over the inputs: each is freed once copied into the fitter's order (peak
+  // memory of a large step: the fitter's arrays, not those plus the caller's).
+  Fitter(std::vector<Vec3>&& unit_positions, std::vector<double>&& targets,
+         std::vector<Vec3f>&& target_gradients, const FitOptions& options,
+         std::array<int, 3> grid_dims = {0, 0, 0});
   // Whether the separable grid evaluation is in use.
   bool on_grid() const { return !grid_.empty(); }
 
@@ -110,6 +115,10 @@ class Fitter {
   std::size_t size() const { return r_.size(); }
 
  private:
+  void build(std::span<const Vec3> unit_positions, std::span<const double> targets,
+             std::span<const Vec3f> target_gradients, std::array<int, 3> grid_dims,
+             std::vector<Vec3>* own_positions, std::vector<double>* own_targets,
+             std::vector<Vec3f>* own_gradients);
   struct Guess {
     Gaussian g;
     Box3 window;
