@@ -8,6 +8,7 @@
 #include "funcvol/render/cpu/compositing.h"
 #include "funcvol/render/gl/gl_objects.h"
 #include "funcvol/render/gl/shaders.h"
+#include "funcvol/render/slice_polygon.h"
 
 namespace funcvol::gl {
 
@@ -57,6 +58,9 @@ void set(GLuint program, const char* name, const std::array<float, 3>& v) {
 struct GlRenderer::State {
   Program raycast, slice;
   VertexArray vao;
+  VertexArray slice_vao;  // slicing's proxy polygons: (x, y, z, plane, depth) per vertex
+  Buffer slice_vertices;
+  std::size_t slice_capacity = 0;  // bytes allocated in slice_vertices
   // The field.
   bool uploaded = false;
   bool hierarchical = false, has_grid = false;
@@ -83,8 +87,18 @@ struct GlRenderer::State {
 
 GlRenderer::GlRenderer() : state_(std::make_unique<State>()) {
   state_->raycast = link_program("ray casting", vertex_shader(), raycast_shader());
-  state_->slice = link_program("slicing", vertex_shader(), slice_shader());
+  state_->slice = link_program("slicing", slice_vertex_shader(), slice_shader());
   state_->vao = create_vertex_array();
+  state_->slice_vao = create_vertex_array();
+  state_->slice_vertices = create_buffer();
+  const GLuint vao = state_->slice_vao.get();
+  glVertexArrayVertexBuffer(vao, 0, state_->slice_vertices.get(), 0, 5 * sizeof(float));
+  glEnableVertexArrayAttrib(vao, 0);
+  glVertexArrayAttribFormat(vao, 0, 3, GL_FLOAT, GL_FALSE, 0);
+  glVertexArrayAttribBinding(vao, 0, 0);
+  glEnableVertexArrayAttrib(vao, 1);
+  glVertexArrayAttribFormat(vao, 1, 2, GL_FLOAT, GL_FALSE, 3 * sizeof(float));
+  glVertexArrayAttribBinding(vao, 1, 0);
   check("creating the renderer");
 }
 
@@ -253,17 +267,35 @@ void GlRenderer::draw(const Scene& scene, const RenderOptions& options, GlRender
     set(program, "plane_spacing", float(spacing));
     set(program, "reference_step", float(diagonal / kReferenceSamples));
     set(program, "planes", options.samples);
+    // Each plane is drawn as its cross-section of the box (a triangle fan), front to back in one
+    // draw call: GL blends primitives in order. The box is grown by a hair so that rasterisation
+    // covers every pixel whose ray meets the plane inside the box; the fragment shader still
+    // decides per pixel, exactly as over the full viewport.
+    Box3 grown = s.box;
+    const double margin = 1e-3 * diagonal;
+    for (int a = 0; a < 3; ++a) grown.lo[a] -= margin, grown.hi[a] += margin;
+    std::vector<float> vertices;
+    for (int k = 0; k < options.samples; ++k) {
+      const float depth = float(d_min + (k + 0.5) * spacing);
+      const std::vector<Vec3> polygon =
+          slice_polygon(grown, eye, basis.forward, basis.right, basis.up, double(depth));
+      for (std::size_t v = 1; v + 1 < polygon.size(); ++v)
+        for (const Vec3& p : {polygon[0], polygon[v], polygon[v + 1]})
+          vertices.insert(vertices.end(), {float(p.x), float(p.y), float(p.z), float(k), depth});
+    }
+    const std::size_t bytes = vertices.size() * sizeof(float);
+    if (bytes > s.slice_capacity) {
+      glNamedBufferData(s.slice_vertices.get(), GLsizeiptr(bytes), nullptr, GL_STREAM_DRAW);
+      s.slice_capacity = bytes;
+    }
+    if (bytes) glNamedBufferSubData(s.slice_vertices.get(), 0, GLsizeiptr(bytes), vertices.data());
     const float clear[4] = {0, 0, 0, 0};
     glClearNamedFramebufferfv(s.fbo.get(), GL_COLOR, 0, clear);
     glEnable(GL_BLEND);
     glBlendFunc(GL_ONE_MINUS_DST_ALPHA, GL_ONE);
-    const GLint depth = glGetUniformLocation(program, "plane_depth");
-    const GLint plane = glGetUniformLocation(program, "plane");
-    for (int k = 0; k < options.samples; ++k) {
-      glProgramUniform1f(program, depth, float(d_min + (k + 0.5) * spacing));
-      glProgramUniform1i(program, plane, k);
-      glDrawArrays(GL_TRIANGLES, 0, 3);
-    }
+    glBindVertexArray(s.slice_vao.get());
+    if (bytes) glDrawArrays(GL_TRIANGLES, 0, GLsizei(vertices.size() / 5));
+    glBindVertexArray(s.vao.get());
     glDisable(GL_BLEND);
   }
   glFinish();

@@ -15,6 +15,25 @@ void main() {
 }
 )";
 
+const char* kSliceVertex = R"(#version 450 core
+// Slicing's proxy polygons (render/slice_polygon.h): vertices in unit coordinates with their
+// plane's index and depth, projected like the pixel rays of pixel_direction() (x along
+// right_axis / half_extent.x, y along up_axis / half_extent.y, w the depth along forward).
+layout(location = 0) in vec3 position;
+layout(location = 1) in vec2 plane_in;  // (index, depth)
+uniform vec3 eye, forward, right_axis, up_axis;
+uniform vec2 half_extent;
+flat out int plane;
+flat out float plane_depth;
+void main() {
+  vec3 v = position - eye;
+  gl_Position = vec4(dot(v, right_axis) / half_extent.x, dot(v, up_axis) / half_extent.y, 0.0,
+                     dot(v, forward));
+  plane = int(plane_in.x);
+  plane_depth = plane_in.y;
+}
+)";
+
 const char* kCommon = R"(#version 450 core
 layout(binding = 0) uniform samplerBuffer functions;    // 4 texels per function (PackedGaussian)
 layout(binding = 1) uniform usamplerBuffer voxel_functions;  // per-voxel lists of function indices
@@ -200,8 +219,8 @@ void main() {
 )";
 
 const char* kSlice = R"(
-uniform float plane_depth;    // d_min + (k + ½)·spacing along `forward`
-uniform int plane;
+flat in int plane;            // from the proxy polygon's vertices
+flat in float plane_depth;    // d_min + (k + ½)·spacing along `forward`
 uniform float d_min, plane_spacing, reference_step;
 uniform int planes;
 out vec4 colour;              // premultiplied; blended front to back (1 − A_dst, 1)
@@ -234,6 +253,7 @@ void main() {
 }  // namespace
 
 const char* vertex_shader() { return kVertex; }
+const char* slice_vertex_shader() { return kSliceVertex; }
 std::string raycast_shader() { return std::string(kCommon) + kRayCast; }
 std::string slice_shader() { return std::string(kCommon) + kSlice; }
 

@@ -5,7 +5,8 @@
 
 namespace funcvol::gl {
 
-const char* vertex_shader();
+const char* vertex_shader();        // a triangle over the viewport (ray casting)
+const char* slice_vertex_shader();  // slicing's proxy polygons
 std::string raycast_shader();
 std::string slice_shader();
 
