@@ -76,6 +76,9 @@ struct GlRenderer::State {
   std::vector<std::array<float, 2>> voxel_ranges;  // per voxel: every value inside lies in it
   // What empty_level was built for: it depends on the transfer function's transparent entries.
   std::vector<std::uint32_t> empty_key;
+  // The part of the box outside the clear voxels (for that transfer function): slicing's proxy
+  // polygons are cut from it when empty space is skipped (empty when everything is clear).
+  Box3 occupied;
   std::vector<std::array<float, 4>> tf_uploaded;     // what tf_table holds
   std::vector<std::uint32_t> opaque_uploaded;        // what tf_opaque holds
   double upload_seconds = 0;
@@ -185,6 +188,21 @@ void GlRenderer::draw(const Scene& scene, const RenderOptions& options, GlRender
     std::vector<std::uint8_t> level(s.voxel_ranges.size(), 0);
     for (std::size_t v = 0; v < level.size(); ++v)
       if (empty.clear(int(v))) level[v] = std::uint8_t(empty.block_level(int(v)) + 1);
+    // Bounds of the voxels that are not clear; a voxel on the index grid's edge also stands for
+    // the box beyond it (voxel_cell() clamps there).
+    s.occupied = Box3{};
+    const int n = s.index_n;
+    for (std::size_t v = 0; v < level.size(); ++v) {
+      if (level[v] != 0) continue;
+      const int c[3] = {int(v % std::size_t(n)), int(v / std::size_t(n) % std::size_t(n)),
+                        int(v / (std::size_t(n) * std::size_t(n)))};
+      for (int a = 0; a < 3; ++a) {
+        const double lo = c[a] == 0 ? s.box.lo[a] : s.index_lo[a] + double(c[a]) * s.voxel[a];
+        const double hi = c[a] == n - 1 ? s.box.hi[a] : s.index_lo[a] + double(c[a] + 1) * s.voxel[a];
+        s.occupied.lo[a] = std::min(s.occupied.lo[a], std::max(lo, s.box.lo[a]));
+        s.occupied.hi[a] = std::max(s.occupied.hi[a], std::min(hi, s.box.hi[a]));
+      }
+    }
     s.empty_level = texture_3d(GL_R8UI, GL_RED_INTEGER, GL_UNSIGNED_BYTE, s.index_n, s.index_n,
                                s.index_n, level.data());
     s.empty_key = shading.opaque_before;
@@ -271,9 +289,12 @@ void GlRenderer::draw(const Scene& scene, const RenderOptions& options, GlRender
     // draw call: GL blends primitives in order. The box is grown by a hair so that rasterisation
     // covers every pixel whose ray meets the plane inside the box; the fragment shader still
     // decides per pixel, exactly as over the full viewport.
-    Box3 grown = s.box;
+    // With empty space skipped, only the occupied part of the box (every fragment outside it
+    // would find a clear voxel and be discarded).
+    Box3 grown = skip ? s.occupied : s.box;
     const double margin = 1e-3 * diagonal;
-    for (int a = 0; a < 3; ++a) grown.lo[a] -= margin, grown.hi[a] += margin;
+    if (!grown.empty())
+      for (int a = 0; a < 3; ++a) grown.lo[a] -= margin, grown.hi[a] += margin;
     std::vector<float> vertices;
     for (int k = 0; k < options.samples; ++k) {
       const float depth = float(d_min + (k + 0.5) * spacing);
