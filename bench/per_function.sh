@@ -8,7 +8,8 @@
 #
 #   bench/per_function.sh [--sizes "32 64 128"] [--threads 1] [--timeout 1800] [-o DIR]
 #
-# Prints a table (and writes DIR/per_function.txt, default out/per_function), never asserts on
+# Prints a table (and writes DIR/per_function.txt, default out/per_function, and the scaling plot
+# DIR/per_function.png where /usr/bin/python3 has matplotlib), never asserts on
 # time. A size that runs past --timeout seconds is reported as such. BENCH_DIR=path overrides the
 # folder of bench_tornado_step (default build/bench).
 set -euo pipefail
@@ -46,3 +47,7 @@ mkdir -p "$out"
       "$msf" "$pts" "$(awk "BEGIN { print 1000 * $msf / $pts }")" "$(cut -d' ' -f1 /proc/loadavg)"
   done
 } | tee "$out/per_function.txt"
+# The scaling plot (issue 7), where Debian's python3 has matplotlib.
+if /usr/bin/python3 -c 'import matplotlib' 2>/dev/null; then
+  /usr/bin/python3 "$root/bench/plot_per_function.py" "$out/per_function.txt" -o "$out/per_function.png"
+fi
