@@ -29,6 +29,7 @@ struct Args {
   double error = 0.05, alpha = 0.6;
   int gof = 16;
   std::uint32_t max_functions = 0;
+  int coarse_levels = 0;
   bool reproducible = false;
   std::string assignment = "round-robin";
 };
@@ -46,6 +47,7 @@ void encode_command(const Args& args, MpiJob* job) {
   options.settings.alpha = args.alpha;
   options.settings.gof = args.gof;
   options.settings.max_functions = args.max_functions;
+  options.fit_extra.coarse_levels = args.coarse_levels;
   options.validate();
   if (!args.stats.empty() && !stats_format_known(args.stats))
     throw Error(args.stats + ": --stats must end in .csv or .json");
@@ -134,6 +136,11 @@ void add_encode(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--max-functions", args->max_functions,
                   "cap per step (0 = number of points); hitting it fails the step loudly");
+  sub->add_option("--coarse-to-fine", args->coarse_levels,
+                  "I-frames: fit every 2^L-th grid point per axis first, then each finer level "
+                  "(smooth fields: faster and fewer functions; fields with jumps: faster, more)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 6));
   sub->add_option("--stats", args->stats, "write per-step statistics (.csv or .json)");
   sub->add_flag("--reproducible", args->reproducible,
                 "store 0 as each step's encode time in the file, so that the same input gives the "

@@ -247,6 +247,7 @@ TEST_F(Cli, AbsurdOptionsAndExistingOutputsAreRefused) {
   EXPECT_NE(run("encode " + p("g") + " -o " + p("a.fvol") + " --error 2").code, 0);
   EXPECT_NE(run("encode " + p("g") + " -o " + p("a.fvol") + " --error -1").code, 0);
   EXPECT_NE(run("encode " + p("g") + " -o " + p("a.fvol") + " --normalize median").code, 0);
+  EXPECT_NE(run("encode " + p("g") + " -o " + p("a.fvol") + " --coarse-to-fine 9").code, 0);
   EXPECT_NE(run("gen tornado --size 1 -o " + p("t")).code, 0);
   EXPECT_FALSE(fs::exists(p("a.fvol")));
   // gen again onto the same directory without --force.
@@ -300,3 +301,12 @@ TEST_F(Cli, SlicePictureIsAPng) {
 }
 
 }  // namespace
+
+TEST_F(Cli, CoarseToFineEncodeVerifiesOnEveryPoint) {
+  // verify recomputes every point's error from the file: the coarse levels must not leave any
+  // point over e_th (turbulence 32³: a 16³ level first).
+  ASSERT_EQ(run("gen turbulence --size 32 --steps 2 -o " + p("t")).code, 0);
+  const Result enc = run("encode " + p("t") + " -o " + p("c.fvol") + " --coarse-to-fine 1");
+  ASSERT_EQ(enc.code, 0) << enc.err;
+  EXPECT_EQ(run("verify " + p("c.fvol") + " " + p("t")).code, 0);
+}

@@ -8,9 +8,11 @@
 #include <cstring>
 #include <vector>
 
+#include "funcvol/core/error.h"
 #include "funcvol/core/parallel.h"
 #include "funcvol/data/generators.h"
 #include "funcvol/data/gradients.h"
+#include "funcvol/data/turbulence.h"
 #include "funcvol/fit/fitter.h"
 
 using namespace funcvol;
@@ -28,6 +30,24 @@ Problem tornado(int n) {
   Samples s;
   s.points = std::make_shared<const PointSet>(PointSet::from_grid(unit_grid(n)));
   s.values = tornado_magnitude(n, 0);
+  estimate_gradients(s);
+  double m = 0;
+  for (float v : s.values) m = std::max(m, double(v));
+  Problem p;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    p.x.push_back(to_double(s.points->positions[i]));
+    p.y.push_back(s.values[i] / m);
+    const Vec3f g = s.gradients[i];
+    p.grad.push_back({float(g.x / m), float(g.y / m), float(g.z / m)});
+  }
+  return p;
+}
+
+// Turbulence step 0 (data/turbulence.h) on unit_grid(n), normalised by its maximum.
+Problem turbulence(int n) {
+  Samples s;
+  s.points = std::make_shared<const PointSet>(PointSet::from_grid(unit_grid(n)));
+  s.values = TurbulenceField(TurbulenceOptions{}).vorticity_magnitude(*s.points->grid, 0);
   estimate_gradients(s);
   double m = 0;
   for (float v : s.values) m = std::max(m, double(v));
@@ -169,4 +189,44 @@ TEST(Fitter, OnAGridSameOutputForOneAndTwoThreads) {
   ASSERT_EQ(a.size(), b.size());
   ASSERT_GT(a.size(), 0u);
   EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(Gaussian)), 0);
+}
+
+TEST(Fitter, CoarseToFineMeetsThresholdEverywhereOnGridsAndScatteredPoints) {
+  // Coarse levels fit a subsample first; the threshold must still hold on every point, checked
+  // by brute force, and the incremental residual must equal a recomputation.
+  const Problem p = turbulence(32);
+  FitOptions o;
+  o.coarse_levels = 1;  // 16³ first
+  for (std::array<int, 3> grid : {std::array<int, 3>{32, 32, 32}, std::array<int, 3>{0, 0, 0}}) {
+    FitReport report;
+    double tracked_max = 0, tracked_rms = 0;
+    const auto fns = fit(p, o, &report, &tracked_max, &tracked_rms, grid);
+    ASSERT_EQ(report.status, FitStatus::Converged);
+    EXPECT_EQ(report.functions, fns.size());
+    const Errors e = brute_force(p, fns, o.cutoff);
+    EXPECT_LT(e.max, o.e_th) << (grid[0] ? "grid" : "scattered");
+    EXPECT_NEAR(tracked_max, e.max, 1e-9);
+    EXPECT_NEAR(tracked_rms, e.rms, 1e-9);
+  }
+}
+
+TEST(Fitter, CoarseToFineSameOutputForOneAndTwoThreads) {
+  const Problem p = turbulence(32);
+  FitOptions o;
+  o.coarse_levels = 1;
+  set_default_threads(1);
+  const auto a = fit(p, o, nullptr, nullptr, nullptr, {32, 32, 32});
+  set_default_threads(2);
+  const auto b = fit(p, o, nullptr, nullptr, nullptr, {32, 32, 32});
+  set_default_threads(0);
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(Gaussian)), 0);
+}
+
+TEST(Fitter, CoarseLevelsOutOfRangeAreRejected) {
+  FitOptions o;
+  o.coarse_levels = 7;
+  EXPECT_THROW(o.validate(), Error);
+  o.coarse_levels = -1;
+  EXPECT_THROW(o.validate(), Error);
 }

@@ -61,6 +61,7 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report) {
     FitOptions pfit = fit;
     pfit.norm = set.pframe_norm;
     pfit.joint_neighbours = options_.pframe_joint_neighbours;
+    pfit.coarse_levels = 0;  // r(t) is small, separate corrections: no coarse level to fit
     const bool p_h1 = pfit.norm == Norm::H1;
     UnitStep unit = make_unit_step(samples, domain_, group_, h1 || p_h1);
     // (A fitter with the L2 norm ignores the gradients.)

@@ -31,6 +31,8 @@ void FitOptions::validate() const {
     throw Error("joint minimum cosine must be in [0, 1), got " + std::to_string(joint_min_cosine));
   if (!(joint_size_ratio >= 1))
     throw Error("joint size ratio must be ≥ 1, got " + std::to_string(joint_size_ratio));
+  if (coarse_levels < 0 || coarse_levels > 6)
+    throw Error("coarse levels must be in 0..6, got " + std::to_string(coarse_levels));
   if (joint_iterations < 1 || joint_iterations > 10000)
     throw Error("joint iterations must be in 1..10000, got " + std::to_string(joint_iterations));
 }
@@ -347,6 +349,60 @@ Gaussian Fitter::refine(const Gaussian& start) {
   return optimise(guess, &before, &after);
 }
 
+bool Fitter::fit_coarse(std::vector<Gaussian>& out, FitReport& report) {
+  const std::size_t n = x_.size();
+  std::vector<Vec3> cx;
+  std::vector<double> cy;
+  std::vector<Vec3f> cg;
+  std::array<int, 3> dims{0, 0, 0};
+  const bool h1 = !gr_.empty();
+  auto take = [&](std::size_t k, std::size_t slot) {
+    cx[slot] = x_[k];
+    cy[slot] = r_[k];
+    if (h1) cg[slot] = gr_[k];
+  };
+  if (on_grid()) {
+    // Every second grid point per axis (indices divisible by 2), in grid order for the coarse
+    // fitter's own grid check.
+    for (int a = 0; a < 3; ++a) dims[a] = int((grid_.axis[a].size() + 1) / 2);
+    if (std::min({dims[0], dims[1], dims[2]}) < 16) return false;
+    const std::size_t count = std::size_t(dims[0]) * std::size_t(dims[1]) * std::size_t(dims[2]);
+    cx.resize(count), cy.resize(count);
+    if (h1) cg.resize(count);
+    for (std::size_t k = 0; k < n; ++k) {
+      const GridCell& c = cell_[k];
+      if (c[0] % 2 || c[1] % 2 || c[2] % 2) continue;
+      take(k, std::size_t(c[0] / 2) +
+                  std::size_t(dims[0]) * (std::size_t(c[1] / 2) + std::size_t(dims[1]) * (c[2] / 2)));
+    }
+  } else {
+    // Every 8th point in bucket order: spread evenly over space, like one level of a grid.
+    if (n / 8 < 4096) return false;
+    const std::size_t count = (n + 7) / 8;
+    cx.resize(count), cy.resize(count);
+    if (h1) cg.resize(count);
+    for (std::size_t k = 0, slot = 0; k < n; k += 8, ++slot) take(k, slot);
+    dims = {0, 0, 0};
+  }
+  FitOptions coarse = options_;
+  coarse.coarse_levels = options_.coarse_levels - 1;
+  Fitter level(std::move(cx), std::move(cy), std::move(cg), coarse, dims);
+  const FitReport r = level.run(out);
+  report.joint_fits += r.joint_fits;
+  report.joint_points += r.joint_points;
+  report.pruned += r.pruned;
+  lm_counts_.lm_fits += r.lm_fits;
+  lm_counts_.lm_iterations += r.lm_iterations;
+  lm_counts_.lm_points += r.lm_points;
+  lm_counts_.seconds_single += r.seconds_single;
+  lm_counts_.seconds_add += r.seconds_add;
+  lm_counts_.seconds_joint_gather += r.seconds_joint_gather;
+  lm_counts_.seconds_joint_lm += r.seconds_joint_lm;
+  lm_counts_.seconds_joint_apply += r.seconds_joint_apply;
+  lm_counts_.seconds_prune += r.seconds_prune;
+  return true;
+}
+
 FitReport Fitter::run(std::vector<Gaussian>& out) {
   const auto t0 = std::chrono::steady_clock::now();
   FitReport report;
@@ -357,6 +413,15 @@ FitReport Fitter::run(std::vector<Gaussian>& out) {
   // Supports of this run's non-spike functions, to find neighbours without scanning them all.
   SupportGrid supports(index_.bounds(), 16);
   auto support_of = [&](std::size_t j) { return out[j].support(options_.cutoff); };
+  if (options_.coarse_levels > 0 && !converged() && fit_coarse(out, report)) {
+    // The coarse level's functions, applied here, are where the greedy loop goes on from.
+    for (std::size_t j = first; j < out.size(); ++j) {
+      add(out[j]);
+      frozen.push_back(0);
+      supports.insert(std::uint32_t(j), support_of(j));
+    }
+    report.functions = std::uint32_t(out.size() - first);
+  }
   while (!converged()) {
     if (report.functions >= cap) {
       report.status = FitStatus::FunctionCap;

@@ -53,6 +53,13 @@ struct FitOptions {
   // Neighbours whose overlap with the new function, as a cosine ∫φφ_j/√(∫φ²∫φ_j²), is below
   // this stay fixed: refitting them changes little and costs a pass over their whole support.
   double joint_min_cosine = 0;
+  // Coarse to fine: first fit the points of a grid subsampled by 2^coarse_levels per axis
+  // (scattered points: every 8^coarse_levels-th in bucket order), recursively, then add those
+  // functions here and go on inserting until every point is under e_th. 0 = off (the paper's
+  // greedy on all points). Smooth fields come out faster and smaller (turbulence 128³: 1,235
+  // functions in 17.5 s → 1,111 in 6.6 s with 2 levels); fields with jumps faster but larger
+  // (tornado 128³: 5,929 → 6,315). Levels stop where a level would hold under 16 points per axis.
+  int coarse_levels = 0;
   // After convergence, try to remove each function (weakest first); it stays out only where
   // e_max < e_th still holds on every point it touched.
   bool prune = true;
@@ -151,6 +158,9 @@ class Fitter {
   // Takes g out of the residual if every point of its support stays under the threshold (a
   // read-only check first, stopping at the first point that would not); returns whether it did.
   bool try_remove(const Gaussian& g);
+  // The coarse level of run(): fits a subsample of the current residual with one level fewer and
+  // appends its functions to out (not yet added here); false when the subsample would be too small.
+  bool fit_coarse(std::vector<Gaussian>& out, FitReport& report);
   void prune(std::vector<Gaussian>& fns, std::size_t first, std::vector<char>& frozen,
              FitReport& report);
 
