@@ -40,7 +40,7 @@ int main(int argc, char** argv) {
     else if (a == "--size-ratio" && value) options.fit_extra.joint_size_ratio = std::atof(argv[++i]);
     else if (a == "--joint-points" && value) options.fit_extra.joint_fit_points = std::uint32_t(std::atoi(argv[++i]));
     else if (a == "--joint-iterations" && value) options.fit_extra.joint_iterations = std::atoi(argv[++i]);
-    else if (a == "--coarse" && value) options.fit_extra.coarse_levels = std::atoi(argv[++i]);
+    else if (a == "--coarse" && value) options.settings.coarse_levels = std::atoi(argv[++i]);
     else if (a == "--min-cosine" && value) options.fit_extra.joint_min_cosine = std::atof(argv[++i]);
     else if (a == "--fit-points" && value) options.fit_extra.max_fit_points = std::uint32_t(std::atoi(argv[++i]));
     else if (a == "--l2") options.settings.norm = Norm::L2;

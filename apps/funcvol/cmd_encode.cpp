@@ -47,7 +47,7 @@ void encode_command(const Args& args, MpiJob* job) {
   options.settings.alpha = args.alpha;
   options.settings.gof = args.gof;
   options.settings.max_functions = args.max_functions;
-  options.fit_extra.coarse_levels = args.coarse_levels;
+  options.settings.coarse_levels = args.coarse_levels;
   options.validate();
   if (!args.stats.empty() && !stats_format_known(args.stats))
     throw Error(args.stats + ": --stats must end in .csv or .json");

@@ -176,6 +176,16 @@ TEST(Fitter, GridLayoutIsCheckedNotTrusted) {
   EXPECT_FALSE(Fitter(p.x, p.y, p.grad, o, {16, 16, 15}).on_grid());  // other count
   p.x[1000].y += 1e-12;                                               // one point off its line
   EXPECT_FALSE(Fitter(p.x, p.y, p.grad, o, {16, 16, 16}).on_grid());
+  // Many blocks checked by two threads: one point off in any of them is found.
+  Problem q = tornado(32);
+  set_default_threads(2);
+  for (std::size_t bad : {std::size_t(5000), std::size_t(17000), std::size_t(32767)}) {
+    Problem r = q;
+    r.x[bad].z += 1e-12;
+    EXPECT_FALSE(Fitter(r.x, r.y, r.grad, o, {32, 32, 32}).on_grid()) << bad;
+  }
+  EXPECT_TRUE(Fitter(q.x, q.y, q.grad, o, {32, 32, 32}).on_grid());
+  set_default_threads(0);
 }
 
 TEST(Fitter, OnAGridSameOutputForOneAndTwoThreads) {

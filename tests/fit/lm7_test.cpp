@@ -1,6 +1,7 @@
 // solve_lm7 (fit/lm7.h) against ceres::TinySolver, whose algorithm it repeats on normal
 // equations; GaussianCost::normal_equations against JᵀJ and Jᵀr of the dense Jacobian; and
-// PointIndex::bucket_box holding every point of its bucket (the fitter's per-cell tests rely on it).
+// PointIndex against brute force: box queries reach every point inside, bucket_box holds every
+// point of its bucket (the fitter's per-cell tests rely on both).
 #include <gtest/gtest.h>
 
 #include <ceres/tiny_solver.h>
@@ -110,6 +111,38 @@ TEST(Lm7, StopsEarlierWithALooserTolerance) {
   EXPECT_LT(c.iterations, a.iterations);
   EXPECT_LE(a.final_cost, c.final_cost);
   EXPECT_LT(c.final_cost, 0.05 * c.initial_cost);
+}
+
+TEST(PointIndex, BoxQueriesReachEveryPointInsideInDouble) {
+  // Points are filed by their float positions; a box in double must still reach every point
+  // whose double position it contains, also when the box edge sits on the points.
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<Vec3f> fp;
+  std::vector<Vec3> dp;
+  for (int i = 0; i < 20000; ++i) {
+    const Vec3 x{u(rng), u(rng), 0.1 + 0.3 * u(rng)};
+    dp.push_back(x);
+    fp.push_back(to_float(x));
+  }
+  const PointIndex index(fp, 8.0);
+  std::vector<int> position(dp.size());
+  for (std::size_t k = 0; k < dp.size(); ++k) position[index.order()[k]] = int(k);
+  for (int trial = 0; trial < 300; ++trial) {
+    // Box edges exactly on points' double coordinates.
+    const Vec3 a = dp[std::size_t(trial) * 37 % dp.size()], b = dp[std::size_t(trial) * 91 % dp.size()];
+    Box3 box;
+    box.expand(a);
+    box.expand(b);
+    std::vector<char> reached(dp.size(), 0);
+    index.for_each_bucket(box, [&](std::size_t bucket) {
+      for (std::size_t k = index.bucket_begin(bucket); k < index.bucket_end(bucket); ++k) reached[k] = 1;
+    });
+    for (std::size_t i = 0; i < dp.size(); ++i)
+      if (box.contains(dp[i])) {
+        ASSERT_TRUE(reached[std::size_t(position[i])]) << trial << " " << i;
+      }
+  }
 }
 
 TEST(PointIndex, BucketBoxHoldsEveryPointOfItsBucket) {

@@ -36,6 +36,7 @@ void expect_same_info(const SequenceInfo& a, const SequenceInfo& b) {
   EXPECT_EQ(a.settings.temporal, b.settings.temporal);
   EXPECT_TRUE(same_bits(a.settings.cutoff, b.settings.cutoff));
   EXPECT_EQ(a.settings.max_functions, b.settings.max_functions);
+  EXPECT_EQ(a.settings.coarse_levels, b.settings.coarse_levels);
   EXPECT_EQ(a.source, b.source);
   EXPECT_EQ(a.field, b.field);
   EXPECT_EQ(a.input_bytes, b.input_bytes);
@@ -290,5 +291,22 @@ TEST(ContainerWriter, RejectsNonFiniteMetadataAndLeavesNothing) {
   EXPECT_TRUE(dir.entries().empty());
 }
 
+TEST(ContainerRoundTrip, CoarseLevelsAreWrittenOnlyWhenUsed) {
+  // The optional settings.coarse_levels: absent from files of the default encoder (their bytes
+  // stay those of earlier versions), read back as 0 when absent.
+  TempDir dir;
+  Sequence seq = awkward_sequence();
+  seq.info.settings.coarse_levels = 0;
+  write_sequence(dir / "a.fvol", seq, false);
+  const Bytes a = read_bytes(dir / "a.fvol");
+  const std::string text(a.begin(), a.end());
+  EXPECT_EQ(text.find("coarse_levels"), std::string::npos);
+  EXPECT_EQ(read_sequence(dir / "a.fvol").info.settings.coarse_levels, 0);
+  seq.info.settings.coarse_levels = 2;
+  write_sequence(dir / "b.fvol", seq, false);
+  EXPECT_EQ(read_sequence(dir / "b.fvol").info.settings.coarse_levels, 2);
+}
+
 }  // namespace
 }  // namespace funcvol::test
+

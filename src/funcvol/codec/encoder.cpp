@@ -34,6 +34,7 @@ FitOptions EncodeOptions::fit_options() const {
   f.norm = settings.norm;
   f.cutoff = settings.cutoff;
   f.max_functions = settings.max_functions;
+  f.coarse_levels = settings.coarse_levels;
   return f;
 }
 

@@ -42,6 +42,7 @@ struct EncoderSettings {
   std::string temporal = "de";  // de: modes 1–3 (paper); ie: every step mode 3
   double cutoff = kDefaultCutoff;
   std::uint32_t max_functions = 0;
+  int coarse_levels = 0;  // I-frames fitted coarse to fine over this many levels (0: off)
 };
 
 struct SequenceInfo {

@@ -4,6 +4,7 @@
 #pragma once
 #include <algorithm>
 #include <cstddef>
+#include <type_traits>
 #include <vector>
 
 namespace funcvol {
@@ -34,6 +35,9 @@ void parallel_blocks(std::size_t n, Body&& body, std::size_t block = kParallelBl
 template <class T, class Map, class Fold>
 T parallel_reduce(std::size_t n, T init, Map&& map, Fold&& fold,
                   std::size_t block = kParallelBlock, int threads = 0) {
+  // One result per block in a vector<T>: vector<bool> packs bits, and threads writing
+  // neighbouring blocks' bits would race.
+  static_assert(!std::is_same_v<T, bool>, "parallel_reduce: reduce over int, not bool");
   const std::size_t blocks = (n + block - 1) / block;
   std::vector<T> partial(blocks, init);
   parallel_blocks(

@@ -60,17 +60,19 @@ GridAxes grid_axes(std::span<const Vec3> x, std::array<int, 3> dims) {
   for (const auto& ax : g.axis)
     for (std::size_t i = 1; i < ax.size(); ++i)
       if (!(ax[i] > ax[i - 1])) return {};
-  const bool exact = parallel_reduce(
-      x.size(), true,
+  // int, not bool: parallel_reduce keeps one result per block, and a vector<bool>'s packed bits
+  // written by two threads at once would race.
+  const int exact = parallel_reduce(
+      x.size(), 1,
       [&](std::size_t b0, std::size_t b1) {
         for (std::size_t n = b0; n < b1; ++n) {
           const std::size_t i = n % nx, j = (n / nx) % ny, k = n / (nx * ny);
           if (x[n].x != g.axis[0][i] || x[n].y != g.axis[1][j] || x[n].z != g.axis[2][k])
-            return false;
+            return 0;
         }
-        return true;
+        return 1;
       },
-      [](bool a, bool b) { return a && b; });
+      [](int a, int b) { return a & b; });
   return exact ? g : GridAxes{};
 }
 
@@ -174,6 +176,11 @@ void Fitter::apply(std::span<const Term> terms) {
   Box3 all;
   for (const Term& t : terms) {
     supports.push_back(t.g.support(options_.cutoff));
+    // A support that is not finite holds no point (as Box3::contains would say point by point).
+    const Box3& b = supports.back();
+    if (!(std::isfinite(b.lo.x) && std::isfinite(b.lo.y) && std::isfinite(b.lo.z) &&
+          std::isfinite(b.hi.x) && std::isfinite(b.hi.y) && std::isfinite(b.hi.z)))
+      supports.back() = Box3{};
     if (supports.back().empty()) continue;
     all.expand(supports.back().lo);
     all.expand(supports.back().hi);
@@ -364,8 +371,12 @@ bool Fitter::fit_coarse(std::vector<Gaussian>& out, FitReport& report) {
   if (on_grid()) {
     // Every second grid point per axis (indices divisible by 2), in grid order for the coarse
     // fitter's own grid check.
-    for (int a = 0; a < 3; ++a) dims[a] = int((grid_.axis[a].size() + 1) / 2);
-    if (std::min({dims[0], dims[1], dims[2]}) < 16) return false;
+    // An axis of one point (a 2-D grid) stays one point; the others must keep ≥ 16.
+    for (int a = 0; a < 3; ++a) {
+      const std::size_t size = grid_.axis[a].size();
+      dims[a] = size == 1 ? 1 : int((size + 1) / 2);
+      if (size > 1 && dims[a] < 16) return false;
+    }
     const std::size_t count = std::size_t(dims[0]) * std::size_t(dims[1]) * std::size_t(dims[2]);
     cx.resize(count), cy.resize(count);
     if (h1) cg.resize(count);
@@ -415,9 +426,10 @@ FitReport Fitter::run(std::vector<Gaussian>& out) {
   auto support_of = [&](std::size_t j) { return out[j].support(options_.cutoff); };
   if (options_.coarse_levels > 0 && !converged() && fit_coarse(out, report)) {
     // The coarse level's functions, applied here, are where the greedy loop goes on from.
+    PhaseTimer timer(lm_counts_.seconds_add);
     for (std::size_t j = first; j < out.size(); ++j) {
       add(out[j]);
-      frozen.push_back(0);
+      frozen.push_back(0);  // a coarse level's one-point function spans fine points: refinable
       supports.insert(std::uint32_t(j), support_of(j));
     }
     report.functions = std::uint32_t(out.size() - first);

@@ -30,8 +30,8 @@ struct FitOptions {
   std::uint32_t max_functions = 0; // cap per fit; 0 = number of points. Hitting it is reported.
   double window_scale = 1.5;       // fit window = window_scale × the initial support
   int lm_iterations = 50;
-  // LM stops when a step changes the cost by less than this fraction of the window's cost with
-  // no function (TinySolver's absolute 1e-6 made ~22 iterations per fit where ~12 do: turbulence
+  // LM stops when a step changes Σ residual² by less than this fraction of the window's cost
+  // with no function, ½ Σ r² (TinySolver's rule, with a relative threshold) (TinySolver's absolute 1e-6 made ~22 iterations per fit where ~12 do: turbulence
   // 64³, 1,107 → 1,115 functions, single-function LM 4.9 → 2.2 s; tornado t = 0, 415 → 412).
   double lm_relative_tolerance = 1e-4;
   // LM sees at most this many points of a window (evenly thinned; 0 = all). Bounds the cost of

@@ -75,7 +75,10 @@ Lm7Summary solve_lm7(const GaussianCost& cost, double* p, const Lm7Options& opti
         lin.cost = cost_new;
         break;
       }
-      if (!linearise(cost, x, false, scaling, lin)) break;
+      if (!linearise(cost, x, false, scaling, lin)) {
+        lin.cost = cost_new;  // x moved; its cost is known even if its Jacobian is not
+        break;
+      }
       if (lin.gradient_max_norm < options.gradient_tolerance) break;
       if (lin.cost < std::numeric_limits<double>::epsilon()) break;
       const double t = 2 * rho - 1;

@@ -62,9 +62,12 @@ bool PointIndex::bucket_range(const Box3& box, std::array<int, 3>& lo,
                               std::array<int, 3>& hi) const {
   if (box.empty()) return false;
   for (int a = 0; a < 3; ++a) {
-    if (box.hi[a] < bounds_.lo[a] || box.lo[a] > bounds_.hi[a]) return false;
-    lo[a] = std::clamp(int(std::floor((box.lo[a] - bounds_.lo[a]) / size_[a])), 0, dims_[a] - 1);
-    hi[a] = std::clamp(int(std::floor((box.hi[a] - bounds_.lo[a]) / size_[a])), 0, dims_[a] - 1);
+    if (box.hi[a] + margin_ < bounds_.lo[a] || box.lo[a] - margin_ > bounds_.hi[a]) return false;
+    // Grown by the margin: points were filed by their float positions, the box is in double.
+    lo[a] = std::clamp(int(std::floor((box.lo[a] - margin_ - bounds_.lo[a]) / size_[a])), 0,
+                       dims_[a] - 1);
+    hi[a] = std::clamp(int(std::floor((box.hi[a] + margin_ - bounds_.lo[a]) / size_[a])), 0,
+                       dims_[a] - 1);
   }
   return true;
 }

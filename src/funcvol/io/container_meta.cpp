@@ -114,6 +114,8 @@ std::vector<std::uint8_t> encode_meta(const SequenceInfo& info) {
       {"grids", grids},
       {"program_version", info.program_version},
   };
+  // Written only when used, so that files of the default encoder keep their bytes.
+  if (s.coarse_levels != 0) j["settings"]["coarse_levels"] = s.coarse_levels;
   // Compact, and keys sorted (nlohmann's default object), so equal infos give equal bytes.
   std::string text = j.dump(-1, ' ', false, json::error_handler_t::replace);
   return {text.begin(), text.end()};
@@ -153,6 +155,8 @@ SequenceInfo decode_meta(std::span<const std::uint8_t> payload, const std::strin
   e.temporal = f.string(s, "temporal", "settings");
   e.cutoff = f.number(s, "cutoff", "settings");
   e.max_functions = static_cast<std::uint32_t>(f.integer(s, "max_functions", "settings", 0, kU32Max));
+  if (s.contains("coarse_levels"))  // optional: absent means 0
+    e.coarse_levels = static_cast<int>(f.integer(s, "coarse_levels", "settings", 0, 6));
 
   info.source = f.string(j, "source", "");
   info.field = f.string(j, "field", "");
