@@ -25,11 +25,11 @@ struct Problem {
   std::vector<Vec3f> grad;
 };
 
-// Tornado step 0 on unit_grid(n), normalised by its maximum; gradients from the grid.
-Problem tornado(int n) {
+// Values on unit_grid(n), normalised by their maximum; gradients from the grid.
+Problem on_unit_grid(int n, std::vector<float> (*values)(const Grid&)) {
   Samples s;
   s.points = std::make_shared<const PointSet>(PointSet::from_grid(unit_grid(n)));
-  s.values = tornado_magnitude(n, 0);
+  s.values = values(*s.points->grid);
   estimate_gradients(s);
   double m = 0;
   for (float v : s.values) m = std::max(m, double(v));
@@ -43,22 +43,16 @@ Problem tornado(int n) {
   return p;
 }
 
-// Turbulence step 0 (data/turbulence.h) on unit_grid(n), normalised by its maximum.
+// Tornado step 0.
+Problem tornado(int n) {
+  return on_unit_grid(n, [](const Grid& g) { return tornado_magnitude(g.dims[0], 0); });
+}
+
+// Turbulence step 0 (data/turbulence.h): a smooth field.
 Problem turbulence(int n) {
-  Samples s;
-  s.points = std::make_shared<const PointSet>(PointSet::from_grid(unit_grid(n)));
-  s.values = TurbulenceField(TurbulenceOptions{}).vorticity_magnitude(*s.points->grid, 0);
-  estimate_gradients(s);
-  double m = 0;
-  for (float v : s.values) m = std::max(m, double(v));
-  Problem p;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    p.x.push_back(to_double(s.points->positions[i]));
-    p.y.push_back(s.values[i] / m);
-    const Vec3f g = s.gradients[i];
-    p.grad.push_back({float(g.x / m), float(g.y / m), float(g.z / m)});
-  }
-  return p;
+  return on_unit_grid(n, [](const Grid& g) {
+    return TurbulenceField(TurbulenceOptions{}).vorticity_magnitude(g, 0);
+  });
 }
 
 struct Errors {

@@ -37,6 +37,18 @@ void FitOptions::validate() const {
     throw Error("joint iterations must be in 1..10000, got " + std::to_string(joint_iterations));
 }
 
+void FitReport::add_work(const FitReport& o) {
+  lm_fits += o.lm_fits;
+  lm_iterations += o.lm_iterations;
+  lm_points += o.lm_points;
+  seconds_single += o.seconds_single;
+  seconds_add += o.seconds_add;
+  seconds_joint_gather += o.seconds_joint_gather;
+  seconds_joint_lm += o.seconds_joint_lm;
+  seconds_joint_apply += o.seconds_joint_apply;
+  seconds_prune += o.seconds_prune;
+}
+
 std::string FitReport::brief() const {
   std::ostringstream s;
   s << (status == FitStatus::Converged ? "converged" : "FUNCTION CAP HIT, e_th not met") << ": "
@@ -402,15 +414,7 @@ bool Fitter::fit_coarse(std::vector<Gaussian>& out, FitReport& report) {
   report.joint_fits += r.joint_fits;
   report.joint_points += r.joint_points;
   report.pruned += r.pruned;
-  lm_counts_.lm_fits += r.lm_fits;
-  lm_counts_.lm_iterations += r.lm_iterations;
-  lm_counts_.lm_points += r.lm_points;
-  lm_counts_.seconds_single += r.seconds_single;
-  lm_counts_.seconds_add += r.seconds_add;
-  lm_counts_.seconds_joint_gather += r.seconds_joint_gather;
-  lm_counts_.seconds_joint_lm += r.seconds_joint_lm;
-  lm_counts_.seconds_joint_apply += r.seconds_joint_apply;
-  lm_counts_.seconds_prune += r.seconds_prune;
+  lm_counts_.add_work(r);
   return true;
 }
 
@@ -501,15 +505,7 @@ FitReport Fitter::run(std::vector<Gaussian>& out) {
   report.spikes = 0;
   for (char f : frozen) report.spikes += f;
   report.residual_max = residual_max();
-  report.lm_fits = lm_counts_.lm_fits;
-  report.lm_iterations = lm_counts_.lm_iterations;
-  report.lm_points = lm_counts_.lm_points;
-  report.seconds_single = lm_counts_.seconds_single;
-  report.seconds_add = lm_counts_.seconds_add;
-  report.seconds_joint_gather = lm_counts_.seconds_joint_gather;
-  report.seconds_joint_lm = lm_counts_.seconds_joint_lm;
-  report.seconds_joint_apply = lm_counts_.seconds_joint_apply;
-  report.seconds_prune = lm_counts_.seconds_prune;
+  report.add_work(lm_counts_);  // report's own counters are still zero here
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return report;
 }

@@ -88,6 +88,8 @@ struct FitReport {
   double seconds_single = 0, seconds_add = 0, seconds_joint_gather = 0, seconds_joint_lm = 0,
          seconds_joint_apply = 0, seconds_prune = 0;
   std::string brief() const;
+  // Adds another run's work counters and phase seconds (a coarse level's) to these.
+  void add_work(const FitReport& other);
 };
 
 class Fitter {
