@@ -209,16 +209,12 @@ void Fitter::apply(std::span<const Term> terms) {
     eval.emplace_back(terms[t].g, terms[t].sign, supports[t], on_grid() ? &grid_ : nullptr);
   const bool h1 = !gr_.empty();
   auto update = [&](std::size_t i0, std::size_t i1, std::size_t) {
-    // Per bucket, the terms that reach its cell, and whether each needs a test per point (the
-    // cell straddles the support's edge) or holds for all of its points.
-    std::vector<std::pair<std::uint32_t, bool>> active;
+    // Per bucket, the terms that reach its cell (a test per point only where a support's edge
+    // crosses the cell).
+    std::vector<PointIndex::Reach> active;
     for (std::size_t i = i0; i < i1; ++i) {
       const std::size_t b = buckets[i];
-      const Box3 cell = index_.bucket_box(b);
-      active.clear();
-      for (std::size_t t = 0; t < terms.size(); ++t)
-        if (supports[t].overlaps(cell))
-          active.emplace_back(std::uint32_t(t), !supports[t].contains(cell));
+      index_.reaching(b, supports, active);
       if (active.empty()) continue;
       for (std::size_t k = index_.bucket_begin(b); k < index_.bucket_end(b); ++k) {
         const Vec3 x = x_[k];

@@ -57,8 +57,8 @@ struct FitOptions {
   // (scattered points: every 8^coarse_levels-th in bucket order), recursively, then add those
   // functions here and go on inserting until every point is under e_th. 0 = off (the paper's
   // greedy on all points). Smooth fields come out faster and smaller (turbulence 128³: 1,235
-  // functions in 17.5 s → 1,111 in 6.6 s with 2 levels); fields with jumps faster but larger
-  // (tornado 128³: 5,929 → 6,315). Levels stop where a level would hold under 16 points per axis.
+  // functions in 17.5 s → 1,094 in 6.1 s with 2 levels); fields with jumps faster but larger
+  // (tornado 128³: 5,929 → 6,223). Levels stop where a level would hold under 16 points per axis.
   int coarse_levels = 0;
   // After convergence, try to remove each function (weakest first); it stays out only where
   // e_max < e_th still holds on every point it touched.

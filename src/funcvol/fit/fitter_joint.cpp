@@ -113,23 +113,20 @@ bool Fitter::refit_group(std::vector<Gaussian>& fns, std::vector<std::size_t> se
     }
     std::vector<std::size_t> buckets;
     index_.for_each_bucket(all, [&](std::size_t b) { buckets.push_back(b); });
-    // Per bucket: the supports reaching its cell (and whether a point needs testing).
-    auto reaching = [&](std::size_t b, std::vector<std::pair<std::uint32_t, bool>>& out) {
-      out.clear();
-      const Box3 cell = index_.bucket_box(b);
-      for (std::size_t s = 0; s < boxes.size(); ++s)
-        if (boxes[s].overlaps(cell)) out.emplace_back(std::uint32_t(s), !boxes[s].contains(cell));
+    auto reaching = [&](std::size_t b, std::vector<PointIndex::Reach>& out) {
+      index_.reaching(b, boxes, out);
     };
-    auto inside = [&](const Vec3& x, const std::vector<std::pair<std::uint32_t, bool>>& reach) {
+    auto inside = [&](const Vec3& x, const std::vector<PointIndex::Reach>& reach) {
       for (const auto& [s, test] : reach)
         if (!test || boxes[s].contains(x)) return true;
       return false;
     };
-    // Pass 1: points inside some support, per bucket (exactly: thinning by an upper bound, the
-    // points of the cells reached, thinned small windows that fit whole; tornado 412 → 438).
+    // Pass 1: the points inside some support, counted per bucket. Exactly: a stride from an upper
+    // bound (all points of the cells reached) thinned windows that would fit whole (tornado
+    // t = 0: 412 → 438 functions).
     std::vector<std::size_t> offset(buckets.size() + 1, 0);
     parallel_blocks(buckets.size(), [&](std::size_t i0, std::size_t i1, std::size_t) {
-      std::vector<std::pair<std::uint32_t, bool>> reach;
+      std::vector<PointIndex::Reach> reach;
       for (std::size_t i = i0; i < i1; ++i) {
         const std::size_t b = buckets[i];
         reaching(b, reach);
@@ -149,7 +146,7 @@ bool Fitter::refit_group(std::vector<Gaussian>& fns, std::vector<std::size_t> se
     points.resize((count + stride - 1) / stride);
     std::vector<double> block_max((buckets.size() + 1023) / 1024, 0.0);
     parallel_blocks(buckets.size(), [&](std::size_t i0, std::size_t i1, std::size_t bi) {
-      std::vector<std::pair<std::uint32_t, bool>> reach;
+      std::vector<PointIndex::Reach> reach;
       double m = 0;
       for (std::size_t i = i0; i < i1; ++i) {
         if (offset[i + 1] == offset[i]) continue;

@@ -41,6 +41,19 @@ class PointIndex {
         for (int i = lo[0]; i <= hi[0]; ++i) fn(bucket_id(i, j, k));
   }
   const std::array<int, 3>& dims() const { return dims_; }
+  // One box reaching a bucket's cell: its index in the caller's list, and whether its points need
+  // a test each (the box straddles the cell) or all lie inside it.
+  struct Reach {
+    std::uint32_t box;
+    bool test;
+  };
+  // The boxes that reach bucket b's cell (bucket_box), in list order, into out.
+  void reaching(std::size_t b, std::span<const Box3> boxes, std::vector<Reach>& out) const {
+    out.clear();
+    const Box3 cell = bucket_box(b);
+    for (std::size_t s = 0; s < boxes.size(); ++s)
+      if (boxes[s].overlaps(cell)) out.push_back({std::uint32_t(s), !boxes[s].contains(cell)});
+  }
   // A box that holds every point of bucket b (its cell, grown by a margin that covers the
   // float → double difference of the positions the index was built from).
   Box3 bucket_box(std::size_t b) const {
