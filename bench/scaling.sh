@@ -11,11 +11,16 @@
 # hits all of them), CPU time (user + sys of all processes), speed-up against one single-threaded
 # process (threads1) and efficiency (speed-up / workers), and checks that all files are the same
 # bytes (cmp). On a shared machine wall time measures the cores we got; CPU time shows the
-# overhead of the parallel runs whatever the load. The run with P ranks can at best be (groups)/(⌈groups/P⌉) faster: 100 steps of GOF 16
-# are 7 groups, so 2 ranks split them 4 + 3 (at most 1.75×). Outputs in DIR (default
+# overhead of the parallel runs whatever the load. The run with P ranks can at best be
+# (steps)/(steps of the busiest rank) faster: 100 steps of GOF 16 are 6 groups of 16 and one of 4,
+# so round-robin gives 2 ranks 52 + 48 steps (at most 1.92×). A fifth way, pair1, runs two
+# single-threaded encodes of the whole series side by side: 2 × threads1 / pair1 is what two
+# workers of this machine can give at all (the throughput ceiling; a VM's two vCPUs may give well
+# under 2). Outputs in DIR (default
 # out/scaling): the input, run_*.fvol, scaling.txt (the table), load.txt (1-min load average every
 # 5 s; above nproc the cores were shared and times are inflated). Prints, never asserts on time.
-# FUNCVOL=path overrides the binary; MPIRUN=path the launcher (default mpirun).
+# FUNCVOL=path overrides the binary; MPIRUN=path the launcher (default mpirun); MPI_FLAGS its
+# options (default --mca pml ob1, see below).
 set -euo pipefail
 trap 'echo "scaling.sh: error: line $LINENO: $BASH_COMMAND failed" >&2' ERR
 source "$(dirname "$0")/common.sh"
@@ -35,7 +40,11 @@ done
 [[ -x $fv ]] || die "$fv: not found or not executable; build first or set FUNCVOL"
 mpirun=${MPIRUN:-mpirun}
 command -v "$mpirun" >/dev/null || die "$mpirun not found (Debian: openmpi-bin)"
-mpi_flags=(-q --oversubscribe)
+# One machine: OpenMPI's shared-memory transport (pml ob1, btl vader) starts each rank ~0.2 s
+# sooner than the UCX layer it picks by default (measured: `mpirun -n 1` of a one-step encode,
+# 1.49 → 1.27 s). On a cluster leave the choice to OpenMPI: MPI_FLAGS="" drops it.
+read -r -a site_flags <<<"${MPI_FLAGS---mca pml ob1}"
+mpi_flags=(-q --oversubscribe "${site_flags[@]}")
 [[ $(id -u) -eq 0 ]] && mpi_flags+=(--allow-run-as-root)
 
 mkdir -p "$out"
@@ -70,14 +79,32 @@ run() {  # run NAME: one encode; keeps the fastest wall time and its CPU time
     wall[$name]=$r cpu[$name]=$(awk "BEGIN { print $u + $s }")
   fi
 }
+pair() {  # two single-threaded encodes of the whole series at once; keeps the fastest wall time
+  local start end r
+  rm -f "$out"/run_pair_{a,b}.fvol
+  log "pair1: two of '$fv --threads 1 encode' side by side"
+  start=$(date +%s.%N)
+  "$fv" --threads 1 encode "$out/input" -o "$out/run_pair_a.fvol" --normalize max --gof "$gof" \
+    --reproducible >/dev/null 2>&1 &
+  local a=$!
+  "$fv" --threads 1 encode "$out/input" -o "$out/run_pair_b.fvol" --normalize max --gof "$gof" \
+    --reproducible >/dev/null 2>&1 &
+  local b=$!
+  wait $a && wait $b || die "pair1: an encode failed"
+  end=$(date +%s.%N)
+  r=$(awk "BEGIN { print $end - $start }")
+  if [[ -z ${pair_wall:-} ]] || awk "BEGIN { exit !($r < $pair_wall) }"; then pair_wall=$r; fi
+}
 for ((round = 1; round <= repeat; ++round)); do
   for n in "${names[@]}"; do run "$n"; done
+  pair
 done
 
 same=yes
-for n in "${names[@]}"; do cmp -s "$out/run_threads1.fvol" "$out/run_$n.fvol" || same=no; done
+for n in "${names[@]}" pair_a pair_b; do cmp -s "$out/run_threads1.fvol" "$out/run_$n.fvol" || same=no; done
 {
   echo "$dataset ${size}^3 x $steps, --temporal de --normalize max --gof $gof, $(nproc) cores, best of $repeat"
+  echo "mpirun ${mpi_flags[*]}"
   echo "$(sed 's/ s=.*//' "$out/summary_threads1.txt")"
   printf "%-10s %8s %9s %9s %9s %11s\n" run workers wall_s cpu_s speed_up efficiency
   for i in "${!names[@]}"; do  # speed-up against one single-threaded process (threads1)
@@ -86,6 +113,8 @@ for n in "${names[@]}"; do cmp -s "$out/run_threads1.fvol" "$out/run_$n.fvol" ||
     printf "%-10s %8d %9.2f %9.2f %9.2f %11.2f\n" "$n" "${workers[$i]}" "${wall[$n]}" "${cpu[$n]}" \
       "$su" "$(awk "BEGIN { print $su / ${workers[$i]} }")"
   done
-  echo "all four files byte-identical (cmp): $same"
+  printf "%-10s %8d %9.2f %9s %9s %11s   (two whole encodes at once)\n" pair1 2 "$pair_wall" - - -
+  echo "throughput ceiling of 2 workers here: 2 × threads1 / pair1 = $(awk "BEGIN { printf \"%.2f\", 2 * ${wall[threads1]} / $pair_wall }")×"
+  echo "all six files byte-identical (cmp): $same"
   echo "1-min load average while running: max $(sort -g "$out/load.txt" | tail -1) (nproc $(nproc))"
 } | tee "$out/scaling.txt"

@@ -120,8 +120,11 @@ TEST_F(ContainerCorruption, TextModeCopyIsRecognised) {
 
 TEST_F(ContainerCorruption, NewerFormatVersionIsNamed) {
   Bytes b = good;
+  store_le(b, 8, 3, 4);
+  EXPECT_TRUE(contains(reject(b), "format version 3 is newer than this funcvol reads (up to 2)"));
+  // Version 2 is the oriented basis; an axis-aligned file claiming it is corrupt.
   store_le(b, 8, 2, 4);
-  EXPECT_TRUE(contains(reject(b), "format version 2 is newer than this funcvol reads (up to 1)"));
+  EXPECT_TRUE(contains(reject(b), "settings.basis is axis but the file is format version 2"));
   store_le(b, 8, 0, 4);
   EXPECT_TRUE(contains(reject(b), "unsupported format version 0"));
 }

@@ -66,8 +66,9 @@ void expect_same_frame(const Frame& a, const Frame& b, std::size_t i) {
   EXPECT_EQ(a.stats.evaluated, b.stats.evaluated);
   EXPECT_EQ(a.stats.met_threshold, b.stats.met_threshold);
   ASSERT_EQ(a.functions.size(), b.functions.size());
-  // Gaussian is 7 packed floats; memcmp compares bit patterns, so −0 ≠ +0 and denormals count.
-  static_assert(sizeof(Gaussian) == 7 * sizeof(float));
+  // Gaussian is 11 packed floats (7 + the orientation); memcmp compares bit patterns, so −0 ≠ +0
+  // and denormals count.
+  static_assert(sizeof(Gaussian) == 11 * sizeof(float));
   if (!a.functions.empty()) {
     EXPECT_EQ(0, std::memcmp(a.functions.data(), b.functions.data(),
                              a.functions.size() * sizeof(Gaussian)));
@@ -305,6 +306,79 @@ TEST(ContainerRoundTrip, CoarseLevelsAreWrittenOnlyWhenUsed) {
   seq.info.settings.coarse_levels = 2;
   write_sequence(dir / "b.fvol", seq, false);
   EXPECT_EQ(read_sequence(dir / "b.fvol").info.settings.coarse_levels, 2);
+}
+
+
+// Format version 2: the oriented basis. Each function is 11 floats (λ, μ, σ, then the quaternion
+// w, x, y, z); the file says settings.basis "oriented"; files of the axis-aligned basis stay
+// version 1 with 7 floats, and a rotated function cannot go into one.
+Sequence oriented_sequence() {
+  Sequence s = awkward_sequence();
+  s.info.settings.basis = Basis::Oriented;
+  s.frames[0].functions[1].rotation = {0.5f, 0.5f, -0.5f, 0.5f};
+  s.frames[1].functions[0].rotation = {0.8f, 0.0f, 0.6f, 0.0f};
+  return s;
+}
+
+TEST(ContainerOriented, Version2LayoutAndBitExactRoundTrip) {
+  TempDir dir;
+  const Sequence s = oriented_sequence();
+  write_sequence(dir / "o.fvol", s, false);
+  const Bytes b = read_bytes(dir / "o.fvol");
+  EXPECT_EQ(load_u32(b, 8), 2u);
+  const auto sections = sections_of(b);
+  const Section& meta = sections.front();
+  auto json = nlohmann::json::parse(b.begin() + std::ptrdiff_t(meta.payload()),
+                                    b.begin() + std::ptrdiff_t(meta.payload() + meta.length));
+  EXPECT_EQ(json["settings"]["basis"], "oriented");
+  for (std::size_t i = 0; i < s.frames.size(); ++i) {
+    const Section& sec = sections[i + 1];
+    const Frame& f = s.frames[i];
+    ASSERT_EQ(sec.length, 88 + 44 * f.functions.size());
+    for (std::size_t j = 0; j < f.functions.size(); ++j) {
+      const Gaussian& g = f.functions[j];
+      const float expected[11] = {g.weight,  g.center.x,   g.center.y,   g.center.z,
+                                  g.sigma.x, g.sigma.y,    g.sigma.z,    g.rotation.w,
+                                  g.rotation.x, g.rotation.y, g.rotation.z};
+      for (std::size_t k = 0; k < 11; ++k)
+        EXPECT_EQ(load_u32(b, sec.payload() + 88 + 44 * j + 4 * k),
+                  std::bit_cast<std::uint32_t>(expected[k]))
+            << "frame " << i << " function " << j << " parameter " << k;
+    }
+  }
+  const Sequence read = read_sequence(dir / "o.fvol");
+  EXPECT_EQ(read.info.settings.basis, Basis::Oriented);
+  ASSERT_EQ(read.frames.size(), s.frames.size());
+  for (std::size_t i = 0; i < s.frames.size(); ++i) expect_same_frame(s.frames[i], read.frames[i], i);
+  ContainerReader reader(dir / "o.fvol");
+  EXPECT_EQ(reader.format_version(), 2u);
+  EXPECT_EQ(reader.function_count(0), s.frames[0].functions.size());
+}
+
+TEST(ContainerOriented, AxisAlignedFilesStayVersion1AndRefuseRotatedFunctions) {
+  TempDir dir;
+  Sequence s = awkward_sequence();
+  write_sequence(dir / "a.fvol", s, false);
+  const Bytes a = read_bytes(dir / "a.fvol");
+  EXPECT_EQ(load_u32(a, 8), 1u);
+  EXPECT_EQ(std::string(a.begin(), a.end()).find("basis"), std::string::npos);
+  s.frames[1].functions[0].rotation = {0.8f, 0.0f, 0.6f, 0.0f};
+  try {
+    write_sequence(dir / "b.fvol", s, false);
+    ADD_FAILURE() << "a rotated function was written into a version-1 file";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("function 0 is rotated, but format version 1"),
+              std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "b.fvol"));
+}
+
+TEST(ContainerOriented, NonUnitQuaternionIsRefused) {
+  TempDir dir;
+  Sequence s = oriented_sequence();
+  s.frames[0].functions[1].rotation = {0.5f, 0.5f, 0.5f, 0.0f};
+  EXPECT_THROW(write_sequence(dir / "q.fvol", s, false), Error);
+  EXPECT_FALSE(std::filesystem::exists(dir / "q.fvol"));
 }
 
 }  // namespace

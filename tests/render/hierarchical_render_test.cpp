@@ -66,7 +66,10 @@ TEST(HierarchicalRender, BspAndOctreeEqualGlobalRenderingPixelForPixel) {
 }
 
 TEST(HierarchicalRender, SkippingEmptySpaceChangesNoPixel) {
-  const Fixture f;
+  // Also with oriented functions, whose bound over a voxel uses A's smallest eigenvalue.
+  for (bool rotated : {false, true}) {
+  Fixture f;
+  if (rotated) testing::rotate_some(f.functions, 8);
   const RenderField field = f.hierarchical(HierarchyType::Bsp);
   for (RenderMethod m : {RenderMethod::RayCast, RenderMethod::Slice}) {
     RenderOptions skip = small(m), all = small(m);
@@ -78,6 +81,7 @@ TEST(HierarchicalRender, SkippingEmptySpaceChangesNoPixel) {
     // Every sample position is either evaluated or passed over, and the same rays end early.
     EXPECT_EQ(ss.samples + ss.skipped, sa.samples) << to_string(m);
     EXPECT_EQ(sa.skipped, 0u);
+  }
   }
 }
 
@@ -109,7 +113,8 @@ TEST(HierarchicalRender, OverACachedGridEqualsGlobalRenderingAndCullsSamples) {
 }
 
 TEST(HierarchicalRender, FieldValuesEqualTheTruncatedSum) {
-  const Fixture f;
+  Fixture f;
+  testing::rotate_some(f.functions, 5);  // oriented functions too: the quadratic form
   const RenderField global = f.global(), bsp = f.hierarchical(HierarchyType::Bsp);
   std::mt19937 rng(2);
   std::uniform_real_distribution<float> u(0, 1);

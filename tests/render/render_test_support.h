@@ -28,9 +28,21 @@ inline std::vector<Gaussian> random_gaussians(int n, unsigned seed, float sigma_
   return gs;
 }
 
+// Gives every second function a random orientation (the oriented basis, core/rotation.h).
+inline void rotate_some(std::vector<Gaussian>& gs, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> n;
+  for (std::size_t i = 1; i < gs.size(); i += 2) {
+    double q[4] = {n(rng), n(rng), n(rng), n(rng)};
+    const double len = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+    gs[i].rotation = {float(q[0] / len), float(q[1] / len), float(q[2] / len), float(q[3] / len)};
+  }
+}
+
 // I-frame of `base` functions, then `pframes` P-frames of `per_p` small functions each, on the
 // world box [−1, 3]³ (domain scale 4) with a 49³ input grid.
-inline Sequence synthetic_sequence(int base, int pframes, int per_p, unsigned seed) {
+inline Sequence synthetic_sequence(int base, int pframes, int per_p, unsigned seed,
+                                   bool rotated = false) {
   Sequence s;
   s.info.domain.origin = {-1, -1, -1};
   s.info.domain.scale = 4;
@@ -53,6 +65,10 @@ inline Sequence synthetic_sequence(int base, int pframes, int per_p, unsigned se
     f.functions = random_gaussians(per_p, seed + 17 * unsigned(p + 1), 0.04f, 0.1f, -0.6f);
     for (Gaussian& x : f.functions) x.weight *= 0.3f;
     s.frames.push_back(f);
+  }
+  if (rotated) {
+    s.info.settings.basis = Basis::Oriented;
+    for (std::size_t t = 0; t < s.frames.size(); ++t) rotate_some(s.frames[t].functions, seed + unsigned(t));
   }
   return s;
 }

@@ -17,6 +17,7 @@ struct Case {
   RenderMethod method;
   bool hierarchical;
   std::size_t step;
+  bool rotated = false;  // half the functions oriented (core/rotation.h)
 };
 
 class GlMatchesCpu : public ::testing::TestWithParam<Case> {
@@ -33,7 +34,7 @@ std::unique_ptr<gl::HeadlessContext> GlMatchesCpu::context_;
 TEST_P(GlMatchesCpu, WithinStatedPsnr) {
   const Case c = GetParam();
   // An I-frame of 60 functions and two P-frames of 12 on [−1, 3]³ with a 49³ grid (the cache's).
-  const Sequence s = testing::synthetic_sequence(60, 2, 12, 7);
+  const Sequence s = testing::synthetic_sequence(60, 2, 12, 7, c.rotated);
   StepFieldOptions field_options;
   if (!c.hierarchical) field_options.hierarchy.reset();
   field_options.max_per_cell = 8;
@@ -71,7 +72,9 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{"raycast_bsp_pframe_cache", RenderMethod::RayCast, true, 2},
                       Case{"raycast_global_pframe_cache", RenderMethod::RayCast, false, 2},
                       Case{"slice_global_iframe", RenderMethod::Slice, false, 0},
-                      Case{"slice_bsp_pframe_cache", RenderMethod::Slice, true, 2}),
+                      Case{"slice_bsp_pframe_cache", RenderMethod::Slice, true, 2},
+                      Case{"raycast_bsp_oriented", RenderMethod::RayCast, true, 0, true},
+                      Case{"raycast_global_oriented_pframe", RenderMethod::RayCast, false, 2, true}),
     [](const auto& info) { return std::string(info.param.name); });
 
 TEST(GlContext, ReportsAnOpenGL45Renderer) {

@@ -12,12 +12,20 @@ namespace funcvol {
 namespace {
 
 std::vector<Gaussian> random_functions(int count, unsigned seed, float smin = 0.01f,
-                                       float smax = 0.2f) {
+                                       float smax = 0.2f, bool rotated = false) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<float> u(0, 1), s(smin, smax), w(-1, 1);
+  std::normal_distribution<double> n;
   std::vector<Gaussian> gs;
-  for (int i = 0; i < count; ++i)
+  for (int i = 0; i < count; ++i) {
     gs.push_back({w(rng), {u(rng), u(rng), u(rng)}, {s(rng), s(rng), s(rng)}});
+    if (rotated && i % 3 != 0) {  // two of three rotated, the rest axis-aligned
+      double q[4] = {n(rng), n(rng), n(rng), n(rng)};
+      const double len = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+      gs.back().rotation = {float(q[0] / len), float(q[1] / len), float(q[2] / len),
+                            float(q[3] / len)};
+    }
+  }
   return gs;
 }
 
@@ -49,6 +57,17 @@ TEST_P(BothTypes, EvaluationEqualsBruteForceOnRandomAndFacePoints) {
       x[i % 3] = h.bounds().lo[i % 3] + plane(rng) * h.bounds().extent()[i % 3] / 32;
     }
     ASSERT_EQ(h.evaluate(x), evaluate_sum(gs, x, 1e-3)) << i;  // same order: bit-identical
+  }
+}
+
+TEST_P(BothTypes, RotatedFunctionsEvaluateAsBruteForce) {
+  const auto gs = random_functions(300, 13, 0.01f, 0.2f, true);
+  const Hierarchy h(gs, kUnit, options(GetParam(), 8, 5));
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> p(-0.3, 1.3);
+  for (int i = 0; i < 20000; ++i) {
+    const Vec3 x{p(rng), p(rng), p(rng)};
+    ASSERT_EQ(h.evaluate(x), evaluate_sum(gs, x, 1e-3)) << i;
   }
 }
 
@@ -171,6 +190,10 @@ void expect_packing_round_trips(const Hierarchy& h, int width) {
       const Gaussian& g = h.functions()[ids[i]];
       EXPECT_EQ(a, (std::array<float, 4>{g.weight, g.center.x, g.center.y, g.center.z}));
       EXPECT_EQ(b, (std::array<float, 4>{g.sigma.x, g.sigma.y, g.sigma.z, 0.0f}));
+      if (!p.texels_c.empty()) {
+        EXPECT_EQ(p.texels_c[address], (std::array<float, 4>{g.rotation.w, g.rotation.x,
+                                                             g.rotation.y, g.rotation.z}));
+      }
     }
   }
   EXPECT_EQ(p.bytes(), h.stats(width).texture_bytes);
@@ -182,6 +205,12 @@ TEST_P(BothTypes, PackingRoundTrips) {
   expect_packing_round_trips(h, 4096);
   expect_packing_round_trips(h, 7);   // rows end often; lists longer than 7 wrap
   expect_packing_round_trips(h, 64);
+  // Rotated functions: a third texture with the quaternions, counted in the texture bytes.
+  const auto rotated = random_functions(300, 17, 0.01f, 0.2f, true);
+  const Hierarchy hr(rotated, kUnit, options(GetParam(), 12, 3));
+  ASSERT_FALSE(pack(hr).texels_c.empty());
+  EXPECT_TRUE(pack(h).texels_c.empty());
+  expect_packing_round_trips(hr, 64);
 }
 
 TEST(Hierarchy, EmptyAndDegenerateInputs) {

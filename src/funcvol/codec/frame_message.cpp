@@ -13,7 +13,7 @@ constexpr std::uint32_t kMagic = 0x46564d31;  // "FVM1"
 
 std::vector<std::uint8_t> encode_step_message(const Frame& frame, const StepReport& report) {
   ByteWriter w;
-  w.reserve(200 + 28 * frame.functions.size());
+  w.reserve(200 + 44 * frame.functions.size());
   w.u32(kMagic);
   w.u64(report.step);
   w.u8(std::uint8_t(frame.type));
@@ -40,7 +40,8 @@ std::vector<std::uint8_t> encode_step_message(const Frame& frame, const StepRepo
   w.f64(report.value_max);
   w.u64(frame.functions.size());
   for (const Gaussian& g : frame.functions)
-    for (float v : {g.weight, g.center.x, g.center.y, g.center.z, g.sigma.x, g.sigma.y, g.sigma.z})
+    for (float v : {g.weight, g.center.x, g.center.y, g.center.z, g.sigma.x, g.sigma.y, g.sigma.z,
+                    g.rotation.w, g.rotation.x, g.rotation.y, g.rotation.z})
       w.f32(v);
   return w.take();
 }
@@ -78,12 +79,13 @@ StepMessage decode_step_message(std::span<const std::uint8_t> bytes, const std::
   m.report.value_min = r.f64();
   m.report.value_max = r.f64();
   const std::uint64_t count = r.u64();
-  if (count != r.remaining() / 28 || r.remaining() % 28 != 0)
+  if (count != r.remaining() / 44 || r.remaining() % 44 != 0)
     throw Error(context + ": " + std::to_string(count) + " functions do not match the " +
                 std::to_string(r.remaining()) + " bytes left");
   m.frame.functions.resize(count);
   for (Gaussian& g : m.frame.functions)
-    for (float* v : {&g.weight, &g.center.x, &g.center.y, &g.center.z, &g.sigma.x, &g.sigma.y, &g.sigma.z})
+    for (float* v : {&g.weight, &g.center.x, &g.center.y, &g.center.z, &g.sigma.x, &g.sigma.y,
+                     &g.sigma.z, &g.rotation.w, &g.rotation.x, &g.rotation.y, &g.rotation.z})
       *v = r.f32();
   return m;
 }

@@ -14,6 +14,9 @@ namespace funcvol {
 
 enum class Normalize : std::uint8_t { Max = 0, Range = 1 };
 enum class Norm : std::uint8_t { H1 = 0, L2 = 1 };
+// The basis functions' shape (paper §3.3): axis-aligned ellipsoids (the paper's; 7 parameters) or
+// ellipsoids of any orientation (the "arbitrary directional ellipsoids" it names as a drop-in).
+enum class Basis : std::uint8_t { Axis = 0, Oriented = 1 };
 const char* to_string(Normalize n);
 const char* to_string(Norm n);
 
@@ -43,6 +46,7 @@ struct EncoderSettings {
   double cutoff = kDefaultCutoff;
   std::uint32_t max_functions = 0;
   int coarse_levels = 0;  // I-frames fitted coarse to fine over this many levels (0: off)
+  Basis basis = Basis::Axis;  // Oriented: the encoder may rotate ellipsoids (format version 2)
 };
 
 struct SequenceInfo {

@@ -1,6 +1,10 @@
-// core/gaussian: the paper's basis function (§3.3), an axis-aligned ellipsoidal Gaussian
-//   φ(x) = λ · exp(−Σ_a (x_a − μ_a)² / (2 σ_a²))
-// with 7 parameters stored as float32 (what the container and the GPU hold). Evaluation is in
+// core/gaussian: the paper's basis function (§3.3), an ellipsoidal Gaussian
+//   φ(x) = λ · exp(−Σ_a u_a² / (2 σ_a²)),   u = Rᵀ (x − μ)
+// with 7 parameters (λ, μ, σ) stored as float32 (what the container and the GPU hold) and an
+// orientation R (core/rotation.h): the identity for the paper's axis-aligned ellipsoid (u = x − μ),
+// or any rotation for the "arbitrary directional ellipsoids" §3.3 names as a drop-in basis (4 more
+// floats, a unit quaternion). Every axis-aligned computation is exactly the 7-parameter formula, so
+// axis-aligned results are unchanged by the orientation's existence. Evaluation is in
 // double. The representation is *truncated*: φ is zero outside support(cutoff), the box where
 // |φ| ≥ cutoff (paper §4.1, cutoff 0.001 of the normalisation). Encoder, evaluator, exporter and
 // renderers all use this same definition, so the encoder's residual is exactly what decoding gives.
@@ -8,6 +12,7 @@
 #include <cmath>
 #include <span>
 
+#include "funcvol/core/rotation.h"
 #include "funcvol/core/vec3.h"
 
 namespace funcvol {
@@ -17,13 +22,22 @@ inline constexpr double kDefaultCutoff = 1e-3;
 struct Gaussian {
   float weight = 0;  // λ
   Vec3f center;      // μ
-  Vec3f sigma;       // σ, > 0
+  Vec3f sigma;       // σ, > 0, along the ellipsoid's own axes
+  Quatf rotation;    // R: identity = axis-aligned (the paper's basis)
 
-  // Half-width of the support along axis a: |φ| ≥ cutoff ⇔ Σ(...)² ≤ 2 ln(|λ|/cutoff).
+  bool axis_aligned() const { return rotation.identity(); }
+
+  // Half-width of the support along world axis a: |φ| ≥ cutoff ⇔ Σ(u_a/σ_a)² ≤ 2 ln(|λ|/cutoff);
+  // for a rotated ellipsoid, the half-width of its bounding box: ρ·√(Σ_b R_ab² σ_b²).
   double support_radius(int axis, double cutoff = kDefaultCutoff) const {
     double ratio = std::abs(double(weight)) / cutoff;
     if (ratio <= 1) return -1;  // nowhere above the cutoff: empty support
-    return double(sigma[axis]) * std::sqrt(2.0 * std::log(ratio));
+    const double rho = std::sqrt(2.0 * std::log(ratio));
+    if (axis_aligned()) return double(sigma[axis]) * rho;
+    const Rot3 r = rotation_matrix(rotation);
+    double s2 = 0;
+    for (int b = 0; b < 3; ++b) s2 += r.m[axis][b] * r.m[axis][b] * double(sigma[b]) * double(sigma[b]);
+    return std::sqrt(s2) * rho;
   }
   Box3 support(double cutoff = kDefaultCutoff) const {
     Box3 box;
@@ -38,23 +52,35 @@ struct Gaussian {
   }
   // Untruncated value; callers decide about the support.
   double value(Vec3 x) const {
+    Vec3 d = x - to_double(center);
+    if (!axis_aligned()) d = rotation_matrix(rotation).to_local(d);
     double q = 0;
     for (int a = 0; a < 3; ++a) {
-      double d = (x[a] - double(center[a])) / double(sigma[a]);
-      q += d * d;
+      double u = d[a] / double(sigma[a]);
+      q += u * u;
     }
     return double(weight) * std::exp(-0.5 * q);
   }
-  // ∇φ(x) = −φ(x) (x_a − μ_a)/σ_a² ; untruncated.
+  // ∇φ(x) = −φ(x) R (u_a/σ_a²) ; untruncated.
   Vec3 gradient(Vec3 x) const { return gradient_from_value(x, value(x)); }
   // ∇φ(x) given v = value(x): one exponential for both (bit-identical to gradient(x)).
   Vec3 gradient_from_value(Vec3 x, double v) const {
+    if (axis_aligned()) {
+      Vec3 g;
+      for (int a = 0; a < 3; ++a) {
+        double s = double(sigma[a]);
+        g[a] = -v * (x[a] - double(center[a])) / (s * s);
+      }
+      return g;
+    }
+    const Rot3 r = rotation_matrix(rotation);
+    const Vec3 u = r.to_local(x - to_double(center));
     Vec3 g;
     for (int a = 0; a < 3; ++a) {
       double s = double(sigma[a]);
-      g[a] = -v * (x[a] - double(center[a])) / (s * s);
+      g[a] = -v * u[a] / (s * s);
     }
-    return g;
+    return r.to_world(g);
   }
 };
 

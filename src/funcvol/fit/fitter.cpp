@@ -225,8 +225,7 @@ void Fitter::apply(std::span<const Term> terms) {
           // r −= sign·φ(x), ∇r −= sign·∇φ(x).
           const double v = eval[t].value(x, on_grid() ? &cell_[k] : nullptr);
           r += v;
-          if (h1)
-            for (int a = 0; a < 3; ++a) gr[a] += eval[t].gradient(x, v, a);
+          if (h1) gr = gr + eval[t].gradient(x, v);
         }
         r_[k] = r;
         if (h1) gr_[k] = to_float(gr);

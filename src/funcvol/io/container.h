@@ -20,7 +20,10 @@ namespace funcvol {
 
 // The container layout's own version, independent of the program version (as in zfp): it
 // changes only when the bytes on disk change meaning. A reader refuses newer versions by name.
-inline constexpr std::uint32_t kContainerFormatVersion = 1;
+inline constexpr std::uint32_t kContainerFormatVersion = 2;  // the newest this build reads
+// Version 1 holds axis-aligned functions only (7 floats each); version 2 adds each function's
+// orientation (11 floats). A file is written as version 2 exactly when its settings.basis is
+// oriented, so files of the default (axis-aligned) encoder stay version 1, readable by older builds.
 
 class ContainerWriter {
  public:
@@ -49,6 +52,7 @@ class ContainerWriter {
   AtomicFile file_;
   std::vector<std::uint64_t> frame_offsets_;
   bool finished_ = false;
+  std::uint32_t version_ = 1;
 };
 
 class ContainerReader {
@@ -63,6 +67,7 @@ class ContainerReader {
   std::uint64_t file_size() const { return file_size_; }
   // From the section length, without reading the frame (for `funcvol info`).
   std::uint64_t function_count(std::size_t i) const;
+  std::uint32_t format_version() const { return version_; }
   // Reads, checksums and validates frame i; throws Error naming the file and the frame.
   Frame read_frame(std::size_t i);
 
@@ -89,6 +94,7 @@ class ContainerReader {
   std::uint64_t file_size_ = 0;
   SequenceInfo info_;
   std::vector<SectionHeader> frames_;
+  std::uint32_t version_ = 0;
 };
 
 // One-call forms for tools and tests; write_sequence is all-or-nothing like ContainerWriter.

@@ -25,9 +25,10 @@ std::uint64_t checksum(std::span<const std::uint8_t> payload) {
   return XXH64(payload.data(), payload.size(), 0);
 }
 
-std::vector<std::uint8_t> encode_frame(const Frame& frame, std::uint32_t index) {
+std::vector<std::uint8_t> encode_frame(const Frame& frame, std::uint32_t index,
+                                       std::uint32_t version) {
   ByteWriter w;
-  w.reserve(kFrameFixedBytes + kFunctionBytes * frame.functions.size());
+  w.reserve(kFrameFixedBytes + function_bytes(version) * frame.functions.size());
   w.u8(static_cast<std::uint8_t>(frame.type));
   w.u8(static_cast<std::uint8_t>(frame.mode));
   w.u8(frame.stats.met_threshold ? 1 : 0);
@@ -48,12 +49,14 @@ std::vector<std::uint8_t> encode_frame(const Frame& frame, std::uint32_t index) 
     w.f32(g.weight);
     for (int a = 0; a < 3; ++a) w.f32(g.center[a]);
     for (int a = 0; a < 3; ++a) w.f32(g.sigma[a]);
+    if (version >= 2)
+      for (float q : {g.rotation.w, g.rotation.x, g.rotation.y, g.rotation.z}) w.f32(q);
   }
   return w.take();
 }
 
 Frame decode_frame(std::span<const std::uint8_t> payload, std::size_t index,
-                   const std::string& context) {
+                   std::uint32_t version, const std::string& context) {
   auto fail = [&](const std::string& problem) { throw Error(context + ": " + problem); };
   ByteReader r(payload, context);
   Frame f;
@@ -81,7 +84,7 @@ Frame decode_frame(std::span<const std::uint8_t> payload, std::size_t index,
   const std::uint32_t count = r.u32();
   // The count is checked against the bytes present before anything is sized by it: a flipped
   // count must never turn into a multi-gigabyte allocation.
-  const std::uint64_t needed = std::uint64_t(count) * kFunctionBytes;
+  const std::uint64_t needed = std::uint64_t(count) * function_bytes(version);
   if (needed != r.remaining())
     fail(fmt::format("function count {} needs {} bytes of functions, the section holds {}", count,
                      needed, r.remaining()));
@@ -90,12 +93,14 @@ Frame decode_frame(std::span<const std::uint8_t> payload, std::size_t index,
     g.weight = r.f32();
     for (int a = 0; a < 3; ++a) g.center[a] = r.f32();
     for (int a = 0; a < 3; ++a) g.sigma[a] = r.f32();
+    if (version >= 2)
+      for (float* q : {&g.rotation.w, &g.rotation.x, &g.rotation.y, &g.rotation.z}) *q = r.f32();
   }
-  if (std::string problem = frame_problem(f, index); !problem.empty()) fail(problem);
+  if (std::string problem = frame_problem(f, index, version); !problem.empty()) fail(problem);
   return f;
 }
 
-std::string frame_problem(const Frame& f, std::size_t index) {
+std::string frame_problem(const Frame& f, std::size_t index, std::uint32_t version) {
   const auto type = static_cast<unsigned>(f.type);
   const auto mode = static_cast<unsigned>(f.mode);
   if (type > 1) return fmt::format("frame type {} is neither I (0) nor P (1)", type);
@@ -137,6 +142,16 @@ std::string frame_problem(const Frame& f, std::size_t index) {
     if (!positive)
       return fmt::format("function {}: σ = ({}, {}, {}) must be finite and > 0", j, g.sigma.x,
                          g.sigma.y, g.sigma.z);
+    if (g.axis_aligned()) continue;
+    if (version < 2)
+      return fmt::format("function {} is rotated, but format version {} holds axis-aligned "
+                         "functions only (settings.basis must be oriented)", j, version);
+    // A unit quaternion, to float rounding (1e-4 covers any float rounding of a unit one).
+    const Quatf& q = g.rotation;
+    const double n2 = double(q.w) * q.w + double(q.x) * q.x + double(q.y) * q.y + double(q.z) * q.z;
+    if (!(std::abs(n2 - 1) < 1e-4))
+      return fmt::format("function {}: orientation ({}, {}, {}, {}) is not a unit quaternion", j,
+                         q.w, q.x, q.y, q.z);
   }
   return {};
 }

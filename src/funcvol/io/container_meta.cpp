@@ -116,6 +116,7 @@ std::vector<std::uint8_t> encode_meta(const SequenceInfo& info) {
   };
   // Written only when used, so that files of the default encoder keep their bytes.
   if (s.coarse_levels != 0) j["settings"]["coarse_levels"] = s.coarse_levels;
+  if (s.basis == Basis::Oriented) j["settings"]["basis"] = "oriented";
   // Compact, and keys sorted (nlohmann's default object), so equal infos give equal bytes.
   std::string text = j.dump(-1, ' ', false, json::error_handler_t::replace);
   return {text.begin(), text.end()};
@@ -157,6 +158,12 @@ SequenceInfo decode_meta(std::span<const std::uint8_t> payload, const std::strin
   e.max_functions = static_cast<std::uint32_t>(f.integer(s, "max_functions", "settings", 0, kU32Max));
   if (s.contains("coarse_levels"))  // optional: absent means 0
     e.coarse_levels = static_cast<int>(f.integer(s, "coarse_levels", "settings", 0, 6));
+  if (s.contains("basis")) {  // optional: absent means axis-aligned
+    const std::string b = f.string(s, "basis", "settings");
+    if (b == "axis") e.basis = Basis::Axis;
+    else if (b == "oriented") e.basis = Basis::Oriented;
+    else f.fail("settings.basis", "is \"" + b + "\", not \"axis\" or \"oriented\"");
+  }
 
   info.source = f.string(j, "source", "");
   info.field = f.string(j, "field", "");

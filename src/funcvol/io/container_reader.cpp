@@ -87,7 +87,8 @@ void ContainerReader::read_header() {
   if (version > kContainerFormatVersion)
     fail(fmt::format("format version {} is newer than this funcvol reads (up to {}); "
                      "use a newer funcvol", version, kContainerFormatVersion));
-  if (version != kContainerFormatVersion) fail(fmt::format("unsupported format version {}", version));
+  if (version < 1) fail(fmt::format("unsupported format version {}", version));
+  version_ = version;
 }
 
 ContainerReader::SectionHeader ContainerReader::read_section_header(std::uint64_t position,
@@ -118,6 +119,10 @@ void ContainerReader::read_sections() {
   if (meta.tag != kTagMeta)
     fail(fmt::format("first section is '{}', expected META (file corrupt)", tag_name(meta.tag)));
   info_ = decode_meta(read_payload(meta, "section META"), name_ + ": section META");
+  if (format_version_for(info_.settings) != version_)
+    fail(fmt::format("section META: settings.basis is {} but the file is format version {} "
+                     "(version 2 is exactly the oriented basis; file corrupt)",
+                     info_.settings.basis == Basis::Oriented ? "oriented" : "axis", version_));
 
   std::uint64_t position = meta.offset + kSectionHeaderBytes + meta.length + kChecksumBytes;
   for (;;) {
@@ -136,9 +141,9 @@ void ContainerReader::read_sections() {
                        tag_name(s.tag), position, after));
     const std::string what = fmt::format("section FRAM {}", k);
     // Only the shape here; the payload is checksummed and decoded by read_frame.
-    if (s.length < kFrameFixedBytes || (s.length - kFrameFixedBytes) % kFunctionBytes != 0)
+    if (s.length < kFrameFixedBytes || (s.length - kFrameFixedBytes) % function_bytes(version_) != 0)
       fail(fmt::format("{} is {} bytes; a frame is {} + {}·n bytes (file corrupt)", what, s.length,
-                       kFrameFixedBytes, kFunctionBytes));
+                       kFrameFixedBytes, function_bytes(version_)));
     require(position + kSectionHeaderBytes, with_checksum(s.length), what);
     frames_.push_back(s);
     position += kSectionHeaderBytes + s.length + kChecksumBytes;
@@ -177,14 +182,14 @@ void ContainerReader::read_index(const SectionHeader& index) {
 std::uint64_t ContainerReader::function_count(std::size_t i) const {
   if (i >= frames_.size())
     fail(fmt::format("frame {} out of range (the file has {} frames)", i, frames_.size()));
-  return (frames_[i].length - kFrameFixedBytes) / kFunctionBytes;
+  return (frames_[i].length - kFrameFixedBytes) / function_bytes(version_);
 }
 
 Frame ContainerReader::read_frame(std::size_t i) {
   if (i >= frames_.size())
     fail(fmt::format("frame {} out of range (the file has {} frames)", i, frames_.size()));
   const std::string what = fmt::format("section FRAM {}", i);
-  return decode_frame(read_payload(frames_[i], what), i, name_ + ": " + what);
+  return decode_frame(read_payload(frames_[i], what), i, version_, name_ + ": " + what);
 }
 
 Sequence read_sequence(const std::filesystem::path& file) {

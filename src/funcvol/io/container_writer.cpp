@@ -23,7 +23,8 @@ ContainerWriter::ContainerWriter(std::filesystem::path out, const SequenceInfo& 
     throw Error(file_.target().string() + ": cannot write metadata: " + problem);
   ByteWriter header;
   header.raw(kMagic);
-  header.u32(kContainerFormatVersion);
+  version_ = format_version_for(info.settings);
+  header.u32(version_);
   file_.write(header.bytes());
   write_section(kTagMeta, encode_meta(stored));
 }
@@ -43,10 +44,10 @@ void ContainerWriter::write_frame(const Frame& frame) {
   if (finished_) throw std::logic_error("ContainerWriter::write_frame after finish()");
   const std::size_t index = frame_offsets_.size();
   // Refuse here what the reader would refuse, so that a file we write is always a file we read.
-  if (std::string problem = frame_problem(frame, index); !problem.empty())
+  if (std::string problem = frame_problem(frame, index, version_); !problem.empty())
     throw Error(fmt::format("{}: cannot write frame {}: {}", file_.target().string(), index, problem));
   const std::uint64_t offset = file_.size();
-  write_section(kTagFrame, encode_frame(frame, static_cast<std::uint32_t>(index)));
+  write_section(kTagFrame, encode_frame(frame, static_cast<std::uint32_t>(index), version_));
   frame_offsets_.push_back(offset);
 }
 

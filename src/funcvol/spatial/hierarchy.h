@@ -110,7 +110,8 @@ class Hierarchy {
 
 // Paper Fig. 6: the form the GL renderer uploads and the CPU renderer reads. Each leaf's list is
 // laid out consecutively in two float RGBA textures of width T_max — texel A = (λ, μx, μy, μz),
-// texel B = (σx, σy, σz, 0) at the same coordinates — moving to the start of the next row when a
+// texel B = (σx, σy, σz, 0) at the same coordinates, and when any function is rotated a third,
+// texel C = its quaternion (w, x, y, z) — moving to the start of the next row when a
 // list would cross the row's end (a list longer than T_max starts a row and wraps). A list is read
 // at linear address y·T_max + x + i. The index grid (2^depth per side, x fastest) holds per voxel
 // (x, y, count, leaf) of its leaf's list.
@@ -121,6 +122,7 @@ struct PackedHierarchy {
   int texture_rows = 0;
   std::vector<std::array<float, 4>> texels_a;   // texture_rows × texture_width, row-major
   std::vector<std::array<float, 4>> texels_b;
+  std::vector<std::array<float, 4>> texels_c;   // empty unless a function is rotated
   std::vector<std::array<std::uint32_t, 4>> index;  // index_size³ voxels
   std::uint64_t bytes() const;  // texture memory: both parameter textures and the index grid
 };

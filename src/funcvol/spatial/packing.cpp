@@ -36,15 +36,22 @@ std::vector<ListStart> layout(const Hierarchy& h, int width, int* rows) {
   return starts;
 }
 
-std::uint64_t packed_bytes(int width, int rows, int index_size) {
+// Two parameter textures (7 parameters), three when a function is rotated (its quaternion).
+std::uint64_t packed_bytes(int width, int rows, int index_size, bool oriented) {
   const std::uint64_t n = std::uint64_t(index_size);
-  return 2 * std::uint64_t(width) * std::uint64_t(rows) * 16 + n * n * n * 16;
+  return (oriented ? 3 : 2) * std::uint64_t(width) * std::uint64_t(rows) * 16 + n * n * n * 16;
+}
+
+bool any_rotated(const Hierarchy& h) {
+  for (const Gaussian& g : h.functions())
+    if (!g.axis_aligned()) return true;
+  return false;
 }
 
 }  // namespace
 
 std::uint64_t PackedHierarchy::bytes() const {
-  return packed_bytes(texture_width, texture_rows, index_size);
+  return packed_bytes(texture_width, texture_rows, index_size, !texels_c.empty());
 }
 
 PackedHierarchy pack(const Hierarchy& h, int texture_width) {
@@ -56,6 +63,8 @@ PackedHierarchy pack(const Hierarchy& h, int texture_width) {
   const std::size_t texels = std::size_t(p.texture_width) * std::size_t(p.texture_rows);
   p.texels_a.assign(texels, {0, 0, 0, 0});
   p.texels_b.assign(texels, {0, 0, 0, 0});
+  const bool oriented = any_rotated(h);
+  if (oriented) p.texels_c.assign(texels, {0, 0, 0, 0});
   for (std::size_t c = 0; c < h.cells().size(); ++c) {
     const std::size_t base = std::size_t(starts[c].y) * p.texture_width + starts[c].x;
     const auto ids = h.cell_functions(c);
@@ -63,6 +72,7 @@ PackedHierarchy pack(const Hierarchy& h, int texture_width) {
       const Gaussian& g = h.functions()[ids[i]];
       p.texels_a[base + i] = {g.weight, g.center.x, g.center.y, g.center.z};
       p.texels_b[base + i] = {g.sigma.x, g.sigma.y, g.sigma.z, 0};
+      if (oriented) p.texels_c[base + i] = {g.rotation.w, g.rotation.x, g.rotation.y, g.rotation.z};
     }
   }
   const auto grid = h.index_grid();
@@ -85,7 +95,7 @@ HierarchyStats Hierarchy::stats(int texture_width) const {
   const int width = effective_width(*this, texture_width);
   int rows = 0;
   layout(*this, width, &rows);
-  s.texture_bytes = packed_bytes(width, rows, index_size());
+  s.texture_bytes = packed_bytes(width, rows, index_size(), any_rotated(*this));
   return s;
 }
 

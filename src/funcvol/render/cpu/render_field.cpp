@@ -27,9 +27,24 @@ PackedGaussian PackedGaussian::pack(const Gaussian& g, double scale, double cuto
   p.cy = g.center.y;
   p.cz = g.center.z;
   p.weight = float(scale * double(g.weight));
-  p.kx = float(0.5 / (double(g.sigma.x) * g.sigma.x));
-  p.ky = float(0.5 / (double(g.sigma.y) * g.sigma.y));
-  p.kz = float(0.5 / (double(g.sigma.z) * g.sigma.z));
+  if (g.axis_aligned()) {
+    p.kx = float(0.5 / (double(g.sigma.x) * g.sigma.x));
+    p.ky = float(0.5 / (double(g.sigma.y) * g.sigma.y));
+    p.kz = float(0.5 / (double(g.sigma.z) * g.sigma.z));
+  } else {  // A = R diag(k) Rᵀ
+    const Rot3 r = rotation_matrix(g.rotation);
+    double k[3], a[3][3] = {};
+    for (int b = 0; b < 3; ++b) k[b] = 0.5 / (double(g.sigma[b]) * g.sigma[b]);
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        for (int b = 0; b < 3; ++b) a[i][j] += r.m[i][b] * r.m[j][b] * k[b];
+    p.kx = float(a[0][0]);
+    p.ky = float(a[1][1]);
+    p.kz = float(a[2][2]);
+    p.kxy = float(2 * a[0][1]);
+    p.kxz = float(2 * a[0][2]);
+    p.kyz = float(2 * a[1][2]);
+  }
   const Box3 s = g.support(cutoff);
   if (s.empty()) {
     p.lox = p.loy = p.loz = 1;  // lo > hi: value() is 0 everywhere

@@ -26,11 +26,14 @@ class Hierarchy;
 
 // φ with the data scale folded into the weight and its support box rounded to float inwards
 // (never larger than the double box, so a list of every function reaching a box still is one).
+// The exponent is the quadratic form q = dᵀ A d of d = x − μ, A = R diag(1/(2σ²)) Rᵀ: kx, ky, kz
+// its diagonal, kxy, kxz, kyz twice its off-diagonal entries (0 for axis-aligned functions, whose
+// q is then exactly Σ k_a d_a²).
 struct PackedGaussian {
   float cx = 0, cy = 0, cz = 0, weight = 0;   // μ; s·λ
-  float kx = 0, ky = 0, kz = 0, pad0 = 0;     // 1 / (2σ²)
-  float lox = 0, loy = 0, loz = 0, pad1 = 0;  // support box
-  float hix = 0, hiy = 0, hiz = 0, pad2 = 0;
+  float kx = 0, ky = 0, kz = 0, kxy = 0;      // A's diagonal; 2·A_xy
+  float lox = 0, loy = 0, loz = 0, kxz = 0;   // support box; 2·A_xz
+  float hix = 0, hiy = 0, hiz = 0, kyz = 0;   // 2·A_yz
 
   static PackedGaussian pack(const Gaussian& g, double scale, double cutoff);
   bool empty() const { return lox > hix; }
@@ -39,9 +42,10 @@ struct PackedGaussian {
   }
   float unclipped(float x, float y, float z) const {
     const float dx = x - cx, dy = y - cy, dz = z - cz;
-    return weight * std::exp(-(kx * dx * dx + ky * dy * dy + kz * dz * dz));
+    return weight * std::exp(-(kx * dx * dx + ky * dy * dy + kz * dz * dz +
+                               (kxy * dx * dy + kxz * dx * dz + kyz * dy * dz)));
   }
-  // s·λ·exp(−Σ (x−μ)²/(2σ²)) inside the support, 0 outside (the truncated φ of core/gaussian.h).
+  // s·λ·exp(−q) inside the support, 0 outside (the truncated φ of core/gaussian.h).
   // Tests first: for lists where most functions miss the point (global rendering).
   float value(float x, float y, float z) const {
     if (x < lox || x > hix || y < loy || y > hiy || z < loz || z > hiz) return 0.0f;

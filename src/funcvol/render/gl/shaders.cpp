@@ -100,13 +100,15 @@ float base_value(vec3 p) {
   return y0 + f.z * (y1 - y0);
 }
 
-// PackedGaussian::value(): s·λ·exp(−Σ k_a (x_a − μ_a)²) inside the support box, else 0.
+// PackedGaussian::value(): s·λ·exp(−dᵀAd), d = x − μ, inside the support box, else 0 (A's
+// diagonal in k.xyz, twice its off-diagonal entries in k.w, lo.w, hi.w: 0 when axis-aligned).
 float phi(int i, vec3 p) {
   vec4 lo = texelFetch(functions, 4 * i + 2), hi = texelFetch(functions, 4 * i + 3);
   if (any(lessThan(p, lo.xyz)) || any(greaterThan(p, hi.xyz))) return 0.0;
   vec4 a = texelFetch(functions, 4 * i), k = texelFetch(functions, 4 * i + 1);
   vec3 d = p - a.xyz;
-  return a.w * exp(-(k.x * d.x * d.x + k.y * d.y * d.y + k.z * d.z * d.z));
+  return a.w * exp(-(k.x * d.x * d.x + k.y * d.y * d.y + k.z * d.z * d.z +
+                     (k.w * d.x * d.y + lo.w * d.x * d.z + hi.w * d.y * d.z)));
 }
 
 float sum_range(int first, int count, vec3 p) {
