@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
     else if (a == "--threads" && i + 1 < argc) only_threads = std::atoi(argv[++i]);
     else if (a == "--prune-refit") options.fit_extra.prune_refit = true;
     else if (a == "--noprune") options.fit_extra.prune = false;
+    else if (a == "--oriented") options.settings.basis = Basis::Oriented;
     else if (a == "--dump") dump = true;
     else if (a == "--fit-points" && i + 1 < argc) options.fit_extra.max_fit_points = std::uint32_t(std::atoi(argv[++i]));
     else if (a == "--glen" && i + 1 < argc) options.fit_extra.gradient_length = std::atof(argv[++i]);

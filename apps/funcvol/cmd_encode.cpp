@@ -30,6 +30,7 @@ struct Args {
   int gof = 16;
   std::uint32_t max_functions = 0;
   int coarse_levels = 0;
+  std::string basis = "axis";
   bool reproducible = false;
   std::string assignment = "round-robin";
 };
@@ -48,6 +49,7 @@ void encode_command(const Args& args, MpiJob* job) {
   options.settings.gof = args.gof;
   options.settings.max_functions = args.max_functions;
   options.settings.coarse_levels = args.coarse_levels;
+  options.settings.basis = args.basis == "oriented" ? Basis::Oriented : Basis::Axis;
   options.validate();
   if (!args.stats.empty() && !stats_format_known(args.stats))
     throw Error(args.stats + ": --stats must end in .csv or .json");
@@ -141,6 +143,12 @@ void add_encode(CLI::App& app) {
                   "(smooth fields: faster and fewer functions; fields with jumps: faster, more)")
       ->capture_default_str()
       ->check(CLI::Range(0, 6));
+  sub->add_option("--basis", args->basis,
+                  "axis: axis-aligned ellipsoids (paper §3.3, format version 1); oriented: "
+                  "ellipsoids of any orientation, 10 parameters fitted (format version 2; fewer "
+                  "functions where features are not axis-aligned)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"axis", "oriented"}));
   sub->add_option("--stats", args->stats, "write per-step statistics (.csv or .json)");
   sub->add_flag("--reproducible", args->reproducible,
                 "store 0 as each step's encode time in the file, so that the same input gives the "

@@ -52,6 +52,7 @@ void add_info(CLI::App& app) {
                         {"e_rms", f.stats.e_rms_curr}, {"seconds", f.stats.seconds},
                         {"met_threshold", f.stats.met_threshold}});
     }
+    const char* basis = info.settings.basis == Basis::Oriented ? "oriented" : "axis";
     if (args->json) {
       nlohmann::json j = {{"file", args->file},
                           {"source", info.source},
@@ -64,6 +65,8 @@ void add_info(CLI::App& app) {
                           {"e_th", info.settings.e_th},
                           {"normalize", to_string(info.settings.normalize)},
                           {"norm", to_string(info.settings.norm)},
+                          {"basis", basis},
+                          {"format_version", reader.format_version()},
                           {"e_max", e_max},
                           {"points_per_step", info.points_per_step},
                           {"frames", frames}};
@@ -71,9 +74,11 @@ void add_info(CLI::App& app) {
       return;
     }
     std::printf("%s: %s\n", args->file.c_str(), info.source.c_str());
-    std::printf("e_th %g (normalize %s), norm %s, cutoff %g, %llu points per step\n",
+    std::printf("e_th %g (normalize %s), norm %s, basis %s (format version %u), cutoff %g, "
+                "%llu points per step\n",
                 info.settings.e_th, to_string(info.settings.normalize),
-                to_string(info.settings.norm), info.settings.cutoff,
+                to_string(info.settings.norm), basis, unsigned(reader.format_version()),
+                info.settings.cutoff,
                 static_cast<unsigned long long>(info.points_per_step));
     std::printf("%s", table.c_str());
     std::printf("steps=%zu functions=%llu bytes=%llu input_bytes=%llu ratio=%.4g emax=%.5g\n",

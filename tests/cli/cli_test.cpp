@@ -310,3 +310,27 @@ TEST_F(Cli, CoarseToFineEncodeVerifiesOnEveryPoint) {
   ASSERT_EQ(enc.code, 0) << enc.err;
   EXPECT_EQ(run("verify " + p("c.fvol") + " " + p("t")).code, 0);
 }
+
+TEST_F(Cli, OrientedBasisWritesVersion2AndVerifiesOnEveryPoint) {
+  // A DE series (I- and P-frames) with rotated ellipsoids: a version-2 file that verify, info,
+  // eval and export read back; the axis-aligned default stays version 1.
+  ASSERT_EQ(run("gen tornado --size 16 --steps 3 -o " + p("t")).code, 0);
+  const Result enc = run("encode " + p("t") + " -o " + p("o.fvol") + " --basis oriented --norm l2");
+  ASSERT_EQ(enc.code, 0) << enc.err;
+  EXPECT_EQ(run("verify " + p("o.fvol") + " " + p("t")).code, 0);
+  auto version = [](const fs::path& f) {
+    std::ifstream in(f, std::ios::binary);
+    unsigned char b[12] = {};
+    in.read(reinterpret_cast<char*>(b), 12);
+    return unsigned(b[8]) | unsigned(b[9]) << 8;
+  };
+  EXPECT_EQ(version(p("o.fvol")), 2u);
+  const Result info = run("info " + p("o.fvol") + " --json");
+  ASSERT_EQ(info.code, 0) << info.err;
+  EXPECT_NE(info.out.find("\"oriented\""), std::string::npos) << info.out;
+  EXPECT_EQ(run("export " + p("o.fvol") + " --grid 8 -o " + p("o.pvd")).code, 0);
+  ASSERT_EQ(run("encode " + p("t") + " -o " + p("a.fvol")).code, 0);
+  EXPECT_EQ(version(p("a.fvol")), 1u);
+  EXPECT_NE(run("encode " + p("t") + " -o " + p("b.fvol") + " --basis tilted").code, 0);
+  EXPECT_FALSE(fs::exists(p("b.fvol")));
+}

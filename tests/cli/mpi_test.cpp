@@ -70,6 +70,7 @@ TEST_F(MpiEncode, TwoRanksWriteTheBytesOfOneProcess) {
   expect_same_encode(p("g"), "--gof 3");  // four groups: 0–2, 3–5, 6–8, 9
   expect_same_encode(p("g"), "--gof 2 --mpi-assign blocks");
   expect_same_encode(p("g"), "--temporal ie --normalize max");
+  expect_same_encode(p("g"), "--gof 3 --basis oriented");  // rotations travel in frame messages
 }
 
 TEST_F(MpiEncode, AFailingRankEndsTheJobWithOneLineAndNoOutput) {

@@ -234,3 +234,44 @@ TEST(Fitter, CoarseLevelsOutOfRangeAreRejected) {
   o.coarse_levels = -1;
   EXPECT_THROW(o.validate(), Error);
 }
+
+// The oriented basis (FitOptions::oriented): e_th on every point by brute force (Gaussian::value
+// with the rotation), exact bookkeeping, functions actually rotated, and fewer of them than
+// axis-aligned on the tornado's tilted shell (measured: 246 against 438 with L2).
+TEST(Fitter, OrientedMeetsThresholdEverywhereWithFewerFunctions) {
+  const Problem p = tornado(32);
+  for (bool grid : {false, true}) {
+    FitOptions o;
+    o.norm = Norm::L2;
+    o.oriented = true;
+    FitReport report;
+    double tracked_max = 0, tracked_rms = 0;
+    const std::array<int, 3> dims = grid ? std::array<int, 3>{32, 32, 32} : std::array<int, 3>{0, 0, 0};
+    const auto fns = fit(p, o, &report, &tracked_max, &tracked_rms, dims);
+    ASSERT_EQ(report.status, FitStatus::Converged);
+    const Errors e = brute_force(p, fns, o.cutoff);
+    EXPECT_LT(e.max, o.e_th);
+    EXPECT_NEAR(tracked_max, e.max, 1e-9);
+    EXPECT_NEAR(tracked_rms, e.rms, 1e-9);
+    std::size_t rotated = 0;
+    for (const Gaussian& g : fns) rotated += !g.axis_aligned();
+    EXPECT_GT(rotated, fns.size() / 4);
+    FitOptions axis = o;
+    axis.oriented = false;
+    EXPECT_LT(fns.size(), 0.8 * double(fit(p, axis, nullptr, nullptr, nullptr, dims).size()));
+  }
+}
+
+TEST(Fitter, OrientedSameOutputForOneAndTwoThreads) {
+  const Problem p = tornado(16);
+  FitOptions o;
+  o.oriented = true;  // with H1: the rotated gradient rows of the joint fit too
+  set_default_threads(1);
+  const auto a = fit(p, o);
+  set_default_threads(2);
+  const auto b = fit(p, o);
+  set_default_threads(0);
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_GT(a.size(), 0u);
+  EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(Gaussian)), 0);
+}

@@ -35,6 +35,7 @@ FitOptions EncodeOptions::fit_options() const {
   f.cutoff = settings.cutoff;
   f.max_functions = settings.max_functions;
   f.coarse_levels = settings.coarse_levels;
+  f.oriented = settings.basis == Basis::Oriented;
   return f;
 }
 

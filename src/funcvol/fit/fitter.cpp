@@ -8,6 +8,7 @@
 #include "funcvol/core/parallel.h"
 #include "funcvol/fit/gaussian_cost.h"
 #include "funcvol/fit/lm7.h"
+#include "funcvol/fit/oriented_cost.h"
 #include "funcvol/fit/phase_timer.h"
 
 namespace funcvol {
@@ -327,6 +328,7 @@ Gaussian Fitter::optimise(const Guess& guess, double* cost_before, double* cost_
   Lm7Options lm;
   lm.max_iterations = options_.lm_iterations;
   lm.function_tolerance = options_.lm_relative_tolerance * *cost_before;
+  if (options_.oriented) return optimise_oriented(points, bounds, theta0, gradient_weight, lm, cost_after);
   double p[7];
   bounds.free(theta0, p);
   const Lm7Summary summary = solve_lm7(cost, p, lm);
@@ -340,6 +342,35 @@ Gaussian Fitter::optimise(const Guess& guess, double* cost_before, double* cost_
   g.weight = float(theta[0]);
   g.center = {float(theta[1]), float(theta[2]), float(theta[3])};
   g.sigma = {float(theta[4]), float(theta[5]), float(theta[6])};
+  return g;
+}
+
+Gaussian Fitter::optimise_oriented(std::span<const WindowPoint> points, GaussianBounds bounds,
+                                   const double* theta0, double gradient_weight,
+                                   const Lm7Options& lm, double* cost_after) {
+  // σ bounds along the ellipsoid's own axes, which a rotation mixes: the widest axis's for all.
+  double s_hi = 0;
+  for (int a = 0; a < 3; ++a) s_hi = std::max(s_hi, bounds.sigma_hi[a]);
+  for (int a = 0; a < 3; ++a) bounds.sigma_hi[a] = s_hi;
+  const OrientedGaussianCost cost(points, bounds, options_.norm == Norm::H1, gradient_weight);
+  double p[10];
+  bounds.free(theta0, p);
+  p[7] = p[8] = p[9] = 0;  // start axis-aligned (the initial guess's shape)
+  const Lm7Summary summary = solve_lm10(cost, p, lm);
+  *cost_after = summary.final_cost;
+  ++lm_counts_.lm_fits;
+  lm_counts_.lm_iterations += std::uint64_t(summary.iterations);
+  lm_counts_.lm_points += points.size();
+  double theta[10];
+  cost.natural(p, theta, nullptr);
+  Gaussian g;
+  g.weight = float(theta[0]);
+  g.center = {float(theta[1]), float(theta[2]), float(theta[3])};
+  g.sigma = {float(theta[4]), float(theta[5]), float(theta[6])};
+  // A rotation of under 10⁻⁴ rad changes nothing visible: the function stays axis-aligned (and
+  // keeps the separable fast paths).
+  const double angle = std::sqrt(theta[7] * theta[7] + theta[8] * theta[8] + theta[9] * theta[9]);
+  if (angle >= 1e-4) g.rotation = quaternion_of(rodrigues(theta + 7));
   return g;
 }
 

@@ -17,6 +17,7 @@
 #include "funcvol/core/gaussian.h"
 #include "funcvol/fit/gaussian_cost.h"
 #include "funcvol/fit/max_tracker.h"
+#include "funcvol/fit/lm7.h"
 #include "funcvol/fit/point_index.h"
 #include "funcvol/fit/support_grid.h"
 #include "funcvol/fit/term_eval.h"
@@ -64,6 +65,9 @@ struct FitOptions {
   // e_max < e_th still holds on every point it touched.
   bool prune = true;
   bool prune_refit = false;  // refit the neighbours jointly when pruning (slow, rarely pays)
+  // Oriented ellipsoids (Basis::Oriented): each new function is fitted with a rotation too (10
+  // parameters, fit/oriented_cost.h, starting axis-aligned); joint refinement keeps rotations.
+  bool oriented = false;
   // Throws Error naming the option when a value is absurd.
   void validate() const;
 };
@@ -134,6 +138,9 @@ class Fitter {
   };
   Guess initial_guess(std::size_t k) const;
   Gaussian optimise(const Guess& guess, double* cost_before, double* cost_after);
+  Gaussian optimise_oriented(std::span<const WindowPoint> points, GaussianBounds bounds,
+                             const double* theta0, double gradient_weight, const Lm7Options& lm,
+                             double* cost_after);
   Gaussian spike(std::size_t k) const;
   double half_width(std::size_t k, int axis, int dir) const;
   void refresh_bucket(std::size_t bucket);

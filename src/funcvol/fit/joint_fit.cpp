@@ -22,10 +22,12 @@ struct Normal {
 
 class Problem {
  public:
+  // rotations[j]: function j's fixed orientation (identity: axis-aligned). A rotated function's
+  // parameters are in its own axes: θ = (λ, ν = Rᵀμ, σ), evaluated at y = Rᵀx.
   Problem(std::span<const WindowPoint> points, std::span<const GaussianBounds> bounds, bool h1,
-          double w, double cutoff)
+          double w, double cutoff, std::vector<Rot3> rotations, std::vector<char> rotated)
       : points_(points), bounds_(bounds), rows_(h1 ? 4 : 1), w_(w), m_(int(bounds.size())),
-        cutoff_(cutoff) {}
+        cutoff_(cutoff), rotations_(std::move(rotations)), rotated_(std::move(rotated)) {}
 
   int size() const { return 7 * m_; }
 
@@ -64,13 +66,25 @@ class Problem {
         active.clear();
         for (int f = 0; f < m_; ++f) {
           const double* t = &theta[7 * f];
+          const Vec3 y = rotated_[f] ? rotations_[f].to_local(q.x) : q.x;
           double q2 = 0;
           for (int a = 0; a < 3; ++a) {
-            const double d = (q.x[a] - t[1 + a]) / t[4 + a];
+            const double d = (y[a] - t[1 + a]) / t[4 + a];
             q2 += d * d;
           }
           if (q2 > reach[f]) continue;
+          zero.x = y;
           gaussian_point_residuals(t, zero, rows_ == 4, r, normal ? j : nullptr);
+          if (rotated_[f] && rows_ == 4) {  // ∇ and its rows back to world axes: R · local
+            const Rot3& rf = rotations_[f];
+            const Vec3 g = rf.to_world({r[1], r[2], r[3]});
+            r[1] = g.x, r[2] = g.y, r[3] = g.z;
+            if (normal)
+              for (int c = 0; c < 7; ++c) {
+                const Vec3 col = rf.to_world({j[7 + c], j[14 + c], j[21 + c]});
+                j[7 + c] = col.x, j[14 + c] = col.y, j[21 + c] = col.z;
+              }
+          }
           for (int k = 0; k < rows_; ++k) res[k] += r[k];
           if (normal) {
             double* blk = &jb[std::size_t(active.size()) * 28];
@@ -137,6 +151,8 @@ class Problem {
   double w_;
   int m_;
   double cutoff_;
+  std::vector<Rot3> rotations_;
+  std::vector<char> rotated_;
 };
 
 }  // namespace
@@ -146,16 +162,33 @@ JointFitResult joint_fit(std::span<const WindowPoint> points, std::span<Gaussian
                          int max_iterations, double cutoff) {
   JointFitResult result;
   const int m = int(functions.size());
-  Problem problem(points, bounds, h1, gradient_weight, cutoff);
+  // Rotated functions: their centre and its bounds in their own axes (the range as a cube, since a
+  // box turns under the rotation).
+  std::vector<Rot3> rotations(m);
+  std::vector<char> rotated(m, 0);
+  std::vector<GaussianBounds> local(bounds.begin(), bounds.end());
+  std::vector<Vec3> centre(m);
+  for (int j = 0; j < m; ++j) {
+    centre[j] = to_double(functions[j].center);
+    if (functions[j].axis_aligned()) continue;
+    rotated[j] = 1;
+    rotations[j] = rotation_matrix(functions[j].rotation);
+    centre[j] = rotations[j].to_local(centre[j]);
+    local[j].centre = rotations[j].to_local(bounds[j].centre);
+    const double range = std::max({bounds[j].centre_range.x, bounds[j].centre_range.y,
+                                   bounds[j].centre_range.z});
+    local[j].centre_range = {range, range, range};
+  }
+  Problem problem(points, local, h1, gradient_weight, cutoff, rotations, rotated);
   const int n = problem.size();
   Eigen::VectorXd p(n);
   for (int j = 0; j < m; ++j) {
     const Gaussian& g = functions[j];
-    const GaussianBounds& b = bounds[j];
+    const GaussianBounds& b = local[j];
     double theta[7] = {g.weight,
-                       g.center.x,
-                       g.center.y,
-                       g.center.z,
+                       centre[j].x,
+                       centre[j].y,
+                       centre[j].z,
                        std::clamp<double>(g.sigma.x, b.sigma_lo.x, b.sigma_hi.x),
                        std::clamp<double>(g.sigma.y, b.sigma_lo.y, b.sigma_hi.y),
                        std::clamp<double>(g.sigma.z, b.sigma_lo.z, b.sigma_hi.z)};
@@ -217,7 +250,8 @@ JointFitResult joint_fit(std::span<const WindowPoint> points, std::span<Gaussian
   for (int j = 0; j < m; ++j) {
     const double* t = &theta[7 * j];
     functions[j].weight = float(t[0]);
-    functions[j].center = {float(t[1]), float(t[2]), float(t[3])};
+    const Vec3 mu = rotated[j] ? rotations[j].to_world({t[1], t[2], t[3]}) : Vec3{t[1], t[2], t[3]};
+    functions[j].center = to_float(mu);
     functions[j].sigma = {float(t[4]), float(t[5]), float(t[6])};
   }
   return result;

@@ -9,25 +9,24 @@
 namespace funcvol {
 namespace {
 
-using Mat7 = Eigen::Matrix<double, 7, 7, Eigen::RowMajor>;
-using Vec7 = Eigen::Matrix<double, 7, 1>;
-
 // The state TinySolver::Update leaves: the Jacobi-scaled normal equations at x.
+template <int N>
 struct Linearisation {
-  Mat7 jtj;  // S JᵀJ S
-  Vec7 g;    // S Jᵀ(−r)
+  Eigen::Matrix<double, N, N, Eigen::RowMajor> jtj;  // S JᵀJ S
+  Eigen::Matrix<double, N, 1> g;                     // S Jᵀ(−r)
   double cost = 0;
   double gradient_max_norm = 0;
 };
 
-bool linearise(const GaussianCost& cost, const Vec7& x, bool first, Vec7& scaling,
-               Linearisation& out) {
-  Mat7 jtj;
-  Vec7 jtr;
+template <int N, class Cost>
+bool linearise(const Cost& cost, const Eigen::Matrix<double, N, 1>& x, bool first,
+               Eigen::Matrix<double, N, 1>& scaling, Linearisation<N>& out) {
+  Eigen::Matrix<double, N, N, Eigen::RowMajor> jtj;
+  Eigen::Matrix<double, N, 1> jtr;
   const double c = cost.normal_equations(x.data(), jtj.data(), jtr.data());
   if (!std::isfinite(c) || !jtj.allFinite() || !jtr.allFinite()) return false;
   if (first)  // 1 / (1 + column norm of J)
-    for (int i = 0; i < 7; ++i) scaling[i] = 1.0 / (1.0 + std::sqrt(jtj(i, i)));
+    for (int i = 0; i < N; ++i) scaling[i] = 1.0 / (1.0 + std::sqrt(jtj(i, i)));
   out.jtj = scaling.asDiagonal() * jtj * scaling.asDiagonal();
   out.g = -(scaling.asDiagonal() * jtr);
   out.cost = c;
@@ -35,14 +34,14 @@ bool linearise(const GaussianCost& cost, const Vec7& x, bool first, Vec7& scalin
   return true;
 }
 
-}  // namespace
-
-Lm7Summary solve_lm7(const GaussianCost& cost, double* p, const Lm7Options& options) {
+template <int N, class Cost>
+Lm7Summary solve(const Cost& cost, double* p, const Lm7Options& options) {
+  using Vec = Eigen::Matrix<double, N, 1>;
   Lm7Summary summary;
-  Eigen::Map<Vec7> x(p);
-  Vec7 scaling = Vec7::Ones();
-  Linearisation lin;
-  if (!linearise(cost, x, true, scaling, lin)) {
+  Eigen::Map<Vec> x(p);
+  Vec scaling = Vec::Ones();
+  Linearisation<N> lin;
+  if (!linearise<N>(cost, Vec(x), true, scaling, lin)) {
     summary.initial_cost = summary.final_cost = std::numeric_limits<double>::quiet_NaN();
     return summary;
   }
@@ -51,19 +50,19 @@ Lm7Summary solve_lm7(const GaussianCost& cost, double* p, const Lm7Options& opti
   if (lin.gradient_max_norm < options.gradient_tolerance) return summary;
   if (lin.cost < std::numeric_limits<double>::epsilon()) return summary;
   double u = 1.0 / options.initial_trust_region_radius, v = 2;
-  Eigen::LDLT<Eigen::Matrix<double, 7, 7>> ldlt;
+  Eigen::LDLT<Eigen::Matrix<double, N, N>> ldlt;
   for (summary.iterations = 1; summary.iterations < options.max_iterations; ++summary.iterations) {
-    Eigen::Matrix<double, 7, 7> regularised = lin.jtj;
-    for (int i = 0; i < 7; ++i) {
+    Eigen::Matrix<double, N, N> regularised = lin.jtj;
+    for (int i = 0; i < N; ++i) {
       const double d = std::sqrt(u * std::min(std::max(lin.jtj(i, i), 1e-6), 1e32));
       regularised(i, i) += d * d;
     }
     ldlt.compute(regularised);
-    const Vec7 step = ldlt.solve(lin.g);
-    const Vec7 dx = scaling.asDiagonal() * step;
+    const Vec step = ldlt.solve(lin.g);
+    const Vec dx = scaling.asDiagonal() * step;
     const double tolerance = options.parameter_tolerance * (x.norm() + options.parameter_tolerance);
     if (dx.norm() < tolerance) break;
-    const Vec7 x_new = x + dx;
+    const Vec x_new = x + dx;
     const double cost_new = cost.normal_equations(x_new.data(), nullptr, nullptr);
     // TinySolver compares ‖r‖² (twice the cost) against the model.
     const double cost_change = 2 * lin.cost - 2 * cost_new;
@@ -75,7 +74,7 @@ Lm7Summary solve_lm7(const GaussianCost& cost, double* p, const Lm7Options& opti
         lin.cost = cost_new;
         break;
       }
-      if (!linearise(cost, x, false, scaling, lin)) {
+      if (!linearise<N>(cost, Vec(x), false, scaling, lin)) {
         lin.cost = cost_new;  // x moved; its cost is known even if its Jacobian is not
         break;
       }
@@ -92,6 +91,16 @@ Lm7Summary solve_lm7(const GaussianCost& cost, double* p, const Lm7Options& opti
   }
   summary.final_cost = lin.cost;
   return summary;
+}
+
+}  // namespace
+
+Lm7Summary solve_lm7(const GaussianCost& cost, double* p, const Lm7Options& options) {
+  return solve<7>(cost, p, options);
+}
+
+Lm7Summary solve_lm10(const OrientedGaussianCost& cost, double* p, const Lm7Options& options) {
+  return solve<10>(cost, p, options);
 }
 
 }  // namespace funcvol

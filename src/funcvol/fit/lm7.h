@@ -1,12 +1,16 @@
-// fit/lm7: Levenberg–Marquardt for one Gaussian (7 parameters) over the points of a fit window —
-// the algorithm of ceres/tiny_solver.h (Jacobi scaling from the first Jacobian's column norms,
-// the same damping, step acceptance and stopping rules), but on the normal equations: JᵀJ (7×7)
-// and Jᵀr are summed point by point from each point's 4×7 block, never a 4N × 7 Jacobian in
-// memory. At 8,192 points TinySolver's Jacobian is 1.8 MB and its JᵀJ a general GEMM; here a
-// point costs one exponential and ~140 multiply-adds (measured: see the issue note of #7). Sums
-// run in fixed blocks folded in block order: bit-identical for any thread count.
+// fit/lm7: Levenberg–Marquardt for one Gaussian over the points of a fit window — the algorithm
+// of ceres/tiny_solver.h (Jacobi scaling from the first Jacobian's column norms, the same damping,
+// step acceptance and stopping rules), but on the normal equations: JᵀJ and Jᵀr are summed point
+// by point from each point's block, never a 4N × P Jacobian in memory. At 8,192 points
+// TinySolver's Jacobian is 1.8 MB and its JᵀJ a general GEMM; here a point costs one exponential
+// and ~140 multiply-adds (measured: see the issue note of #7). Sums run in fixed blocks folded in
+// block order: bit-identical for any thread count.
+//
+// solve_lm7: the 7 parameters of an axis-aligned ellipsoid (GaussianCost). solve_lm10: an
+// oriented one (OrientedGaussianCost: the 7, then a rotation vector ω).
 #pragma once
 #include "funcvol/fit/gaussian_cost.h"
+#include "funcvol/fit/oriented_cost.h"
 
 namespace funcvol {
 
@@ -27,5 +31,7 @@ struct Lm7Summary {
 
 // Minimises cost over the free variables p (in place).
 Lm7Summary solve_lm7(const GaussianCost& cost, double* p, const Lm7Options& options = {});
+// The same algorithm over 10 free variables, p[7..9] the rotation vector (oriented_cost.h).
+Lm7Summary solve_lm10(const OrientedGaussianCost& cost, double* p, const Lm7Options& options = {});
 
 }  // namespace funcvol
