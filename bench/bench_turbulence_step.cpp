@@ -44,6 +44,7 @@ int main(int argc, char** argv) {
     else if (a == "--min-cosine" && value) options.fit_extra.joint_min_cosine = std::atof(argv[++i]);
     else if (a == "--fit-points" && value) options.fit_extra.max_fit_points = std::uint32_t(std::atoi(argv[++i]));
     else if (a == "--l2") options.settings.norm = Norm::L2;
+    else if (a == "--oriented") options.settings.basis = Basis::Oriented;
     else {
       std::fprintf(stderr, "bench_turbulence_step: unknown argument '%s'\n", a.c_str());
       return 2;
