@@ -61,6 +61,26 @@ TEST_F(TemporalModes, IdenticalStepsPickMode2) {
   EXPECT_LT(decoded_error(seq, 1, step(base_, 1)), options_.settings.e_th);
 }
 
+TEST_F(TemporalModes, Mode2RefinesRotatedFunctionsFromTheirOrientation) {
+  // The oriented basis on data made of tilted ellipsoids: the I-frame rotates its functions, and
+  // mode 2 re-optimises them from where they are (rotation kept as the start, not reset).
+  options_.settings.basis = Basis::Oriented;
+  auto tilted = base_;
+  tilted[0].rotation = {0.9238795f, 0.0f, 0.0f, 0.3826834f};  // 45° about z
+  tilted[1].rotation = {0.8660254f, 0.5f, 0.0f, 0.0f};         // 60° about x
+  const Sequence seq = encode({step(tilted, 0), step(tilted, 1)});
+  std::size_t rotated = 0;
+  for (const Gaussian& g : seq.frames[0].functions) rotated += !g.axis_aligned();
+  EXPECT_GT(rotated, 0u);
+  EXPECT_EQ(seq.frames[1].mode, Mode::Reoptimise);
+  EXPECT_LE(seq.frames[1].functions.size(), seq.frames[0].functions.size());
+  std::size_t kept = 0;
+  for (const Gaussian& g : seq.frames[1].functions) kept += !g.axis_aligned();
+  EXPECT_GT(kept, 0u);
+  EXPECT_LT(decoded_error(seq, 0, step(tilted, 0)), options_.settings.e_th);
+  EXPECT_LT(decoded_error(seq, 1, step(tilted, 1)), options_.settings.e_th);
+}
+
 TEST_F(TemporalModes, SmallLocalChangePicksMode1AndThePFrameEncodesTheResidual) {
   auto changed = base_;
   changed.push_back({0.2f, {0.2f, 0.8f, 0.3f}, {0.04f, 0.04f, 0.04f}});  // a local bump

@@ -328,7 +328,8 @@ Gaussian Fitter::optimise(const Guess& guess, double* cost_before, double* cost_
   Lm7Options lm;
   lm.max_iterations = options_.lm_iterations;
   lm.function_tolerance = options_.lm_relative_tolerance * *cost_before;
-  if (options_.oriented) return optimise_oriented(points, bounds, theta0, gradient_weight, lm, cost_after);
+  if (options_.oriented)
+    return optimise_oriented(points, bounds, theta0, guess.g.rotation, gradient_weight, lm, cost_after);
   double p[7];
   bounds.free(theta0, p);
   const Lm7Summary summary = solve_lm7(cost, p, lm);
@@ -346,7 +347,7 @@ Gaussian Fitter::optimise(const Guess& guess, double* cost_before, double* cost_
 }
 
 Gaussian Fitter::optimise_oriented(std::span<const WindowPoint> points, GaussianBounds bounds,
-                                   const double* theta0, double gradient_weight,
+                                   const double* theta0, Quatf rotation0, double gradient_weight,
                                    const Lm7Options& lm, double* cost_after) {
   // σ bounds along the ellipsoid's own axes, which a rotation mixes: the widest axis's for all.
   double s_hi = 0;
@@ -355,7 +356,9 @@ Gaussian Fitter::optimise_oriented(std::span<const WindowPoint> points, Gaussian
   const OrientedGaussianCost cost(points, bounds, options_.norm == Norm::H1, gradient_weight);
   double p[10];
   bounds.free(theta0, p);
-  p[7] = p[8] = p[9] = 0;  // start axis-aligned (the initial guess's shape)
+  // A new function starts axis-aligned (the initial guess's shape); a refined one (mode 2) where
+  // it was.
+  rotation_vector(rotation_matrix(rotation0), p + 7);
   const Lm7Summary summary = solve_lm10(cost, p, lm);
   *cost_after = summary.final_cost;
   ++lm_counts_.lm_fits;
@@ -385,8 +388,16 @@ Gaussian Fitter::refine(const Gaussian& start) {
   Guess guess;
   guess.g = start;
   const double reach = std::sqrt(2.0 * std::log(std::max(std::abs(start.weight) / options_.cutoff, 2.0)));
+  // The window around the ellipsoid's bounding box (σ_a itself when axis-aligned).
+  const Rot3 r = rotation_matrix(start.rotation);
   for (int a = 0; a < 3; ++a) {
-    const double w = options_.window_scale * reach * start.sigma[a];
+    double s = start.sigma[a];
+    if (!start.axis_aligned()) {
+      double s2 = 0;
+      for (int b = 0; b < 3; ++b) s2 += r.m[a][b] * r.m[a][b] * double(start.sigma[b]) * start.sigma[b];
+      s = std::sqrt(s2);
+    }
+    const double w = options_.window_scale * reach * s;
     guess.window.lo[a] = start.center[a] - w;
     guess.window.hi[a] = start.center[a] + w;
   }

@@ -139,8 +139,8 @@ class Fitter {
   Guess initial_guess(std::size_t k) const;
   Gaussian optimise(const Guess& guess, double* cost_before, double* cost_after);
   Gaussian optimise_oriented(std::span<const WindowPoint> points, GaussianBounds bounds,
-                             const double* theta0, double gradient_weight, const Lm7Options& lm,
-                             double* cost_after);
+                             const double* theta0, Quatf rotation0, double gradient_weight,
+                             const Lm7Options& lm, double* cost_after);
   Gaussian spike(std::size_t k) const;
   double half_width(std::size_t k, int axis, int dir) const;
   void refresh_bucket(std::size_t bucket);

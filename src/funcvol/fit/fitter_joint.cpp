@@ -16,7 +16,9 @@ namespace funcvol {
 
 namespace {
 
-// ∫ φ_a φ_b over R³ up to the constant (2π)^{3/2}: how much two functions overlap.
+// ∫ φ_a φ_b over R³ up to the constant (2π)^{3/2}: how much two functions overlap. For rotated
+// functions (the oriented basis) this is the formula of their σ as if axis-aligned: it only ranks
+// candidates for a joint refinement, which is correct whatever it picks.
 double overlap(const Gaussian& a, const Gaussian& b) {
   double v = std::abs(double(a.weight) * double(b.weight));
   for (int k = 0; k < 3; ++k) {
