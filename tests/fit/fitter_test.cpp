@@ -134,15 +134,19 @@ TEST(Fitter, TornadoMeetsThresholdEverywhereAndBookkeepingIsExact) {
 
 TEST(Fitter, SameOutputForOneAndTwoThreads) {
   const Problem p = tornado(16);
-  FitOptions o;
-  set_default_threads(1);
-  const auto a = fit(p, o);
-  set_default_threads(2);
-  const auto b = fit(p, o);
-  set_default_threads(0);
-  ASSERT_EQ(a.size(), b.size());
-  ASSERT_GT(a.size(), 0u);
-  EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(Gaussian)), 0);
+  // Also the oriented basis with H1: its 10-parameter sums and the rotated rows of joint fits.
+  for (bool oriented : {false, true}) {
+    FitOptions o;
+    o.oriented = oriented;
+    set_default_threads(1);
+    const auto a = fit(p, o);
+    set_default_threads(2);
+    const auto b = fit(p, o);
+    set_default_threads(0);
+    ASSERT_EQ(a.size(), b.size());
+    ASSERT_GT(a.size(), 0u);
+    EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(Gaussian)), 0) << oriented;
+  }
 }
 
 TEST(Fitter, OnAGridSeparableUpdatesMeetThresholdAndBookkeepingIsExact) {
@@ -260,18 +264,4 @@ TEST(Fitter, OrientedMeetsThresholdEverywhereWithFewerFunctions) {
     axis.oriented = false;
     EXPECT_LT(fns.size(), 0.8 * double(fit(p, axis, nullptr, nullptr, nullptr, dims).size()));
   }
-}
-
-TEST(Fitter, OrientedSameOutputForOneAndTwoThreads) {
-  const Problem p = tornado(16);
-  FitOptions o;
-  o.oriented = true;  // with H1: the rotated gradient rows of the joint fit too
-  set_default_threads(1);
-  const auto a = fit(p, o);
-  set_default_threads(2);
-  const auto b = fit(p, o);
-  set_default_threads(0);
-  ASSERT_EQ(a.size(), b.size());
-  ASSERT_GT(a.size(), 0u);
-  EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(Gaussian)), 0);
 }

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <span>
 #include <vector>
 
 #include "funcvol/fit/gaussian_cost.h"
@@ -87,9 +88,10 @@ TEST(GaussianCost, BoundedJacobianMatchesFiniteDifferences) {
   }
 }
 
-TEST(JointFit, RecoversTwoOverlappingGaussians) {
-  const Gaussian truth[2] = {{0.8f, {0.45f, 0.5f, 0.5f}, {0.1f, 0.08f, 0.12f}},
-                             {-0.4f, {0.6f, 0.55f, 0.5f}, {0.06f, 0.09f, 0.07f}}};
+namespace {
+
+// Σ of the given functions and its gradient on a 20³ grid of the unit cube.
+std::vector<WindowPoint> sum_on_grid(std::span<const Gaussian> truth) {
   std::vector<WindowPoint> pts;
   const int n = 20;
   for (int k = 0; k < n; ++k)
@@ -103,16 +105,30 @@ TEST(JointFit, RecoversTwoOverlappingGaussians) {
         }
         pts.push_back(w);
       }
-  std::vector<Gaussian> start = {{0.6f, {0.47f, 0.52f, 0.49f}, {0.08f, 0.1f, 0.1f}},
-                                 {-0.3f, {0.58f, 0.53f, 0.52f}, {0.08f, 0.08f, 0.08f}}};
-  std::vector<GaussianBounds> bounds(2);
-  for (int f = 0; f < 2; ++f) {
+  return pts;
+}
+
+std::vector<GaussianBounds> loose_bounds(std::span<const Gaussian> start) {
+  std::vector<GaussianBounds> bounds(start.size());
+  for (std::size_t f = 0; f < start.size(); ++f) {
     bounds[f].lambda_max = 2;
     bounds[f].centre = to_double(start[f].center);
     bounds[f].centre_range = {0.2, 0.2, 0.2};
     bounds[f].sigma_lo = {0.01, 0.01, 0.01};
     bounds[f].sigma_hi = {0.3, 0.3, 0.3};
   }
+  return bounds;
+}
+
+}  // namespace
+
+TEST(JointFit, RecoversTwoOverlappingGaussians) {
+  const Gaussian truth[2] = {{0.8f, {0.45f, 0.5f, 0.5f}, {0.1f, 0.08f, 0.12f}},
+                             {-0.4f, {0.6f, 0.55f, 0.5f}, {0.06f, 0.09f, 0.07f}}};
+  const std::vector<WindowPoint> pts = sum_on_grid(truth);
+  std::vector<Gaussian> start = {{0.6f, {0.47f, 0.52f, 0.49f}, {0.08f, 0.1f, 0.1f}},
+                                 {-0.3f, {0.58f, 0.53f, 0.52f}, {0.08f, 0.08f, 0.08f}}};
+  const std::vector<GaussianBounds> bounds = loose_bounds(start);
   const JointFitResult r = joint_fit(pts, start, bounds, true, 1.0 / 19, 100, 1e-6);
   EXPECT_LT(r.cost_after, 1e-6 * r.cost_before);
   for (int f = 0; f < 2; ++f) {
@@ -131,29 +147,10 @@ TEST(JointFit, RecoversTwoOverlappingRotatedGaussians) {
   const Quatf q1{0.8660254f, 0.5f, 0.0f, 0.0f};         // 60° about x
   const Gaussian truth[2] = {{0.8f, {0.45f, 0.5f, 0.5f}, {0.12f, 0.05f, 0.1f}, q0},
                              {-0.4f, {0.6f, 0.55f, 0.5f}, {0.06f, 0.1f, 0.04f}, q1}};
-  std::vector<WindowPoint> pts;
-  const int n = 20;
-  for (int k = 0; k < n; ++k)
-    for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i) {
-        const Vec3 x{i / (n - 1.0), j / (n - 1.0), k / (n - 1.0)};
-        WindowPoint w{x, 0, {}};
-        for (const Gaussian& g : truth) {
-          w.r += g.value(x);
-          w.grad_r = w.grad_r + g.gradient(x);
-        }
-        pts.push_back(w);
-      }
+  const std::vector<WindowPoint> pts = sum_on_grid(truth);
   std::vector<Gaussian> start = {{0.6f, {0.47f, 0.52f, 0.49f}, {0.1f, 0.07f, 0.08f}, q0},
                                  {-0.3f, {0.58f, 0.53f, 0.52f}, {0.08f, 0.08f, 0.06f}, q1}};
-  std::vector<GaussianBounds> bounds(2);
-  for (int f = 0; f < 2; ++f) {
-    bounds[f].lambda_max = 2;
-    bounds[f].centre = to_double(start[f].center);
-    bounds[f].centre_range = {0.2, 0.2, 0.2};
-    bounds[f].sigma_lo = {0.01, 0.01, 0.01};
-    bounds[f].sigma_hi = {0.3, 0.3, 0.3};
-  }
+  const std::vector<GaussianBounds> bounds = loose_bounds(start);
   const JointFitResult r = joint_fit(pts, start, bounds, true, 1.0 / 19, 100, 1e-6);
   EXPECT_LT(r.cost_after, 1e-6 * r.cost_before);
   for (int f = 0; f < 2; ++f) {

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "funcvol/core/parallel.h"
+#include "funcvol/fit/normal_sums.h"
 
 namespace funcvol {
 
@@ -101,51 +102,11 @@ bool GaussianCost::operator()(const double* p, double* residuals, double* jacobi
 double GaussianCost::normal_equations(const double* p, double* jtj, double* jtr) const {
   double theta[7], dtheta[7];
   bounds_.natural(p, theta, dtheta);
-  const bool h1 = per_point_ == 4, normal = jtj != nullptr;
-  struct Partial {
-    double a[28] = {};  // upper triangle of JᵀJ, row by row
-    double g[7] = {};
-    double cost = 0;
-  };
-  // Blocks of 2,048 points: a fit of 8,192 points is 4 blocks for the threads to share.
-  constexpr std::size_t kBlock = 2048;
-  const std::size_t n = points_.size();
-  std::vector<Partial> partial((n + kBlock - 1) / kBlock);
-  parallel_blocks(n, [&](std::size_t b0, std::size_t b1, std::size_t bi) {
-    Partial acc;
-    double r[4], j[28];
-    for (std::size_t i = b0; i < b1; ++i) {
-      gaussian_point_residuals(theta, points_[i], h1, r, normal ? j : nullptr);
-      for (int k = 0; k < per_point_; ++k) {
-        const double w = k == 0 ? 1.0 : gradient_weight_;
-        const double rk = w * r[k];
-        acc.cost += rk * rk;
-        if (!normal) continue;
-        double jk[7];
-        for (int c = 0; c < 7; ++c) jk[c] = w * j[7 * k + c] * dtheta[c];
-        int e = 0;
-        for (int c = 0; c < 7; ++c) {
-          acc.g[c] += jk[c] * rk;
-          for (int d = c; d < 7; ++d) acc.a[e++] += jk[c] * jk[d];
-        }
-      }
-    }
-    partial[bi] = acc;
-  }, kBlock);
-  Partial total;
-  for (const Partial& part : partial) {
-    total.cost += part.cost;
-    for (int e = 0; e < 28; ++e) total.a[e] += part.a[e];
-    for (int c = 0; c < 7; ++c) total.g[c] += part.g[c];
-  }
-  if (normal) {
-    int e = 0;
-    for (int c = 0; c < 7; ++c)
-      for (int d = c; d < 7; ++d, ++e) jtj[7 * c + d] = jtj[7 * d + c] = total.a[e];
-    for (int c = 0; c < 7; ++c) jtr[c] = total.g[c];
-  }
-  const double cost = 0.5 * total.cost;
-  return std::isfinite(cost) ? cost : std::numeric_limits<double>::quiet_NaN();
+  const bool h1 = per_point_ == 4;
+  return sum_normal_equations<7>(
+      points_.size(), per_point_, gradient_weight_, dtheta,
+      [&](std::size_t i, double* r, double* j) { gaussian_point_residuals(theta, points_[i], h1, r, j); },
+      jtj, jtr);
 }
 
 double GaussianCost::cost_without_function() const {

@@ -5,7 +5,7 @@
 #include <limits>
 #include <vector>
 
-#include "funcvol/core/parallel.h"
+#include "funcvol/fit/normal_sums.h"
 
 namespace funcvol {
 
@@ -170,53 +170,14 @@ void OrientedGaussianCost::natural(const double* p, double* theta, double* d) co
 double OrientedGaussianCost::normal_equations(const double* p, double* jtj, double* jtr) const {
   double theta[10], dtheta[10];
   natural(p, theta, dtheta);
-  const bool h1 = per_point_ == 4, normal = jtj != nullptr;
-  struct Partial {
-    double a[55] = {};  // upper triangle of JᵀJ, row by row
-    double g[10] = {};
-    double cost = 0;
-  };
-  constexpr std::size_t kBlock = 2048;  // as GaussianCost: fixed blocks, folded in order
-  const std::size_t n = points_.size();
-  std::vector<Partial> partial((n + kBlock - 1) / kBlock);
-  const Rot3 rot = rodrigues(theta + 7);
+  const bool h1 = per_point_ == 4;
+  const Rot3 rot = rodrigues(theta + 7);  // once per evaluation, not per point
   double jr[3][3];
   right_jacobian(theta + 7, jr);
-  parallel_blocks(n, [&](std::size_t b0, std::size_t b1, std::size_t bi) {
-    Partial acc;
-    double r[4], j[40];
-    for (std::size_t i = b0; i < b1; ++i) {
-      point_residuals(theta, rot, jr, points_[i], h1, r, normal ? j : nullptr);
-      for (int k = 0; k < per_point_; ++k) {
-        const double w = k == 0 ? 1.0 : gradient_weight_;
-        const double rk = w * r[k];
-        acc.cost += rk * rk;
-        if (!normal) continue;
-        double jk[10];
-        for (int c = 0; c < 10; ++c) jk[c] = w * j[10 * k + c] * dtheta[c];
-        int e = 0;
-        for (int c = 0; c < 10; ++c) {
-          acc.g[c] += jk[c] * rk;
-          for (int d = c; d < 10; ++d) acc.a[e++] += jk[c] * jk[d];
-        }
-      }
-    }
-    partial[bi] = acc;
-  }, kBlock);
-  Partial total;
-  for (const Partial& part : partial) {
-    total.cost += part.cost;
-    for (int e = 0; e < 55; ++e) total.a[e] += part.a[e];
-    for (int c = 0; c < 10; ++c) total.g[c] += part.g[c];
-  }
-  if (normal) {
-    int e = 0;
-    for (int c = 0; c < 10; ++c)
-      for (int d = c; d < 10; ++d, ++e) jtj[10 * c + d] = jtj[10 * d + c] = total.a[e];
-    for (int c = 0; c < 10; ++c) jtr[c] = total.g[c];
-  }
-  const double cost = 0.5 * total.cost;
-  return std::isfinite(cost) ? cost : std::numeric_limits<double>::quiet_NaN();
+  return sum_normal_equations<10>(
+      points_.size(), per_point_, gradient_weight_, dtheta,
+      [&](std::size_t i, double* r, double* j) { point_residuals(theta, rot, jr, points_[i], h1, r, j); },
+      jtj, jtr);
 }
 
 }  // namespace funcvol
