@@ -25,6 +25,11 @@ struct Gaussian {
   Vec3f sigma;       // σ, > 0, along the ellipsoid's own axes
   Quatf rotation;    // R: identity = axis-aligned (the paper's basis)
 
+  Gaussian() = default;
+  // {λ, μ, σ} is the paper's axis-aligned function; a fourth argument rotates it.
+  Gaussian(float weight_, Vec3f center_, Vec3f sigma_, Quatf rotation_ = {})
+      : weight(weight_), center(center_), sigma(sigma_), rotation(rotation_) {}
+
   bool axis_aligned() const { return rotation.identity(); }
 
   // Half-width of the support along world axis a: |φ| ≥ cutoff ⇔ Σ(u_a/σ_a)² ≤ 2 ln(|λ|/cutoff);
