@@ -128,3 +128,43 @@ TEST(HierarchicalRender, FieldValuesEqualTheTruncatedSum) {
 
 }  // namespace
 }  // namespace funcvol
+
+namespace funcvol {
+namespace {
+
+// The voxel ranges empty-space skipping relies on hold every value inside each voxel, for thin
+// rotated functions too (whose bound is the quadratic form's minimum over the voxel, from a
+// tangent plane of the convex form): dense samples of every voxel, against voxel_ranges().
+TEST(HierarchicalRender, VoxelRangesHoldEveryValueWithRotatedFunctions) {
+  std::vector<Gaussian> functions = testing::random_gaussians(60, 31, 0.01f, 0.12f);
+  testing::rotate_some(functions, 12);
+  FieldSetup setup;
+  setup.box = testing::unit_cube();
+  setup.scale = 0.8;
+  HierarchyOptions h;
+  h.max_per_cell = 8;
+  const RenderField field = RenderField::hierarchical(Hierarchy(functions, setup.box, h), setup);
+  const int n = field.index_size();
+  const auto& lo = field.voxel_origin();
+  const auto& size = field.voxel_size();
+  std::mt19937 rng(6);
+  std::uniform_real_distribution<float> u(0, 1);
+  std::size_t tight = 0;
+  for (int v = 0; v < n * n * n; ++v) {
+    const int vx = v % n, vy = (v / n) % n, vz = v / (n * n);
+    const auto range = field.voxel_ranges()[std::size_t(v)];
+    for (int s = 0; s < 40; ++s) {
+      const float x = lo[0] + (float(vx) + u(rng)) * size[0], y = lo[1] + (float(vy) + u(rng)) * size[1],
+                  z = lo[2] + (float(vz) + u(rng)) * size[2];
+      const float value = field.value(x, y, z);
+      ASSERT_GE(value, range[0]) << "voxel " << v;
+      ASSERT_LE(value, range[1]) << "voxel " << v;
+    }
+    tight += range[1] - range[0] < 0.05f;
+  }
+  // Not a vacuous bound: most voxels of this sparse field get a narrow range.
+  EXPECT_GT(tight, std::size_t(n * n * n) / 4);
+}
+
+}  // namespace
+}  // namespace funcvol

@@ -17,33 +17,47 @@ namespace funcvol {
 
 namespace {
 
-// The smallest eigenvalue of the symmetric 3×3 matrix A (closed form, trigonometric).
-double smallest_eigenvalue(const PackedGaussian& g) {
-  const double a00 = g.kx, a11 = g.ky, a22 = g.kz, a01 = 0.5 * g.kxy, a02 = 0.5 * g.kxz,
-               a12 = 0.5 * g.kyz;
-  const double p1 = a01 * a01 + a02 * a02 + a12 * a12;
-  if (p1 == 0) return std::min({a00, a11, a22});
-  const double q = (a00 + a11 + a22) / 3;
-  const double b00 = a00 - q, b11 = a11 - q, b22 = a22 - q;
-  const double p = std::sqrt((b00 * b00 + b11 * b11 + b22 * b22 + 2 * p1) / 6);
-  const double det = b00 * (b11 * b22 - a12 * a12) - a01 * (a01 * b22 - a12 * a02) +
-                     a02 * (a01 * a12 - b11 * a02);
-  const double r = std::clamp(det / (2 * p * p * p), -1.0, 1.0);
-  const double phi = std::acos(r) / 3;
-  // The smallest of q + 2p·cos(φ + 2πk/3); a hair lower, so that rounding keeps it a lower bound.
-  return (q + 2 * p * std::cos(phi + 2.0943951023931957)) * (1 - 1e-6) - 1e-12 * std::abs(q);
+// A lower bound of q(x) = dᵀAd, d = x − μ, over a box, for a rotated function (A not diagonal).
+// q is convex, so its tangent plane at any x₀ lies below it: min_box q ≥ q(x₀) + min_box ∇q(x₀)·(x −
+// x₀), and the linear minimum over a box is at a corner. x₀ comes from a few sweeps of exact
+// coordinate minimisation clamped to the box, which makes the bound close to the true minimum.
+double quadratic_min_over(const PackedGaussian& g, const Box3& box) {
+  const double c[3] = {g.cx, g.cy, g.cz};
+  const double a[3][3] = {{g.kx, 0.5 * g.kxy, 0.5 * g.kxz},
+                          {0.5 * g.kxy, g.ky, 0.5 * g.kyz},
+                          {0.5 * g.kxz, 0.5 * g.kyz, g.kz}};
+  double d[3];
+  for (int i = 0; i < 3; ++i) d[i] = std::clamp(c[i], box.lo[i], box.hi[i]) - c[i];
+  for (int sweep = 0; sweep < 4; ++sweep)
+    for (int i = 0; i < 3; ++i) {
+      if (!(a[i][i] > 0)) continue;
+      double off = 0;
+      for (int j = 0; j < 3; ++j)
+        if (j != i) off += a[i][j] * d[j];
+      d[i] = std::clamp(-off / a[i][i], box.lo[i] - c[i], box.hi[i] - c[i]);
+    }
+  double q = 0, linear = 0;
+  for (int i = 0; i < 3; ++i) {
+    double ad = 0;
+    for (int j = 0; j < 3; ++j) ad += a[i][j] * d[j];
+    q += d[i] * ad;
+    const double grad = 2 * ad, x0 = c[i] + d[i];
+    linear += std::min(grad * (box.lo[i] - x0), grad * (box.hi[i] - x0));
+  }
+  // A hair lower, so that rounding keeps it a lower bound.
+  return std::max(0.0, (q + linear) * (1 - 1e-9) - 1e-12);
 }
 
 // An upper bound of |φ| of a packed function over a box. Axis-aligned: exact, at the box point
-// nearest its centre. Rotated: q ≥ λ_min(A)·|d|² with d from the centre to the nearest box point.
+// nearest its centre. Rotated: from a lower bound of the quadratic form over the box.
 double peak_over(const PackedGaussian& g, const Box3& box) {
+  if (g.kxy != 0 || g.kxz != 0 || g.kyz != 0)
+    return std::abs(double(g.weight)) * std::exp(-quadratic_min_over(g, box));
   const double c[3] = {g.cx, g.cy, g.cz}, k[3] = {g.kx, g.ky, g.kz};
-  const bool rotated = g.kxy != 0 || g.kxz != 0 || g.kyz != 0;
-  const double k_min = rotated ? std::max(0.0, smallest_eigenvalue(g)) : 0;
   double q = 0;
   for (int a = 0; a < 3; ++a) {
     const double d = std::max({0.0, box.lo[a] - c[a], c[a] - box.hi[a]});
-    q += (rotated ? k_min : k[a]) * d * d;
+    q += k[a] * d * d;
   }
   return std::abs(double(g.weight)) * std::exp(-q);
 }
