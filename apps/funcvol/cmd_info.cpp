@@ -35,7 +35,7 @@ void add_info(CLI::App& app) {
       const Frame f = reader.read_frame(t);
       functions += f.functions.size();
       e_max = std::max(e_max, f.stats.e_max_curr);
-      const std::uint64_t fbytes = 28 * f.functions.size();
+      const std::uint64_t fbytes = reader.bytes_per_function() * f.functions.size();
       // e^prev is −1 where the step was not measured against f(t−1) (forced I-frames).
       auto prev = [](double v) { return v < 0 ? std::string("-") : fmt::format("{:.5f}", v); };
       table += fmt::format(

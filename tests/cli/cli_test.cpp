@@ -328,6 +328,9 @@ TEST_F(Cli, OrientedBasisWritesVersion2AndVerifiesOnEveryPoint) {
   const Result info = run("info " + p("o.fvol") + " --json");
   ASSERT_EQ(info.code, 0) << info.err;
   EXPECT_NE(info.out.find("\"oriented\""), std::string::npos) << info.out;
+  const auto j = nlohmann::json::parse(info.out);
+  for (const auto& frame : j["frames"])  // 11 floats per function in version 2
+    EXPECT_EQ(frame["function_bytes"].get<std::uint64_t>(), 44 * frame["functions"].get<std::uint64_t>());
   EXPECT_EQ(run("export " + p("o.fvol") + " --grid 8 -o " + p("o.pvd")).code, 0);
   ASSERT_EQ(run("encode " + p("t") + " -o " + p("a.fvol")).code, 0);
   EXPECT_EQ(version(p("a.fvol")), 1u);

@@ -318,6 +318,13 @@ Gaussian Fitter::optimise(const Guess& guess, double* cost_before, double* cost_
     bounds.sigma_lo[a] = 0.25 * h;
     bounds.sigma_hi[a] = std::max(half, 2 * bounds.sigma_lo[a]);
   }
+  if (options_.oriented) {
+    // σ along the ellipsoid's own axes, which a rotation mixes with the window's: the widest
+    // axis's bound for all (before the start is clamped, so a rotated warm start keeps its σ).
+    double s_hi = 0;
+    for (int a = 0; a < 3; ++a) s_hi = std::max(s_hi, bounds.sigma_hi[a]);
+    for (int a = 0; a < 3; ++a) bounds.sigma_hi[a] = s_hi;
+  }
   const double theta0[7] = {guess.g.weight,   guess.g.center.x, guess.g.center.y, guess.g.center.z,
                             std::clamp<double>(guess.g.sigma.x, bounds.sigma_lo.x, bounds.sigma_hi.x),
                             std::clamp<double>(guess.g.sigma.y, bounds.sigma_lo.y, bounds.sigma_hi.y),
@@ -346,13 +353,9 @@ Gaussian Fitter::optimise(const Guess& guess, double* cost_before, double* cost_
   return g;
 }
 
-Gaussian Fitter::optimise_oriented(std::span<const WindowPoint> points, GaussianBounds bounds,
+Gaussian Fitter::optimise_oriented(std::span<const WindowPoint> points, const GaussianBounds& bounds,
                                    const double* theta0, Quatf rotation0, double gradient_weight,
                                    const Lm7Options& lm, double* cost_after) {
-  // σ bounds along the ellipsoid's own axes, which a rotation mixes: the widest axis's for all.
-  double s_hi = 0;
-  for (int a = 0; a < 3; ++a) s_hi = std::max(s_hi, bounds.sigma_hi[a]);
-  for (int a = 0; a < 3; ++a) bounds.sigma_hi[a] = s_hi;
   const OrientedGaussianCost cost(points, bounds, options_.norm == Norm::H1, gradient_weight);
   double p[10];
   bounds.free(theta0, p);

@@ -138,7 +138,7 @@ class Fitter {
   };
   Guess initial_guess(std::size_t k) const;
   Gaussian optimise(const Guess& guess, double* cost_before, double* cost_after);
-  Gaussian optimise_oriented(std::span<const WindowPoint> points, GaussianBounds bounds,
+  Gaussian optimise_oriented(std::span<const WindowPoint> points, const GaussianBounds& bounds,
                              const double* theta0, Quatf rotation0, double gradient_weight,
                              const Lm7Options& lm, double* cost_after);
   Gaussian spike(std::size_t k) const;

@@ -68,6 +68,7 @@ class ContainerReader {
   // From the section length, without reading the frame (for `funcvol info`).
   std::uint64_t function_count(std::size_t i) const;
   std::uint32_t format_version() const { return version_; }
+  std::uint64_t bytes_per_function() const;  // 28 (version 1) or 44 (version 2)
   // Reads, checksums and validates frame i; throws Error naming the file and the frame.
   Frame read_frame(std::size_t i);
 

@@ -179,6 +179,8 @@ void ContainerReader::read_index(const SectionHeader& index) {
     fail(fmt::format("{} bytes of unexpected data after the footer", extra));
 }
 
+std::uint64_t ContainerReader::bytes_per_function() const { return function_bytes(version_); }
+
 std::uint64_t ContainerReader::function_count(std::size_t i) const {
   if (i >= frames_.size())
     fail(fmt::format("frame {} out of range (the file has {} frames)", i, frames_.size()));
