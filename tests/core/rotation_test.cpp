@@ -44,19 +44,6 @@ TEST(Rotation, MatrixIsOrthonormalAndQuaternionRoundTrips) {
   EXPECT_TRUE(quaternion_of(Rot3{}).identity());
 }
 
-TEST(Rotation, FrameFromDirectionStartsWithTheDirection) {
-  for (Vec3 d : {Vec3{1, 2, 3}, Vec3{0, 0, -1}, Vec3{0.3, -0.1, 0.95}, Vec3{-1, 0, 0}}) {
-    const Rot3 r = frame_from_direction(d);
-    const double n = std::sqrt(d.x * d.x + d.y * d.y + d.z * d.z);
-    for (int i = 0; i < 3; ++i) EXPECT_NEAR(r.m[i][0], d[i] / n, 1e-12);
-    Eigen::Matrix3d m;
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) m(i, j) = r.m[i][j];
-    EXPECT_NEAR((m.transpose() * m - Eigen::Matrix3d::Identity()).norm(), 0, 1e-12);
-    EXPECT_NEAR(m.determinant(), 1, 1e-12);
-  }
-}
-
 TEST(OrientedGaussian, ValueIsTheCovarianceForm) {
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> u(0.3, 0.7);

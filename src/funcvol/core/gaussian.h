@@ -35,30 +35,41 @@ struct Gaussian {
   // Half-width of the support along world axis a: |φ| ≥ cutoff ⇔ Σ(u_a/σ_a)² ≤ 2 ln(|λ|/cutoff);
   // for a rotated ellipsoid, the half-width of its bounding box: ρ·√(Σ_b R_ab² σ_b²).
   double support_radius(int axis, double cutoff = kDefaultCutoff) const {
+    return support_radius(axis, cutoff, axis_aligned() ? Rot3{} : axes());
+  }
+  double support_radius(int axis, double cutoff, const Rot3& r) const {
     double ratio = std::abs(double(weight)) / cutoff;
     if (ratio <= 1) return -1;  // nowhere above the cutoff: empty support
-    const double rho = std::sqrt(2.0 * std::log(ratio));
-    if (axis_aligned()) return double(sigma[axis]) * rho;
-    const Rot3 r = rotation_matrix(rotation);
+    return extent(axis, r) * std::sqrt(2.0 * std::log(ratio));
+  }
+  // The ellipsoid's bounding-box half-width along world axis a per unit of Σ(u_a/σ_a)² = 1:
+  // σ_a when axis-aligned, √(Σ_b R_ab² σ_b²) otherwise (r = axes()).
+  double extent(int axis, const Rot3& r) const {
+    if (axis_aligned()) return double(sigma[axis]);
     double s2 = 0;
     for (int b = 0; b < 3; ++b) s2 += r.m[axis][b] * r.m[axis][b] * double(sigma[b]) * double(sigma[b]);
-    return std::sqrt(s2) * rho;
+    return std::sqrt(s2);
   }
   Box3 support(double cutoff = kDefaultCutoff) const {
     Box3 box;
-    double r = support_radius(0, cutoff);
-    if (r < 0) return box;
+    const Rot3 r = axis_aligned() ? Rot3{} : axes();
+    if (support_radius(0, cutoff, r) < 0) return box;
     for (int a = 0; a < 3; ++a) {
-      double ra = support_radius(a, cutoff);
+      double ra = support_radius(a, cutoff, r);
       box.lo[a] = double(center[a]) - ra;
       box.hi[a] = double(center[a]) + ra;
     }
     return box;
   }
+  // R as a matrix: callers that evaluate one function at many points compute it once and pass it
+  // to value(x, r) / gradient_from_value(x, v, r) (unused when axis-aligned).
+  Rot3 axes() const { return rotation_matrix(rotation); }
+
   // Untruncated value; callers decide about the support.
-  double value(Vec3 x) const {
+  double value(Vec3 x) const { return axis_aligned() ? value(x, Rot3{}) : value(x, axes()); }
+  double value(Vec3 x, const Rot3& r) const {
     Vec3 d = x - to_double(center);
-    if (!axis_aligned()) d = rotation_matrix(rotation).to_local(d);
+    if (!axis_aligned()) d = r.to_local(d);
     double q = 0;
     for (int a = 0; a < 3; ++a) {
       double u = d[a] / double(sigma[a]);
@@ -70,6 +81,9 @@ struct Gaussian {
   Vec3 gradient(Vec3 x) const { return gradient_from_value(x, value(x)); }
   // ∇φ(x) given v = value(x): one exponential for both (bit-identical to gradient(x)).
   Vec3 gradient_from_value(Vec3 x, double v) const {
+    return axis_aligned() ? gradient_from_value(x, v, Rot3{}) : gradient_from_value(x, v, axes());
+  }
+  Vec3 gradient_from_value(Vec3 x, double v, const Rot3& r) const {
     if (axis_aligned()) {
       Vec3 g;
       for (int a = 0; a < 3; ++a) {
@@ -78,7 +92,6 @@ struct Gaussian {
       }
       return g;
     }
-    const Rot3 r = rotation_matrix(rotation);
     const Vec3 u = r.to_local(x - to_double(center));
     Vec3 g;
     for (int a = 0; a < 3; ++a) {

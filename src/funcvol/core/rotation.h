@@ -75,23 +75,4 @@ inline Quatf quaternion_of(const Rot3& r) {
   return {float(w / n), float(x / n), float(y / n), float(z / n)};
 }
 
-// A right-handed rotation whose first column is the unit vector e1 (the others complete it: the
-// second is horizontal, ẑ × e1, unless e1 is nearly vertical).
-inline Rot3 frame_from_direction(Vec3 e1) {
-  const double n = std::sqrt(e1.x * e1.x + e1.y * e1.y + e1.z * e1.z);
-  e1 = (1 / n) * e1;
-  const Vec3 a = std::abs(e1.z) < 0.9 ? Vec3{0, 0, 1} : Vec3{1, 0, 0};
-  Vec3 e2{a.y * e1.z - a.z * e1.y, a.z * e1.x - a.x * e1.z, a.x * e1.y - a.y * e1.x};
-  const double n2 = std::sqrt(e2.x * e2.x + e2.y * e2.y + e2.z * e2.z);
-  e2 = (1 / n2) * e2;
-  const Vec3 e3{e1.y * e2.z - e1.z * e2.y, e1.z * e2.x - e1.x * e2.z, e1.x * e2.y - e1.y * e2.x};
-  Rot3 r;
-  for (int i = 0; i < 3; ++i) {
-    r.m[i][0] = e1[i];
-    r.m[i][1] = e2[i];
-    r.m[i][2] = e3[i];
-  }
-  return r;
-}
-
 }  // namespace funcvol

@@ -392,15 +392,9 @@ Gaussian Fitter::refine(const Gaussian& start) {
   guess.g = start;
   const double reach = std::sqrt(2.0 * std::log(std::max(std::abs(start.weight) / options_.cutoff, 2.0)));
   // The window around the ellipsoid's bounding box (σ_a itself when axis-aligned).
-  const Rot3 r = rotation_matrix(start.rotation);
+  const Rot3 r = start.axes();
   for (int a = 0; a < 3; ++a) {
-    double s = start.sigma[a];
-    if (!start.axis_aligned()) {
-      double s2 = 0;
-      for (int b = 0; b < 3; ++b) s2 += r.m[a][b] * r.m[a][b] * double(start.sigma[b]) * start.sigma[b];
-      s = std::sqrt(s2);
-    }
-    const double w = options_.window_scale * reach * s;
+    const double w = options_.window_scale * reach * start.extent(a, r);
     guess.window.lo[a] = start.center[a] - w;
     guess.window.hi[a] = start.center[a] + w;
   }

@@ -113,6 +113,8 @@ bool Fitter::refit_group(std::vector<Gaussian>& fns, std::vector<std::size_t> se
       boxes.push_back(removed_support);
       fn.push_back(removed);
     }
+    std::vector<Rot3> axes;  // rotation matrices once, not per point
+    for (const Gaussian* g : fn) axes.push_back(g->axes());
     std::vector<std::size_t> buckets;
     index_.for_each_bucket(all, [&](std::size_t b) { buckets.push_back(b); });
     auto reaching = [&](std::size_t b, std::vector<PointIndex::Reach>& out) {
@@ -162,9 +164,9 @@ bool Fitter::refit_group(std::vector<Gaussian>& fns, std::vector<std::size_t> se
           WindowPoint w{x, r_[q], h1 ? to_double(gr_[q]) : Vec3{}};
           for (const auto& [s, test] : reach) {
             if (test && !boxes[s].contains(x)) continue;
-            const double v = fn[s]->value(x);
+            const double v = fn[s]->value(x, axes[s]);
             w.r += v;
-            if (h1) w.grad_r = w.grad_r + fn[s]->gradient_from_value(x, v);
+            if (h1) w.grad_r = w.grad_r + fn[s]->gradient_from_value(x, v, axes[s]);
           }
           points[(n - 1) / stride] = w;
           m = std::max(m, std::abs(w.r));

@@ -46,6 +46,7 @@ Hierarchy::Hierarchy(std::span<const Gaussian> functions, const Box3& domain,
   std::vector<std::uint32_t> all;
   for (std::size_t j = 0; j < functions_.size(); ++j) {
     supports_.push_back(functions_[j].support(options_.cutoff));
+    axes_.push_back(functions_[j].axes());
     if (supports_.back().empty()) continue;
     all.push_back(std::uint32_t(j));
     bounds_.expand(supports_.back().lo);
@@ -201,7 +202,7 @@ double Hierarchy::evaluate(Vec3 u) const {
   if (c < 0) return 0;
   double sum = 0;
   for (std::uint32_t j : cell_functions(std::size_t(c)))
-    if (supports_[j].contains(u)) sum += functions_[j].value(u);
+    if (supports_[j].contains(u)) sum += functions_[j].value(u, axes_[j]);
   return sum;
 }
 
@@ -259,7 +260,7 @@ std::vector<double> Hierarchy::evaluate_lattice(
               // The point may lie in the range of this leaf but belong to another (a
               // non-monotone axis); only its own leaf adds to it.
               if (index_[voxel_index(voxel[0][i], voxel[1][j], voxel[2][k])] != c) continue;
-              out[i + nx * (j + ny * k)] += functions_[f].value({x, y, z});
+              out[i + nx * (j + ny * k)] += functions_[f].value({x, y, z}, axes_[f]);
             }
           }
         }

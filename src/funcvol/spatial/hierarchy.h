@@ -96,6 +96,7 @@ class Hierarchy {
   Box3 bounds_;
   std::vector<Gaussian> functions_;
   std::vector<Box3> supports_;
+  std::vector<Rot3> axes_;  // each function's rotation matrix, once (not per evaluation)
   std::vector<HierarchyCell> cells_;
   std::vector<std::uint32_t> ids_;
   std::vector<std::uint32_t> index_;
