@@ -59,6 +59,11 @@ void encode_command(const Args& args, MpiJob* job) {
     refuse_existing(args.stats);
   }
   auto series = open_series(args.input, ReadOptions{args.field});
+  if (root) {
+    std::vector<std::string> inputs = series->input_files();
+    inputs.push_back(args.input);
+    check_outputs({args.out, args.stats}, inputs);
+  }
   std::unique_ptr<ContainerWriter> writer;
   std::vector<StatsRow> rows;
   Progress progress("encode", root ? series->step_count() : 0);

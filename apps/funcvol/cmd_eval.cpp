@@ -27,7 +27,7 @@ void add_eval(CLI::App& app) {
       ->required();
   sub->add_flag("-f,--force", common().force, "overwrite an existing output");
   sub->callback([args] {
-    refuse_existing(args->out);
+    check_outputs({args->out}, {args->file, args->points});
     const Sequence sequence = read_sequence_through(args->file, args->step);
     const std::vector<Vec3f> points = read_points(args->points);
     const std::vector<double> values = sequence.evaluate(args->step, points);

@@ -42,16 +42,22 @@ void add_export(CLI::App& app) {
   sub->add_option("-o,--output", args->out, "output .pvd")->required();
   sub->add_flag("-f,--force", common().force, "overwrite existing outputs");
   sub->callback([args] {
+    check_outputs({args->out}, {args->file});
     ContainerReader reader(args->file);
     Sequence sequence;
     sequence.info = reader.info();
     const Grid grid = export_grid(sequence.info, args->grid);
+    // evaluate_grid's doubles, their float copy and VTK's array: 24 bytes per node.
+    const MemoryBudget memory = common().memory();
+    memory.require(checked_mul(grid_node_count(grid.dims, args->file + ": grid"), 24),
+                   args->file + ": exporting a " + std::to_string(grid.dims[0]) + "×" +
+                       std::to_string(grid.dims[1]) + "×" + std::to_string(grid.dims[2]) + " grid");
     const std::string field = sequence.info.field.empty() ? "value" : sequence.info.field;
     PvdExport writer(args->out, common().force);
     Progress progress("export", reader.frame_count());
     for (std::size_t t = 0; t < reader.frame_count(); ++t) {
       sequence.frames.push_back(reader.read_frame(t));
-      const auto values = sequence.evaluate_grid(t, grid);
+      const auto values = sequence.evaluate_grid(t, grid, memory);
       const std::vector<float> as_float(values.begin(), values.end());
       writer.add_step(sequence.frames.back().time, grid, as_float, field);
       for (std::size_t i = 0; i < sequence.iframe_of(t); ++i) sequence.frames[i].functions = {};

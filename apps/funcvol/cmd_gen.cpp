@@ -1,4 +1,6 @@
 // funcvol gen tornado|gaussians|turbulence --size N --steps T -o DIR [--format raw|vti] [--seed S]
+#include <fmt/format.h>
+
 #include <memory>
 
 #include "commands.h"
@@ -40,6 +42,10 @@ void add_gen(CLI::App& app) {
     const Generator which = args->which == "tornado"      ? Generator::Tornado
                             : args->which == "turbulence" ? Generator::Turbulence
                                                           : Generator::Gaussians;
+    // One step in memory: positions, values, gradients and the generator's own arrays.
+    const std::uint64_t n = std::uint64_t(args->size);
+    common().memory().require(checked_mul(n * n * n, 48),
+                              fmt::format("gen {} --size {}", args->which, args->size));
     auto series = generated_series(which, args->size, args->steps, args->seed);
     const std::string field = series->field_name();
     Progress progress("gen", series->step_count());

@@ -56,8 +56,8 @@ void add_hierarchy(CLI::App& app) {
     args->options.cutoff = info.settings.cutoff;
     const std::size_t steps = reader.frame_count();
     if (args->step && *args->step >= steps)
-      throw Error(fmt::format("{}: --step {} out of range (the file has steps 0…{})", args->file,
-                              *args->step, steps == 0 ? 0 : steps - 1));
+      throw Error(fmt::format("{}: --step {} out of range ({})", args->file, *args->step,
+                              steps_held_text(steps)));
     Box3 domain;
     domain.expand(info.domain.unit_from_world(info.world_bounds.lo));
     domain.expand(info.domain.unit_from_world(info.world_bounds.hi));

@@ -14,6 +14,7 @@
 #include "commands.h"
 #include "funcvol/core/error.h"
 #include "funcvol/io/container.h"
+#include "funcvol/io/interrupt_cleanup.h"
 #include "funcvol/io/png_writer.h"
 #include "render_backend.h"
 #include "render_setup.h"
@@ -89,19 +90,20 @@ void add_render(CLI::App& app) {
     } else {
       throw Error("render: give --step T or --steps A:B");
     }
-    // Everything that can fail on the user's input fails here, before any file is written.
-    std::vector<std::string> outputs;
-    for (std::size_t t = range.first; t <= range.last; ++t) {
-      outputs.push_back(args->steps.empty() ? args->out : output_for(args->out, args->file, t));
-      refuse_existing(outputs.back());
-    }
+    // Everything that can fail on the user's input fails here, before any file is written; the
+    // step range first (it bounds the loop below), from the file.
     const Sequence sequence = read_steps(args->file, range.first, range.last);
+    std::vector<std::string> outputs;
+    for (std::size_t t = range.first; t <= range.last; ++t)
+      outputs.push_back(args->steps.empty() ? args->out : output_for(args->out, args->file, t));
+    check_outputs(outputs, {args->file});
     const Scene scene =
         make_scene(args->render, sequence.info, value_range(sequence, range.first, range.last));
     const RenderOptions options = render_options(args->render);
     StepFieldBuilder builder(step_field_options(args->render));
     const auto backend = make_render_backend(args->render.backend);
     std::vector<std::string> written;
+    std::vector<RemoveOnInterrupt> run_so_far;  // a run stopped by a signal leaves no images
     try {
       for (std::size_t t = range.first; t <= range.last; ++t) {
         const StepField step_field = builder.build(sequence, t);
@@ -111,6 +113,7 @@ void add_render(CLI::App& app) {
         const std::string& out = outputs[t - range.first];
         write_png(out, image.width, image.height, image.to_rgb8(), common().force);
         written.push_back(out);
+        run_so_far.emplace_back(out);
         if (!args->quiet) {
           const bool cached = step_field.type == FrameType::P && !args->render.no_cache;
           std::printf("%s: step %zu %s, %zu functions%s, %s %s %dx%d x %d, %.3f s\n", out.c_str(),
@@ -125,6 +128,7 @@ void add_render(CLI::App& app) {
       for (const std::string& w : written) std::filesystem::remove(w);
       throw;
     }
+    for (RemoveOnInterrupt& r : run_so_far) r.release();
   });
 }
 

@@ -64,7 +64,7 @@ void add_slice(CLI::App& app) {
   sub->add_option("-o,--output", args->out, "output .png")->required();
   sub->add_flag("-f,--force", common().force, "overwrite an existing output");
   sub->callback([args] {
-    refuse_existing(args->out);
+    check_outputs({args->out}, {args->file, args->input});
     const Sequence sequence = read_sequence_through(args->file, args->step);
     const int axis = args->axis[0] - 'x';
     const Grid volume = export_grid(sequence.info, args->grid);
@@ -74,7 +74,7 @@ void add_slice(CLI::App& app) {
     plane.dims[axis] = 1;
     const int longest = std::max({plane.dims[0], plane.dims[1], plane.dims[2]});
     const int scale = std::max(1, 384 / longest);
-    const std::vector<double> decoded = sequence.evaluate_grid(args->step, plane);
+    const std::vector<double> decoded = sequence.evaluate_grid(args->step, plane, common().memory());
     std::vector<ScalarImage> panels;
     ScalarImage dec = plane_image(plane, axis, decoded, scale);
     double lo = *std::min_element(decoded.begin(), decoded.end());

@@ -49,7 +49,7 @@ void add_view(CLI::App& app) {
                 "-DFUNCVOL_VIEWER=ON)");
 #else
     check_render_args(args->render);
-    if (!args->screenshot.empty()) refuse_existing(args->screenshot);
+    check_outputs({args->screenshot}, {args->file});
     const Sequence sequence = read_sequence(args->file);
     if (sequence.size() == 0) throw Error(args->file + ": holds no steps");
     const std::size_t step = args->step.value_or(0);

@@ -3,8 +3,10 @@
 #pragma once
 #include <CLI/CLI.hpp>
 #include <string>
+#include <vector>
 
 #include "funcvol/codec/sequence.h"
+#include "funcvol/core/size_limits.h"
 
 namespace funcvol::cli {
 
@@ -24,11 +26,19 @@ void add_view(CLI::App& app);
 struct Common {
   bool force = false;
   int threads = 0;
+  std::string max_memory;  // --max-memory as given ("8G"); empty: half the machine's memory
+  MemoryBudget memory() const;  // throws Error when max_memory does not parse
 };
 Common& common();
 
-// Throws Error "PATH: exists; use --force to overwrite" unless --force; call before any work.
+// Throws Error "PATH: exists; use --force to overwrite" unless --force, and refuses to replace
+// anything but a regular file even with it (io/atomic_path.h); call before any work.
 void refuse_existing(const std::string& path);
+// refuse_existing() for each output, and refuses an output that is one of `inputs` or another
+// output ("-o x.fvol --stats x.fvol"). Empty names are skipped.
+void check_outputs(const std::vector<std::string>& outputs, const std::vector<std::string>& inputs);
+// Adds a check to every unsigned option of `app` and its subcommands that refuses "-N".
+void refuse_negative_unsigned(CLI::App& app);
 // The grid `export` and `slice` sample: the input's grid by default, else points_longest_axis
 // points along the longest side of the data's bounds.
 Grid export_grid(const SequenceInfo& info, int points_longest_axis);

@@ -6,20 +6,60 @@
 #include "commands.h"
 #include "funcvol/core/error.h"
 #include "funcvol/core/parallel.h"
+#include "funcvol/io/atomic_path.h"
+#include "funcvol/io/interrupt_cleanup.h"
 
 namespace funcvol::cli {
 Common& common() {
   static Common c;
   return c;
 }
-void refuse_existing(const std::string& path) {
-  if (!path.empty() && !common().force && std::filesystem::exists(path))
-    throw Error(path + ": exists; use --force to overwrite");
+MemoryBudget Common::memory() const {
+  MemoryBudget budget;
+  budget.source = "--max-memory";
+  if (max_memory.empty()) return budget;
+  const auto bytes = parse_byte_size(max_memory);
+  if (!bytes) throw Error("--max-memory " + max_memory + ": expected a size such as 8G, 512M or 1.5GiB");
+  budget.limit_bytes = *bytes;
+  return budget;
 }
+void refuse_existing(const std::string& path) {
+  if (!path.empty()) check_replaceable(path, OutputKind::File, common().force);
+}
+void check_outputs(const std::vector<std::string>& outputs, const std::vector<std::string>& inputs) {
+  std::vector<std::filesystem::path> in(inputs.begin(), inputs.end());
+  for (std::size_t i = 0; i < outputs.size(); ++i) {
+    if (outputs[i].empty()) continue;
+    refuse_existing(outputs[i]);
+    refuse_input_as_output(outputs[i], in);
+    std::error_code ec;
+    const auto a = std::filesystem::weakly_canonical(outputs[i], ec);
+    for (std::size_t j = 0; j < i; ++j)
+      if (!outputs[j].empty() && !ec && std::filesystem::weakly_canonical(outputs[j], ec) == a)
+        throw Error(outputs[i] + ": named as two outputs (" + outputs[j] +
+                    "); each output needs its own file");
+  }
+}
+void refuse_negative_unsigned(CLI::App& app) {
+  // CLI11 reads "-1" into an unsigned option as 2⁶⁴ − 1 (render --step -1 then ran forever).
+  static const CLI::Validator non_negative(
+      [](std::string& text) -> std::string {
+        const std::size_t first = text.find_first_not_of(" \t");
+        if (first != std::string::npos && text[first] == '-') return "must not be negative";
+        return {};
+      },
+      "", "NON-NEGATIVE");
+  for (CLI::Option* option : app.get_options())
+    if (option->get_type_name().rfind("UINT", 0) == 0) option->check(non_negative);
+  for (CLI::App* sub : app.get_subcommands({})) refuse_negative_unsigned(*sub);
+}
+
 }  // namespace funcvol::cli
 
 int main(int argc, char** argv) {
   using namespace funcvol;
+  // First, before OpenMP or MPI start threads: they inherit the blocked signals.
+  install_interrupt_cleanup();
   CLI::App app{"funcvol " FUNCVOL_VERSION
                " — time-varying volume data as sums of ellipsoidal Gaussians (I/P-frames)"};
   app.set_version_flag("--version", FUNCVOL_VERSION);
@@ -27,6 +67,9 @@ int main(int argc, char** argv) {
   app.fallthrough();
   app.add_option("--threads", cli::common().threads, "threads to use (0 = all cores)")
       ->check(CLI::Range(0, 1024));
+  app.add_option("--max-memory", cli::common().max_memory,
+                 "largest grid, cache, image or tree one step may allocate (8G, 512M; default: "
+                 "half the machine's memory); larger requests are refused before any work");
   cli::add_gen(app);
   cli::add_encode(app);
   cli::add_info(app);
@@ -38,6 +81,7 @@ int main(int argc, char** argv) {
   cli::add_render(app);
   cli::add_bench_render(app);
   cli::add_view(app);
+  cli::refuse_negative_unsigned(app);
   // Subcommands run from their callbacks, inside parse().
   app.parse_complete_callback([] { set_default_threads(cli::common().threads); });
   try {
@@ -45,6 +89,10 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     // --help and --version exit 0; any other command-line problem exits 2.
     return app.exit(e) == 0 ? 0 : 2;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "funcvol: out of memory; ask for less (a smaller grid, size or step "
+                         "range) or lower --max-memory so the size is refused up front\n");
+    return 1;
   } catch (const funcvol::Error& e) {
     std::fprintf(stderr, "funcvol: %s\n", e.what());
     return 1;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "commands.h"
 #include "funcvol/core/error.h"
 #include "funcvol/io/container.h"
 
@@ -61,6 +62,9 @@ void check_render_args(const RenderArgs& a) {
   if (!a.range.empty() && !(a.range[1] > a.range[0]))
     throw Error(fmt::format("--range {:g} {:g}: LO must be below HI", a.range[0], a.range[1]));
   render_options(a).validate();
+  // The image in float RGB, its 8-bit copy, and the renderer's per-pixel rays: ~48 bytes a pixel.
+  common().memory().require(checked_mul(std::uint64_t(a.size) * std::uint64_t(a.size), 48),
+                            fmt::format("a {0}×{0} image", a.size));
   step_field_options(a).validate();
   Camera c;
   c.azimuth = a.azimuth;
@@ -89,6 +93,7 @@ StepFieldOptions step_field_options(const RenderArgs& a) {
   o.max_level = a.max_level;
   o.use_cache = !a.no_cache;
   o.cache.resolution = a.cache_size;
+  o.cache.memory = common().memory();
   return o;
 }
 
@@ -106,8 +111,8 @@ Scene make_scene(const RenderArgs& a, const SequenceInfo& info, std::array<doubl
 Sequence read_steps(const std::string& file, std::size_t first, std::size_t last) {
   ContainerReader reader(file);
   if (last >= reader.frame_count())
-    throw Error(fmt::format("{}: step {} out of range (the file has steps 0..{})", file, last,
-                            reader.frame_count() - 1));
+    throw Error(fmt::format("{}: step {} out of range ({})", file, last,
+                            steps_held_text(reader.frame_count())));
   Sequence sequence;
   sequence.info = reader.info();
   std::size_t keep_from = 0;  // the I-frame of `first`, once read

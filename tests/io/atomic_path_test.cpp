@@ -1,16 +1,18 @@
 #include "funcvol/io/atomic_path.h"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+
+#include "funcvol/io/atomic_file.h"
 
 #include "io_test_support.h"
 
 namespace funcvol::test {
 namespace {
-
-std::string read_text(const fs::path& file) {
-  std::ifstream in(file);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
 
 TEST(AtomicPath, TargetAppearsOnlyAtCommit) {
   TempDir dir;
@@ -46,17 +48,87 @@ TEST(AtomicPath, ExistingTargetNeedsOverwrite) {
   EXPECT_EQ(read_text(dir / "a.txt"), "new");
 }
 
-TEST(AtomicPath, DirectoryReplacesAnExistingDirectoryWhole) {
+TEST(AtomicPath, DirectoryReplacesAnExistingDirectoryWeWroteWhole) {
   TempDir dir;
   fs::create_directories(dir / "d");
   write_text(dir / "d" / "old.txt", "old");
-  AtomicPath out(dir / "d", true);
+  // Not ours: kept, even with overwrite.
+  EXPECT_NE(error_of([&] { AtomicPath(dir / "d", true, OutputKind::Directory); })
+                .find("a directory funcvol did not write"),
+            std::string::npos);
+  EXPECT_EQ(read_text(dir / "d" / "old.txt"), "old");
+  mark_output_directory(dir / "d");
+  AtomicPath out(dir / "d", true, OutputKind::Directory);
   fs::create_directory(out.temp_path());
+  mark_output_directory(out.temp_path());
   write_text(out.temp_path() / "new.txt", "new");
   out.commit();
   EXPECT_FALSE(fs::exists(dir / "d" / "old.txt"));
   EXPECT_EQ(read_text(dir / "d" / "new.txt"), "new");
+  EXPECT_TRUE(fs::exists(dir / "d" / kOutputMarker));
   EXPECT_EQ(std::distance(fs::directory_iterator(dir.path()), fs::directory_iterator()), 1);
+}
+
+// --force replaces a regular file, nothing else: not a device or FIFO (as root, /dev/null became
+// a regular file), not a symbolic link, not a directory.
+TEST(AtomicPath, OverwriteReplacesOnlyRegularFiles) {
+  TempDir dir;
+  ASSERT_EQ(::mkfifo((dir / "fifo").c_str(), 0600), 0);
+  write_text(dir / "real.txt", "keep");
+  fs::create_symlink(dir / "real.txt", dir / "link.txt");
+  fs::create_directories(dir / "sub");
+  const std::pair<const char*, const char*> cases[] = {
+      {"fifo", "not a regular file"},
+      {"link.txt", "is a symbolic link"},
+      {"sub", "is a directory"},
+  };
+  for (const auto& [name, expected] : cases) {
+    SCOPED_TRACE(name);
+    EXPECT_NE(error_of([&] { AtomicPath(dir / name, true); }).find(expected), std::string::npos);
+    EXPECT_NE(error_of([&] { AtomicFile(dir / name, true); }).find(expected), std::string::npos);
+  }
+  EXPECT_TRUE(fs::is_fifo(fs::symlink_status(dir / "fifo")));
+  EXPECT_TRUE(fs::is_symlink(fs::symlink_status(dir / "link.txt")));
+  EXPECT_EQ(read_text(dir / "real.txt"), "keep");
+  EXPECT_EQ(error_of([&] { check_replaceable("/dev/null", OutputKind::File, true); }),
+            "/dev/null: not a regular file (a device, FIFO or socket); --force replaces only "
+            "regular files");
+}
+
+TEST(AtomicPath, AnInputIsNeverAnOutput) {
+  TempDir dir;
+  write_text(dir / "in.vti", "x");
+  fs::create_directories(dir / "sub");
+  const fs::path same = dir / "sub" / ".." / "in.vti";
+  EXPECT_NE(error_of([&] { refuse_input_as_output(same, {dir / "other", dir / "in.vti"}); })
+                .find("is also an input"),
+            std::string::npos);
+  EXPECT_NO_THROW(refuse_input_as_output(dir / "out.fvol", {dir / "in.vti"}));
+}
+
+// What a killed run left (its pid is gone) is removed by the next writer to the same target;
+// a live process's temporary and unrelated names stay.
+TEST(AtomicPath, StaleTemporariesOfDeadRunsAreRemoved) {
+  TempDir dir;
+  const pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  ASSERT_GT(child, 0);
+  ::waitpid(child, nullptr, 0);  // reaped: no process has this pid now (until it is reused)
+  const std::string dead = std::to_string(child), alive = std::to_string(::getppid());
+  write_text(dir / (".a.fvol.tmp." + dead), "stale");
+  write_text(dir / (".a.fvol.tmp." + dead + ".2"), "stale");
+  fs::create_directories(dir / (".a.fvol.old." + dead) / "inner");
+  write_text(dir / (".a.fvol.tmp." + alive), "live");
+  write_text(dir / (".a.fvol.tmp." + dead + "x"), "not ours");
+  write_text(dir / (".b.fvol.tmp." + dead), "other target");
+  {
+    AtomicFile f(dir / "a.fvol", false);
+  }
+  std::vector<std::string> left;
+  for (const auto& e : fs::directory_iterator(dir.path())) left.push_back(e.path().filename());
+  std::sort(left.begin(), left.end());
+  EXPECT_EQ(left, (std::vector<std::string>{".a.fvol.tmp." + alive, ".a.fvol.tmp." + dead + "x",
+                                            ".b.fvol.tmp." + dead}));
 }
 
 TEST(AtomicPath, CommitWithoutWritingIsAnError) {

@@ -226,6 +226,8 @@ TEST_F(ContainerCorruption, BadMetadataIsRejectedEvenWithValidChecksum) {
       {"\"gof\":8", "\"gof\":\"8\""}, {"\"norm\":\"l2\"", "\"norm\":\"l3\""},
       {"\"scale\":3.0000000000000004", "\"scale\":-3.000000000000004"},
       {"\"field\":", "\"fielx\":"},   {"{", "["},
+      // 2²¹·2²¹·2²² wraps a 64-bit node count to 0 (render and export wrote out of bounds).
+      {"\"dims\":[32,16,1]", "\"dims\":[2097152,2097152,4194304]"},
   };
   for (const auto& [from, to] : edits) {
     SCOPED_TRACE(to);

@@ -13,6 +13,7 @@
 
 #include <atomic>
 #include <filesystem>
+#include <iterator>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -52,6 +53,11 @@ class TempDir {
 // The analytic field the tests write and expect back, evaluated in float like the files hold it.
 inline float field(double x, double y, double z, double t = 0) {
   return static_cast<float>(1.5 * x - 2.0 * y + 0.25 * z * z + 10 * t);
+}
+
+inline std::string read_text(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
 
 inline void write_text(const fs::path& file, const std::string& text) {

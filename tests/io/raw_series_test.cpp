@@ -102,6 +102,7 @@ TEST(RawSeries, InvalidSeriesJsonIsAnErrorNamingTheProblem) {
   TempDir dir;
   write_floats(dir / "v.f32", std::vector<float>(2, 1.0f));
   write_floats(dir / "p.f32", std::vector<float>(6, 1.0f));
+  write_text(dir / "empty.f32", "");
   struct Case {
     std::string json, expected;
   };
@@ -122,6 +123,16 @@ TEST(RawSeries, InvalidSeriesJsonIsAnErrorNamingTheProblem) {
          "steps":[{"values":"v.f32"}]})",
        "step 0: missing \"time\""},
       {R"({"format":)", "invalid JSON"},
+      // 2⁶² values of 4 bytes wrap to 0 bytes: an empty values file used to pass the size check
+      // and the step's read then asked for 16 EiB.
+      {R"({"format":"funcvol-raw-series","version":1,"count":4611686018427387904,"field":"T",
+         "points":"empty.f32","steps":[{"time":0,"values":"empty.f32"}]})",
+       "\"count\" is 4611686018427387904, more than"},
+      // 2³⁰·(2²⁹+1)·32 = 2⁶⁴ + 2³⁵ nodes wrap to "count".
+      {R"({"format":"funcvol-raw-series","version":1,"count":34359738368,"field":"T",
+         "grid":{"dims":[1073741824,536870913,32],"origin":[0,0,0],"spacing":[1,1,1]},
+         "steps":[{"time":0,"values":"empty.f32"}]})",
+       "nodes overflow 64 bits"},
   };
   for (const Case& c : cases) {
     write_text(dir / "series.json", c.json);
@@ -141,18 +152,25 @@ TEST(RawSeries, OtherFieldNameIsAnErrorListingTheSeriesField) {
       std::string::npos);
 }
 
-TEST(RawSeries, ExistingDirectoryNeedsOverwrite) {
+TEST(RawSeries, ExistingDirectoryNeedsOverwriteAndMustBeOurs) {
   TempDir dir;
   auto points = std::make_shared<const PointSet>(PointSet{scattered_points(3), std::nullopt});
   fs::create_directories(dir / "s");
   write_text(dir / "s" / "old.txt", "old");
   EXPECT_EQ(error_of([&] { RawSeriesWriter(dir / "s", "T", points, false); }),
             dir.str("s") + ": exists; use --force to overwrite");
-  RawSeriesWriter writer(dir / "s", "T", points, true);
-  writer.write_step(0, std::vector<float>{1, 2, 3});
-  writer.finish();
-  EXPECT_FALSE(fs::exists(dir / "s" / "old.txt"));
-  EXPECT_EQ(open_series(dir.str("s"))->read_step(0).values, (std::vector<float>{1, 2, 3}));
+  // A directory of the user's stays, even with overwrite (gen --force used to empty it).
+  EXPECT_NE(error_of([&] { RawSeriesWriter(dir / "s", "T", points, true); })
+                .find("a directory funcvol did not write"),
+            std::string::npos);
+  EXPECT_EQ(read_text(dir / "s" / "old.txt"), "old");
+  // One we wrote is replaced as a whole.
+  for (float v : {1.0f, 4.0f}) {
+    RawSeriesWriter writer(dir / "t", "T", points, true);
+    writer.write_step(0, std::vector<float>{v, 2, 3});
+    writer.finish();
+  }
+  EXPECT_EQ(open_series(dir.str("t"))->read_step(0).values, (std::vector<float>{4, 2, 3}));
 }
 
 TEST(RawSeries, AbandonedWriterLeavesNothingBehind) {

@@ -109,10 +109,18 @@ TEST(VtkWriter, PvdExportNeedsOverwriteForAnExistingFolderOrPvd) {
   EXPECT_EQ(error_of([&] { PvdExport(dir / "out.pvd", false); }),
             dir.str("out") + ": exists; use --force to overwrite");
   write_text(dir / "out" / "out_0007.vti", "stale");
-  PvdExport out(dir / "out.pvd", true);
-  out.add_step(1, kGrid, analytic_values(kGrid), "T");
-  out.finish();
-  EXPECT_FALSE(fs::exists(dir / "out" / "out_0007.vti")) << "the old folder is replaced";
+  // A folder funcvol did not write is never replaced, not even with overwrite.
+  EXPECT_NE(error_of([&] { PvdExport(dir / "out.pvd", true); }).find("did not write"),
+            std::string::npos);
+  EXPECT_TRUE(fs::exists(dir / "out" / "out_0007.vti"));
+  fs::remove_all(dir / "out");
+  for (int run = 0; run < 2; ++run) {
+    PvdExport out(dir / "out.pvd", run > 0);
+    out.add_step(1, kGrid, analytic_values(kGrid), "T");
+    if (run == 0) out.add_step(2, kGrid, analytic_values(kGrid), "T");
+    out.finish();
+  }
+  EXPECT_FALSE(fs::exists(dir / "out" / "out_0001.vti")) << "the old folder is replaced whole";
   EXPECT_TRUE(fs::exists(dir / "out" / "out_0000.vti"));
 }
 

@@ -47,12 +47,34 @@ TEST(PFrameCache, SteppingForwardExtendsAndEqualsARebuild) {
   EXPECT_THROW(walking.prepare(s, 5), Error);
 }
 
+PFrameCacheOptions cache_options(int resolution, std::uint64_t memory_limit = 0) {
+  PFrameCacheOptions o;
+  o.resolution = resolution;
+  o.memory.limit_bytes = memory_limit;
+  return o;
+}
+
 TEST(PFrameCache, ResolutionOptionLaysOutItsOwnGrid) {
   const Sequence s = testing::synthetic_sequence(10, 1, 2, 5);
-  PFrameCache cache(PFrameCacheOptions{20});
+  PFrameCache cache(cache_options(20));
   cache.prepare(s, 1);
   EXPECT_EQ(cache.world_grid().dims, (std::array<int, 3>{20, 20, 20}));
-  EXPECT_THROW(PFrameCache(PFrameCacheOptions{1}), Error);
+  EXPECT_THROW(PFrameCache(cache_options(1)), Error);
+}
+
+// The grid is sized before it is allocated: 100³ nodes of 12 bytes do not fit 1 MiB.
+TEST(PFrameCache, GridAboveTheMemoryBudgetIsRefusedBeforeAllocating) {
+  const Sequence s = testing::synthetic_sequence(10, 1, 2, 5);
+  PFrameCache cache(cache_options(100, 1 << 20));
+  try {
+    cache.prepare(s, 1);
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), "the P-frame cache's 100×100×100 grid needs 11 MiB, more "
+                                     "than the memory limit of 1.0 MiB (max_memory)");
+  }
+  PFrameCache fits(cache_options(100, 12'000'000));
+  EXPECT_NO_THROW(fits.prepare(s, 1));
 }
 
 // The paper's trade: a P-frame through the cache (its own functions + trilinear f(t − 1)) against

@@ -106,7 +106,17 @@ TEST_P(BothTypes, LeavesTileTheBoundsAndStopByTheRules) {
                               ? cell.level[0] == max_level
                               : cell.level[0] == max_level && cell.level[1] == max_level &&
                                     cell.level[2] == max_level;
-    EXPECT_TRUE(cell.count <= std::uint32_t(max_per_cell) || at_limit) << c;
+    // A cell may also stop where splitting it parts none of its functions (kMaxFutileSplits
+    // in a row): then every function it lists reaches across its centre plane(s).
+    bool parts_nothing = true;
+    for (std::uint32_t j : h.cell_functions(c))
+      for (int a = 0; a < 3; ++a) {
+        const double mid = 0.5 * (cell.box.lo[a] + cell.box.hi[a]);
+        if (GetParam() == HierarchyType::Bsp && cell.level[a] == max_level) continue;
+        parts_nothing = parts_nothing && h.supports()[j].lo[a] <= mid + 1e-9 &&
+                        h.supports()[j].hi[a] >= mid - 1e-9;
+      }
+    EXPECT_TRUE(cell.count <= std::uint32_t(max_per_cell) || at_limit || parts_nothing) << c;
     if (GetParam() == HierarchyType::Octree) {
       EXPECT_TRUE(cell.level[0] == cell.level[1] && cell.level[1] == cell.level[2]);
     }
@@ -223,6 +233,21 @@ TEST(Hierarchy, EmptyAndDegenerateInputs) {
   const Hierarchy h(tiny, kUnit, {});
   EXPECT_EQ(h.stats().functions, 0u);
   EXPECT_EQ(h.stats().functions_stored, 0u);
+}
+
+// Functions that share one point never part, however often their cell is split: the tree must
+// stop splitting them instead of doubling their lists at every level (5,000 duplicates used to
+// take ~1 MB each). At the unit cube's centre they straddle every centre plane.
+TEST_P(BothTypes, CoLocatedFunctionsKeepTheTreeSmall) {
+  for (const Vec3 at : {Vec3{0.5, 0.5, 0.5}, Vec3{0.3, 0.7, 0.1}}) {
+    const std::vector<Gaussian> same(
+        200, Gaussian{1.0f, {float(at.x), float(at.y), float(at.z)}, {0.05f, 0.05f, 0.05f}});
+    const Hierarchy h(same, kUnit, options(GetParam(), 32, 6));
+    // At most kMaxFutileSplits (2) futile splits in a row: 2² BSP or 8² octree copies.
+    EXPECT_LE(h.stats().functions_stored, 64u * same.size()) << at.x;
+    EXPECT_LE(h.stats().cells, 4096u) << at.x;
+    EXPECT_NEAR(h.evaluate(at), 200.0, 1e-9);
+  }
 }
 
 TEST(Hierarchy, RejectsAbsurdOptions) {

@@ -73,8 +73,13 @@ std::vector<double> Sequence::evaluate(std::size_t t, std::span<const Vec3f> wor
                        info.settings.cutoff, world);
 }
 
-std::vector<double> Sequence::evaluate_grid(std::size_t t, const Grid& grid) const {
+std::vector<double> Sequence::evaluate_grid(std::size_t t, const Grid& grid,
+                                            const MemoryBudget& budget) const {
   const Frame& base = frames[iframe_of(t)];
+  // The lattice sum and the result, 8 bytes each per node.
+  budget.require(checked_mul(grid_node_count(grid.dims, "grid"), 16),
+                 "a " + std::to_string(grid.dims[0]) + "×" + std::to_string(grid.dims[1]) + "×" +
+                     std::to_string(grid.dims[2]) + " grid");
   const auto functions = functions_for(t);
   // The lattice's unit coordinates per axis, computed exactly as unit_from_world(position) is.
   std::array<std::vector<double>, 3> axes;

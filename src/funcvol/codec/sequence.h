@@ -8,6 +8,7 @@
 
 #include "funcvol/codec/frame.h"
 #include "funcvol/core/gaussian.h"
+#include "funcvol/core/size_limits.h"
 #include "funcvol/data/samples.h"
 
 namespace funcvol {
@@ -83,7 +84,9 @@ class Sequence {
   // Values of step t at many world points (threads; deterministic).
   std::vector<double> evaluate(std::size_t t, std::span<const Vec3f> world) const;
   // Values on a grid (world coordinates), x fastest; cost ∝ Σ points inside each support.
-  std::vector<double> evaluate_grid(std::size_t t, const Grid& grid) const;
+  // Refuses (Error) a grid whose values would need more than `budget` before allocating.
+  std::vector<double> evaluate_grid(std::size_t t, const Grid& grid,
+                                    const MemoryBudget& budget = {}) const;
   std::uint64_t total_functions() const;
 };
 

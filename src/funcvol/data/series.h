@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "funcvol/data/samples.h"
 
@@ -19,6 +20,8 @@ class Series {
   virtual std::string description() const = 0;
   // The field being read, as a --field value that selects it again ("" = the input's default).
   virtual std::string field_name() const { return {}; }
+  // The files it reads, so that a writer can refuse to overwrite one of them (none: generated).
+  virtual std::vector<std::string> input_files() const { return {}; }
 };
 
 }  // namespace funcvol

@@ -10,6 +10,7 @@
 #include <system_error>
 
 #include "funcvol/core/error.h"
+#include "funcvol/io/atomic_path.h"
 
 namespace funcvol {
 namespace fs = std::filesystem;
@@ -17,10 +18,6 @@ namespace fs = std::filesystem;
 namespace {
 
 std::string errno_text() { return std::strerror(errno); }
-
-std::string exists_message(const fs::path& target) {
-  return target.string() + ": exists; use --force to overwrite";
-}
 
 // symlink_status, not status: a dangling symlink at the target is still something the user has
 // there, and must not be replaced silently.
@@ -43,9 +40,8 @@ void sync_directory(const fs::path& dir) {
 AtomicFile::AtomicFile(fs::path target, bool overwrite)
     : target_(std::move(target)), overwrite_(overwrite) {
   if (!target_.has_filename()) throw Error(target_.string() + ": not a file name");
-  std::error_code ec;
-  if (fs::is_directory(target_, ec)) throw Error(target_.string() + ": is a directory");
-  if (!overwrite_ && something_at(target_)) throw Error(exists_message(target_));
+  check_replaceable(target_, OutputKind::File, overwrite_);
+  remove_stale_temporaries(target_);
 
   // "x" (C11 exclusive create) so that we never truncate someone else's temporary, e.g. a second
   // writer to the same target in this process; a counter then makes the name unique.
@@ -64,12 +60,14 @@ AtomicFile::AtomicFile(fs::path target, bool overwrite)
     temporary_.clear();  // not ours: the destructor must not remove it
     throw Error(target_.string() + ": cannot create a temporary file beside it: " + why);
   }
+  on_interrupt_ = RemoveOnInterrupt(temporary_);
 }
 
 AtomicFile::AtomicFile(AtomicFile&& other) noexcept
     : target_(std::move(other.target_)),
       temporary_(std::move(other.temporary_)),
       file_(std::move(other.file_)),
+      on_interrupt_(std::move(other.on_interrupt_)),
       size_(other.size_),
       overwrite_(other.overwrite_),
       failed_(other.failed_),
@@ -110,11 +108,13 @@ void AtomicFile::commit() {
   if (std::fclose(file_.release()) != 0) fail("close failed: " + errno_text());
   place();
   committed_ = true;
+  on_interrupt_.release();
   sync_directory(target_.parent_path());
 }
 
 void AtomicFile::place() {
   if (overwrite_) {
+    check_replaceable(target_, OutputKind::File, true);  // it may have changed since we looked
     if (std::rename(temporary_.c_str(), target_.c_str()) != 0)
       fail("cannot rename " + temporary_.string() + " to it: " + errno_text());
     return;

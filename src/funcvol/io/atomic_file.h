@@ -11,6 +11,8 @@
 #include <memory>
 #include <span>
 
+#include "funcvol/io/interrupt_cleanup.h"
+
 namespace funcvol {
 
 class AtomicFile {
@@ -48,6 +50,7 @@ class AtomicFile {
   std::filesystem::path target_;
   std::filesystem::path temporary_;
   std::unique_ptr<std::FILE, Closer> file_;
+  RemoveOnInterrupt on_interrupt_;  // the temporary, until it is renamed into place
   std::uint64_t size_ = 0;
   bool overwrite_ = false;
   bool failed_ = false;

@@ -2,6 +2,10 @@
 
 #include <unistd.h>
 
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+
 #include <string>
 #include <system_error>
 
@@ -24,22 +28,71 @@ void remove_quietly(const fs::path& path) {
   fs::remove_all(path, ignored);
 }
 
+bool same_file(const fs::path& a, const fs::path& b) {
+  std::error_code ec;
+  if (fs::equivalent(a, b, ec)) return true;
+  const fs::path ca = fs::weakly_canonical(a, ec);
+  if (ec) return false;
+  const fs::path cb = fs::weakly_canonical(b, ec);
+  return !ec && ca == cb;
+}
+
 }  // namespace
 
-AtomicPath::AtomicPath(fs::path target, bool overwrite)
-    : target_(std::move(target)), overwrite_(overwrite) {
+void check_replaceable(const fs::path& target, OutputKind kind, bool overwrite) {
+  std::error_code ec;
+  const fs::file_status st = fs::symlink_status(target, ec);
+  if (!fs::exists(st)) return;
+  const std::string name = target.string();
+  if (!overwrite) throw Error(name + ": exists; use --force to overwrite");
+  if (fs::is_symlink(st))
+    throw Error(name + ": is a symbolic link; --force replaces only regular files");
+  if (kind == OutputKind::File) {
+    if (fs::is_directory(st))
+      throw Error(name + ": is a directory; --force replaces only regular files");
+    if (!fs::is_regular_file(st))
+      throw Error(name + ": not a regular file (a device, FIFO or socket); --force replaces only "
+                         "regular files");
+    return;
+  }
+  if (!fs::is_directory(st))
+    throw Error(name + ": exists and is not a directory; --force replaces only a directory "
+                       "funcvol wrote");
+  if (!fs::is_regular_file(fs::symlink_status(target / kOutputMarker, ec)))
+    throw Error(name + ": a directory funcvol did not write (no " + kOutputMarker +
+                " in it); --force will not replace it: remove it yourself or choose another name");
+}
+
+void mark_output_directory(const fs::path& dir) {
+  const fs::path marker = dir / kOutputMarker;
+  std::FILE* f = std::fopen(marker.c_str(), "wx");
+  if (!f) throw Error(marker.string() + ": cannot create: " + std::strerror(errno));
+  std::fputs("Written by funcvol; `funcvol ... --force` may replace this directory as a whole.\n", f);
+  if (std::fclose(f) != 0) throw Error(marker.string() + ": write failed");
+}
+
+void refuse_input_as_output(const fs::path& output, const std::vector<fs::path>& inputs) {
+  for (const fs::path& in : inputs)
+    if (!in.empty() && same_file(output, in))
+      throw Error(output.string() + ": is also an input (" + in.string() +
+                  "); refusing to overwrite it — choose another output name");
+}
+
+AtomicPath::AtomicPath(fs::path target, bool overwrite, OutputKind kind)
+    : target_(std::move(target)), overwrite_(overwrite), kind_(kind) {
   if (target_.empty()) throw Error("output path is empty");
   if (!target_.has_filename()) target_ = target_.parent_path();  // "dir/" names "dir"
   std::error_code ec;
-  if (fs::exists(fs::symlink_status(target_, ec)) && !overwrite)
-    throw Error(target_.string() + ": exists; use --force to overwrite");
+  check_replaceable(target_, kind_, overwrite_);
   const fs::path parent = target_.parent_path();
   if (!parent.empty()) {
     fs::create_directories(parent, ec);
     if (ec) throw Error(parent.string() + ": cannot create directory: " + ec.message());
   }
+  remove_stale_temporaries(target_);
   temp_ = sibling(target_, "tmp");
   remove_quietly(temp_);  // a leftover of an earlier crash of a process with our pid
+  on_interrupt_ = RemoveOnInterrupt(temp_);
 }
 
 AtomicPath::~AtomicPath() {
@@ -52,8 +105,8 @@ void AtomicPath::commit() {
   const fs::file_status written = fs::symlink_status(temp_, ec);
   if (!fs::exists(written))
     throw Error(target_.string() + ": nothing was written (missing " + temp_.string() + ")");
-  if (fs::exists(fs::symlink_status(target_, ec)) && !overwrite_)
-    throw Error(target_.string() + ": exists; use --force to overwrite");
+  // Again: the target may have changed since the constructor looked.
+  check_replaceable(target_, kind_, overwrite_);
 
   if (fs::is_directory(written) && fs::exists(target_, ec)) {
     // rename(2) cannot replace a non-empty directory: move the old one aside first.
@@ -74,6 +127,7 @@ void AtomicPath::commit() {
       throw Error(target_.string() + ": cannot rename " + temp_.string() + ": " + ec.message());
   }
   committed_ = true;
+  on_interrupt_.release();
 }
 
 }  // namespace funcvol

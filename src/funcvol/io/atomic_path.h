@@ -4,15 +4,33 @@
 // Must not know what is being written; the temporary lives beside the target (same file system).
 #pragma once
 #include <filesystem>
+#include <vector>
+
+#include "funcvol/io/interrupt_cleanup.h"
 
 namespace funcvol {
 
+// What may be replaced. Only a regular file (never a device, a FIFO, a symbolic link or a
+// directory), or a directory that funcvol wrote — one holding kOutputMarker — for directory
+// outputs; anything else stays, whatever `overwrite` says. Without `overwrite` nothing is replaced.
+enum class OutputKind { File, Directory };
+inline constexpr const char* kOutputMarker = ".funcvol-output";
+// Throws Error "TARGET: exists; use --force to overwrite", "TARGET: is a directory (…)",
+// "TARGET: not a regular file (…)" or "TARGET: a directory funcvol did not write (…)".
+void check_replaceable(const std::filesystem::path& target, OutputKind kind, bool overwrite);
+// Writes kOutputMarker into `dir` (a directory output under construction).
+void mark_output_directory(const std::filesystem::path& dir);
+// Throws Error "OUTPUT: is also an input (INPUT); …" when `output` names an existing file that is
+// one of `inputs`, or the same path as one of them.
+void refuse_input_as_output(const std::filesystem::path& output,
+                            const std::vector<std::filesystem::path>& inputs);
+
 class AtomicPath {
  public:
-  // Throws Error "TARGET: exists; use --force to overwrite" when target exists and !overwrite.
-  // Creates the target's parent directories. The temporary is ".NAME.tmp.<pid>" beside target;
-  // nothing is created at temp_path() (the writer makes the file or directory).
-  explicit AtomicPath(std::filesystem::path target, bool overwrite);
+  // Throws as check_replaceable(). Creates the target's parent directories. The temporary is
+  // ".NAME.tmp.<pid>" beside target; nothing is created at temp_path() (the writer makes the
+  // file or, for OutputKind::Directory, the directory, and marks it with mark_output_directory).
+  AtomicPath(std::filesystem::path target, bool overwrite, OutputKind kind = OutputKind::File);
   AtomicPath(const AtomicPath&) = delete;
   AtomicPath& operator=(const AtomicPath&) = delete;
   // Removes the temporary unless committed.
@@ -31,6 +49,8 @@ class AtomicPath {
   std::filesystem::path target_;
   std::filesystem::path temp_;
   bool overwrite_ = false;
+  OutputKind kind_ = OutputKind::File;
+  RemoveOnInterrupt on_interrupt_;  // temp_, until it is renamed into place
   bool committed_ = false;
 };
 

@@ -104,5 +104,7 @@ Sequence read_sequence(const std::filesystem::path& file);
 // Frames 0..step, enough to evaluate `step` (random access, paper Eq. 2); frames before its
 // I-frame keep no functions. Throws Error naming the file when step is out of range.
 Sequence read_sequence_through(const std::filesystem::path& file, std::size_t step);
+// "the file has steps 0..99", "the file has step 0 only", "the file holds no steps".
+std::string steps_held_text(std::size_t frames);
 
 }  // namespace funcvol

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "funcvol/core/error.h"
+#include "funcvol/core/size_limits.h"
 #include "funcvol/io/container_format.h"
 
 namespace funcvol::container {
@@ -183,6 +184,11 @@ SequenceInfo decode_meta(std::span<const std::uint8_t> payload, const std::strin
         f.fail(path + ".dims", "must hold integers in [0, 2147483647]");
       grid.dims[static_cast<std::size_t>(a)] = static_cast<int>(d.get<std::uint64_t>());
     }
+    // Each dimension fits an int, their product need not: a wrapped node count would size
+    // every grid that decoders lay out from it.
+    std::optional<std::uint64_t> nodes = 1;
+    for (int d : grid.dims) nodes = nodes ? checked_mul(*nodes, std::uint64_t(d)) : std::nullopt;
+    if (!nodes) f.fail(path + ".dims", "node count overflows 64 bits");
     grid.origin = f.vec3(g, "origin", path);
     grid.spacing = f.vec3(g, "spacing", path);
     info.grids.push_back(grid);

@@ -203,11 +203,17 @@ Sequence read_sequence(const std::filesystem::path& file) {
   return sequence;
 }
 
+std::string steps_held_text(std::size_t frames) {
+  if (frames == 0) return "the file holds no steps";
+  if (frames == 1) return "the file has step 0 only";
+  return fmt::format("the file has steps 0..{}", frames - 1);
+}
+
 Sequence read_sequence_through(const std::filesystem::path& file, std::size_t step) {
   ContainerReader reader(file);
   if (step >= reader.frame_count())
-    throw Error(fmt::format("{}: step {} out of range (the file has steps 0..{})", file.string(),
-                            step, reader.frame_count() - 1));
+    throw Error(fmt::format("{}: step {} out of range ({})", file.string(), step,
+                            steps_held_text(reader.frame_count())));
   Sequence sequence;
   sequence.info = reader.info();
   sequence.frames.reserve(step + 1);

@@ -194,6 +194,11 @@ class CsvSeries final : public Series {
       : steps_(std::move(steps)), field_(std::move(field)), description_(std::move(description)) {}
   std::size_t step_count() const override { return steps_.size(); }
   std::string field_name() const override { return field_.to_string(); }
+  std::vector<std::string> input_files() const override {
+    std::vector<std::string> files;
+    for (const CsvStep& s : steps_) files.push_back(s.file.string());
+    return files;
+  }
   std::string description() const override {
     return description_ + " (" + step_count_text(steps_.size()) + "), field " +
            (field_.name.empty() ? std::string("first value column") : field_.to_string());

@@ -8,6 +8,7 @@
 #include <system_error>
 
 #include "funcvol/core/error.h"
+#include "funcvol/core/size_limits.h"
 
 namespace funcvol {
 namespace fs = std::filesystem;
@@ -31,7 +32,11 @@ void check_float32_file(const fs::path& file, std::uint64_t float_count) {
   if (!fs::is_regular_file(file, ec)) throw Error(file.string() + ": no such file");
   const std::uint64_t bytes = fs::file_size(file, ec);
   if (ec) throw Error(file.string() + ": cannot read its size: " + ec.message());
-  const std::uint64_t expected = float_count * sizeof(float);
+  const std::optional<std::uint64_t> size = checked_mul(float_count, sizeof(float));
+  if (!size)
+    throw Error(file.string() + ": " + std::to_string(float_count) +
+                " float32 values overflow a 64-bit size");
+  const std::uint64_t expected = *size;
   if (bytes != expected)
     throw Error(file.string() + ": " + std::to_string(bytes) + " bytes, expected " +
                 std::to_string(expected) + " (" + std::to_string(float_count) + " float32 values)");

@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "funcvol/core/error.h"
+#include "funcvol/core/size_limits.h"
 #include "funcvol/io/float32_file.h"
 #include "funcvol/io/raw_series.h"
 #include "funcvol/io/series_sources.h"
@@ -75,6 +76,15 @@ class RawSeries final : public Series {
   }
 
   std::size_t step_count() const override { return steps_.size(); }
+  std::vector<std::string> input_files() const override {
+    std::vector<std::string> files{json_file_.string()};
+    if (!points_file_.empty()) files.push_back((dir_ / points_file_).string());
+    for (const RawStep& s : steps_) {
+      files.push_back((dir_ / s.values_file).string());
+      if (!s.points_file.empty()) files.push_back((dir_ / s.points_file).string());
+    }
+    return files;
+  }
   std::string field_name() const override { return field_ + (magnitude_ ? ":magnitude" : ""); }
   std::string description() const override {
     return "raw series " + json_file_.string() + " (" + step_count_text(steps_.size()) +
@@ -122,6 +132,10 @@ class RawSeries final : public Series {
     const json& count = r.member(root, "count", "");
     if (!count.is_number_unsigned() || count.get<std::uint64_t>() == 0)
       r.fail("\"count\" must be a positive integer");
+    // 2⁵⁸ points need 2⁶² bytes of positions already; the bound keeps 3·count·4 in 64 bits.
+    if (count.get<std::uint64_t>() > kMaxCount)
+      r.fail("\"count\" is " + std::to_string(count.get<std::uint64_t>()) + ", more than " +
+             std::to_string(kMaxCount) + " points");
     count_ = count.get<std::uint64_t>();
     field_ = r.string(root, "field");
     if (root.contains("points")) points_file_ = r.string(root, "points");
@@ -138,8 +152,9 @@ class RawSeries final : public Series {
       }
       grid.origin = r.vec3(g, "origin");
       grid.spacing = r.vec3(g, "spacing");
-      if (grid.point_count() != count_)
-        r.fail("grid has " + std::to_string(grid.point_count()) + " points, \"count\" is " +
+      const std::uint64_t nodes = grid_node_count(grid.dims, file.string() + ": grid");
+      if (nodes != count_)
+        r.fail("grid has " + std::to_string(nodes) + " points, \"count\" is " +
                std::to_string(count_));
       grid_ = grid;
     }
@@ -191,6 +206,8 @@ class RawSeries final : public Series {
     }
     return last_points_;
   }
+
+  static constexpr std::uint64_t kMaxCount = std::uint64_t(1) << 58;
 
   fs::path json_file_, dir_;
   std::string field_;

@@ -35,7 +35,7 @@ nlohmann::json vec3_json(Vec3 v) { return nlohmann::json::array({v.x, v.y, v.z})
 
 RawSeriesWriter::RawSeriesWriter(fs::path dir, std::string field,
                                  std::shared_ptr<const PointSet> points, bool overwrite)
-    : output_(std::move(dir), overwrite),
+    : output_(std::move(dir), overwrite, OutputKind::Directory),
       field_(std::move(field)),
       file_stem_(file_stem_for(field_)),
       points_(std::move(points)) {
@@ -48,6 +48,7 @@ RawSeriesWriter::RawSeriesWriter(fs::path dir, std::string field,
   std::error_code ec;
   fs::create_directory(output_.temp_path(), ec);
   if (ec) throw Error(output_.temp_path().string() + ": cannot create directory: " + ec.message());
+  mark_output_directory(output_.temp_path());
   if (!points_->grid) write_positions(output_.temp_path() / "points.f32", *points_);
 }
 

@@ -241,6 +241,12 @@ class VtkSeries final : public Series {
       : steps_(std::move(steps)), field_(std::move(field)), description_(std::move(description)) {}
 
   std::size_t step_count() const override { return steps_.size(); }
+  std::vector<std::string> input_files() const override {
+    std::vector<std::string> files;
+    for (const VtkStep& s : steps_)
+      for (const fs::path& f : s.files) files.push_back(f.string());
+    return files;
+  }
   std::string field_name() const override { return field_.to_string(); }
   std::string description() const override {
     return description_ + " (" + step_count_text(steps_.size()) + "), field " +

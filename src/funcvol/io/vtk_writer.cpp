@@ -108,12 +108,13 @@ void write_pvd(const fs::path& path,
 
 PvdExport::PvdExport(fs::path pvd, bool overwrite)
     : stem_(pvd.stem().string()),
-      folder_(pvd.parent_path() / pvd.stem(), overwrite),
+      folder_(pvd.parent_path() / pvd.stem(), overwrite, OutputKind::Directory),
       pvd_(pvd, overwrite) {
   if (stem_.empty()) throw Error(pvd.string() + ": needs a file name");
   std::error_code ec;
   fs::create_directory(folder_.temp_path(), ec);
   if (ec) throw Error(folder_.temp_path().string() + ": cannot create directory: " + ec.message());
+  mark_output_directory(folder_.temp_path());
 }
 
 void PvdExport::add_step(double time, const Grid& grid, std::span<const float> values,

@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <optional>
 
 #include "funcvol/core/error.h"
 #include "funcvol/core/parallel.h"
+#include "funcvol/core/size_limits.h"
 
 namespace funcvol {
 
@@ -32,8 +34,27 @@ namespace {
 struct Node {
   std::array<int, 3> lo{}, hi{};
   std::array<std::uint8_t, 3> level{};
+  std::uint8_t futile = 0;  // futile splits on the way to this node since the last one that parted functions
   std::vector<std::uint32_t> list;
 };
+
+// A split is futile when two or more children still list every function of the cell (for the
+// BSP: both), and it parts functions when its largest child lists fewer; one that only trims
+// empty space (one child keeps all, the others less) is neither.
+// Functions that overlap one centre plane may still part at the next one, so a futile split or
+// two can pay; functions that share a point (duplicates, a zero grid spacing) never part, and
+// without this bound every futile split would double their lists, down to L_max (~1 MB per
+// function). After kMaxFutileSplits futile splits with no parting in between, a cell stays a leaf.
+constexpr std::uint8_t kMaxFutileSplits = 2;
+
+// The futile count a child inherits, or nothing when the cell must stay a leaf.
+std::optional<std::uint8_t> futile_after(std::uint8_t futile, std::size_t listed,
+                                         std::size_t largest_child, int children_with_all) {
+  if (largest_child < listed) return std::uint8_t(0);
+  if (children_with_all < 2) return futile;
+  if (futile >= kMaxFutileSplits) return std::nullopt;
+  return std::uint8_t(futile + 1);
+}
 
 }  // namespace
 
@@ -112,7 +133,7 @@ void Hierarchy::build(const std::vector<std::uint32_t>& all) {
   // powers of two of voxels, so the centre plane lies on the index grid).
   auto half = [&](const Node& node, int axis, int side) {
     Node c;
-    c.lo = node.lo, c.hi = node.hi, c.level = node.level;
+    c.lo = node.lo, c.hi = node.hi, c.level = node.level, c.futile = node.futile;
     const int mid = (node.lo[axis] + node.hi[axis]) / 2;
     (side == 0 ? c.hi : c.lo)[axis] = mid;
     c.level[axis] = std::uint8_t(c.level[axis] + 1);
@@ -124,11 +145,24 @@ void Hierarchy::build(const std::vector<std::uint32_t>& all) {
     if (node.list.size() <= max_per_cell) return emit(node);
     if (options_.type == HierarchyType::Octree) {
       if (node.level[0] >= max_level) return emit(node);
+      std::array<Node, 8> children;
+      std::size_t largest = 0;
+      int with_all = 0;
       for (int child = 0; child < 8; ++child) {
-        Node c;
+        Node& c = children[std::size_t(child)];
         c.lo = node.lo, c.hi = node.hi, c.level = node.level;
         for (int a = 0; a < 3; ++a) c = half(c, a, (child >> a) & 1);
         c.list = filter(node.list, box_of(c.lo, c.hi));
+        largest = std::max(largest, c.list.size());
+        with_all += c.list.size() == node.list.size();
+      }
+      const auto futile =
+          futile_after(node.futile, node.list.size(), largest, with_all);
+      if (!futile) return emit(node);
+      node.list.clear();
+      node.list.shrink_to_fit();
+      for (Node& c : children) {
+        c.futile = *futile;
         split(c);
       }
       return;
@@ -154,6 +188,11 @@ void Hierarchy::build(const std::vector<std::uint32_t>& all) {
       }
     }
     if (best < 0) return emit(node);
+    const std::size_t n = node.list.size();
+    const auto futile = futile_after(node.futile, n, std::max(best_lo.list.size(), best_hi.list.size()),
+                                     int(best_lo.list.size() == n) + int(best_hi.list.size() == n));
+    if (!futile) return emit(node);
+    best_lo.futile = best_hi.futile = *futile;
     node.list.clear();
     node.list.shrink_to_fit();
     split(best_lo);
@@ -229,7 +268,10 @@ std::vector<double> Hierarchy::evaluate_lattice(
     }
   }
   const std::size_t nx = axes[0].size(), ny = axes[1].size(), nz = axes[2].size();
-  std::vector<double> out(nx * ny * nz, 0.0);
+  const auto plane = checked_mul(nx, ny);
+  const auto count = plane ? checked_mul(*plane, nz) : std::nullopt;
+  if (!count) throw Error("lattice " + std::to_string(nx) + "×" + std::to_string(ny) + "×" + std::to_string(nz) + ": node count overflows 64 bits");
+  std::vector<double> out(*count, 0.0);
   // Lattice index range [lo, hi) of the coordinates in [v0, v1) voxels along axis a (the voxel
   // arrays are monotone where the axes are increasing; other axes fall back to a full scan).
   auto range = [&](int a, int v0, int v1, std::size_t* lo, std::size_t* hi) {

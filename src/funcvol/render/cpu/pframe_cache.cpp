@@ -45,6 +45,10 @@ void PFrameCache::lay_out(const SequenceInfo& info) {
   }
   for (int a = 0; a < 3; ++a)
     if (world_.dims[a] < 2) world_.dims[a] = 2;  // trilinear needs two nodes per axis
+  options_.memory.require(checked_mul(grid_node_count(world_.dims, "P-frame cache grid"), 12),
+                          "the P-frame cache's " + std::to_string(world_.dims[0]) + "×" +
+                              std::to_string(world_.dims[1]) + "×" +
+                              std::to_string(world_.dims[2]) + " grid");
   auto grid = std::make_shared<ValueGrid>();
   grid->dims = world_.dims;
   grid->origin = info.domain.unit_from_world(world_.origin);

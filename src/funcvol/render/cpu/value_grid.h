@@ -6,6 +6,7 @@
 #include <array>
 #include <vector>
 
+#include "funcvol/core/size_limits.h"
 #include "funcvol/core/vec3.h"
 
 namespace funcvol {
@@ -19,7 +20,8 @@ struct ValueGrid {
   std::size_t index(int i, int j, int k) const {
     return std::size_t(i) + std::size_t(dims[0]) * (std::size_t(j) + std::size_t(dims[1]) * k);
   }
-  std::size_t size() const { return std::size_t(dims[0]) * dims[1] * dims[2]; }
+  // Throws Error when the node count overflows 64 bits (dims read from a file).
+  std::size_t size() const { return grid_node_count(dims, "value grid"); }
   Vec3 position(int i, int j, int k) const {
     return {origin.x + i * spacing.x, origin.y + j * spacing.y, origin.z + k * spacing.z};
   }

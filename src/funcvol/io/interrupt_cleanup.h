@@ -1,0 +1,39 @@
+// io/interrupt_cleanup: what an interrupted run leaves behind. Writers register the temporaries
+// they create (AtomicFile, AtomicPath) and, for a run of outputs that is all or nothing (render
+// --steps), the outputs written so far; when SIGINT, SIGTERM or SIGHUP ends the process, a watcher
+// thread removes every registered path and then lets the signal end the process as it would have.
+// The registry is process-wide by necessity (a signal is); without install_interrupt_cleanup()
+// registration does nothing but keep a set of names.
+// Stale temporaries of a run that was killed outright (SIGKILL, a power cut) are removed by the
+// next writer to the same target: remove_stale_temporaries().
+#pragma once
+#include <filesystem>
+
+namespace funcvol {
+
+// Blocks SIGINT, SIGTERM and SIGHUP in the calling thread (and so in every thread it starts
+// afterwards) and starts the watcher. Call once, first thing in main, before any thread exists.
+void install_interrupt_cleanup();
+
+// Registers `path` (a file or a directory tree) for removal on interrupt while alive.
+class RemoveOnInterrupt {
+ public:
+  RemoveOnInterrupt() = default;
+  explicit RemoveOnInterrupt(std::filesystem::path path);
+  ~RemoveOnInterrupt();
+  RemoveOnInterrupt(RemoveOnInterrupt&& other) noexcept;
+  RemoveOnInterrupt& operator=(RemoveOnInterrupt&& other) noexcept;
+  RemoveOnInterrupt(const RemoveOnInterrupt&) = delete;
+  RemoveOnInterrupt& operator=(const RemoveOnInterrupt&) = delete;
+  // Keeps the path (it is complete now); the registration ends.
+  void release();
+
+ private:
+  std::filesystem::path path_;
+};
+
+// Removes ".NAME.tmp.PID[.N]" and ".NAME.old.PID" beside `target` that belong to this user and
+// whose PID is no running process: what a killed run of ours left. Best effort, never throws.
+void remove_stale_temporaries(const std::filesystem::path& target);
+
+}  // namespace funcvol
