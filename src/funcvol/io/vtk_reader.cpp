@@ -29,6 +29,7 @@
 #include "funcvol/core/error.h"
 #include "funcvol/io/series_sources.h"
 #include "funcvol/io/vtk_errors.h"
+#include "funcvol/io/vtk_precheck.h"
 
 namespace funcvol {
 namespace fs = std::filesystem;
@@ -53,6 +54,9 @@ vtkSmartPointer<vtkDataSet> read_dataset(const fs::path& file) {
   if (!fs::exists(file)) throw Error(file.string() + ": no such file");
   if (!fs::is_regular_file(file)) throw Error(file.string() + ": not a regular file");
   const std::string ext = lower_extension(file);
+  // VTK trusts the sizes an XML file declares (vtk_precheck.h): check them first.
+  if (ext == ".vti" || ext == ".vtu" || ext == ".vtp" || ext == ".vts" || ext == ".vtr")
+    precheck_vtk_xml_file(file);
   VtkErrorCapture capture;
   vtkSmartPointer<vtkDataSet> data;
   if (ext == ".vti")
