@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <thread>
@@ -133,6 +134,28 @@ TEST_F(Reliability, HugeRequestsAreRefusedWithTheSizeTheyNeed) {
     EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(10));
   }
   EXPECT_EQ(names(), (std::vector<std::string>{"t", "t.fvol"}));
+}
+
+// One 100× spike in a group's first step made every later step's e_th, in the group's units,
+// fall below the support cutoff: "cutoff must be in (0, e_th)", naming neither file nor step.
+TEST_F(Reliability, ASpikeInTheFirstStepStillEncodes) {
+  ASSERT_EQ(run("gen gaussians --size 10 --steps 4 -o " + p("g")).code, 0);
+  fs::path first;
+  for (const auto& e : fs::directory_iterator(p("g")))
+    if (e.path().filename().string().find("0000.f32") != std::string::npos) first = e.path();
+  ASSERT_FALSE(first.empty());
+  {
+    std::fstream f(first, std::ios::in | std::ios::out | std::ios::binary);
+    float v = 0;
+    f.seekg(4 * 500);
+    f.read(reinterpret_cast<char*>(&v), 4);
+    v = 100 * (std::abs(v) + 1);
+    f.seekp(4 * 500);
+    f.write(reinterpret_cast<const char*>(&v), 4);
+  }
+  const Result r = run("encode " + p("g") + " -o " + p("g.fvol"));
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(run("verify " + p("g.fvol") + " " + p("g")).code, 0);
 }
 
 // SIGINT, SIGTERM or SIGHUP in the middle of an encode left ".t.fvol.tmp.PID" behind.

@@ -1,6 +1,7 @@
 // CSV input: one file per step, or one file with a t column; errors name file and line.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include "funcvol/io/series_reader.h"
 #include "io_test_support.h"
@@ -104,12 +105,32 @@ TEST(CsvReader, BadLinesAreErrorsWithFileAndLineNumber) {
       {"a,b,c,v\n0,0,0,1\n", "bad.csv:1: needs columns x, y, z (columns: a, b, c, v)"},
       {"", "bad.csv: empty (no header line)"},
       {"x,y,z,v\n", "bad.csv: no points"},
+      // A 5 MB token is quoted by its first 40 bytes, not echoed whole.
+      {"x,y,z,v\n0,0,0," + std::string(5'000'000, '9') + "x\n",
+       "bad.csv:2: column 'v': '9999999999999999999999999999999999999999… (5000001 bytes)' is "
+       "not a number"},
   };
   for (const Case& c : cases) {
     write_text(dir / "bad.csv", c.text);
     const std::string message = error_of([&] { open_series(dir.str("bad.csv"))->read_step(0); });
     EXPECT_NE(message.find(c.expected), std::string::npos) << message;
   }
+}
+
+// Excel writes a UTF-8 byte order mark before the header: "\xEF\xBB\xBFx" is still column x.
+TEST(CsvReader, ByteOrderMarkBeforeTheHeaderIsIgnored) {
+  TempDir dir;
+  const auto positions = scattered_points(5);
+  write_text(dir / "bom.csv", "\xEF\xBB\xBFx,y,z,v\n" + csv_rows(positions, 0, false));
+  expect_field(open_series(dir.str("bom.csv"))->read_step(0), positions, 0);
+}
+
+// A FIFO (or a device) named as input: opening it for reading would block until a writer came.
+TEST(CsvReader, FifoIsRefusedWithoutOpeningIt) {
+  TempDir dir;
+  ASSERT_EQ(::mkfifo((dir / "pipe.csv").c_str(), 0600), 0);
+  EXPECT_EQ(error_of([&] { open_series(dir.str("pipe.csv")); }),
+            dir.str("pipe.csv") + ": not a regular file (a FIFO, device or socket)");
 }
 
 TEST(CsvReader, BadTValueIsFoundWhenTheFileIsOpened) {

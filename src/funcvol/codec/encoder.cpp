@@ -155,7 +155,15 @@ EncodeSummary encode_series(Series& series, const EncodeOptions& options,
       encoder = std::make_unique<TemporalEncoder>(info.domain, options);
     }
     StepReport report;
-    Frame frame = encoder->encode(std::move(samples), &report);
+    const std::string source = samples.source;
+    Frame frame;
+    try {
+      frame = encoder->encode(std::move(samples), &report);
+    } catch (const Error& e) {
+      // A problem of this step's data: say which step and file it came from.
+      throw Error((source.empty() ? series.description() : source) + ": step " +
+                  std::to_string(t) + ": " + e.what());
+    }
     tally.add(frame, report);
     if (callbacks.frame) callbacks.frame(frame, report);
   }

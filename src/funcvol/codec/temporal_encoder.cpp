@@ -48,10 +48,12 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report) {
 
   // Forced mode 3: the first step, every GOF-th step (so each GOF block is independent of the
   // others and can be encoded apart), independent encoding, or a step whose
-  // normalisation moved so far that e_th in the group's units is meaningless.
+  // normalisation moved so far that e_th in the group's units is meaningless: above 0.5, or
+  // so far below that it nears the support cutoff (a 100× spike in the group's first step
+  // shrinks every later step's e_th a hundredfold).
   const double q = own.scale / group_.scale;  // step t's unit in the group's units
   bool forced = t_ == 0 || set.temporal == "ie" || t_ % std::size_t(set.gof) == 0 ||
-                !(q * set.e_th < 0.5);
+                !(q * set.e_th < 0.5) || !(q * set.e_th > 4 * set.cutoff);
   Frame frame;
   frame.time = samples.time;
   if (!forced) {

@@ -3,6 +3,7 @@
 #pragma once
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace funcvol {
 
@@ -10,5 +11,14 @@ class Error : public std::runtime_error {
  public:
   explicit Error(const std::string& message) : std::runtime_error(message) {}
 };
+
+// What of a user's text a message quotes: at most `max` bytes (not cutting a UTF-8 character),
+// then "… (N bytes)", so a 5 MB token does not become a 5 MB error line.
+inline std::string excerpt(std::string_view text, std::size_t max = 40) {
+  if (text.size() <= max) return std::string(text);
+  std::size_t cut = max;
+  while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80) --cut;
+  return std::string(text.substr(0, cut)) + "… (" + std::to_string(text.size()) + " bytes)";
+}
 
 }  // namespace funcvol

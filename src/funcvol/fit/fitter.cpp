@@ -14,7 +14,7 @@
 namespace funcvol {
 
 void FitOptions::validate() const {
-  if (!(e_th > 0 && e_th < 1)) throw Error("--error must be in (0, 1), got " + std::to_string(e_th));
+  if (!(e_th > 0 && e_th < 1)) throw Error("e_th must be in (0, 1), got " + std::to_string(e_th));
   if (!(cutoff > 0 && cutoff < e_th))
     throw Error("cutoff must be in (0, e_th), got " + std::to_string(cutoff));
   if (!(window_scale >= 1 && window_scale <= 8))

@@ -62,9 +62,15 @@ struct Position {
 
 class CsvFile {
  public:
-  CsvFile(fs::path file, const FieldSpec& field)
-      : path_(std::move(file)), in_(path_, std::ios::binary) {
-    if (!fs::is_regular_file(path_) || !in_) throw Error(path_.string() + ": no such file");
+  CsvFile(fs::path file, const FieldSpec& field) : path_(std::move(file)) {
+    // Before opening: opening a FIFO blocks until someone writes to it.
+    std::error_code ec;
+    const fs::file_status st = fs::status(path_, ec);
+    if (!fs::exists(st)) throw Error(path_.string() + ": no such file");
+    if (!fs::is_regular_file(st))
+      throw Error(path_.string() + ": not a regular file (a FIFO, device or directory)");
+    in_.open(path_, std::ios::binary);
+    if (!in_) throw Error(path_.string() + ": cannot open it");
     read_header(field);
   }
   const Layout& layout() const { return layout_; }
@@ -98,9 +104,9 @@ class CsvFile {
     const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
     const std::string name = layout_.columns[static_cast<std::size_t>(column)];
     if (text.empty() || ec != std::errc() || end != text.data() + text.size())
-      fail(row, "column '" + name + "': '" + std::string(text) + "' is not a number");
-    if (std::isnan(v)) fail(row, "column '" + name + "' is NaN");
-    if (std::isinf(v)) fail(row, "column '" + name + "' is infinite");
+      fail(row, "column '" + excerpt(name) + "': '" + excerpt(text) + "' is not a number");
+    if (std::isnan(v)) fail(row, "column '" + excerpt(name) + "' is NaN");
+    if (std::isinf(v)) fail(row, "column '" + excerpt(name) + "' is infinite");
     return v;
   }
   [[noreturn]] void fail(const Position& row, const std::string& problem) const {
@@ -125,6 +131,8 @@ void CsvFile::read_header(const FieldSpec& field) {
     if (!std::getline(in_, line_)) throw Error(path_.string() + ": empty (no header line)");
     next_.offset += line_.size() + 1;
     ++next_.line;
+    // A UTF-8 byte order mark (Excel writes one) is not part of the first column's name.
+    if (header.offset == 0 && line_.rfind("\xEF\xBB\xBF", 0) == 0) line_.erase(0, 3);
   } while (is_blank_or_comment(line_));
   data_start_ = next_;
   split(line_, names);
@@ -144,7 +152,9 @@ void CsvFile::read_header(const FieldSpec& field) {
     return -1;
   };
   std::string listing;
-  for (const std::string& c : cols) listing += (listing.empty() ? "" : ", ") + c;
+  for (std::size_t c = 0; c < cols.size() && c < 20; ++c)
+    listing += (listing.empty() ? "" : ", ") + excerpt(cols[c]);
+  if (cols.size() > 20) listing += ", … (" + std::to_string(cols.size()) + " columns)";
   layout_.x = find({"x", "points:0"});
   layout_.y = find({"y", "points:1"});
   layout_.z = find({"z", "points:2"});
@@ -173,7 +183,8 @@ void CsvFile::read_header(const FieldSpec& field) {
       if (it == cols.end()) break;
       layout_.value.push_back(static_cast<int>(it - cols.begin()));
     }
-  if (layout_.value.empty()) fail(header, "field '" + name + "' not found; available: " + listing);
+  if (layout_.value.empty())
+    fail(header, "field '" + excerpt(name) + "' not found; available: " + listing);
   if (layout_.value.size() > 1 && !field.magnitude)
     fail(header, "field '" + name + "' has " + std::to_string(layout_.value.size()) +
                      " components; add ':magnitude' (field '" + name +

@@ -129,6 +129,9 @@ std::unique_ptr<Series> open_series(const std::string& spec, const ReadOptions& 
     throw Error(spec + ": no such file or directory");
   }
   if (fs::is_directory(path)) return open_directory(path, options);
+  // Reading a FIFO or a device would block or never end.
+  if (!fs::is_regular_file(path, ec))
+    throw Error(spec + ": not a regular file (a FIFO, device or socket)");
   const std::string ext = lower(path.extension().string());
   if (ext == ".pvd") return open_vtk_series(read_pvd(path), options, "pvd " + spec);
   if (ext == ".json") {
