@@ -78,7 +78,10 @@ TEST(PFrameCache, GridAboveTheMemoryBudgetIsRefusedBeforeAllocating) {
 }
 
 // The paper's trade: a P-frame through the cache (its own functions + trilinear f(t − 1)) against
-// the same P-frame from all its frames (Eq. 2). Stated bound: PSNR ≥ 40 dB at the input's grid.
+// the same P-frame from all its frames (Eq. 2). Stated bound: PSNR ≥ 52 dB at the input's grid
+// (the trilinear grid's error; measured 60.3–60.4 dB), shown to reject step t − 1 drawn for
+// step t (42.8–43.7 dB).
+constexpr double kCacheBoundDb = 52;
 TEST(PFrameCache, PFrameThroughTheCacheLooksLikeDirectEvaluation) {
   const Sequence s = testing::synthetic_sequence(120, 4, 8, 6);
   Scene scene;
@@ -98,7 +101,14 @@ TEST(PFrameCache, PFrameThroughTheCacheLooksLikeDirectEvaluation) {
     for (RenderMethod m : {RenderMethod::RayCast, RenderMethod::Slice}) {
       o.method = m;
       const Image ia = render_cpu(scene, a.field, o), ib = render_cpu(scene, b.field, o);
-      EXPECT_GE(psnr(ia, ib), 40.0) << "step " << t << " " << to_string(m);
+      const double db = psnr(ia, ib);
+      // The previous step, exact: what a cache one frame behind would show.
+      const Image previous = render_cpu(scene, without.build(s, t - 1).field, o);
+      const double db_previous = psnr(previous, ib);
+      std::printf("step %zu %s: cached %.1f dB, step t-1 %.1f dB\n", t, to_string(m), db,
+                  db_previous);
+      EXPECT_GE(db, kCacheBoundDb) << "step " << t << " " << to_string(m);
+      EXPECT_LT(db_previous, kCacheBoundDb) << "step " << t << " " << to_string(m);
       EXPECT_GT(max_difference(ia, ib), 0.0);  // it really went through the grid
     }
   }

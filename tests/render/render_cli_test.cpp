@@ -74,12 +74,21 @@ TEST_F(RenderCli, RendersAStepToAPngThatShowsTheFunnel) {
   // The corners show the background; the middle column shows the funnel (brighter).
   const funcvol::Rgb corner = img.at(0, 0), middle = img.at(24, 24);
   EXPECT_GT(middle.r + middle.g + middle.b, corner.r + corner.g + corner.b + 0.3f);
-  for (const char* method : {"slice", "raycast"})
-    for (const char* h : {"bsp", "octree", "none"}) {
+  // The BSP tree and the octree only skip functions whose support misses a sample, and sum the
+  // rest in the global order: their pictures are the global one, byte for byte.
+  for (const std::string method : {"slice", "raycast"}) {
+    std::string global;
+    for (const std::string h : {"none", "bsp", "octree"}) {
       const Result m = run("render " + file() + " --step 4 --size 24 --samples 32 --method " +
                            method + " --hierarchy " + h + " -f -o " + p("b.png"));
-      EXPECT_EQ(m.code, 0) << method << " " << h << ": " << m.err;
+      ASSERT_EQ(m.code, 0) << method << " " << h << ": " << m.err;
+      const std::string png = funcvol::testing::slurp(p("b.png"));
+      if (h == "none")
+        global = png;
+      else
+        EXPECT_EQ(png, global) << method << " " << h << " differs from the global picture";
     }
+  }
 }
 
 TEST_F(RenderCli, StepOutOfRangeFailsNamingTheFileAndWritesNothing) {
@@ -124,19 +133,30 @@ TEST_F(RenderCli, AParaViewPresetFileIsUsed) {
 
 #ifdef FUNCVOL_TEST_GL
 // The GL backend (headless EGL: llvmpipe here) draws what the CPU reference renderer draws, as
-// PNG files, for ray casting and slicing of a P-frame through the cache: ≥ 35 dB (8-bit PNGs).
+// PNG files, for ray casting and slicing of a P-frame through the cache, early termination off
+// (GL slicing blends and cannot stop). Stated bound: ≥ 75 dB in 8 bits (measured: identical for
+// ray casting, 89 dB for slicing), shown to reject the GL picture of step 1 instead of 2
+// (41–42 dB) and of a camera 1° off (50.5–50.6 dB).
 TEST_F(RenderCli, GlBackendDrawsTheCpuPicture) {
   for (const std::string method : {"raycast", "slice"}) {
-    const std::string common = " --step 2 --size 64 --samples 96 --method " + method;
-    const Result cpu = run("render " + file() + common + " --backend cpu -o " + p("cpu.png"));
-    const Result gl = run("render " + file() + common + " --backend gl -o " + p("gl.png"));
+    const std::string common = " --size 64 --samples 96 --termination 2 --method " + method;
+    const Result cpu =
+        run("render " + file() + common + " --step 2 --backend cpu -o " + p("cpu.png"));
     ASSERT_EQ(cpu.code, 0) << cpu.err;
-    ASSERT_EQ(gl.code, 0) << gl.err;
-    const double db = funcvol::psnr(read_png(p("cpu.png")), read_png(p("gl.png")));
-    std::printf("%s: PSNR %.1f dB\n", method.c_str(), db);
-    EXPECT_GE(db, 35.0) << method;
+    const std::pair<std::string, bool> gl_cases[] = {
+        {" --step 2", true}, {" --step 1", false}, {" --step 2 --azimuth 31", false}};
+    for (const auto& [args, right] : gl_cases) {
+      const Result gl = run("render " + file() + common + args + " --backend gl -o " + p("gl.png"));
+      ASSERT_EQ(gl.code, 0) << gl.err;
+      const double db = funcvol::psnr(read_png(p("cpu.png")), read_png(p("gl.png")));
+      std::printf("%s%s: PSNR %.1f dB\n", method.c_str(), args.c_str(), db);
+      if (right)
+        EXPECT_GE(db, 75.0) << method;
+      else
+        EXPECT_LT(db, 75.0) << method << args;
+      fs::remove(p("gl.png"));
+    }
     fs::remove(p("cpu.png"));
-    fs::remove(p("gl.png"));
   }
 }
 #endif

@@ -17,9 +17,10 @@ namespace {
 
 using testing::Result;
 
-// Stated tolerance: the GL renderer matches the CPU one within ~130 dB for ray casting and ~54 dB
-// for slicing (tests/render_gl); 8-bit PNGs on both sides keep it far above 35 dB.
-constexpr double kMinPsnr = 35.0;
+// Stated tolerance: ≥ 75 dB between the viewer's screenshot and the CPU renderer's PNG, with
+// early ray termination off on both sides (GL slicing blends and cannot stop early): measured
+// 89 dB to identical. Shown to reject the CPU picture of the neighbouring step (48–55 dB).
+constexpr double kMinPsnr = 75.0;
 
 std::vector<Gaussian> random_gaussians(int n, unsigned seed, float s_lo, float s_hi, float w_lo) {
   std::mt19937 rng(seed);
@@ -120,8 +121,15 @@ class ViewCommand : public testing::TempDirTest {
     if (std::system("command -v xvfb-run >/dev/null 2>&1") != 0)
       GTEST_SKIP() << "xvfb-run is not installed (scripts/install-deps installs xvfb)";
   }
-  void expect_same_picture(const std::string& viewer_png, const std::string& cpu_png, int size) {
+  void expect_same_picture(const std::string& viewer_png, const std::string& cpu_png, int size,
+                           const std::string& wrong_png = {}) {
     const Image a = read_png(viewer_png), b = read_png(cpu_png);
+    if (!wrong_png.empty()) {
+      const double wrong = psnr(read_png(wrong_png), a);
+      std::printf("%s vs %s (a wrong picture): PSNR %.1f dB\n", viewer_png.c_str(),
+                  wrong_png.c_str(), wrong);
+      EXPECT_LT(wrong, kMinPsnr) << wrong_png;
+    }
     ASSERT_EQ(a.width, size) << viewer_png;
     ASSERT_EQ(a.height, size) << viewer_png;
     ASSERT_EQ(b.width, size) << cpu_png;
@@ -141,7 +149,7 @@ TEST_F(ViewCommand, ScriptedScreenshotsAreWhatTheCpuRendererDraws) {
                                     "step 2\nmethod raycast\nhierarchy none\n"
                                     "screenshot " << p("raycast.png") << "\n"
                                     "status\nquit\n";
-  const std::string options = " --size 96 --samples 96 --tf viridis";
+  const std::string options = " --size 96 --samples 96 --tf viridis --termination 2";
   const Result r = view(p("s.fvol") + options + " --script " + p("script.txt"));
   ASSERT_EQ(r.code, 0) << r.out << r.err;
   EXPECT_NE(r.out.find("step 2/3 P"), std::string::npos) << r.out;  // the status line
@@ -150,18 +158,19 @@ TEST_F(ViewCommand, ScriptedScreenshotsAreWhatTheCpuRendererDraws) {
                 "/ --method slice --hierarchy bsp" + options).code, 0);
   ASSERT_EQ(cli("render " + p("s.fvol") + " --backend cpu --steps 0:3 -o " + p("cpu_ray") +
                 "/ --method raycast --hierarchy none" + options).code, 0);
-  expect_same_picture(p("slice.png"), p("cpu_slice/s_0003.png"), 96);
-  expect_same_picture(p("raycast.png"), p("cpu_ray/s_0002.png"), 96);
+  expect_same_picture(p("slice.png"), p("cpu_slice/s_0003.png"), 96, p("cpu_slice/s_0002.png"));
+  expect_same_picture(p("raycast.png"), p("cpu_ray/s_0002.png"), 96, p("cpu_ray/s_0003.png"));
 }
 
 TEST_F(ViewCommand, ScreenshotOptionDrawsOneFrameAndExits) {
   SkipUnlessRunnable();
-  const std::string options = " --size 64 --samples 64 --tf viridis --azimuth 120 --elevation -30";
+  const std::string options =
+      " --size 64 --samples 64 --tf viridis --azimuth 120 --elevation -30 --termination 2";
   Result r = view(p("s.fvol") + " --step 1 --screenshot " + p("one.png") + options);
   ASSERT_EQ(r.code, 0) << r.err;
   ASSERT_EQ(cli("render " + p("s.fvol") + " --backend cpu --steps 0:3 -o " + p("cpu") + "/" +
                 options).code, 0);
-  expect_same_picture(p("one.png"), p("cpu/s_0001.png"), 64);
+  expect_same_picture(p("one.png"), p("cpu/s_0001.png"), 64, p("cpu/s_0002.png"));
   // An existing file is not replaced without --force, and nothing opens before that is known.
   r = view(p("s.fvol") + " --screenshot " + p("one.png"));
   EXPECT_EQ(r.code, 1);
@@ -174,7 +183,7 @@ TEST_F(ViewCommand, SavedTransferFunctionDrawsTheSamePictureInTheRenderer) {
   SkipUnlessRunnable();
   std::ofstream(p("script.txt")) << "tf magma\nrange 2.5 4\nsave-tf " << p("tf.json") << "\n"
                                  << "screenshot " << p("shot.png") << "\nquit\n";
-  const std::string options = " --size 64 --samples 64 --hierarchy octree";
+  const std::string options = " --size 64 --samples 64 --hierarchy octree --termination 2";
   ASSERT_EQ(view(p("s.fvol") + options + " --script " + p("script.txt")).code, 0);
   ASSERT_EQ(cli("render " + p("s.fvol") + " --backend cpu --step 0 -o " + p("cpu.png") +
                 " --tf " + p("tf.json") + " --range 2.5 4" + options).code, 0);
