@@ -1,6 +1,7 @@
 #include "funcvol/data/generators.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -14,13 +15,16 @@
 namespace funcvol {
 namespace {
 
-// Runs the independent numpy reference (../shared/reference/tornado.py) and compares every value.
+// Runs the independent numpy reference (tests/reference/tornado.py, written from the published
+// formula apart from our generator) and compares every value. Never skipped: scripts/install-deps
+// installs Debian's python3-numpy.
 TEST(Tornado, EqualsTheIndependentNumpyReference) {
   const std::filesystem::path ref =
-      std::filesystem::path(FUNCVOL_SOURCE_DIR) / ".." / "shared" / "reference" / "tornado.py";
-  if (!std::filesystem::exists(ref) || !std::filesystem::exists(FUNCVOL_PYTHON))
-    GTEST_SKIP() << "reference or Debian python missing: " << ref;
-  const auto out = std::filesystem::temp_directory_path() / "funcvol_tornado_ref.f32";
+      std::filesystem::path(FUNCVOL_SOURCE_DIR) / "tests" / "reference" / "tornado.py";
+  ASSERT_TRUE(std::filesystem::exists(ref)) << ref;
+  ASSERT_TRUE(std::filesystem::exists(FUNCVOL_PYTHON)) << FUNCVOL_PYTHON;
+  const auto out = std::filesystem::temp_directory_path() /
+                   ("funcvol_tornado_ref_" + std::to_string(::getpid()) + ".f32");
   const int n = 17;
   for (int t : {0, 37, 99}) {
     const std::string cmd = std::string(FUNCVOL_PYTHON) + " -c \"import sys; sys.path.insert(0, '" +

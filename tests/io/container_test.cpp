@@ -149,10 +149,38 @@ TEST(ContainerLayout, BytesAreTheDocumentedLayout) {
   const Section& meta = sections.front();
   auto json = nlohmann::json::parse(b.begin() + std::ptrdiff_t(meta.payload()),
                                     b.begin() + std::ptrdiff_t(meta.payload() + meta.length));
-  EXPECT_EQ(json["settings"]["gof"], 8);
-  EXPECT_EQ(json["settings"]["normalize"], "max");
-  EXPECT_EQ(json["grids"][0]["dims"][1], 16);
-  EXPECT_EQ(json["domain"]["scale"].get<double>(), s.info.domain.scale);
+  // Every key of docs/FORMAT.md's META table, with the value it must hold.
+  const SequenceInfo& in = s.info;
+  auto vec = [](const nlohmann::json& j) {
+    return Vec3{j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()};
+  };
+  auto same = [](Vec3 a, Vec3 b) { return a.x == b.x && a.y == b.y && a.z == b.z; };
+  EXPECT_TRUE(same(vec(json["domain"]["origin"]), in.domain.origin));
+  EXPECT_EQ(json["domain"]["scale"].get<double>(), in.domain.scale);
+  EXPECT_TRUE(same(vec(json["world_bounds"]["lo"]), in.world_bounds.lo));
+  EXPECT_TRUE(same(vec(json["world_bounds"]["hi"]), in.world_bounds.hi));
+  const auto& set = json["settings"];
+  EXPECT_EQ(set["e_th"].get<double>(), in.settings.e_th);
+  EXPECT_EQ(set["normalize"], "max");
+  EXPECT_EQ(set["norm"], in.settings.norm == Norm::H1 ? "h1" : "l2");
+  EXPECT_EQ(set["pframe_norm"], in.settings.pframe_norm == Norm::H1 ? "h1" : "l2");
+  EXPECT_EQ(set["alpha"].get<double>(), in.settings.alpha);
+  EXPECT_EQ(set["gof"], 8);
+  EXPECT_EQ(set["temporal"], in.settings.temporal);
+  EXPECT_EQ(set["cutoff"].get<double>(), in.settings.cutoff);
+  EXPECT_EQ(set["max_functions"].get<std::uint64_t>(), in.settings.max_functions);
+  EXPECT_EQ(set["coarse_levels"], 3);
+  EXPECT_FALSE(set.contains("basis")) << "optional; written for the oriented basis only";
+  EXPECT_EQ(json["source"], in.source);
+  EXPECT_EQ(json["field"], in.field);
+  EXPECT_EQ(json["input_bytes"].get<std::uint64_t>(), in.input_bytes);
+  EXPECT_EQ(json["points_per_step"].get<std::uint64_t>(), in.points_per_step);
+  ASSERT_EQ(json["grids"].size(), 1u);
+  EXPECT_EQ(json["grids"][0]["dims"], nlohmann::json({32, 16, 1}));
+  EXPECT_TRUE(same(vec(json["grids"][0]["origin"]), in.grids[0].origin));
+  EXPECT_TRUE(same(vec(json["grids"][0]["spacing"]), in.grids[0].spacing));
+  EXPECT_EQ(json["program_version"], in.program_version);
+  EXPECT_EQ(json.size(), 9u) << json.dump();  // nothing undocumented
 
   for (std::size_t i = 0; i < s.frames.size(); ++i) {
     const Section& sec = sections[i + 1];
@@ -166,8 +194,12 @@ TEST(ContainerLayout, BytesAreTheDocumentedLayout) {
     EXPECT_EQ(b[p + 3], 0);
     EXPECT_EQ(load_u32(b, p + 4), i);
     EXPECT_EQ(load_f64(b, p + 8), f.time);
+    EXPECT_EQ(load_f64(b, p + 16), f.offset);
     EXPECT_EQ(load_f64(b, p + 24), f.scale);
     EXPECT_EQ(load_f64(b, p + 32), f.stats.e_max_prev);
+    EXPECT_EQ(load_f64(b, p + 40), f.stats.e_rms_prev);
+    EXPECT_EQ(load_f64(b, p + 48), f.stats.e_max_curr);
+    EXPECT_EQ(load_f64(b, p + 56), f.stats.e_rms_curr);
     EXPECT_EQ(load_f64(b, p + 64), f.stats.seconds);
     EXPECT_EQ(load_u64(b, p + 72), f.stats.points);
     EXPECT_EQ(load_u32(b, p + 80), f.stats.evaluated);

@@ -3,6 +3,7 @@
 #include "funcvol/render/transfer_function.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -26,7 +27,8 @@ class ParaViewPresetFile : public ::testing::Test {
   void SetUp() override {
     dir_ = fs::temp_directory_path() /
            ("funcvol_tf_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" +
+            std::to_string(::getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }

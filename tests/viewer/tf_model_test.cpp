@@ -4,6 +4,7 @@
 #include "tf_model.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 
@@ -46,7 +47,8 @@ TEST(TfModel, PresetsAndFilesKeepTheRangeAndBadInputChangesNothing) {
   EXPECT_EQ(m.function().name(), "viridis");
   EXPECT_DOUBLE_EQ(m.function().lo(), 1);
 
-  const auto file = std::filesystem::temp_directory_path() / "funcvol_tf_model_test.json";
+  const auto file = std::filesystem::temp_directory_path() /
+                    ("funcvol_tf_model_test_" + std::to_string(::getpid()) + ".json");
   m.move_point(3, 1.0, 0.7);
   m.save(file);
   TfModel other(TransferFunction::preset("grayscale", 1, 3));
