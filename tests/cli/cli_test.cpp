@@ -2,6 +2,7 @@
 // output, and numbers checked against independent computations (the generator's formula, VTK's
 // own reader).
 #include <gtest/gtest.h>
+#include <vtkDataArray.h>
 #include <vtkImageData.h>
 #include <vtkPointData.h>
 #include <vtkSmartPointer.h>
@@ -202,15 +203,29 @@ TEST_F(Cli, GenEncodeInfoVerifyEvalExportOnTheTornado) {
         e.path().parent_path() != fs::path(p("t")))
       vti = e.path();
   ASSERT_FALSE(vti.empty());
-  auto reader = vtkSmartPointer<vtkXMLImageDataReader>::New();
-  reader->SetFileName(vti.c_str());
-  reader->Update();
-  vtkImageData* img = reader->GetOutput();
-  int dims[3];
-  img->GetDimensions(dims);
-  EXPECT_EQ(dims[0], 12);
-  EXPECT_EQ(dims[2], 12);
-  ASSERT_GT(img->GetPointData()->GetNumberOfArrays(), 0);
+  // Every exported step holds the decode, value for value (as float), on the input's grid.
+  const funcvol::Sequence decoded = funcvol::read_sequence(p("t.fvol"));
+  ASSERT_FALSE(decoded.info.grids.empty());
+  for (std::size_t t = 0; t < decoded.size(); ++t) {
+    char name[32];
+    std::snprintf(name, sizeof name, "e/e_%04zu.vti", t);
+    auto reader = vtkSmartPointer<vtkXMLImageDataReader>::New();
+    reader->SetFileName(p(name).c_str());
+    reader->Update();
+    vtkImageData* img = reader->GetOutput();
+    int dims[3];
+    img->GetDimensions(dims);
+    EXPECT_EQ(dims[0], 12);
+    EXPECT_EQ(dims[2], 12);
+    vtkDataArray* array = img->GetPointData()->GetArray(decoded.info.field.c_str());
+    ASSERT_NE(array, nullptr) << name << ": no array '" << decoded.info.field << "'";
+    const std::vector<double> expected = decoded.evaluate_grid(t, decoded.info.grids.front());
+    ASSERT_EQ(std::size_t(array->GetNumberOfTuples()), expected.size()) << name;
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < expected.size(); ++i)
+      differ += float(array->GetTuple1(vtkIdType(i))) != float(expected[i]);
+    EXPECT_EQ(differ, 0u) << name;
+  }
 }
 
 TEST_F(Cli, MissingInputFailsWithOneLineNamingItAndLeavesNoOutput) {
