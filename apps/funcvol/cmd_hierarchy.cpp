@@ -54,6 +54,7 @@ void add_hierarchy(CLI::App& app) {
     ContainerReader reader(args->file);
     const SequenceInfo& info = reader.info();
     args->options.cutoff = info.settings.cutoff;
+    args->options.memory = common().memory();
     const std::size_t steps = reader.frame_count();
     if (args->step && *args->step >= steps)
       throw Error(fmt::format("{}: --step {} out of range ({})", args->file, *args->step,

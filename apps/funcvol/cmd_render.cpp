@@ -5,6 +5,7 @@
 // -o is then a printf pattern (frames/t_%04d.png) or a directory (DIR/NAME_0016.png).
 #include <fmt/format.h>
 
+#include <charconv>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -31,8 +32,15 @@ StepRange parse_steps(const std::string& text) {
   static const std::regex form(R"((\d+):(\d+))");
   std::smatch m;
   if (!std::regex_match(text, m, form))
-    throw Error("--steps " + text + ": expected A:B (first and last step, inclusive)");
-  StepRange r{std::stoul(m[1]), std::stoul(m[2])};
+    throw Error("--steps " + excerpt(text) + ": expected A:B (first and last step, inclusive)");
+  auto number = [&](const std::string& digits) {
+    std::size_t v = 0;
+    const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), v);
+    if (ec != std::errc() || end != digits.data() + digits.size())
+      throw Error("--steps " + excerpt(text) + ": " + excerpt(digits) + " is too large");
+    return v;
+  };
+  StepRange r{number(m[1]), number(m[2])};
   if (r.last < r.first) throw Error("--steps " + text + ": B must not be below A");
   return r;
 }

@@ -83,7 +83,10 @@ int main(int argc, char** argv) {
   cli::add_view(app);
   cli::refuse_negative_unsigned(app);
   // Subcommands run from their callbacks, inside parse().
-  app.parse_complete_callback([] { set_default_threads(cli::common().threads); });
+  app.parse_complete_callback([] {
+    set_default_threads(cli::common().threads);
+    (void)cli::common().memory();  // a malformed --max-memory fails before any subcommand runs
+  });
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

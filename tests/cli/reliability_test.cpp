@@ -117,10 +117,10 @@ TEST_F(Reliability, HugeRequestsAreRefusedWithTheSizeTheyNeed) {
   const std::pair<std::string, std::string> cases[] = {
       {"gen tornado --size 2048 -o " + p("big"), "gen tornado --size 2048 needs 384 GiB"},
       {"--max-memory 64M export " + p("t.fvol") + " --grid 2048 -o " + p("e.pvd"),
-       "exporting a 2048×2048×2048 grid needs 192 GiB, more than the memory limit of 64 MiB "
+       "exporting a 2048×2048×2048 grid needs 192 GiB, more than the memory limit of 64.0 MiB "
        "(--max-memory)"},
       {"--max-memory 100M render " + p("t.fvol") + " --step 0 --size 16384 -o " + p("r.png"),
-       "a 16384×16384 image needs 12 GiB"},
+       "a 16384×16384 image needs 12.0 GiB"},
       {"--max-memory lots render " + p("t.fvol") + " --step 0 -o " + p("r.png"),
        "--max-memory lots: expected a size"},
   };

@@ -97,7 +97,7 @@ TEST(VtkPrecheck, CraftedSizesAreRefusedBeforeVtkReadsThem) {
       {appended_file("0 1 0 1 0 1", le32({1, 32, 32, 4000})), "run past the end of the file"},
       {appended_file("0 1 0 1 0 1", le32({1, 64, 64, 10}) + std::string(10, 'z')),
        "decodes to 64 bytes, its tuples need 32"},
-      {appended_file("0 9999 0 9999 0 9999", le32({1, 32, 32, 10})), "its arrays needs 3.6 TiB"},
+      {appended_file("0 9999 0 9999 0 9999", le32({1, 32, 32, 10})), "its arrays needs 3.64 TiB"},
       {appended_file("0 1 0 x 0 1", ""), "\"x\" is not an integer"},
       {appended_file("0 1 0 1 0", ""), "needs 6 integers"},
   };

@@ -41,7 +41,8 @@ std::string byte_size_text(std::uint64_t bytes) {
   int u = -1;
   while (v >= 1024 && u < 5) v /= 1024, ++u;
   char text[32];
-  std::snprintf(text, sizeof text, v < 10 ? "%.1f %s" : "%.0f %s", v, units[u]);
+  // Three significant digits, so that a need just above a limit does not print as the limit.
+  std::snprintf(text, sizeof text, v < 10 ? "%.2f %s" : v < 100 ? "%.1f %s" : "%.0f %s", v, units[u]);
   return text;
 }
 

@@ -19,7 +19,7 @@ std::optional<std::uint64_t> checked_add(std::uint64_t a, std::uint64_t b);
 // fit and "WHAT: dimension D is negative" for a negative one.
 std::uint64_t grid_node_count(const std::array<int, 3>& dims, const std::string& what);
 
-// "1.5 GiB", "512 MiB", "812 KiB", "17 bytes".
+// Three significant digits: "1.50 GiB", "11.7 GiB", "512 MiB", "17 bytes".
 std::string byte_size_text(std::uint64_t bytes);
 // Parses "8G", "512M", "1.5GiB", "1000000" (bytes) into bytes; nothing when it does not parse or
 // is not positive. Suffixes K, M, G, T (optionally followed by "iB" or "B") are powers of 1024.

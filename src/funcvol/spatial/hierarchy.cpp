@@ -206,6 +206,8 @@ void Hierarchy::build(const std::vector<std::uint32_t>& all) {
 
 void Hierarchy::fill_index() {
   const std::size_t n = std::size_t(index_size());
+  options_.memory.require(n * n * n * sizeof(std::uint32_t),
+                          "a hierarchy index grid of " + std::to_string(n) + "³ voxels");
   index_.assign(n * n * n, 0);
   for (std::size_t c = 0; c < cells_.size(); ++c) {
     std::array<std::size_t, 3> lo, hi;

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "funcvol/core/gaussian.h"
+#include "funcvol/core/size_limits.h"
 
 namespace funcvol {
 
@@ -31,6 +32,7 @@ struct HierarchyOptions {
   int max_per_cell = 32;  // M_max-percell: a cell listing more is split
   int max_level = 6;      // L_max: no cell is split more than L_max times along any axis
   double cutoff = kDefaultCutoff;  // influence range: |φ| ≥ cutoff
+  MemoryBudget memory;             // for the index grid: 4 bytes per voxel, (2^depth)³ voxels
   void validate() const;  // throws Error on absurd values
 };
 
