@@ -24,6 +24,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(PNG REQUIRED)
+find_package(ZLIB REQUIRED)  # io/vtk_precheck decodes VTK's zlib blocks
 find_package(VTK 9 REQUIRED COMPONENTS
   CommonCore CommonDataModel CommonExecutionModel FiltersCore IOXML IOXMLParser IOLegacy)
 find_package(PkgConfig REQUIRED)
@@ -49,7 +50,7 @@ target_compile_options(funcvol PRIVATE ${FUNCVOL_WARNINGS})
 target_compile_definitions(funcvol PUBLIC FUNCVOL_VERSION="${PROJECT_VERSION}")
 target_link_libraries(funcvol
   PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
-  PRIVATE nlohmann_json::nlohmann_json fmt::fmt PNG::PNG PkgConfig::XXHASH
+  PRIVATE nlohmann_json::nlohmann_json fmt::fmt PNG::PNG PkgConfig::XXHASH ZLIB::ZLIB
           VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::FiltersCore
           VTK::IOXML VTK::IOXMLParser VTK::IOLegacy)
 
@@ -116,4 +117,10 @@ if(FUNCVOL_BUILD_TESTS)
 endif()
 if(FUNCVOL_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+
+# libFuzzer targets for the untrusted-input parsers (clang only; scripts/fuzz builds and runs them).
+option(FUNCVOL_FUZZ "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
+if(FUNCVOL_FUZZ)
+  add_subdirectory(fuzz)
 endif()

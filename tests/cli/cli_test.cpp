@@ -76,8 +76,18 @@ TEST_F(Cli, EncoderMemoryDoesNotGrowWithTheNumberOfSteps) {
   };
   ASSERT_EQ(run("gen gaussians --size 40 --steps 4 -o " + p("g4")).code, 0);
   ASSERT_EQ(run("gen gaussians --size 40 --steps 40 -o " + p("g40")).code, 0);
-  const Result short_run = run("--threads 1 encode " + p("g4") + " -o " + p("g4.fvol"));
-  const Result long_run = run("--threads 1 encode " + p("g40") + " -o " + p("g40.fvol"));
+  // Under AddressSanitizer freed blocks wait in a quarantine (256 MB) whose fill grows with the
+  // bytes allocated, not the bytes held: without it the sanitized peak measures ours again.
+#if defined(__SANITIZE_ADDRESS__)
+  const std::string env = "ASAN_OPTIONS=\"$ASAN_OPTIONS:quarantine_size_mb=0\" ";
+#else
+  const std::string env;
+#endif
+  auto encode = [&](const std::string& in) {
+    return run_command(env + FUNCVOL_CLI + " --threads 1 encode " + p(in) + " -o " + p(in + ".fvol"));
+  };
+  const Result short_run = encode("g4");
+  const Result long_run = encode("g40");
   ASSERT_EQ(short_run.code, 0) << short_run.err;
   ASSERT_EQ(long_run.code, 0) << long_run.err;
   const double a = peak_mb(short_run.out), b = peak_mb(long_run.out);

@@ -108,6 +108,11 @@ TEST(VtkPrecheck, CraftedSizesAreRefusedBeforeVtkReadsThem) {
   }
   EXPECT_NE(refusal(ok, 16).find("its arrays needs 32 bytes, more than the memory limit"),
             std::string::npos);
+  // VTK reads from the byte after the first one past the tag, '_' or not (fuzz-found: it then
+  // read a block header the check had not seen).
+  std::string stray = ok;
+  stray.replace(stray.find("   _"), 4, "   x_");
+  EXPECT_NE(refusal(stray).find("AppendedData does not start with '_'"), std::string::npos);
 }
 
 TEST(VtkPrecheck, ReaderRefusesACraftedFileWithOneLine) {

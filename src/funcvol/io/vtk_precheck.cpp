@@ -6,10 +6,14 @@
 #include <unistd.h>
 
 #include <array>
+#include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cstdint>
 #include <optional>
 #include <vector>
+
+#include <zlib.h>
 
 #include "funcvol/core/error.h"
 
@@ -73,6 +77,25 @@ class Checker {
     bool expected_known;
   };
   std::vector<Pending> appended_arrays_;
+  // Where an array's data is, to decode a value of it (cell offsets).
+  struct ArrayRef {
+    std::string_view format;  // ascii, binary or appended
+    std::size_t text = 0;     // ascii / binary: first byte after the tag
+    std::uint64_t offset = 0; // appended: offset into the appended data
+    int size = 0;             // bytes per value
+    bool is_signed = true;
+  };
+  // A cell block's offsets and connectivity: VTK sizes the connectivity from the last offset,
+  // which is data, not markup, so the check must decode it.
+  struct CellBlock {
+    std::optional<ArrayRef> offsets, connectivity;
+  };
+  std::vector<CellBlock> cell_blocks_;
+  bool in_cells_ = false;
+  bool zlib_ = false;
+  std::vector<std::uint8_t> array_bytes(const ArrayRef& a, std::size_t max_bytes) const;
+  std::optional<std::int64_t> last_value(const ArrayRef& a) const;
+  void check_cells() const;
 };
 
 std::optional<Tag> Checker::next_tag(std::size_t& at) const {
@@ -238,6 +261,12 @@ void Checker::data_array(const Tag& tag, std::uint64_t tuples, bool tuples_known
     tuples_known = false;
   }
   const std::string_view format = attribute(tag, "format").value_or("ascii");
+  if (in_cells_ && !cell_blocks_.empty()) {
+    const std::string_view name = attribute(tag, "Name").value_or("");
+    ArrayRef ref{format, tag.end, count(tag, "offset"), size, type.front() == 'I'};
+    if (name == "offsets") cell_blocks_.back().offsets = ref;
+    if (name == "connectivity") cell_blocks_.back().connectivity = ref;
+  }
   if (format == "appended") {
     appended_arrays_.push_back({count(tag, "offset"), *expected, tuples_known});
   } else if (format == "binary") {
@@ -248,6 +277,109 @@ void Checker::data_array(const Tag& tag, std::uint64_t tuples, bool tuples_known
     const std::size_t words = compressed_ ? 3 + 4096 : 1;
     binary_header(base64_prefix(tag.end, words * std::size_t(header_bytes_)), available,
                   *expected, tuples_known, true);
+  }
+}
+
+// The array's binary stream (its header, then its data) up to `max_bytes`: the bytes themselves
+// for raw appended data, else decoded from base64, chunk after chunk (VTK encodes a compressed
+// array's header and data as separate base64 streams).
+std::vector<std::uint8_t> Checker::array_bytes(const ArrayRef& a, std::size_t max_bytes) const {
+  std::vector<std::uint8_t> out;
+  if (a.format == "appended" && !appended_base64_) {
+    const std::size_t start = appended_ + std::size_t(a.offset);
+    if (start > bytes_.size()) return out;
+    const std::size_t n = std::min(max_bytes, bytes_.size() - start);
+    out.assign(bytes_.begin() + std::ptrdiff_t(start), bytes_.begin() + std::ptrdiff_t(start + n));
+    return out;
+  }
+  std::size_t i = a.format == "appended" ? appended_ + std::size_t(a.offset) : a.text;
+  std::uint32_t acc = 0;
+  int bits = 0;
+  for (; i < bytes_.size() && out.size() < max_bytes; ++i) {
+    const char c = bytes_[i];
+    int v = -1;
+    if (c >= 'A' && c <= 'Z') v = c - 'A';
+    else if (c >= 'a' && c <= 'z') v = c - 'a' + 26;
+    else if (c >= '0' && c <= '9') v = c - '0' + 52;
+    else if (c == '+') v = 62;
+    else if (c == '/') v = 63;
+    if (c == '=') {
+      acc = 0, bits = 0;  // padding ends a chunk; the next one starts afresh
+      continue;
+    }
+    if (c == ' ' || c == '\n' || c == '\r' || c == '\t') continue;
+    if (v < 0) break;
+    acc = (acc << 6) | std::uint32_t(v);
+    bits += 6;
+    if (bits >= 8) {
+      bits -= 8;
+      out.push_back(std::uint8_t(acc >> bits));
+    }
+  }
+  return out;
+}
+
+std::optional<std::int64_t> Checker::last_value(const ArrayRef& a) const {
+  if (a.size != 4 && a.size != 8) return std::nullopt;
+  if (a.format == "ascii") {
+    const std::size_t close = bytes_.find('<', a.text);
+    std::string_view text = bytes_.substr(a.text, (close == std::string_view::npos ? bytes_.size() : close) - a.text);
+    while (!text.empty() && std::isspace(static_cast<unsigned char>(text.back()))) text.remove_suffix(1);
+    const std::size_t space = text.find_last_of(" \t\r\n");
+    text = space == std::string_view::npos ? text : text.substr(space + 1);
+    if (text.empty()) return std::nullopt;
+    return integer(text, "a cell offset");
+  }
+  const std::size_t w = std::size_t(header_bytes_);
+  auto word = [&](const std::vector<std::uint8_t>& b, std::size_t at, std::size_t width) {
+    std::uint64_t v = 0;
+    for (std::size_t k = 0; k < width; ++k)
+      v |= std::uint64_t(b[at + (little_endian_ ? k : width - 1 - k)]) << (8 * k);
+    return v;
+  };
+  const std::size_t limit = std::size_t(std::min<std::uint64_t>(bytes_.size(), budget_.limit()));
+  std::vector<std::uint8_t> data;
+  if (!compressed_) {
+    const std::vector<std::uint8_t> s = array_bytes(a, limit);
+    if (s.size() < w) return std::nullopt;
+    const std::uint64_t n = word(s, 0, w);
+    if (n < std::uint64_t(a.size) || w + n > s.size()) return std::nullopt;  // the header check says why
+    data.assign(s.end() - std::ptrdiff_t(s.size() - w - n) - a.size, s.end() - std::ptrdiff_t(s.size() - w - n));
+  } else {
+    if (!zlib_) return std::nullopt;  // LZ4 / LZMA: not decoded here
+    const std::vector<std::uint8_t> s = array_bytes(a, limit);
+    if (s.size() < 3 * w) return std::nullopt;
+    const std::uint64_t blocks = word(s, 0, w), block = word(s, w, w), last = word(s, 2 * w, w);
+    if (blocks == 0 || (3 + blocks) * w > s.size()) return std::nullopt;
+    std::uint64_t at = (3 + blocks) * w;
+    for (std::uint64_t b = 0; b + 1 < blocks; ++b) at += word(s, std::size_t((3 + b) * w), w);
+    const std::uint64_t csize = word(s, std::size_t((2 + blocks) * w), w);
+    const std::uint64_t usize = last == 0 ? block : last;
+    if (at + csize > s.size() || usize < std::uint64_t(a.size) || usize > (64u << 20))
+      return std::nullopt;
+    data.resize(std::size_t(usize));
+    uLongf got = uLongf(usize);
+    if (::uncompress(data.data(), &got, s.data() + at, uLong(csize)) != Z_OK || got != usize)
+      fail("a compressed cell-offsets block does not decompress");
+    data.erase(data.begin(), data.end() - a.size);
+  }
+  const std::uint64_t raw = word(data, 0, std::size_t(a.size));
+  if (a.size == 4) return a.is_signed ? std::int64_t(std::int32_t(std::uint32_t(raw))) : std::int64_t(raw);
+  return std::int64_t(raw);
+}
+
+void Checker::check_cells() const {
+  for (const CellBlock& c : cell_blocks_) {
+    if (!c.offsets || !c.connectivity) continue;
+    const auto last = last_value(*c.offsets);
+    if (!last) continue;
+    if (*last < 0) fail("a cell block's offsets end at " + std::to_string(*last));
+    // VTK allocates the connectivity from the last offset before it reads it.
+    budget_.require(checked_mul(std::uint64_t(*last), 8), name_ + ": the cell connectivity");
+    const std::uint64_t room = bytes_.size() * (compressed_ ? expansion_ : 1);
+    if (std::uint64_t(*last) > room)
+      fail("a cell block's offsets end at " + std::to_string(*last) + ", more connectivity than a " +
+           std::to_string(bytes_.size()) + "-byte file can hold");
   }
 }
 
@@ -264,6 +396,7 @@ void Checker::run() {
       little_endian_ = attribute(*tag, "byte_order").value_or("LittleEndian") != "BigEndian";
       const auto compressor = attribute(*tag, "compressor");
       compressed_ = compressor.has_value() && !compressor->empty();
+      zlib_ = compressor == "vtkZLibDataCompressor";
       if (compressed_) {
         // zlib expands at most ~1032:1, LZ4 ~255:1; LZMA further.
         expansion_ = *compressor == "vtkLZMADataCompressor" ? 1u << 16 : 1100;
@@ -283,27 +416,35 @@ void Checker::run() {
           fail("a Piece declares more than 2⁴⁰ points or cells");
       }
     } else if (n == "Points") {
-      in_points = true, in_point_data = in_cell_data = false;
+      in_points = true, in_point_data = in_cell_data = in_cells_ = false;
     } else if (n == "PointData") {
-      in_point_data = true, in_cell_data = false;
+      in_point_data = true, in_cell_data = in_cells_ = false;
     } else if (n == "CellData") {
-      in_cell_data = true, in_point_data = false;
+      in_cell_data = true, in_point_data = in_cells_ = false;
     } else if (n == "Cells" || n == "Verts" || n == "Lines" || n == "Strips" || n == "Polys") {
       in_points = in_point_data = in_cell_data = false;
+      in_cells_ = true;
+      cell_blocks_.emplace_back();
     } else if (n == "DataArray") {
       const bool known = in_points || in_point_data || in_cell_data;
       data_array(*tag, in_cell_data ? cells : points, known);
       in_points = false;
     } else if (n == "AppendedData") {
       appended_base64_ = attribute(*tag, "encoding").value_or("base64") != "raw";
-      const std::size_t underscore = bytes_.find('_', tag->end);
-      if (underscore == std::string_view::npos) fail("AppendedData has no '_' before its data");
+      // VTK takes the first byte after the tag's whitespace as the '_' and reads from the next
+      // one, whatever it is: anything else there and it reads other headers than ours would.
+      std::size_t underscore = tag->end;
+      while (underscore < bytes_.size() && (bytes_[underscore] == ' ' || bytes_[underscore] == '\n' ||
+                                            bytes_[underscore] == '\r' || bytes_[underscore] == '\t'))
+        ++underscore;
+      if (underscore >= bytes_.size() || bytes_[underscore] != '_')
+        fail("AppendedData does not start with '_'");
       appended_ = underscore + 1;
       break;  // what follows is data
     }
   }
   budget_.require(decoded_total_, name_ + ": its arrays");
-  if (appended_arrays_.empty()) return;
+  if (appended_arrays_.empty()) return check_cells();
   if (appended_ == std::string_view::npos) fail("arrays are \"appended\" but there is no AppendedData");
   const std::uint64_t data = bytes_.size() - appended_;
   for (const Pending& a : appended_arrays_) {
@@ -322,6 +463,7 @@ void Checker::run() {
     }
     binary_header(head, available, a.expected, a.expected_known, appended_base64_);
   }
+  check_cells();
 }
 
 }  // namespace

@@ -142,9 +142,14 @@ ChosenArray choose_array(vtkDataSet* data, const FieldSpec& field, const fs::pat
   return chosen;
 }
 
-std::vector<float> array_values(vtkDataArray* array, bool magnitude) {
+std::vector<float> array_values(vtkDataArray* array, bool magnitude, const fs::path& file) {
   const vtkIdType count = array->GetNumberOfTuples();
   const int components = array->GetNumberOfComponents();
+  // An inverted extent gives a negative count (VTK does not refuse it).
+  if (count < 0 || components < 1)
+    throw Error(file.string() + ": array '" + excerpt(array->GetName() ? array->GetName() : "") +
+                "' has " + std::to_string(count) + " tuples of " + std::to_string(components) +
+                " components");
   if (auto* floats = vtkArrayDownCast<vtkFloatArray>(array);
       floats && components == 1 && !magnitude)
     return std::vector<float>(floats->GetPointer(0), floats->GetPointer(0) + count);  // fast path
@@ -228,7 +233,7 @@ Part read_part(const fs::path& file, const FieldSpec& field) {
   vtkSmartPointer<vtkDataSet> data = read_dataset(file);
   const ChosenArray chosen = choose_array(data, field, file);
   Part part;
-  part.values = array_values(chosen.array, field.magnitude);
+  part.values = array_values(chosen.array, field.magnitude, file);
   if (std::optional<Grid> grid = image_grid(data, chosen.cell_data))
     part.points = PointSet::from_grid(*grid);
   else
