@@ -16,6 +16,9 @@ if(FUNCVOL_VIEWER)
   add_library(funcvol_imgui_backends STATIC
     ${IMGUI_BACKEND_SOURCES}/imgui_impl_glfw.cpp ${IMGUI_BACKEND_SOURCES}/imgui_impl_opengl3.cpp)
   target_include_directories(funcvol_imgui_backends SYSTEM PUBLIC ${IMGUI_BACKEND_HEADERS})
+  # Nor under UBSan (scripts/sanitize): the GL loader it embeds fills a function-pointer union
+  # past the end of one of its members on purpose.
+  target_compile_options(funcvol_imgui_backends PRIVATE -fno-sanitize=undefined)
   target_link_libraries(funcvol_imgui_backends PUBLIC PkgConfig::IMGUI PkgConfig::GLFW3
                         ${CMAKE_DL_LIBS})
 
