@@ -30,14 +30,17 @@ void check_outputs(const std::vector<std::string>& outputs, const std::vector<st
   std::vector<std::filesystem::path> in(inputs.begin(), inputs.end());
   for (std::size_t i = 0; i < outputs.size(); ++i) {
     if (outputs[i].empty()) continue;
+    refuse_input_as_output(outputs[i], in);  // first: --force would not help
     refuse_existing(outputs[i]);
-    refuse_input_as_output(outputs[i], in);
     std::error_code ec;
     const auto a = std::filesystem::weakly_canonical(outputs[i], ec);
-    for (std::size_t j = 0; j < i; ++j)
-      if (!outputs[j].empty() && !ec && std::filesystem::weakly_canonical(outputs[j], ec) == a)
+    for (std::size_t j = 0; j < i; ++j) {
+      std::error_code ec_j;
+      if (!outputs[j].empty() && !ec && std::filesystem::weakly_canonical(outputs[j], ec_j) == a &&
+          !ec_j)
         throw Error(outputs[i] + ": named as two outputs (" + outputs[j] +
                     "); each output needs its own file");
+    }
   }
 }
 void refuse_negative_unsigned(CLI::App& app) {

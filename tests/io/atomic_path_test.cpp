@@ -2,7 +2,6 @@
 
 #include <gtest/gtest.h>
 #include <sys/stat.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -110,14 +109,11 @@ TEST(AtomicPath, AnInputIsNeverAnOutput) {
 // a live process's temporary and unrelated names stay.
 TEST(AtomicPath, StaleTemporariesOfDeadRunsAreRemoved) {
   TempDir dir;
-  const pid_t child = ::fork();
-  if (child == 0) ::_exit(0);
-  ASSERT_GT(child, 0);
-  ::waitpid(child, nullptr, 0);  // reaped: no process has this pid now (until it is reused)
-  const std::string dead = std::to_string(child), alive = std::to_string(::getppid());
+  // Above any pid_max Linux allows (2²²): no process has it, and none can be given it meanwhile
+  // (a reaped child's pid can be, when a busy test run wraps a pid_max of 32768).
+  const std::string dead = "999999999", alive = std::to_string(::getppid());
   write_text(dir / (".a.fvol.tmp." + dead), "stale");
   write_text(dir / (".a.fvol.tmp." + dead + ".2"), "stale");
-  fs::create_directories(dir / (".a.fvol.old." + dead) / "inner");
   write_text(dir / (".a.fvol.tmp." + alive), "live");
   write_text(dir / (".a.fvol.tmp." + dead + "x"), "not ours");
   write_text(dir / (".b.fvol.tmp." + dead), "other target");
@@ -129,6 +125,13 @@ TEST(AtomicPath, StaleTemporariesOfDeadRunsAreRemoved) {
   std::sort(left.begin(), left.end());
   EXPECT_EQ(left, (std::vector<std::string>{".a.fvol.tmp." + alive, ".a.fvol.tmp." + dead + "x",
                                             ".b.fvol.tmp." + dead}));
+  // A directory output moved aside by a run killed before the new one took its place is put
+  // back, not deleted: it is the user's previous output.
+  fs::create_directories(dir / (".out.old." + dead));
+  write_text(dir / (".out.old." + dead) / "step.vti", "previous");
+  EXPECT_NE(error_of([&] { AtomicPath(dir / "out", false, OutputKind::Directory); }).find("exists"),
+            std::string::npos);
+  EXPECT_EQ(read_text(dir / "out" / "step.vti"), "previous");
 }
 
 TEST(AtomicPath, CommitWithoutWritingIsAnError) {

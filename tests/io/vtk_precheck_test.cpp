@@ -10,6 +10,9 @@
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
 #include <vtkXMLImageDataWriter.h>
+#include <vtkXMLRectilinearGridWriter.h>
+#include <vtkRectilinearGrid.h>
+#include <vtkDoubleArray.h>
 #include <vtkXMLPolyDataWriter.h>
 
 #include "funcvol/io/series_reader.h"
@@ -33,6 +36,37 @@ void write_image(const fs::path& file, int mode, bool encode, bool compress, boo
   if (!compress) writer->SetCompressorTypeToNone();
   if (wide) writer->SetHeaderTypeToUInt64();
   ASSERT_EQ(writer->Write(), 1);
+}
+
+// A rectilinear grid's <Coordinates> hold nx, ny, nz values, not one per point.
+TEST(VtkPrecheck, RectilinearGridCoordinatesPass) {
+  TempDir dir;
+  vtkNew<vtkRectilinearGrid> grid;
+  grid->SetDimensions(4, 3, 2);
+  vtkNew<vtkDoubleArray> x, y, z;
+  for (int i = 0; i < 4; ++i) x->InsertNextValue(i * 0.5);
+  for (int i = 0; i < 3; ++i) y->InsertNextValue(i * 0.25);
+  for (int i = 0; i < 2; ++i) z->InsertNextValue(i * 2.0);
+  grid->SetXCoordinates(x);
+  grid->SetYCoordinates(y);
+  grid->SetZCoordinates(z);
+  vtkNew<vtkFloatArray> values;
+  values->SetName("T");
+  for (int i = 0; i < 24; ++i) values->InsertNextValue(float(i));
+  grid->GetPointData()->SetScalars(values);
+  int n = 0;
+  for (int mode : {vtkXMLWriter::Ascii, vtkXMLWriter::Binary, vtkXMLWriter::Appended})
+    for (bool compress : {false, true}) {
+      std::string name = std::to_string(n++);
+      name += ".vtr";
+      vtkNew<vtkXMLRectilinearGridWriter> writer;
+      writer->SetInputData(grid);
+      writer->SetFileName((dir / name).c_str());
+      writer->SetDataMode(mode);
+      if (!compress) writer->SetCompressorTypeToNone();
+      ASSERT_EQ(writer->Write(), 1);
+      EXPECT_NO_THROW(precheck_vtk_xml_file(dir / name)) << read_text(dir / name).substr(0, 600);
+    }
 }
 
 TEST(VtkPrecheck, EveryLayoutVtkWritesPassesAndReads) {

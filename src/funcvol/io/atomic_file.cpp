@@ -40,8 +40,8 @@ void sync_directory(const fs::path& dir) {
 AtomicFile::AtomicFile(fs::path target, bool overwrite)
     : target_(std::move(target)), overwrite_(overwrite) {
   if (!target_.has_filename()) throw Error(target_.string() + ": not a file name");
+  remove_stale_temporaries(target_);  // first: it may put back an output a killed run moved aside
   check_replaceable(target_, OutputKind::File, overwrite_);
-  remove_stale_temporaries(target_);
 
   // "x" (C11 exclusive create) so that we never truncate someone else's temporary, e.g. a second
   // writer to the same target in this process; a counter then makes the name unique.

@@ -82,13 +82,13 @@ AtomicPath::AtomicPath(fs::path target, bool overwrite, OutputKind kind)
   if (target_.empty()) throw Error("output path is empty");
   if (!target_.has_filename()) target_ = target_.parent_path();  // "dir/" names "dir"
   std::error_code ec;
+  remove_stale_temporaries(target_);  // first: it may put back an output a killed run moved aside
   check_replaceable(target_, kind_, overwrite_);
   const fs::path parent = target_.parent_path();
   if (!parent.empty()) {
     fs::create_directories(parent, ec);
     if (ec) throw Error(parent.string() + ": cannot create directory: " + ec.message());
   }
-  remove_stale_temporaries(target_);
   temp_ = sibling(target_, "tmp");
   remove_quietly(temp_);  // a leftover of an earlier crash of a process with our pid
   on_interrupt_ = RemoveOnInterrupt(temp_);

@@ -21,9 +21,10 @@ struct Registry {
   std::multiset<fs::path> paths;
 };
 
+// Never destroyed: a signal during exit() must still find it.
 Registry& registry() {
-  static Registry r;
-  return r;
+  static Registry* r = new Registry;
+  return *r;
 }
 
 sigset_t interrupt_signals() {
@@ -130,6 +131,12 @@ void remove_stale_temporaries(const fs::path& target) {
       if (pid == long(::getpid()) || process_alive(pid)) continue;
       struct stat st {};
       if (::lstat(entry.path().c_str(), &st) != 0 || st.st_uid != ::getuid()) continue;
+      // A directory output moved aside (".old") by a run that died before the new one took its
+      // place is the user's previous output: put it back, do not delete it.
+      if (prefix == prefixes[1] && !fs::exists(fs::symlink_status(target, ec))) {
+        fs::rename(entry.path(), target, ec);
+        continue;
+      }
       fs::remove_all(entry.path(), ec);
     }
   }

@@ -340,11 +340,20 @@ std::optional<std::int64_t> Checker::last_value(const ArrayRef& a) const {
   const std::size_t limit = std::size_t(std::min<std::uint64_t>(bytes_.size(), budget_.limit()));
   std::vector<std::uint8_t> data;
   if (!compressed_) {
-    const std::vector<std::uint8_t> s = array_bytes(a, limit);
-    if (s.size() < w) return std::nullopt;
-    const std::uint64_t n = word(s, 0, w);
-    if (n < std::uint64_t(a.size) || w + n > s.size()) return std::nullopt;  // the header check says why
-    data.assign(s.end() - std::ptrdiff_t(s.size() - w - n) - a.size, s.end() - std::ptrdiff_t(s.size() - w - n));
+    const std::vector<std::uint8_t> head = array_bytes(a, w);
+    if (head.size() < w) return std::nullopt;
+    const std::uint64_t n = word(head, 0, w);
+    if (n < std::uint64_t(a.size) || n > limit) return std::nullopt;  // the header check says why
+    if (a.format == "appended" && !appended_base64_) {
+      // Raw: the last value in place, nothing copied.
+      const std::uint64_t at = appended_ + a.offset + w + n - std::uint64_t(a.size);
+      if (at + std::uint64_t(a.size) > bytes_.size()) return std::nullopt;
+      data.assign(bytes_.begin() + std::ptrdiff_t(at), bytes_.begin() + std::ptrdiff_t(at + a.size));
+    } else {
+      const std::vector<std::uint8_t> s = array_bytes(a, std::size_t(w + n));
+      if (s.size() < w + n) return std::nullopt;
+      data.assign(s.end() - a.size, s.end());
+    }
   } else {
     if (!zlib_) return std::nullopt;  // LZ4 / LZMA: not decoded here
     const std::vector<std::uint8_t> s = array_bytes(a, limit);
@@ -352,10 +361,12 @@ std::optional<std::int64_t> Checker::last_value(const ArrayRef& a) const {
     const std::uint64_t blocks = word(s, 0, w), block = word(s, w, w), last = word(s, 2 * w, w);
     if (blocks == 0 || (3 + blocks) * w > s.size()) return std::nullopt;
     std::uint64_t at = (3 + blocks) * w;
-    for (std::uint64_t b = 0; b + 1 < blocks; ++b) at += word(s, std::size_t((3 + b) * w), w);
+    for (std::uint64_t b = 0; b + 1 < blocks && at <= s.size(); ++b)
+      at = checked_add(at, word(s, std::size_t((3 + b) * w), w)).value_or(UINT64_MAX);
     const std::uint64_t csize = word(s, std::size_t((2 + blocks) * w), w);
     const std::uint64_t usize = last == 0 ? block : last;
-    if (at + csize > s.size() || usize < std::uint64_t(a.size) || usize > (64u << 20))
+    if (at > s.size() || csize > s.size() - at || usize < std::uint64_t(a.size) ||
+        usize > (64u << 20))
       return std::nullopt;
     data.resize(std::size_t(usize));
     uLongf got = uLongf(usize);
@@ -417,6 +428,9 @@ void Checker::run() {
       }
     } else if (n == "Points") {
       in_points = true, in_point_data = in_cell_data = in_cells_ = false;
+    } else if (n == "Coordinates") {
+      // A rectilinear grid's x, y and z axes: nx, ny, nz values, not one per point.
+      in_points = in_point_data = in_cell_data = in_cells_ = false;
     } else if (n == "PointData") {
       in_point_data = true, in_cell_data = in_cells_ = false;
     } else if (n == "CellData") {
