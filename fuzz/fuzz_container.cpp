@@ -19,6 +19,7 @@
 #include "funcvol/io/container.h"
 #include "funcvol/io/container_format.h"
 #include "fuzz_common.h"
+#include "fuzz_inputs.h"
 
 extern "C" std::size_t LLVMFuzzerMutate(std::uint8_t* data, std::size_t size, std::size_t max_size);
 
@@ -26,36 +27,6 @@ namespace {
 
 using namespace funcvol;
 namespace fs = std::filesystem;
-
-void exercise(const fs::path& file) {
-  ContainerReader reader(file);
-  for (std::size_t i = 0; i < reader.frame_count(); ++i) {
-    (void)reader.function_count(i);
-    (void)reader.read_frame(i);
-  }
-  const Sequence sequence = read_sequence(file);
-  // Cheap evaluation: a few steps at one point, a few points through the BSP tree, and a grid —
-  // the META grid with its dims cut to ≤ 6 per axis (its origin and spacing kept), so that a
-  // valid file's large grid does not cost seconds per input; an unchecked huge grid is the size
-  // limits' business (core/size_limits), not a crash this target should stop at every run.
-  const Box3& b = sequence.info.world_bounds;
-  const Vec3 centre = 0.5 * b.lo + 0.5 * b.hi;
-  const std::vector<Vec3f> points = {to_float(b.lo), to_float(centre), to_float(b.hi)};
-  Grid grid;
-  if (!sequence.info.grids.empty()) {
-    grid = sequence.info.grids.front();
-    for (int& d : grid.dims) d = std::min(d, 6);
-  } else {
-    grid.dims = {3, 3, 3};
-    grid.origin = b.lo;
-    grid.spacing = 0.5 * (b.hi - b.lo);
-  }
-  for (std::size_t t = 0; t < std::min<std::size_t>(sequence.size(), 8); ++t) {
-    (void)sequence.evaluate(t, centre);
-    (void)sequence.evaluate(t, points);
-    (void)sequence.evaluate_grid(t, grid);
-  }
-}
 
 // ---- the structure-aware mutator ----
 
@@ -146,7 +117,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const fs::path& file = fuzz::scratch_path("container");
   fuzz::write_file(file, fuzz::as_text(data, size));
   try {
-    exercise(file);
+    funcvol::fuzz::read_container(file);
   } catch (const funcvol::Error& e) {
     funcvol::fuzz::rejected(e);  // the correct rejection
   }

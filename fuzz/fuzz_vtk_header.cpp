@@ -9,19 +9,8 @@
 #include "funcvol/io/series_reader.h"
 #include "funcvol/io/vtk_precheck.h"
 #include "fuzz_common.h"
+#include "fuzz_inputs.h"
 
-namespace {
-
-const char* extension_for(std::string_view text) {
-  const std::string_view head = text.substr(0, 4096);
-  if (head.find("<ImageData") != head.npos) return ".vti";
-  if (head.find("<PolyData") != head.npos) return ".vtp";
-  if (head.find("<StructuredGrid") != head.npos) return ".vts";
-  if (head.find("<RectilinearGrid") != head.npos) return ".vtr";
-  return ".vtu";
-}
-
-}  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const funcvol::fuzz::fs::path dir = [] {
@@ -30,7 +19,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     return p;
   }();
   const std::string_view bytes = funcvol::fuzz::as_text(data, size);
-  const funcvol::fuzz::fs::path file = dir / (std::string("input") + extension_for(bytes));
+  const funcvol::fuzz::fs::path file = dir / (std::string("input") + funcvol::fuzz::vtk_extension_for(bytes));
   try {
     funcvol::precheck_vtk_xml(bytes, file.string());
   } catch (const funcvol::Error& e) {

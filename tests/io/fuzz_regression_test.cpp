@@ -21,6 +21,7 @@
 #include "funcvol/io/container.h"
 #include "funcvol/io/series_reader.h"
 #include "funcvol/io/vtk_precheck.h"
+#include "../../fuzz/fuzz_inputs.h"
 
 namespace funcvol {
 namespace {
@@ -61,43 +62,17 @@ void expect_read_or_error(F&& read) {
   }
 }
 
-// As fuzz/fuzz_container.cpp: every frame, read_sequence, and a small evaluation.
-void read_container(const fs::path& file) {
-  ContainerReader reader(file);
-  for (std::size_t i = 0; i < reader.frame_count(); ++i) {
-    (void)reader.function_count(i);
-    (void)reader.read_frame(i);
-  }
-  const Sequence sequence = read_sequence(file);
-  const Box3& b = sequence.info.world_bounds;
-  const Vec3 centre = 0.5 * b.lo + 0.5 * b.hi;
-  const std::vector<Vec3f> points = {to_float(b.lo), to_float(centre), to_float(b.hi)};
-  Grid grid;
-  if (!sequence.info.grids.empty()) {
-    grid = sequence.info.grids.front();
-    for (int& d : grid.dims) d = std::min(d, 6);
-  } else {
-    grid.dims = {3, 3, 3};
-    grid.origin = b.lo;
-    grid.spacing = 0.5 * (b.hi - b.lo);
-  }
-  for (std::size_t t = 0; t < std::min<std::size_t>(sequence.size(), 8); ++t) {
-    (void)sequence.evaluate(t, centre);
-    (void)sequence.evaluate(t, points);
-    (void)sequence.evaluate_grid(t, grid);
-  }
-}
 
 TEST(FuzzRegression, ContainerSeedsAreReadAndReproducersRejected) {
   const auto valid = seeds("container");
   ASSERT_FALSE(valid.empty()) << "no seeds in fuzz/corpus/container";
   for (const fs::path& file : valid) {
     SCOPED_TRACE(file.string());
-    EXPECT_NO_THROW(read_container(file));
+    EXPECT_NO_THROW(fuzz::read_container(file));
   }
   for (const fs::path& file : regressions("container")) {
     SCOPED_TRACE(file.string());
-    expect_read_or_error([&] { read_container(file); });
+    expect_read_or_error([&] { fuzz::read_container(file); });
   }
 }
 
@@ -116,21 +91,13 @@ TEST(FuzzRegression, FrameMessageSeedsDecodeAndReproducersAreRejected) {
   }
 }
 
-// As fuzz/fuzz_vtk_header.cpp: the precheck, then VTK's reader through open_series (whose
+// As fuzz/fuzz_vtk_header.cpp (fuzz/fuzz_inputs.h): the precheck, then VTK's reader through open_series (whose
 // vtk_reader runs the precheck again) on a copy named with the extension the target gives it.
-const char* vtk_extension_for(std::string_view text) {
-  const std::string_view head = text.substr(0, 4096);
-  if (head.find("<ImageData") != head.npos) return ".vti";
-  if (head.find("<PolyData") != head.npos) return ".vtp";
-  if (head.find("<StructuredGrid") != head.npos) return ".vts";
-  if (head.find("<RectilinearGrid") != head.npos) return ".vtr";
-  return ".vtu";
-}
 void read_vtk(const fs::path& file, const fs::path& scratch_dir) {
   const auto bytes = read_bytes(file);
   const std::string_view text(reinterpret_cast<const char*>(bytes.data()), bytes.size());
   precheck_vtk_xml(text, file.string());
-  const fs::path copy = scratch_dir / (std::string("input") + vtk_extension_for(text));
+  const fs::path copy = scratch_dir / (std::string("input") + fuzz::vtk_extension_for(text));
   std::ofstream(copy, std::ios::binary).write(text.data(), std::streamsize(text.size()));
   auto series = open_series(copy.string());
   for (std::size_t i = 0; i < series->step_count(); ++i) (void)series->read_step(i);

@@ -160,33 +160,6 @@ std::uint64_t Checker::extent_points(std::string_view text, const std::string& w
   return *points;
 }
 
-std::vector<std::uint8_t> Checker::base64_prefix(std::size_t at, std::size_t wanted) const {
-  auto value = [](char c) -> int {
-    if (c >= 'A' && c <= 'Z') return c - 'A';
-    if (c >= 'a' && c <= 'z') return c - 'a' + 26;
-    if (c >= '0' && c <= '9') return c - '0' + 52;
-    if (c == '+') return 62;
-    if (c == '/') return 63;
-    return -1;
-  };
-  std::vector<std::uint8_t> out;
-  std::uint32_t acc = 0;
-  int bits = 0;
-  for (std::size_t i = at; i < bytes_.size() && out.size() < wanted; ++i) {
-    const char c = bytes_[i];
-    if (c == ' ' || c == '\n' || c == '\r' || c == '\t') continue;
-    const int v = value(c);
-    if (v < 0) break;  // '=' padding or the end of the text
-    acc = (acc << 6) | std::uint32_t(v);
-    bits += 6;
-    if (bits >= 8) {
-      bits -= 8;
-      out.push_back(std::uint8_t(acc >> bits));
-    }
-  }
-  return out;
-}
-
 void Checker::binary_header(const std::vector<std::uint8_t>& head, std::uint64_t available,
                             std::uint64_t expected, bool expected_known, bool base64) {
   const std::size_t w = std::size_t(header_bytes_);
@@ -280,22 +253,14 @@ void Checker::data_array(const Tag& tag, std::uint64_t tuples, bool tuples_known
   }
 }
 
-// The array's binary stream (its header, then its data) up to `max_bytes`: the bytes themselves
-// for raw appended data, else decoded from base64, chunk after chunk (VTK encodes a compressed
-// array's header and data as separate base64 streams).
-std::vector<std::uint8_t> Checker::array_bytes(const ArrayRef& a, std::size_t max_bytes) const {
+// Up to `wanted` bytes decoded from the base64 text at `at`, chunk after chunk: VTK encodes a
+// compressed array's header and its data as separate base64 streams, each with its own padding.
+std::vector<std::uint8_t> Checker::base64_prefix(std::size_t at, std::size_t wanted) const {
   std::vector<std::uint8_t> out;
-  if (a.format == "appended" && !appended_base64_) {
-    const std::size_t start = appended_ + std::size_t(a.offset);
-    if (start > bytes_.size()) return out;
-    const std::size_t n = std::min(max_bytes, bytes_.size() - start);
-    out.assign(bytes_.begin() + std::ptrdiff_t(start), bytes_.begin() + std::ptrdiff_t(start + n));
-    return out;
-  }
-  std::size_t i = a.format == "appended" ? appended_ + std::size_t(a.offset) : a.text;
+  std::size_t i = at;
   std::uint32_t acc = 0;
   int bits = 0;
-  for (; i < bytes_.size() && out.size() < max_bytes; ++i) {
+  for (; i < bytes_.size() && out.size() < wanted; ++i) {
     const char c = bytes_[i];
     int v = -1;
     if (c >= 'A' && c <= 'Z') v = c - 'A';
@@ -317,6 +282,21 @@ std::vector<std::uint8_t> Checker::array_bytes(const ArrayRef& a, std::size_t ma
     }
   }
   return out;
+}
+
+// The array's binary stream (its header, then its data) up to `max_bytes`: the bytes themselves
+// for raw appended data, else decoded from base64.
+std::vector<std::uint8_t> Checker::array_bytes(const ArrayRef& a, std::size_t max_bytes) const {
+  std::vector<std::uint8_t> out;
+  if (a.format == "appended" && !appended_base64_) {
+    const std::size_t start = appended_ + std::size_t(a.offset);
+    if (start > bytes_.size()) return out;
+    const std::size_t n = std::min(max_bytes, bytes_.size() - start);
+    out.assign(bytes_.begin() + std::ptrdiff_t(start), bytes_.begin() + std::ptrdiff_t(start + n));
+    return out;
+  }
+  return base64_prefix(a.format == "appended" ? appended_ + std::size_t(a.offset) : a.text,
+                       max_bytes);
 }
 
 std::optional<std::int64_t> Checker::last_value(const ArrayRef& a) const {
