@@ -29,33 +29,23 @@ find_package(VTK 9 REQUIRED COMPONENTS
   CommonCore CommonDataModel CommonExecutionModel FiltersCore IOXML IOXMLParser IOLegacy)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
-find_path(CERES_TINY_SOLVER_DIR ceres/tiny_solver.h REQUIRED)
+find_path(CERES_TINY_SOLVER_DIR ceres/tiny_solver.h REQUIRED)  # tests/fit: an independent LM
 find_package(nanoflann QUIET)
 find_path(NANOFLANN_INCLUDE_DIR nanoflann.hpp REQUIRED)
 
 set(FUNCVOL_WARNINGS -Wall -Wextra -Wpedantic)
 
-# The library: one static archive per DESIGN.md box would be tidy, but the boxes are small;
-# one library with globbed module folders keeps the build simple. Only io/ sees VTK.
-file(GLOB FUNCVOL_CORE_SOURCES CONFIGURE_DEPENDS
-  src/funcvol/core/*.cpp src/funcvol/data/*.cpp src/funcvol/fit/*.cpp
-  src/funcvol/codec/*.cpp src/funcvol/spatial/*.cpp src/funcvol/render/*.cpp
-  src/funcvol/render/cpu/*.cpp)
-file(GLOB FUNCVOL_IO_SOURCES CONFIGURE_DEPENDS src/funcvol/io/*.cpp)
+# The library: one static archive per module (a folder of src/funcvol), linked only along the
+# arrows of docs/DESIGN.md ("Layers"), which this reads; scripts/check-layers (test `layers`)
+# checks every include against the same table. Each module sees the headers of itself and of the
+# modules it links and no others: its headers are published through its own include tree
+# (build/include/<module>/funcvol/<folder>/, links to the sources), so an include that runs up
+# the layers does not compile. Only io/ sees VTK; only render/gl sees GL.
+include(cmake/funcvol_modules.cmake)
+funcvol_read_layers(${PROJECT_SOURCE_DIR}/docs/DESIGN.md)
 
-add_library(funcvol STATIC ${FUNCVOL_CORE_SOURCES} ${FUNCVOL_IO_SOURCES})
-target_include_directories(funcvol PUBLIC src)
-target_include_directories(funcvol SYSTEM PRIVATE ${CERES_TINY_SOLVER_DIR} ${NANOFLANN_INCLUDE_DIR})
-target_compile_options(funcvol PRIVATE ${FUNCVOL_WARNINGS})
-target_compile_definitions(funcvol PUBLIC FUNCVOL_VERSION="${PROJECT_VERSION}")
-target_link_libraries(funcvol
-  PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
-  PRIVATE nlohmann_json::nlohmann_json fmt::fmt PNG::PNG PkgConfig::XXHASH ZLIB::ZLIB
-          VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::FiltersCore
-          VTK::IOXML VTK::IOXMLParser VTK::IOLegacy)
-
-# The OpenGL renderer (render/gl): its own library, so the core never links GL. Headless EGL
-# (Mesa's llvmpipe without a GPU). Without EGL/OpenGL the CLI builds and says so for --backend gl.
+# The OpenGL renderer (render/gl): headless EGL (Mesa's llvmpipe without a GPU). Without
+# EGL/OpenGL the CLI builds and says so for --backend gl.
 option(FUNCVOL_GL "Build the OpenGL renderer (EGL + OpenGL 4.5)" ON)
 if(FUNCVOL_GL)
   find_package(OpenGL COMPONENTS OpenGL EGL)
@@ -64,13 +54,34 @@ if(FUNCVOL_GL)
     set(FUNCVOL_GL OFF)
   endif()
 endif()
+
+# core/parallel.h holds the OpenMP loops inline: every module compiles with OpenMP.
+funcvol_module(core PUBLIC OpenMP::OpenMP_CXX)
+target_compile_definitions(funcvol_core PUBLIC FUNCVOL_VERSION="${PROJECT_VERSION}")
+funcvol_module(data PRIVATE Eigen3::Eigen)
+target_include_directories(funcvol_data SYSTEM PRIVATE ${NANOFLANN_INCLUDE_DIR})
+funcvol_module(spatial)
+funcvol_module(fit PUBLIC Eigen3::Eigen)  # fit/gaussian_cost.h holds Eigen types
+funcvol_module(codec PRIVATE fmt::fmt)
+funcvol_module(render PRIVATE fmt::fmt)
+funcvol_module(render_cpu PRIVATE fmt::fmt)
 if(FUNCVOL_GL)
-  file(GLOB FUNCVOL_GL_SOURCES CONFIGURE_DEPENDS src/funcvol/render/gl/*.cpp)
-  add_library(funcvol_gl STATIC ${FUNCVOL_GL_SOURCES})
-  target_compile_options(funcvol_gl PRIVATE ${FUNCVOL_WARNINGS})
-  target_compile_definitions(funcvol_gl PUBLIC FUNCVOL_HAVE_GL=1)
-  target_link_libraries(funcvol_gl PUBLIC funcvol OpenGL::OpenGL OpenGL::EGL)
+  funcvol_module(render_gl PUBLIC OpenGL::OpenGL OpenGL::EGL)
+  target_compile_definitions(funcvol_render_gl PUBLIC FUNCVOL_HAVE_GL=1)
 endif()
+funcvol_module(io
+  PRIVATE nlohmann_json::nlohmann_json fmt::fmt PNG::PNG PkgConfig::XXHASH ZLIB::ZLIB
+          VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::FiltersCore
+          VTK::IOXML VTK::IOXMLParser VTK::IOLegacy)
+funcvol_check_modules()
+
+# Every module but the GL renderer, for the apps, tests, benchmarks and fuzz targets.
+add_library(funcvol INTERFACE)
+foreach(module ${FUNCVOL_MODULES})
+  if(NOT module STREQUAL "render_gl")
+    target_link_libraries(funcvol INTERFACE funcvol_${module})
+  endif()
+endforeach()
 
 # The interactive viewer (apps/viewer): GLFW and Dear ImGui (Debian: libglfw3-dev, libimgui-dev)
 # over the GL renderer. Without them the CLI builds and `funcvol view` says it has no viewer.
@@ -96,7 +107,7 @@ set_target_properties(funcvol_cli PROPERTIES OUTPUT_NAME funcvol)
 target_compile_options(funcvol_cli PRIVATE ${FUNCVOL_WARNINGS})
 target_link_libraries(funcvol_cli PRIVATE funcvol CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
 if(FUNCVOL_GL)
-  target_link_libraries(funcvol_cli PRIVATE funcvol_gl)
+  target_link_libraries(funcvol_cli PRIVATE funcvol_render_gl)
 endif()
 if(FUNCVOL_MPI)
   find_package(MPI REQUIRED COMPONENTS CXX)

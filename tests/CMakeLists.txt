@@ -10,7 +10,7 @@ foreach(dir ${FUNCVOL_TEST_MODULES})
     get_filename_component(module ${dir} NAME)
     file(GLOB sources CONFIGURE_DEPENDS ${dir}/*_test.cpp)
     # tests/render_gl needs the GL renderer; without it (FUNCVOL_GL off) it is not built.
-    if(sources AND module STREQUAL "render_gl" AND NOT TARGET funcvol_gl)
+    if(sources AND module STREQUAL "render_gl" AND NOT TARGET funcvol_render_gl)
       set(sources "")
     endif()
     if(sources)
@@ -25,9 +25,9 @@ foreach(dir ${FUNCVOL_TEST_MODULES})
         nlohmann_json::nlohmann_json PNG::PNG VTK::CommonCore VTK::CommonDataModel
         VTK::CommonExecutionModel VTK::IOXML VTK::IOLegacy)
       if(module STREQUAL "render_gl")
-        target_link_libraries(test_${module} PRIVATE funcvol_gl)
+        target_link_libraries(test_${module} PRIVATE funcvol_render_gl)
       endif()
-      if(module STREQUAL "render" AND TARGET funcvol_gl)
+      if(module STREQUAL "render" AND TARGET funcvol_render_gl)
         target_compile_definitions(test_${module} PRIVATE FUNCVOL_TEST_GL=1)
       endif()
       if(module STREQUAL "cli" OR module STREQUAL "render")
@@ -48,3 +48,10 @@ foreach(dir ${FUNCVOL_TEST_MODULES})
     endif()
   endif()
 endforeach()
+
+# The include graph against docs/DESIGN.md's layers (the build enforces the arrows between
+# modules; this also names the line and checks external headers), and the checker's own test.
+add_test(NAME Layers.EveryIncludeFollowsTheDesign
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check-layers ${PROJECT_SOURCE_DIR})
+add_test(NAME Layers.CheckerCatchesAWrongIncludeAndACycle
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check-layers --self-test)

@@ -58,7 +58,7 @@ struct Timing {
 };
 
 // Renders until `min_seconds` have passed (at least once); fps = runs / time.
-Timing time_render(RenderBackend& backend, const Scene& scene, const RenderField& field,
+Timing time_render(Renderer& backend, const Scene& scene, const RenderField& field,
                    const RenderOptions& options, double min_seconds) {
   Timing t;
   double total = 0;
@@ -75,7 +75,7 @@ Timing time_render(RenderBackend& backend, const Scene& scene, const RenderField
 
 }  // namespace
 
-void add_bench_render(CLI::App& app) {
+void add_bench_render(CLI::App& app, const Globals& globals) {
   struct Args {
     std::string file, ie;
     std::vector<std::size_t> steps{16, 69};
@@ -97,7 +97,8 @@ void add_bench_render(CLI::App& app) {
       ->check(CLI::Range(0.0, 600.0))
       ->capture_default_str();
   add_render_options(sub, args->render, false);
-  sub->callback([args] {
+  sub->callback([args, &globals] {
+    args->render.memory = globals.memory();
     check_render_args(args->render);
     std::size_t first = args->steps.empty() ? 0 : args->steps.front(), last = first;
     for (std::size_t t : args->steps) {

@@ -25,6 +25,7 @@ namespace funcvol::cli {
 namespace {
 
 struct Args {
+  bool force = false;
   std::string input, out, stats, field, normalize = "range", norm = "h1", pframe_norm = "l2", temporal = "de";
   double error = 0.05, alpha = 0.6;
   int gof = 16;
@@ -41,28 +42,28 @@ void encode_command(const Args& args, MpiJob* job) {
   const bool root = !job || job->rank() == 0;
   EncodeOptions options;
   options.settings.e_th = args.error;
-  options.settings.normalize = args.normalize == "max" ? Normalize::Max : Normalize::Range;
-  options.settings.norm = args.norm == "h1" ? Norm::H1 : Norm::L2;
-  options.settings.pframe_norm = args.pframe_norm == "h1" ? Norm::H1 : Norm::L2;
-  options.settings.temporal = args.temporal;
+  options.settings.normalize = choice<Normalize>(args.normalize);
+  options.settings.norm = choice<Norm>(args.norm);
+  options.settings.pframe_norm = choice<Norm>(args.pframe_norm);
+  options.settings.temporal = choice<Temporal>(args.temporal);
   options.settings.alpha = args.alpha;
   options.settings.gof = args.gof;
   options.settings.max_functions = args.max_functions;
   options.settings.coarse_levels = args.coarse_levels;
-  options.settings.basis = args.basis == "oriented" ? Basis::Oriented : Basis::Axis;
+  options.settings.basis = choice<Basis>(args.basis);
   options.validate();
   if (!args.stats.empty() && !stats_format_known(args.stats))
     throw Error(args.stats + ": --stats must end in .csv or .json");
   // Refuse before any work if an output exists (rank 0 writes them).
   if (root) {
-    refuse_existing(args.out);
-    refuse_existing(args.stats);
+    refuse_existing(args.out, args.force);
+    refuse_existing(args.stats, args.force);
   }
   auto series = open_series(args.input, ReadOptions{args.field});
   if (root) {
     std::vector<std::string> inputs = series->input_files();
     inputs.push_back(args.input);
-    check_outputs({args.out, args.stats}, inputs);
+    check_outputs({args.out, args.stats}, inputs, args.force);
   }
   std::unique_ptr<ContainerWriter> writer;
   std::vector<StatsRow> rows;
@@ -71,7 +72,7 @@ void encode_command(const Args& args, MpiJob* job) {
   callbacks.begin = [&](const SequenceInfo& info) {
     SequenceInfo i = info;
     i.field = args.field.empty() ? series->field_name() : args.field;
-    writer = std::make_unique<ContainerWriter>(args.out, i, common().force);
+    writer = std::make_unique<ContainerWriter>(args.out, i, args.force);
   };
   std::size_t done = 0;
   callbacks.frame = [&](const Frame& frame, const StepReport& report) {
@@ -98,7 +99,7 @@ void encode_command(const Args& args, MpiJob* job) {
   writer->finish();
   progress.done();
   const std::string line = summary.brief(writer->bytes_written());
-  if (!args.stats.empty()) write_stats(args.stats, rows, line, common().force);
+  if (!args.stats.empty()) write_stats(args.stats, rows, line, args.force);
   std::printf("%s\n", line.c_str());
   if (summary.steps_over_threshold > 0)
     throw Error(fmt::format("{}: {} of {} steps did not meet e_th = {} (function cap {}); the "
@@ -109,7 +110,7 @@ void encode_command(const Args& args, MpiJob* job) {
 
 }  // namespace
 
-void add_encode(CLI::App& app) {
+void add_encode(CLI::App& app, const Globals& globals) {
   auto args = std::make_shared<Args>();
   CLI::App* sub = app.add_subcommand("encode", "encode a series as Gaussian basis functions");
   sub->add_option("input", args->input,
@@ -123,20 +124,20 @@ void add_encode(CLI::App& app) {
                   "errors relative to: max (paper: the step's max value) or range (max − min, "
                   "with a per-frame offset)")
       ->capture_default_str()
-      ->check(CLI::IsMember({"max", "range"}));
+      ->check(CLI::IsMember(choices<Normalize>()));
   sub->add_option("--norm", args->norm, "LM cost: h1 (paper Eq. 8) or l2")
       ->capture_default_str()
-      ->check(CLI::IsMember({"h1", "l2"}));
+      ->check(CLI::IsMember(choices<Norm>()));
   sub->add_option("--pframe-norm", args->pframe_norm,
                   "LM cost of P-frame (mode 1) residual fits: l2 (fewer functions on data with "
                   "jumps) or h1")
       ->capture_default_str()
-      ->check(CLI::IsMember({"h1", "l2"}));
+      ->check(CLI::IsMember(choices<Norm>()));
   sub->add_option("--temporal", args->temporal,
                   "de: time-dependent encoding, I- and P-frames (paper §3.2); ie: every step "
                   "independently (mode 3)")
       ->capture_default_str()
-      ->check(CLI::IsMember({"de", "ie"}));
+      ->check(CLI::IsMember(choices<Temporal>()));
   sub->add_option("--alpha", args->alpha, "α: P-frame when e_RMS^prev < α·e_th (mode 1)")
       ->capture_default_str();
   sub->add_option("--gof", args->gof, "group of frames: mode 3 (I-frame) at every GOF-th step")
@@ -153,7 +154,7 @@ void add_encode(CLI::App& app) {
                   "ellipsoids of any orientation, 10 parameters fitted (format version 2; fewer "
                   "functions where features are not axis-aligned)")
       ->capture_default_str()
-      ->check(CLI::IsMember({"axis", "oriented"}));
+      ->check(CLI::IsMember(choices<Basis>()));
   sub->add_option("--stats", args->stats, "write per-step statistics (.csv or .json)");
   sub->add_flag("--reproducible", args->reproducible,
                 "store 0 as each step's encode time in the file, so that the same input gives the "
@@ -163,8 +164,8 @@ void add_encode(CLI::App& app) {
                   "0) or in contiguous blocks")
       ->capture_default_str()
       ->check(CLI::IsMember({"round-robin", "blocks"}));
-  sub->add_flag("-f,--force", common().force, "overwrite existing outputs");
-  sub->callback([args] {
+  sub->add_flag("-f,--force", args->force, "overwrite existing outputs");
+  sub->callback([args, &globals] {
     // Join the MPI job first: every rank must reach the same collective steps. A failure on a
     // worker goes to rank 0, which prints it and ends the job (no rank writes anything but 0).
     std::unique_ptr<MpiJob> job = join_mpi_job();

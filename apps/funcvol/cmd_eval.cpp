@@ -11,8 +11,9 @@
 
 namespace funcvol::cli {
 
-void add_eval(CLI::App& app) {
+void add_eval(CLI::App& app, const Globals& /*globals*/) {
   struct Args {
+    bool force = false;
     std::string file, points, out;
     std::size_t step = 0;
   };
@@ -25,13 +26,13 @@ void add_eval(CLI::App& app) {
       ->required();
   sub->add_option("-o,--output", args->out, "values: N float32 (.f32) or CSV x,y,z,value (.csv)")
       ->required();
-  sub->add_flag("-f,--force", common().force, "overwrite an existing output");
+  sub->add_flag("-f,--force", args->force, "overwrite an existing output");
   sub->callback([args] {
-    check_outputs({args->out}, {args->file, args->points});
+    check_outputs({args->out}, {args->file, args->points}, args->force);
     const Sequence sequence = read_sequence_through(args->file, args->step);
     const std::vector<Vec3f> points = read_points(args->points);
     const std::vector<double> values = sequence.evaluate(args->step, points);
-    write_point_values(args->out, points, values, common().force);
+    write_point_values(args->out, points, values, args->force);
   });
 }
 

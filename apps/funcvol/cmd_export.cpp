@@ -8,6 +8,7 @@
 #include "commands.h"
 #include "funcvol/core/error.h"
 #include "funcvol/io/container.h"
+#include "funcvol/io/step_cursor.h"
 #include "funcvol/io/vtk_writer.h"
 #include "progress.h"
 
@@ -28,8 +29,9 @@ Grid export_grid(const SequenceInfo& info, int points_longest_axis) {
   return g;
 }
 
-void add_export(CLI::App& app) {
+void add_export(CLI::App& app, const Globals& globals) {
   struct Args {
+    bool force = false;
     std::string file, out;
     int grid = 0;
   };
@@ -40,27 +42,24 @@ void add_export(CLI::App& app) {
                   "points along the longest axis (default: the input's grid, else 64)")
       ->check(CLI::Range(2, 2048));
   sub->add_option("-o,--output", args->out, "output .pvd")->required();
-  sub->add_flag("-f,--force", common().force, "overwrite existing outputs");
-  sub->callback([args] {
-    check_outputs({args->out}, {args->file});
-    ContainerReader reader(args->file);
-    Sequence sequence;
-    sequence.info = reader.info();
-    const Grid grid = export_grid(sequence.info, args->grid);
+  sub->add_flag("-f,--force", args->force, "overwrite existing outputs");
+  sub->callback([args, &globals] {
+    check_outputs({args->out}, {args->file}, args->force);
+    StepCursor cursor(args->file);
+    const Grid grid = export_grid(cursor.info(), args->grid);
     // evaluate_grid's doubles, their float copy and VTK's array: 24 bytes per node.
-    const MemoryBudget memory = common().memory();
+    const MemoryBudget memory = globals.memory();
     memory.require(checked_mul(grid_node_count(grid.dims, args->file + ": grid"), 24),
                    args->file + ": exporting a " + std::to_string(grid.dims[0]) + "×" +
                        std::to_string(grid.dims[1]) + "×" + std::to_string(grid.dims[2]) + " grid");
-    const std::string field = sequence.info.field.empty() ? "value" : sequence.info.field;
-    PvdExport writer(args->out, common().force);
-    Progress progress("export", reader.frame_count());
-    for (std::size_t t = 0; t < reader.frame_count(); ++t) {
-      sequence.frames.push_back(reader.read_frame(t));
+    const std::string field = cursor.info().field.empty() ? "value" : cursor.info().field;
+    PvdExport writer(args->out, args->force);
+    Progress progress("export", cursor.steps());
+    for (std::size_t t = 0; t < cursor.steps(); ++t) {
+      const Sequence& sequence = cursor.advance(t);
       const auto values = sequence.evaluate_grid(t, grid, memory);
       const std::vector<float> as_float(values.begin(), values.end());
-      writer.add_step(sequence.frames.back().time, grid, as_float, field);
-      for (std::size_t i = 0; i < sequence.iframe_of(t); ++i) sequence.frames[i].functions = {};
+      writer.add_step(sequence.frames[t].time, grid, as_float, field);
       progress.update(t + 1);
     }
     writer.finish();

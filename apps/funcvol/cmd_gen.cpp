@@ -11,8 +11,9 @@
 
 namespace funcvol::cli {
 
-void add_gen(CLI::App& app) {
+void add_gen(CLI::App& app, const Globals& globals) {
   struct Args {
+    bool force = false;
     std::string which, out, format = "raw";
     int size = 32, steps = 100;
     std::uint64_t seed = 1;
@@ -37,21 +38,21 @@ void add_gen(CLI::App& app) {
   sub->add_option("--format", args->format, "raw (series.json + float32) or vti (.vti + .pvd)")
       ->capture_default_str()
       ->check(CLI::IsMember({"raw", "vti"}));
-  sub->add_flag("-f,--force", common().force, "overwrite an existing output");
-  sub->callback([args] {
+  sub->add_flag("-f,--force", args->force, "overwrite an existing output");
+  sub->callback([args, &globals] {
     const Generator which = args->which == "tornado"      ? Generator::Tornado
                             : args->which == "turbulence" ? Generator::Turbulence
                                                           : Generator::Gaussians;
     // One step in memory: positions, values, gradients and the generator's own arrays.
     const std::uint64_t n = std::uint64_t(args->size);
-    common().memory().require(checked_mul(n * n * n, 48),
+    globals.memory().require(checked_mul(n * n * n, 48),
                               fmt::format("gen {} --size {}", args->which, args->size));
     auto series = generated_series(which, args->size, args->steps, args->seed);
     const std::string field = series->field_name();
     Progress progress("gen", series->step_count());
     if (args->format == "raw") {
       Samples first = series->read_step(0);
-      RawSeriesWriter writer(args->out, field, first.points, common().force);
+      RawSeriesWriter writer(args->out, field, first.points, args->force);
       for (std::size_t t = 0; t < series->step_count(); ++t) {
         Samples s = t == 0 ? first : series->read_step(t);
         writer.write_step(s.time, s.values);
@@ -60,7 +61,7 @@ void add_gen(CLI::App& app) {
       writer.finish();
     } else {
       const std::filesystem::path dir(args->out);
-      PvdExport writer(dir / (args->which + ".pvd"), common().force);
+      PvdExport writer(dir / (args->which + ".pvd"), args->force);
       for (std::size_t t = 0; t < series->step_count(); ++t) {
         Samples s = series->read_step(t);
         writer.add_step(s.time, *s.points->grid, s.values, field);

@@ -11,11 +11,12 @@
 #include "commands.h"
 #include "funcvol/core/error.h"
 #include "funcvol/io/container.h"
+#include "funcvol/io/step_cursor.h"
 #include "funcvol/spatial/hierarchy.h"
 
 namespace funcvol::cli {
 
-void add_hierarchy(CLI::App& app) {
+void add_hierarchy(CLI::App& app, const Globals& globals) {
   struct Args {
     std::string file;
     std::optional<std::size_t> step;
@@ -48,14 +49,14 @@ void add_hierarchy(CLI::App& app) {
                 "over all functions that evaluate the step (I-frame + P-frames), not only the "
                 "frame's own (what is drawn with the P-frame cache)");
   sub->add_flag("--json", args->json, "one JSON object instead of a table");
-  sub->callback([args] {
+  sub->callback([args, &globals] {
     args->options.type = parse_hierarchy_type(args->type);
     args->options.validate();
-    ContainerReader reader(args->file);
-    const SequenceInfo& info = reader.info();
+    StepCursor cursor(args->file);
+    const SequenceInfo& info = cursor.info();
     args->options.cutoff = info.settings.cutoff;
-    args->options.memory = common().memory();
-    const std::size_t steps = reader.frame_count();
+    args->options.memory = globals.memory();
+    const std::size_t steps = cursor.steps();
     if (args->step && *args->step >= steps)
       throw Error(fmt::format("{}: --step {} out of range ({})", args->file, *args->step,
                               steps_held_text(steps)));
@@ -68,19 +69,14 @@ void add_hierarchy(CLI::App& app) {
                                     "depth", "texture_KB");
     nlohmann::json rows = nlohmann::json::array();
     HierarchyStats total;
-    std::vector<Gaussian> group;  // functions of the current group, for --evaluated
     const std::size_t first = args->step ? *args->step : 0;
     const std::size_t last = args->step ? *args->step : steps - 1;
-    // --evaluated needs the frames of the group before the first step shown.
-    std::size_t t = first;
-    if (args->evaluated && steps) {
-      while (t > 0 && reader.read_frame(t).type != FrameType::I) --t;
-    }
-    for (; steps && t <= last; ++t) {
-      const Frame frame = reader.read_frame(t);
-      if (frame.type == FrameType::I) group.clear();
-      if (args->evaluated) group.insert(group.end(), frame.functions.begin(), frame.functions.end());
-      if (t < first) continue;
+    for (std::size_t t = first; steps && t <= last; ++t) {
+      const Sequence& sequence = cursor.advance(t);
+      const Frame& frame = sequence.frames[t];
+      // --evaluated: every function step t sums (its group's frames up to t).
+      const std::vector<Gaussian> group =
+          args->evaluated ? sequence.functions_for(t) : std::vector<Gaussian>{};
       const Hierarchy h(args->evaluated ? std::span<const Gaussian>(group)
                                         : std::span<const Gaussian>(frame.functions),
                         domain, args->options);

@@ -10,7 +10,7 @@
 
 namespace funcvol::cli {
 
-void add_info(CLI::App& app) {
+void add_info(CLI::App& app, const Globals& /*globals*/) {
   struct Args {
     std::string file;
     bool json = false;

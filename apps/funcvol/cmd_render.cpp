@@ -68,8 +68,9 @@ std::string output_for(const std::string& out, const std::string& input, std::si
 
 }  // namespace
 
-void add_render(CLI::App& app) {
+void add_render(CLI::App& app, const Globals& globals) {
   struct Args {
+    bool force = false;
     std::string file, out, steps;
     std::optional<std::size_t> step;
     bool quiet = false;
@@ -85,10 +86,11 @@ void add_render(CLI::App& app) {
   sub->add_option("-o,--output", args->out,
                   "output .png; with --steps a pattern (out_%04d.png) or a directory")
       ->required();
-  sub->add_flag("-f,--force", common().force, "overwrite existing outputs");
+  sub->add_flag("-f,--force", args->force, "overwrite existing outputs");
   sub->add_flag("-q,--quiet", args->quiet, "no line per image");
   add_render_options(sub, args->render, true);
-  sub->callback([args] {
+  sub->callback([args, &globals] {
+    args->render.memory = globals.memory();
     check_render_args(args->render);
     StepRange range;
     if (!args->steps.empty()) {
@@ -104,7 +106,7 @@ void add_render(CLI::App& app) {
     std::vector<std::string> outputs;
     for (std::size_t t = range.first; t <= range.last; ++t)
       outputs.push_back(args->steps.empty() ? args->out : output_for(args->out, args->file, t));
-    check_outputs(outputs, {args->file});
+    check_outputs(outputs, {args->file}, args->force);
     const Scene scene =
         make_scene(args->render, sequence.info, value_range(sequence, range.first, range.last));
     const RenderOptions options = render_options(args->render);
@@ -119,7 +121,7 @@ void add_render(CLI::App& app) {
         backend->set_field(step_field.field);
         const Image image = backend->render(scene, options, &stats);
         const std::string& out = outputs[t - range.first];
-        write_png(out, image.width, image.height, image.to_rgb8(), common().force);
+        write_png(out, image.width, image.height, image.to_rgb8(), args->force);
         written.push_back(out);
         run_so_far.emplace_back(out);
         if (!args->quiet) {

@@ -39,8 +39,9 @@ ScalarImage plane_image(const Grid& plane, int axis, std::span<const double> val
 
 }  // namespace
 
-void add_slice(CLI::App& app) {
+void add_slice(CLI::App& app, const Globals& globals) {
   struct Args {
+    bool force = false;
     std::string file, input, out, axis = "z", field;
     std::size_t step = 0;
     double position = 0.5;
@@ -62,9 +63,9 @@ void add_slice(CLI::App& app) {
   sub->add_option("--grid", args->grid, "points along the longest axis (default: input grid)")
       ->check(CLI::Range(2, 2048));
   sub->add_option("-o,--output", args->out, "output .png")->required();
-  sub->add_flag("-f,--force", common().force, "overwrite an existing output");
-  sub->callback([args] {
-    check_outputs({args->out}, {args->file, args->input});
+  sub->add_flag("-f,--force", args->force, "overwrite an existing output");
+  sub->callback([args, &globals] {
+    check_outputs({args->out}, {args->file, args->input}, args->force);
     const Sequence sequence = read_sequence_through(args->file, args->step);
     const int axis = args->axis[0] - 'x';
     const Grid volume = export_grid(sequence.info, args->grid);
@@ -74,7 +75,7 @@ void add_slice(CLI::App& app) {
     plane.dims[axis] = 1;
     const int longest = std::max({plane.dims[0], plane.dims[1], plane.dims[2]});
     const int scale = std::max(1, 384 / longest);
-    const std::vector<double> decoded = sequence.evaluate_grid(args->step, plane, common().memory());
+    const std::vector<double> decoded = sequence.evaluate_grid(args->step, plane, globals.memory());
     std::vector<ScalarImage> panels;
     ScalarImage dec = plane_image(plane, axis, decoded, scale);
     double lo = *std::min_element(decoded.begin(), decoded.end());

@@ -9,12 +9,13 @@
 #include "funcvol/codec/encoder.h"
 #include "funcvol/core/error.h"
 #include "funcvol/io/container.h"
+#include "funcvol/io/step_cursor.h"
 #include "funcvol/io/series_reader.h"
 #include "progress.h"
 
 namespace funcvol::cli {
 
-void add_verify(CLI::App& app) {
+void add_verify(CLI::App& app, const Globals& /*globals*/) {
   struct Args {
     std::string file, input, field;
   };
@@ -25,24 +26,23 @@ void add_verify(CLI::App& app) {
   sub->add_option("input", args->input, "the series it was encoded from")->required();
   sub->add_option("--field", args->field, "array (default: the one stored in the file)");
   sub->callback([args] {
-    ContainerReader reader(args->file);
-    Sequence sequence;
-    sequence.info = reader.info();
+    StepCursor cursor(args->file);
+    const SequenceInfo& info = cursor.info();
     auto series = open_series(args->input,
-                              ReadOptions{args->field.empty() ? sequence.info.field : args->field});
-    if (series->step_count() != reader.frame_count())
-      throw Error(fmt::format("{}: {} steps, but {} has {}", args->file, reader.frame_count(),
+                              ReadOptions{args->field.empty() ? info.field : args->field});
+    if (series->step_count() != cursor.steps())
+      throw Error(fmt::format("{}: {} steps, but {} has {}", args->file, cursor.steps(),
                               args->input, series->step_count()));
-    const double e_th = sequence.info.settings.e_th;
+    const double e_th = info.settings.e_th;
     std::size_t failed = 0;
     double worst = 0;
     Progress progress("verify", series->step_count());
     std::printf("%5s %9s %10s %10s %s\n", "step", "functions", "e_max", "e_rms", "");
     for (std::size_t t = 0; t < series->step_count(); ++t) {
-      sequence.frames.push_back(reader.read_frame(t));
+      const Sequence& sequence = cursor.advance(t);
       Samples s = series->read_step(t);
       // The step's own normalisation, recomputed from the data (not trusted from the file).
-      const Normalisation norm = normalisation_of(s.values, sequence.info.settings.normalize);
+      const Normalisation norm = normalisation_of(s.values, info.settings.normalize);
       const auto decoded = sequence.evaluate(t, s.points->positions);
       const ErrorMeasure m = measure_errors(s.values, decoded, norm.scale);
       worst = std::max(worst, m.e_max);
@@ -51,8 +51,6 @@ void add_verify(CLI::App& app) {
       progress.update(t + 1);
       std::printf("%5zu %9zu %10.6f %10.6f %s\n", t, sequence.functions_for(t).size(), m.e_max,
                   m.e_rms, ok ? "ok" : "OVER e_th");
-      // Frames before the current I-frame are never needed again: free their functions.
-      for (std::size_t i = 0; i < sequence.iframe_of(t); ++i) sequence.frames[i].functions = {};
     }
     progress.done();
     std::printf("verify: %zu steps, worst e_max %.6f, e_th %g: %s\n", series->step_count(), worst,

@@ -16,8 +16,9 @@
 
 namespace funcvol::cli {
 
-void add_view(CLI::App& app) {
+void add_view(CLI::App& app, const Globals& globals) {
   struct Args {
+    bool force = false;
     std::string file, screenshot, script;
     std::optional<std::size_t> step;
     bool fixed_quality = false;
@@ -37,19 +38,20 @@ void add_view(CLI::App& app) {
       ->excludes(shot);
   sub->add_flag("--fixed-quality", args->fixed_quality,
                 "always draw at full size and samples (default: reduced while interacting)");
-  sub->add_flag("-f,--force", common().force, "screenshots and saved transfer functions may "
+  sub->add_flag("-f,--force", args->force, "screenshots and saved transfer functions may "
                                               "overwrite existing files");
   add_render_options(sub, args->render, true);
   // The viewer always draws with OpenGL in its window; --size is the window's size.
   sub->remove_option(sub->get_option("--backend"));
-  sub->callback([args] {
+  sub->callback([args, &globals] {
 #ifndef FUNCVOL_HAVE_VIEWER
     throw Error("view: this funcvol was built without the viewer (it needs GLFW, Dear ImGui and "
                 "OpenGL: install libglfw3-dev libimgui-dev, then reconfigure with "
                 "-DFUNCVOL_VIEWER=ON)");
 #else
+    args->render.memory = globals.memory();
     check_render_args(args->render);
-    check_outputs({args->screenshot}, {args->file});
+    check_outputs({args->screenshot}, {args->file}, args->force);
     const Sequence sequence = read_sequence(args->file);
     if (sequence.size() == 0) throw Error(args->file + ": holds no steps");
     const std::size_t step = args->step.value_or(0);
@@ -66,7 +68,7 @@ void add_view(CLI::App& app) {
     config.step = step;
     config.screenshot = args->screenshot;
     config.script = args->script;
-    config.overwrite = common().force;
+    config.overwrite = args->force;
     config.adaptive = !args->fixed_quality;
     if (const int code = viewer::run_viewer(sequence, config); code != 0)
       throw Error("view: exited with code " + std::to_string(code));

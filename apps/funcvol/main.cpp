@@ -2,6 +2,9 @@
 // Gaither), inspect, evaluate, export and verify the encodings.
 #include <cstdio>
 #include <exception>
+#include <string>
+#include <string_view>
+#include <utility>
 
 #include "commands.h"
 #include "funcvol/core/error.h"
@@ -10,11 +13,7 @@
 #include "funcvol/io/interrupt_cleanup.h"
 
 namespace funcvol::cli {
-Common& common() {
-  static Common c;
-  return c;
-}
-MemoryBudget Common::memory() const {
+MemoryBudget Globals::memory() const {
   MemoryBudget budget;
   budget.source = "--max-memory";
   if (max_memory.empty()) return budget;
@@ -23,15 +22,16 @@ MemoryBudget Common::memory() const {
   budget.limit_bytes = *bytes;
   return budget;
 }
-void refuse_existing(const std::string& path) {
-  if (!path.empty()) check_replaceable(path, OutputKind::File, common().force);
+void refuse_existing(const std::string& path, bool force) {
+  if (!path.empty()) check_replaceable(path, OutputKind::File, force);
 }
-void check_outputs(const std::vector<std::string>& outputs, const std::vector<std::string>& inputs) {
+void check_outputs(const std::vector<std::string>& outputs, const std::vector<std::string>& inputs,
+                   bool force) {
   std::vector<std::filesystem::path> in(inputs.begin(), inputs.end());
   for (std::size_t i = 0; i < outputs.size(); ++i) {
     if (outputs[i].empty()) continue;
     refuse_input_as_output(outputs[i], in);  // first: --force would not help
-    refuse_existing(outputs[i]);
+    refuse_existing(outputs[i], force);
     std::error_code ec;
     const auto a = std::filesystem::weakly_canonical(outputs[i], ec);
     for (std::size_t j = 0; j < i; ++j) {
@@ -57,6 +57,28 @@ void refuse_negative_unsigned(CLI::App& app) {
   for (CLI::App* sub : app.get_subcommands({})) refuse_negative_unsigned(*sub);
 }
 
+// The CLI's flag for a library option (OptionError::option()), for messages.
+std::string flag_of(const std::string& option) {
+  static constexpr std::pair<std::string_view, std::string_view> kFlags[] = {
+      {"e_th", "--error"},
+      {"alpha", "--alpha"},
+      {"gof", "--gof"},
+      {"max_functions", "--max-functions"},
+      {"coarse_levels", "--coarse-to-fine"},
+      {"max_per_cell", "--max-per-cell"},
+      {"max_level", "--max-level"},
+      {"size", "--size"},
+      {"steps", "--steps"},
+      {"width", "--size"},
+      {"samples", "--samples"},
+      {"termination_opacity", "--termination"},
+      {"cache_size", "--cache-size"},
+  };
+  for (const auto& [name, flag] : kFlags)
+    if (name == option) return std::string(flag);
+  return {};
+}
+
 }  // namespace funcvol::cli
 
 int main(int argc, char** argv) {
@@ -68,27 +90,28 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", FUNCVOL_VERSION);
   app.require_subcommand(1);
   app.fallthrough();
-  app.add_option("--threads", cli::common().threads, "threads to use (0 = all cores)")
+  cli::Globals globals;
+  app.add_option("--threads", globals.threads, "threads to use (0 = all cores)")
       ->check(CLI::Range(0, 1024));
-  app.add_option("--max-memory", cli::common().max_memory,
+  app.add_option("--max-memory", globals.max_memory,
                  "largest grid, cache, image or tree one step may allocate (8G, 512M; default: "
                  "half the machine's memory); larger requests are refused before any work");
-  cli::add_gen(app);
-  cli::add_encode(app);
-  cli::add_info(app);
-  cli::add_eval(app);
-  cli::add_export(app);
-  cli::add_verify(app);
-  cli::add_slice(app);
-  cli::add_hierarchy(app);
-  cli::add_render(app);
-  cli::add_bench_render(app);
-  cli::add_view(app);
+  cli::add_gen(app, globals);
+  cli::add_encode(app, globals);
+  cli::add_info(app, globals);
+  cli::add_eval(app, globals);
+  cli::add_export(app, globals);
+  cli::add_verify(app, globals);
+  cli::add_slice(app, globals);
+  cli::add_hierarchy(app, globals);
+  cli::add_render(app, globals);
+  cli::add_bench_render(app, globals);
+  cli::add_view(app, globals);
   cli::refuse_negative_unsigned(app);
   // Subcommands run from their callbacks, inside parse().
-  app.parse_complete_callback([] {
-    set_default_threads(cli::common().threads);
-    (void)cli::common().memory();  // a malformed --max-memory fails before any subcommand runs
+  app.parse_complete_callback([&globals] {
+    set_default_threads(globals.threads);
+    (void)globals.memory();  // a malformed --max-memory fails before any subcommand runs
   });
   try {
     app.parse(argc, argv);
@@ -98,6 +121,10 @@ int main(int argc, char** argv) {
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr, "funcvol: out of memory; ask for less (a smaller grid, size or step "
                          "range) or lower --max-memory so the size is refused up front\n");
+    return 1;
+  } catch (const funcvol::OptionError& e) {
+    const std::string flag = cli::flag_of(e.option());
+    std::fprintf(stderr, "funcvol: %s%s\n", e.what(), flag.empty() ? "" : (" (" + flag + ")").c_str());
     return 1;
   } catch (const funcvol::Error& e) {
     std::fprintf(stderr, "funcvol: %s\n", e.what());

@@ -6,8 +6,10 @@
 #include <cmath>
 
 #include "commands.h"
+#include "funcvol/io/paraview_preset.h"
 #include "funcvol/core/error.h"
 #include "funcvol/io/container.h"
+#include "funcvol/io/step_cursor.h"
 
 namespace funcvol::cli {
 
@@ -63,8 +65,8 @@ void check_render_args(const RenderArgs& a) {
     throw Error(fmt::format("--range {:g} {:g}: LO must be below HI", a.range[0], a.range[1]));
   render_options(a).validate();
   // The image in float RGB, its 8-bit copy, and the renderer's per-pixel rays: ~48 bytes a pixel.
-  common().memory().require(checked_mul(std::uint64_t(a.size) * std::uint64_t(a.size), 48),
-                            fmt::format("a {0}×{0} image", a.size));
+  a.memory.require(checked_mul(std::uint64_t(a.size) * std::uint64_t(a.size), 48),
+                   fmt::format("a {0}×{0} image", a.size));
   step_field_options(a).validate();
   Camera c;
   c.azimuth = a.azimuth;
@@ -93,7 +95,7 @@ StepFieldOptions step_field_options(const RenderArgs& a) {
   o.max_level = a.max_level;
   o.use_cache = !a.no_cache;
   o.cache.resolution = a.cache_size;
-  o.cache.memory = common().memory();
+  o.cache.memory = a.memory;
   return o;
 }
 
@@ -104,26 +106,14 @@ Scene make_scene(const RenderArgs& a, const SequenceInfo& info, std::array<doubl
   scene.camera.validate();
   if (!a.range.empty()) range = {a.range[0], a.range[1]};
   if (!(range[1] > range[0])) range[1] = range[0] + 1;  // a constant field: any range shows it
-  scene.transfer_function = TransferFunction::from_argument(a.tf, range[0], range[1]);
+  scene.transfer_function = transfer_function_from_argument(a.tf, range[0], range[1]);
   return scene;
 }
 
 Sequence read_steps(const std::string& file, std::size_t first, std::size_t last) {
-  ContainerReader reader(file);
-  if (last >= reader.frame_count())
-    throw Error(fmt::format("{}: step {} out of range ({})", file, last,
-                            steps_held_text(reader.frame_count())));
-  Sequence sequence;
-  sequence.info = reader.info();
-  std::size_t keep_from = 0;  // the I-frame of `first`, once read
-  for (std::size_t i = 0; i <= last; ++i) {
-    sequence.frames.push_back(reader.read_frame(i));
-    if (i <= first && sequence.frames.back().type == FrameType::I) {
-      for (std::size_t j = keep_from; j < i; ++j) sequence.frames[j].functions = {};
-      keep_from = i;
-    }
-  }
-  return sequence;
+  StepCursor cursor(file);
+  cursor.advance(last, std::min(first, last));
+  return cursor.release();
 }
 
 std::array<double, 2> value_range(const Sequence& sequence, std::size_t first, std::size_t last) {

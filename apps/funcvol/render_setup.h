@@ -9,8 +9,9 @@
 #include <string>
 
 #include "funcvol/codec/sequence.h"
+#include "funcvol/core/size_limits.h"
 #include "funcvol/render/cpu/cpu_renderer.h"
-#include "funcvol/render/cpu/step_field.h"
+#include "funcvol/render/step_field.h"
 #include "funcvol/render/scene.h"
 
 namespace funcvol::cli {
@@ -30,6 +31,7 @@ struct RenderArgs {
   double termination = 0.99;
   int max_per_cell = HierarchyOptions{}.max_per_cell;
   int max_level = HierarchyOptions{}.max_level;
+  MemoryBudget memory;  // --max-memory (Globals), for the image and the P-frame cache
 };
 
 // --backend … --max-level on `sub`; `with_method` adds --method (bench-render runs them all).

@@ -26,6 +26,6 @@ if(FUNCVOL_VIEWER)
     viewer.cpp viewer_script.cpp panels.cpp tf_editor.cpp window.cpp presenter.cpp refine.cpp)
   target_compile_options(funcvol_viewer PRIVATE ${FUNCVOL_WARNINGS})
   target_compile_definitions(funcvol_viewer PUBLIC FUNCVOL_HAVE_VIEWER=1)
-  target_link_libraries(funcvol_viewer PUBLIC funcvol_viewer_logic funcvol_gl
+  target_link_libraries(funcvol_viewer PUBLIC funcvol_viewer_logic funcvol_render_gl
                         PRIVATE funcvol_imgui_backends)
 endif()

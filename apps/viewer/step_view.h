@@ -7,7 +7,7 @@
 #include <cstdint>
 
 #include "funcvol/codec/sequence.h"
-#include "funcvol/render/cpu/step_field.h"
+#include "funcvol/render/step_field.h"
 
 namespace funcvol::viewer {
 

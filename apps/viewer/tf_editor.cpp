@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "funcvol/io/paraview_preset.h"
 #include "funcvol/core/error.h"
 #include "viewer_app.h"
 
@@ -79,7 +80,7 @@ void Viewer::tf_panel() {
   ImGui::SameLine();
   if (ImGui::Button("Save")) {
     try {
-      tf_.function().save_paraview(tf_path_, config_.overwrite);
+      save_paraview_preset(tf_.function(), tf_path_, config_.overwrite);
       message_ = std::string("saved ") + tf_path_;
     } catch (const Error& e) {
       message_ = e.what();

@@ -37,7 +37,7 @@ void TfModel::set_preset(std::string_view name) {
 }
 
 void TfModel::load(const std::filesystem::path& file) {
-  const TransferFunction tf = TransferFunction::load_paraview(file, lo_, hi_);
+  const TransferFunction tf = load_paraview_preset(file, lo_, hi_);
   name_ = tf.name();
   colour_.assign(tf.colour_points().begin(), tf.colour_points().end());
   opacity_ = with_two_points(tf.opacity_points());

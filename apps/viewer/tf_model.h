@@ -8,6 +8,7 @@
 #include <string_view>
 #include <vector>
 
+#include "funcvol/io/paraview_preset.h"
 #include "funcvol/render/transfer_function.h"
 
 namespace funcvol::viewer {
@@ -20,7 +21,7 @@ class TfModel {
   void set_preset(std::string_view name);
   // A ParaView colormap file over the current range; throws Error "FILE: problem".
   void load(const std::filesystem::path& file);
-  void save(const std::filesystem::path& file) const { function_.save_paraview(file); }
+  void save(const std::filesystem::path& file) const { save_paraview_preset(function_, file); }
   void set_range(double lo, double hi);  // throws Error unless lo < hi, both finite
 
   const std::vector<OpacityPoint>& points() const { return opacity_; }

@@ -9,7 +9,7 @@
 
 #include "funcvol/codec/sequence.h"
 #include "funcvol/render/cpu/cpu_renderer.h"
-#include "funcvol/render/cpu/step_field.h"
+#include "funcvol/render/step_field.h"
 #include "funcvol/render/scene.h"
 
 namespace funcvol::viewer {

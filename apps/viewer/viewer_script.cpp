@@ -2,6 +2,7 @@
 // command that fails is an Error naming the script's line; the viewer then closes and exits 1.
 #include <cstdio>
 
+#include "funcvol/io/paraview_preset.h"
 #include "funcvol/core/error.h"
 #include "funcvol/io/png_writer.h"
 #include "viewer_app.h"
@@ -97,7 +98,7 @@ void Viewer::apply(const ScriptCommand& c, double now) {
   } else if (v == "window-shot") {
     window_shot_ = word;
   } else if (v == "save-tf") {
-    tf_.function().save_paraview(word, config_.overwrite);
+    save_paraview_preset(tf_.function(), word, config_.overwrite);
   } else if (v == "quit") {
     quit_code_ = 0;
   } else {
@@ -113,7 +114,7 @@ void Viewer::screenshot(const std::filesystem::path& file, bool overwrite) {
   RenderOptions options = render_options_;
   options.width = width;
   options.height = height;
-  gl::GlRenderStats stats;
+  RenderStats stats;
   const Image image = renderer_.render(scene_, options, &stats);
   write_png(file, image.width, image.height, image.to_rgb8(), overwrite);
   // The texture now holds the full picture: show it, and it needs no refinement.

@@ -145,7 +145,7 @@ Encoded run_single(const EncodeOptions& options) {
   return out;
 }
 
-EncodeOptions small_options(const std::string& temporal, int gof) {
+EncodeOptions small_options(Temporal temporal, int gof) {
   EncodeOptions o;
   o.settings.temporal = temporal;
   o.settings.gof = gof;
@@ -174,7 +174,7 @@ class DistributedEncode : public ::testing::Test {
 };
 
 TEST_F(DistributedEncode, ThreeRanksMakeTheFramesOfOneProcessInOrder) {
-  const EncodeOptions o = small_options("de", 3);  // groups 0-2, 3-5, 6-8, 9-10
+  const EncodeOptions o = small_options(Temporal::DE, 3);  // groups 0-2, 3-5, 6-8, 9-10
   const Encoded one = run_single(o);
   int p_frames = 0;
   for (const auto& f : one.frames) p_frames += decode_step_message(f, "x").frame.type == FrameType::P;
@@ -187,17 +187,17 @@ TEST_F(DistributedEncode, ThreeRanksMakeTheFramesOfOneProcessInOrder) {
 TEST_F(DistributedEncode, BlocksIndependentStepsAndIdleRanksToo) {
   DistributedOptions blocks;
   blocks.assignment = GroupAssignment::Blocks;
-  const EncodeOptions de = small_options("de", 2);
+  const EncodeOptions de = small_options(Temporal::DE, 2);
   expect_same(run_single(de), run_distributed(2, de, blocks));
-  const EncodeOptions ie = small_options("ie", 16);
+  const EncodeOptions ie = small_options(Temporal::IE, 16);
   expect_same(run_single(ie), run_distributed(4, ie, {}));
-  const EncodeOptions one_group = small_options("de", 16);  // ranks 1 and 2 have nothing to do
+  const EncodeOptions one_group = small_options(Temporal::DE, 16);  // ranks 1 and 2 have nothing to do
   expect_same(run_single(one_group), run_distributed(3, one_group, {}));
 }
 
 // The lookahead bounds what rank 0 buffers: at most lookahead groups of GOF frames.
 TEST_F(DistributedEncode, BufferedFramesStayWithinTheLookahead) {
-  const EncodeOptions o = small_options("ie", 16);  // 11 one-step groups
+  const EncodeOptions o = small_options(Temporal::IE, 16);  // 11 one-step groups
   DistributedOptions d;
   d.lookahead_groups = 2;
   const Encoded r = run_distributed(3, o, d);
@@ -208,14 +208,14 @@ TEST_F(DistributedEncode, BufferedFramesStayWithinTheLookahead) {
 }
 
 TEST_F(DistributedEncode, AnErrorOnAWorkerReachesRankZeroNamingTheRank) {
-  const EncodeOptions o = small_options("de", 2);  // step 5 is in group 2, rank 2 of 3
+  const EncodeOptions o = small_options(Temporal::DE, 2);  // step 5 is in group 2, rank 2 of 3
   const Encoded r = run_distributed(3, o, {}, 5);
   EXPECT_NE(r.error.find("rank 2: step_5.vti: truncated"), std::string::npos) << r.error;
   EXPECT_LT(r.frames.size(), 11u);
 }
 
 TEST_F(DistributedEncode, AnErrorOnRankZeroIsThrownThere) {
-  const EncodeOptions o = small_options("de", 2);
+  const EncodeOptions o = small_options(Temporal::DE, 2);
   const Encoded r = run_distributed(2, o, {}, 1);  // group 0 is rank 0's
   EXPECT_NE(r.error.find("step_1.vti: truncated"), std::string::npos) << r.error;
   EXPECT_EQ(r.error.find("rank"), std::string::npos) << r.error;

@@ -2,10 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
 
+#include "funcvol/codec/frame_bytes.h"
 #include "funcvol/core/error.h"
 
 namespace funcvol {
@@ -51,6 +53,31 @@ TEST(FrameMessage, RoundTripsEveryFieldBitForBit) {
   EXPECT_EQ(m.report.fit.spikes, 3u);
   EXPECT_TRUE(same_bits(m.report.sum_sq_data, rep.sum_sq_data));
   EXPECT_EQ(m.report.value_max, rep.value_max);
+}
+
+// The message carries the frame as the container's FRAM payload of format version 2 (one
+// serialisation of a Frame): its tail is that payload, byte for byte, rotation included.
+TEST(FrameMessage, CarriesTheContainersFramePayload) {
+  Frame f;
+  f.functions = {{0.5f, {0.1f, 0.2f, 0.3f}, {0.01f, 0.02f, 0.03f}, {0.6f, 0.8f, 0.f, 0.f}}};
+  StepReport rep;
+  rep.step = 7;
+  const auto message = encode_step_message(f, rep);
+  const auto payload = encode_frame(f, 7, 2);
+  ASSERT_GT(message.size(), payload.size());
+  EXPECT_TRUE(std::equal(payload.begin(), payload.end(), message.end() - payload.size()));
+  const StepMessage m = decode_step_message(message, "test");
+  EXPECT_EQ(m.frame.functions[0].rotation.x, 0.8f);
+  // A frame the container would refuse is refused here too, naming the problem.
+  Frame bad = f;
+  bad.functions[0].sigma.y = 0;
+  try {
+    decode_step_message(encode_step_message(bad, rep), "from rank 1");
+    ADD_FAILURE() << "σ = 0 accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("from rank 1: function 0: σ"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(FrameMessage, ShortOrInconsistentMessagesAreErrors) {

@@ -21,7 +21,7 @@ TEST(GroupPlan, GroupsStartAtEveryGofthStepAndCoverTheSeries) {
 
 TEST(GroupPlan, IndependentEncodingMakesEveryStepAGroup) {
   EncoderSettings s;
-  s.temporal = "ie";
+  s.temporal = Temporal::IE;
   const GroupPlan plan(5, s, 2);
   ASSERT_EQ(plan.groups().size(), 5u);
   EXPECT_EQ(plan.groups()[3].begin, 3u);

@@ -121,7 +121,7 @@ TEST_F(TemporalModes, GofForcesMode3EveryGofthStep) {
 }
 
 TEST_F(TemporalModes, IndependentEncodingIsAlwaysMode3) {
-  options_.settings.temporal = "ie";
+  options_.settings.temporal = Temporal::IE;
   const Sequence seq = encode({step(base_, 0), step(base_, 1)});
   EXPECT_EQ(seq.frames[1].mode, Mode::Independent);
 }

@@ -139,7 +139,7 @@ inline Sequence awkward_sequence() {
   info.settings.pframe_norm = Norm::H1;  // not the default, so the round trip must carry it
   info.settings.alpha = 0.7;
   info.settings.gof = 8;
-  info.settings.temporal = "i";
+  info.settings.temporal = Temporal::IE;  // not the default
   info.settings.cutoff = 1e-30;
   info.settings.max_functions = 4294967295u;
   info.settings.coarse_levels = 3;  // optional key: written only when not 0

@@ -166,7 +166,7 @@ TEST(ContainerLayout, BytesAreTheDocumentedLayout) {
   EXPECT_EQ(set["pframe_norm"], in.settings.pframe_norm == Norm::H1 ? "h1" : "l2");
   EXPECT_EQ(set["alpha"].get<double>(), in.settings.alpha);
   EXPECT_EQ(set["gof"], 8);
-  EXPECT_EQ(set["temporal"], in.settings.temporal);
+  EXPECT_EQ(set["temporal"], to_string(in.settings.temporal));
   EXPECT_EQ(set["cutoff"].get<double>(), in.settings.cutoff);
   EXPECT_EQ(set["max_functions"].get<std::uint64_t>(), in.settings.max_functions);
   EXPECT_EQ(set["coarse_levels"], 3);

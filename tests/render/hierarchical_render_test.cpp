@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "funcvol/render/cpu/cpu_renderer.h"
-#include "funcvol/render/cpu/pframe_cache.h"
+#include "funcvol/render/pframe_cache.h"
 #include "funcvol/spatial/hierarchy.h"
 #include "render/render_test_support.h"
 

@@ -1,13 +1,13 @@
 // The P-frame cache (paper §4.3, Fig. 3): f(t − 1) on the grid as Sequence evaluates it, kept
 // and extended when stepping forward, rebuilt on a jump; P-frames drawn through it look like
 // P-frames drawn from all their frames.
-#include "funcvol/render/cpu/pframe_cache.h"
+#include "funcvol/render/pframe_cache.h"
 
 #include <gtest/gtest.h>
 
 #include "funcvol/core/error.h"
 #include "funcvol/render/cpu/cpu_renderer.h"
-#include "funcvol/render/cpu/step_field.h"
+#include "funcvol/render/step_field.h"
 #include "render/render_test_support.h"
 
 namespace funcvol {

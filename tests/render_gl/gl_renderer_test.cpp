@@ -1,11 +1,12 @@
 // The GL renderer against the CPU reference renderer on the same fields and scenes: ray casting
 // and slicing, global and hierarchical, an I-frame and a P-frame drawn over the cached f(t − 1).
 // Runs on whatever EGL gives (Mesa's llvmpipe here, a GPU driver elsewhere).
+#include "funcvol/render/cpu/cpu_renderer.h"
 #include "funcvol/render/gl/gl_renderer.h"
 
 #include <gtest/gtest.h>
 
-#include "funcvol/render/cpu/step_field.h"
+#include "funcvol/render/step_field.h"
 #include "funcvol/render/gl/gl_context.h"
 #include "render/render_test_support.h"
 

@@ -175,59 +175,46 @@ TEST(Hierarchy, BspStoresFewerFunctionsThanOctreeOnFigure4Situation) {
   // The index grid is as fine as the deepest leaf: 2 splits → 4 voxels per side, not 2^L_max.
   EXPECT_EQ(bsp.index_size(), 4);
   EXPECT_EQ(octree.index_size(), 4);
-  EXPECT_EQ(pack(bsp).index.size(), 64u);
+  EXPECT_EQ(bsp.index_grid().size(), 64u);
   EXPECT_LE(bsp.stats().functions_stored, octree.stats().functions_stored);
 }
 
-// Reads the packed textures as a shader would and gives back each voxel's list.
-void expect_packing_round_trips(const Hierarchy& h, int width) {
-  const PackedHierarchy p = pack(h, width);
-  ASSERT_EQ(p.index.size(), h.index_grid().size());
-  ASSERT_EQ(p.texels_a.size(), std::size_t(p.texture_width) * p.texture_rows);
-  for (std::size_t v = 0; v < p.index.size(); ++v) {
-    const auto [x, y, count, cell] = p.index[v];
-    ASSERT_EQ(cell, h.index_grid()[v]);
-    const auto ids = h.cell_functions(cell);
-    ASSERT_EQ(count, ids.size());
-    // A list crosses a row's end only when it is longer than a row.
-    if (count <= std::uint32_t(p.texture_width) && count > 0) {
-      EXPECT_LE(x + count, std::uint32_t(p.texture_width)) << "voxel " << v;
-    }
-    for (std::uint32_t i = 0; i < count; ++i) {
-      const std::size_t address = std::size_t(y) * p.texture_width + x + i;
-      ASSERT_LT(address, p.texels_a.size());
-      const auto a = p.texels_a[address], b = p.texels_b[address];
-      const Gaussian& g = h.functions()[ids[i]];
-      EXPECT_EQ(a, (std::array<float, 4>{g.weight, g.center.x, g.center.y, g.center.z}));
-      EXPECT_EQ(b, (std::array<float, 4>{g.sigma.x, g.sigma.y, g.sigma.z, 0.0f}));
-      if (!p.texels_c.empty()) {
-        EXPECT_EQ(p.texels_c[address], (std::array<float, 4>{g.rotation.w, g.rotation.x,
-                                                             g.rotation.y, g.rotation.z}));
-      }
-    }
+// Table 2's texture bytes (paper Fig. 6), checked where the layout has a closed form: every list
+// in one row when the width holds them all; one texel per row at width 1 (each list its own rows);
+// in between, at least ⌈stored / width⌉ rows and at most one row more per list.
+void expect_texture_bytes(const Hierarchy& h, bool rotated) {
+  const HierarchyStats s = h.stats();
+  const std::uint64_t stored = std::max<std::uint64_t>(s.functions_stored, 1);
+  const std::uint64_t textures = rotated ? 3 : 2;
+  const std::uint64_t n = std::uint64_t(h.index_size());
+  const std::uint64_t index = n * n * n * 16;
+  EXPECT_EQ(h.stats(int(stored) + 5).texture_bytes, textures * stored * 16 + index);
+  EXPECT_EQ(h.stats(1).texture_bytes, textures * stored * 16 + index);
+  for (int width : {7, 64}) {
+    const std::uint64_t w = std::min<std::uint64_t>(std::uint64_t(width), stored);
+    const std::uint64_t bytes = h.stats(width).texture_bytes - index;
+    ASSERT_EQ(bytes % (textures * w * 16), 0u) << "width " << width;
+    const std::uint64_t rows = bytes / (textures * w * 16);
+    EXPECT_GE(rows, (stored + w - 1) / w) << "width " << width;
+    EXPECT_LE(rows, (stored + w - 1) / w + s.cells) << "width " << width;
   }
-  EXPECT_EQ(p.bytes(), h.stats(width).texture_bytes);
 }
 
-TEST_P(BothTypes, PackingRoundTrips) {
+TEST_P(BothTypes, TextureBytesFollowTheFigure6Layout) {
   const auto gs = random_functions(300, 17);
   const Hierarchy h(gs, kUnit, options(GetParam(), 12, 3));
-  expect_packing_round_trips(h, 4096);
-  expect_packing_round_trips(h, 7);   // rows end often; lists longer than 7 wrap
-  expect_packing_round_trips(h, 64);
+  expect_texture_bytes(h, false);
   // Rotated functions: a third texture with the quaternions, counted in the texture bytes.
   const auto rotated = random_functions(300, 17, 0.01f, 0.2f, true);
   const Hierarchy hr(rotated, kUnit, options(GetParam(), 12, 3));
-  ASSERT_FALSE(pack(hr).texels_c.empty());
-  EXPECT_TRUE(pack(h).texels_c.empty());
-  expect_packing_round_trips(hr, 64);
+  expect_texture_bytes(hr, true);
 }
 
 TEST(Hierarchy, EmptyAndDegenerateInputs) {
   const Hierarchy none({}, Box3{}, {});
   EXPECT_EQ(none.stats().cells, 1u);
   EXPECT_EQ(none.evaluate({0.5, 0.5, 0.5}), 0.0);
-  expect_packing_round_trips(none, 4096);
+  expect_texture_bytes(none, false);
   // λ below the cutoff: no support, never listed.
   const std::vector<Gaussian> tiny{{1e-4f, {0.5f, 0.5f, 0.5f}, {0.1f, 0.1f, 0.1f}}};
   const Hierarchy h(tiny, kUnit, {});

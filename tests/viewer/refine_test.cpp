@@ -9,7 +9,7 @@
 
 #include <random>
 
-#include "funcvol/render/cpu/step_field.h"
+#include "funcvol/render/step_field.h"
 #include "funcvol/render/gl/gl_api.h"
 #include "funcvol/render/gl/gl_context.h"
 

@@ -10,7 +10,7 @@
 #include "funcvol/codec/temporal_encoder.h"
 #include "funcvol/core/error.h"
 #include "funcvol/core/memory.h"
-#include "funcvol/io/byte_buffer.h"
+#include "funcvol/core/byte_buffer.h"
 
 namespace funcvol {
 

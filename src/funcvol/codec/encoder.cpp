@@ -14,18 +14,17 @@ namespace funcvol {
 void EncodeOptions::validate() const {
   fit_options().validate();
   if (settings.max_functions > 100'000'000u)
-    throw Error("--max-functions " + std::to_string(settings.max_functions) + " is absurd (> 10^8)");
-  if (settings.temporal != "ie" && settings.temporal != "de")
-    throw Error("--temporal must be de or ie, got '" + settings.temporal + "'");
+    throw OptionError("max_functions", std::to_string(settings.max_functions) + " is absurd (> 10^8)");
   if (!(settings.alpha > 0 && settings.alpha <= 10))
-    throw Error("--alpha must be in (0, 10], got " + std::to_string(settings.alpha));
+    throw OptionError("alpha", "must be in (0, 10], got " + std::to_string(settings.alpha));
   if (settings.gof < 1 || settings.gof > 1000000)
-    throw Error("--gof must be in 1..10^6, got " + std::to_string(settings.gof));
+    throw OptionError("gof", "must be in 1..10^6, got " + std::to_string(settings.gof));
   if (pframe_joint_neighbours < 0 || pframe_joint_neighbours > 64)
-    throw Error("P-frame joint neighbours must be in 0..64, got " +
-                std::to_string(pframe_joint_neighbours));
+    throw OptionError("pframe_joint_neighbours",
+                      "must be in 0..64, got " + std::to_string(pframe_joint_neighbours));
   if (gradients.neighbours < 4 || gradients.neighbours > 256)
-    throw Error("gradient neighbours must be in 4..256, got " + std::to_string(gradients.neighbours));
+    throw OptionError("gradients.neighbours",
+                      "must be in 4..256, got " + std::to_string(gradients.neighbours));
 }
 
 FitOptions EncodeOptions::fit_options() const {
@@ -85,7 +84,7 @@ ErrorMeasure measure_errors(std::span<const float> values, std::span<const doubl
 Frame encode_independent(Samples samples, const Domain& domain, const EncodeOptions& options,
                          StepReport* report) {
   EncodeOptions ie = options;
-  ie.settings.temporal = "ie";
+  ie.settings.temporal = Temporal::IE;
   TemporalEncoder encoder(domain, ie);
   return encoder.encode(std::move(samples), report);
 }

@@ -9,19 +9,6 @@
 
 namespace funcvol {
 
-const char* to_string(Normalize n) { return n == Normalize::Max ? "max" : "range"; }
-const char* to_string(Norm n) { return n == Norm::H1 ? "h1" : "l2"; }
-
-Domain Domain::fit(const Box3& world_bounds) {
-  Domain d;
-  if (world_bounds.empty()) return d;
-  d.origin = world_bounds.lo;
-  Vec3 e = world_bounds.extent();
-  double s = std::max({e.x, e.y, e.z});
-  d.scale = s > 0 ? s : 1.0;
-  return d;
-}
-
 std::size_t Sequence::iframe_of(std::size_t t) const {
   if (t >= frames.size())
     throw Error("step " + std::to_string(t) + " out of range: the file has " +

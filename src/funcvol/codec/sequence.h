@@ -7,30 +7,13 @@
 #include <vector>
 
 #include "funcvol/codec/frame.h"
+#include "funcvol/core/domain.h"
+#include "funcvol/core/encoding.h"
 #include "funcvol/core/gaussian.h"
 #include "funcvol/core/size_limits.h"
 #include "funcvol/data/samples.h"
 
 namespace funcvol {
-
-enum class Normalize : std::uint8_t { Max = 0, Range = 1 };
-enum class Norm : std::uint8_t { H1 = 0, L2 = 1 };
-// The basis functions' shape (paper §3.3): axis-aligned ellipsoids (the paper's; 7 parameters) or
-// ellipsoids of any orientation (the "arbitrary directional ellipsoids" it names as a drop-in).
-enum class Basis : std::uint8_t { Axis = 0, Oriented = 1 };
-const char* to_string(Normalize n);
-const char* to_string(Norm n);
-
-// Fitting happens in the unit frame: unit = (world − origin) / scale (one scale for all axes,
-// so the domain's aspect ratio and the ellipsoids' shapes are kept).
-struct Domain {
-  Vec3 origin;
-  double scale = 1;
-
-  Vec3 unit_from_world(Vec3 w) const { return (1.0 / scale) * (w - origin); }
-  Vec3 world_from_unit(Vec3 u) const { return origin + scale * u; }
-  static Domain fit(const Box3& world_bounds);
-};
 
 // What produced the file; stored in the container's metadata.
 struct EncoderSettings {
@@ -43,7 +26,7 @@ struct EncoderSettings {
   Norm pframe_norm = Norm::L2;
   double alpha = 0.6;
   int gof = 16;
-  std::string temporal = "de";  // de: modes 1–3 (paper); ie: every step mode 3
+  Temporal temporal = Temporal::DE;  // DE: modes 1–3 (paper); IE: every step mode 3
   double cutoff = kDefaultCutoff;
   std::uint32_t max_functions = 0;
   int coarse_levels = 0;  // I-frames fitted coarse to fine over this many levels (0: off)

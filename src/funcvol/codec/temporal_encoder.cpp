@@ -23,7 +23,7 @@ TemporalEncoder::TemporalEncoder(const Domain& domain, const EncodeOptions& opti
                                  std::size_t first_step)
     : domain_(domain), options_(options), t_(first_step) {
   options_.validate();
-  if (options_.settings.temporal != "ie" && first_step % std::size_t(options_.settings.gof) != 0)
+  if (options_.settings.temporal != Temporal::IE && first_step % std::size_t(options_.settings.gof) != 0)
     throw std::logic_error("TemporalEncoder: first step " + std::to_string(first_step) +
                            " is not a multiple of GOF " + std::to_string(options_.settings.gof));
 }
@@ -52,7 +52,7 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report) {
   // so far below that it nears the support cutoff (a 100× spike in the group's first step
   // shrinks every later step's e_th a hundredfold).
   const double q = own.scale / group_.scale;  // step t's unit in the group's units
-  bool forced = t_ == 0 || set.temporal == "ie" || t_ % std::size_t(set.gof) == 0 ||
+  bool forced = t_ == 0 || set.temporal == Temporal::IE || t_ % std::size_t(set.gof) == 0 ||
                 !(q * set.e_th < 0.5) || !(q * set.e_th > 4 * set.cutoff);
   Frame frame;
   frame.time = samples.time;

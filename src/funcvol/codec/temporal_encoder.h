@@ -5,7 +5,7 @@
 //   mode 2 → I-frame: e_max^prev < e_th; re-optimise f(t−1)'s functions one at a time, in order,
 //            stop as soon as e_max^curr < e_th, drop the rest;
 //   mode 3 → I-frame: otherwise, at t = 0 and every GOF-th step; encode Y(t) independently.
-// With settings.temporal == "ie" every step is mode 3. Holds only f(t−1) between steps: memory
+// With settings.temporal == Temporal::IE every step is mode 3. Holds only f(t−1) between steps: memory
 // O(N + functions of the current group), never O(N·T). Knows nothing of files.
 #pragma once
 #include <vector>

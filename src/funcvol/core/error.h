@@ -4,12 +4,27 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
 
 namespace funcvol {
 
 class Error : public std::runtime_error {
  public:
   explicit Error(const std::string& message) : std::runtime_error(message) {}
+};
+
+// An option with a value it cannot take. `option` is the library's name for it (e_th, gof,
+// max_per_cell: the options struct's field, the paper's symbol), which a front end maps to its
+// own spelling (the CLI: --error, --gof, --max-per-cell); what() is "OPTION PROBLEM", e.g.
+// "e_th must be in (0, 1), got 2".
+class OptionError : public Error {
+ public:
+  OptionError(std::string option, const std::string& problem)
+      : Error(option + " " + problem), option_(std::move(option)) {}
+  const std::string& option() const { return option_; }
+
+ private:
+  std::string option_;
 };
 
 // What of a user's text a message quotes: at most `max` bytes (not cutting a UTF-8 character),

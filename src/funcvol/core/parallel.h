@@ -11,7 +11,10 @@ namespace funcvol {
 
 // Number of threads to use: 0 means all hardware threads.
 int resolve_threads(int requested);
-// Sets the process-wide default used by parallel_blocks when threads == 0.
+// The team size of a loop called with threads == 0 is OpenMP's own setting for the calling thread
+// (its nthreads ICV: OMP_NUM_THREADS, else all cores); funcvol keeps no thread state of its own.
+// set_default_threads(n) sets that ICV (0: all hardware threads), as the CLI's --threads does;
+// options structs with a `threads` field override it per call.
 void set_default_threads(int threads);
 int default_threads();
 

@@ -78,9 +78,9 @@ class GeneratedSeries final : public Series {
   GeneratedSeries(Generator which, int size, int steps, std::uint64_t seed)
       : which_(which), size_(size), steps_(steps) {
     if (size < 2 || size > 2048)
-      throw Error("--size " + std::to_string(size) + " is out of range (2..2048)");
+      throw OptionError("size", std::to_string(size) + " is out of range (2..2048)");
     if (steps < 1 || steps > 100000)
-      throw Error("--steps " + std::to_string(steps) + " is out of range (1..100000)");
+      throw OptionError("steps", std::to_string(steps) + " is out of range (1..100000)");
     points_ = std::make_shared<const PointSet>(PointSet::from_grid(unit_grid(size)));
     if (which == Generator::Turbulence) {
       TurbulenceOptions options;

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "funcvol/codec/sequence.h"
+#include "funcvol/core/encoding.h"
 #include "funcvol/core/gaussian.h"
 #include "funcvol/fit/gaussian_cost.h"
 #include "funcvol/fit/max_tracker.h"

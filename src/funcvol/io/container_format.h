@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "funcvol/codec/frame.h"
+#include "funcvol/codec/frame_bytes.h"
 #include "funcvol/codec/sequence.h"
 
 namespace funcvol::container {
@@ -23,12 +24,14 @@ inline constexpr std::uint64_t kHeaderBytes = 12;         // magic + u32 format 
 inline constexpr std::uint64_t kSectionHeaderBytes = 12;  // u32 tag + u64 payload length
 inline constexpr std::uint64_t kChecksumBytes = 8;        // u64 XXH64 of the payload
 inline constexpr std::uint64_t kFooterBytes = 16;         // u64 INDX offset + end magic
-inline constexpr std::uint64_t kFrameFixedBytes = 88;     // FRAM payload before the functions
-inline constexpr std::uint64_t kFunctionBytes = 28;       // 7 × float32 (format version 1)
-inline constexpr std::uint64_t kOrientedFunctionBytes = 44;  // 11 × float32 (version 2)
-constexpr std::uint64_t function_bytes(std::uint32_t version) {
-  return version >= 2 ? kOrientedFunctionBytes : kFunctionBytes;
-}
+// FRAM payloads: codec/frame_bytes.h (shared with the MPI frame messages).
+using funcvol::decode_frame;
+using funcvol::encode_frame;
+using funcvol::frame_problem;
+using funcvol::function_bytes;
+using funcvol::kFrameFixedBytes;
+using funcvol::kFunctionBytes;
+using funcvol::kOrientedFunctionBytes;
 // The format version a sequence with these settings is written in.
 constexpr std::uint32_t format_version_for(const EncoderSettings& s) {
   return s.basis == Basis::Oriented ? 2 : 1;
@@ -54,13 +57,5 @@ std::vector<std::uint8_t> encode_meta(const SequenceInfo& info);
 SequenceInfo decode_meta(std::span<const std::uint8_t> payload, const std::string& context);
 // Empty when `info` can be stored and read back; otherwise the problem, for a message.
 std::string info_problem(const SequenceInfo& info);
-
-std::vector<std::uint8_t> encode_frame(const Frame& frame, std::uint32_t index,
-                                       std::uint32_t version);
-Frame decode_frame(std::span<const std::uint8_t> payload, std::size_t index,
-                   std::uint32_t version, const std::string& context);
-// Empty when `frame` is a valid step `index` of a sequence in a file of format `version`;
-// otherwise the problem.
-std::string frame_problem(const Frame& frame, std::size_t index, std::uint32_t version);
 
 }  // namespace funcvol::container

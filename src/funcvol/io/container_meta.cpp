@@ -80,12 +80,12 @@ class Fields {
   const std::string& context_;
 };
 
-template <typename Enum>
-Enum parse_enum(const Fields& fields, const std::string& text, const char* path,
-                std::initializer_list<Enum> values) {
-  for (Enum e : values)
-    if (text == to_string(e)) return e;
-  fields.fail(path, fmt::format("is \"{}\", not a known value", text));
+template <NamedEnum Enum>
+Enum parse_enum(const Fields& fields, const json& settings, const char* key) {
+  const std::string text = fields.string(settings, key, "settings");
+  if (const auto e = enum_from_string<Enum>(text)) return *e;
+  fields.fail(fmt::format("settings.{}", key),
+              fmt::format("is \"{}\", not {}", text, enum_choices<Enum>()));
 }
 
 }  // namespace
@@ -105,7 +105,7 @@ std::vector<std::uint8_t> encode_meta(const SequenceInfo& info) {
         {"pframe_norm", to_string(s.pframe_norm)},
         {"alpha", s.alpha},
         {"gof", s.gof},
-        {"temporal", s.temporal},
+        {"temporal", to_string(s.temporal)},
         {"cutoff", s.cutoff},
         {"max_functions", s.max_functions}}},
       {"source", info.source},
@@ -117,7 +117,7 @@ std::vector<std::uint8_t> encode_meta(const SequenceInfo& info) {
   };
   // Written only when used, so that files of the default encoder keep their bytes.
   if (s.coarse_levels != 0) j["settings"]["coarse_levels"] = s.coarse_levels;
-  if (s.basis == Basis::Oriented) j["settings"]["basis"] = "oriented";
+  if (s.basis == Basis::Oriented) j["settings"]["basis"] = to_string(s.basis);
   // Compact, and keys sorted (nlohmann's default object), so equal infos give equal bytes.
   std::string text = j.dump(-1, ' ', false, json::error_handler_t::replace);
   return {text.begin(), text.end()};
@@ -147,24 +147,17 @@ SequenceInfo decode_meta(std::span<const std::uint8_t> payload, const std::strin
   const json& s = f.member(j, "settings", "");
   EncoderSettings& e = info.settings;
   e.e_th = f.number(s, "e_th", "settings");
-  e.normalize = parse_enum(f, f.string(s, "normalize", "settings"), "settings.normalize",
-                           {Normalize::Max, Normalize::Range});
-  e.norm = parse_enum(f, f.string(s, "norm", "settings"), "settings.norm", {Norm::H1, Norm::L2});
-  e.pframe_norm = parse_enum(f, f.string(s, "pframe_norm", "settings"), "settings.pframe_norm",
-                             {Norm::H1, Norm::L2});
+  e.normalize = parse_enum<Normalize>(f, s, "normalize");
+  e.norm = parse_enum<Norm>(f, s, "norm");
+  e.pframe_norm = parse_enum<Norm>(f, s, "pframe_norm");
   e.alpha = f.number(s, "alpha", "settings");
   e.gof = static_cast<int>(f.integer(s, "gof", "settings", -kIntMax - 1, kIntMax));
-  e.temporal = f.string(s, "temporal", "settings");
+  e.temporal = parse_enum<Temporal>(f, s, "temporal");
   e.cutoff = f.number(s, "cutoff", "settings");
   e.max_functions = static_cast<std::uint32_t>(f.integer(s, "max_functions", "settings", 0, kU32Max));
   if (s.contains("coarse_levels"))  // optional: absent means 0
     e.coarse_levels = static_cast<int>(f.integer(s, "coarse_levels", "settings", 0, 6));
-  if (s.contains("basis")) {  // optional: absent means axis-aligned
-    const std::string b = f.string(s, "basis", "settings");
-    if (b == "axis") e.basis = Basis::Axis;
-    else if (b == "oriented") e.basis = Basis::Oriented;
-    else f.fail("settings.basis", "is \"" + b + "\", not \"axis\" or \"oriented\"");
-  }
+  if (s.contains("basis")) e.basis = parse_enum<Basis>(f, s, "basis");  // absent: axis-aligned
 
   info.source = f.string(j, "source", "");
   info.field = f.string(j, "field", "");
@@ -219,11 +212,15 @@ std::string info_problem(const SequenceInfo& info) {
   for (const Grid& g : info.grids)
     for (int d : g.dims)
       if (d < 0) return fmt::format("a grid dimension is {}, must be ≥ 0", d);
-  auto known = [](auto e, auto a, auto b) { return e == a || e == b; };
-  if (!known(s.normalize, Normalize::Max, Normalize::Range))
-    return fmt::format("settings.normalize is {}, not max or range", int(s.normalize));
-  if (!known(s.norm, Norm::H1, Norm::L2))
-    return fmt::format("settings.norm is {}, not h1 or l2", int(s.norm));
+  auto unknown = [](auto e) { return name_of(e) == "?"; };
+  if (unknown(s.normalize))
+    return fmt::format("settings.normalize is {}, not {}", int(s.normalize), enum_choices<Normalize>());
+  if (unknown(s.norm) || unknown(s.pframe_norm))
+    return fmt::format("settings.norm is {}, not {}", int(s.norm), enum_choices<Norm>());
+  if (unknown(s.temporal))
+    return fmt::format("settings.temporal is {}, not {}", int(s.temporal), enum_choices<Temporal>());
+  if (unknown(s.basis))
+    return fmt::format("settings.basis is {}, not {}", int(s.basis), enum_choices<Basis>());
   return {};
 }
 

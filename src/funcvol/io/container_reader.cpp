@@ -10,8 +10,9 @@
 #include <system_error>
 
 #include "funcvol/core/error.h"
-#include "funcvol/io/byte_buffer.h"
+#include "funcvol/core/byte_buffer.h"
 #include "funcvol/io/container.h"
+#include "funcvol/io/step_cursor.h"
 #include "funcvol/io/container_format.h"
 
 namespace funcvol {
@@ -210,19 +211,9 @@ std::string steps_held_text(std::size_t frames) {
 }
 
 Sequence read_sequence_through(const std::filesystem::path& file, std::size_t step) {
-  ContainerReader reader(file);
-  if (step >= reader.frame_count())
-    throw Error(fmt::format("{}: step {} out of range ({})", file.string(), step,
-                            steps_held_text(reader.frame_count())));
-  Sequence sequence;
-  sequence.info = reader.info();
-  sequence.frames.reserve(step + 1);
-  for (std::size_t i = 0; i <= step; ++i) {
-    sequence.frames.push_back(reader.read_frame(i));
-    if (sequence.frames.back().type == FrameType::I)
-      for (std::size_t j = 0; j < i; ++j) sequence.frames[j].functions = {};
-  }
-  return sequence;
+  StepCursor cursor(file);
+  cursor.advance(step);
+  return cursor.release();
 }
 
 }  // namespace funcvol

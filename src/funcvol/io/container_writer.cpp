@@ -3,7 +3,7 @@
 #include <stdexcept>
 
 #include "funcvol/core/error.h"
-#include "funcvol/io/byte_buffer.h"
+#include "funcvol/core/byte_buffer.h"
 #include "funcvol/io/container.h"
 #include "funcvol/io/container_format.h"
 

@@ -177,11 +177,4 @@ TransferFunction TransferFunction::preset(std::string_view name, double lo, doub
   return TransferFunction(std::string(name), colour, opacity, lo, hi);
 }
 
-TransferFunction TransferFunction::from_argument(const std::string& argument, double lo,
-                                                 double hi) {
-  const std::filesystem::path p(argument);
-  if (p.extension() == ".json") return load_paraview(p, lo, hi);
-  return preset(argument, lo, hi);
-}
-
 }  // namespace funcvol

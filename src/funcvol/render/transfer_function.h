@@ -1,10 +1,10 @@
 // render/transfer_function: a 1D RGBA table over a value range, the map from a sample's value to
 // its colour and opacity in volume rendering (paper §4, Figs. 15–17). Built from control points
-// (ParaView's colormap-preset JSON, or the presets here); the table is what the CPU renderer reads
+// (the presets here, or ParaView's colormap presets via io/paraview_preset); the table is what the CPU renderer reads
 // and what a GL renderer would upload as a 1D texture. Opacity is per *reference step* — a segment
 // of 1/kReferenceSamples of the rendered box's diagonal — so a renderer corrects it for its own
 // step length (1 − (1 − α)^(Δ/Δ_ref)) and a picture does not change with the sample count.
-// No rendering here; the only I/O is reading and writing a preset file.
+// No rendering and no I/O here.
 #pragma once
 #include <array>
 #include <cstdint>
@@ -57,23 +57,6 @@ class TransferFunction {
   // The opacity ramp of the presets: transparent below 20 % of the range, then rising.
   static std::vector<OpacityPoint> default_opacity();
 
-  // ParaView colormap presets: a JSON array of objects with "Name", "RGBPoints" [x, r, g, b, …]
-  // and optional "Points" [x, α, midpoint, sharpness, …] (midpoint and sharpness are ignored:
-  // linear in between). Positions are rescaled from the RGBPoints' own [x_first, x_last] to
-  // [lo, hi], as ParaView does when it applies a preset to data. Without "Points" the opacity is
-  // default_opacity(). `name` picks a preset by "Name"; empty takes the first. Colours are
-  // interpolated in RGB (ParaView's Diverging/Lab colour spaces are not reproduced). Throws Error
-  // "FILE: problem" for anything it cannot use.
-  static TransferFunction load_paraview(const std::filesystem::path& file, double lo, double hi,
-                                        std::string_view name = {});
-  // A --tf argument: a preset name, or a path ending in .json.
-  static TransferFunction from_argument(const std::string& argument, double lo, double hi);
-  // Writes this function as a one-preset ParaView colormap file that load_paraview (and ParaView)
-  // reads back: "RGBPoints" and "Points" in data values over [lo, hi]. Colour points are given
-  // ends at lo and hi (the end colours held, as they are here), because a reader stretches the
-  // RGBPoints' own span onto the data range. Atomic; throws Error "FILE: problem", or when FILE
-  // exists and !overwrite.
-  void save_paraview(const std::filesystem::path& file, bool overwrite = true) const;
 
   const std::string& name() const { return name_; }
   double lo() const { return lo_; }

@@ -21,11 +21,11 @@ HierarchyType parse_hierarchy_type(std::string_view name) {
 
 void HierarchyOptions::validate() const {
   if (max_per_cell < 1 || max_per_cell > (1 << 24))
-    throw Error("--max-per-cell must be in [1, 16777216], got " + std::to_string(max_per_cell));
+    throw OptionError("max_per_cell", "must be in [1, 16777216], got " + std::to_string(max_per_cell));
   // 2^10 per side is already 2^30 index voxels (16 GiB packed); beyond that is no hierarchy.
   if (max_level < 0 || max_level > 10)
-    throw Error("--max-level must be in [0, 10], got " + std::to_string(max_level));
-  if (!(cutoff > 0) || !std::isfinite(cutoff)) throw Error("hierarchy cutoff must be > 0");
+    throw OptionError("max_level", "must be in [0, 10], got " + std::to_string(max_level));
+  if (!(cutoff > 0) || !std::isfinite(cutoff)) throw OptionError("cutoff", "must be > 0");
 }
 
 namespace {

@@ -52,7 +52,12 @@ struct HierarchyStats {
   std::uint64_t max_per_cell = 0;
   double mean_per_cell = 0;
   int depth = 0;                       // deepest level reached along any axis
-  std::uint64_t texture_bytes = 0;     // packed parameter textures + index grid (see pack())
+  // What the paper's Fig. 6 packing would take: each leaf's list laid out consecutively in two
+  // float RGBA textures of width T_max (λ, μ; σ — three when a function is rotated: its
+  // quaternion), a list moving to the next row when it would cross a row's end (one longer than
+  // a row starts a row and wraps), plus the 3D index grid (2^depth per side, 16 bytes a voxel).
+  // Reported for Table 2; the renderers pack their own per-voxel lists (render/render_field.h).
+  std::uint64_t texture_bytes = 0;
 };
 
 class Hierarchy {
@@ -110,26 +115,5 @@ class Hierarchy {
   void fill_index();
   std::size_t voxel_index(int i, int j, int k) const;
 };
-
-// Paper Fig. 6: the form the GL renderer uploads and the CPU renderer reads. Each leaf's list is
-// laid out consecutively in two float RGBA textures of width T_max — texel A = (λ, μx, μy, μz),
-// texel B = (σx, σy, σz, 0) at the same coordinates, and when any function is rotated a third,
-// texel C = its quaternion (w, x, y, z) — moving to the start of the next row when a
-// list would cross the row's end (a list longer than T_max starts a row and wraps). A list is read
-// at linear address y·T_max + x + i. The index grid (2^depth per side, x fastest) holds per voxel
-// (x, y, count, leaf) of its leaf's list.
-struct PackedHierarchy {
-  Box3 bounds;                 // what the index grid spans (unit coordinates)
-  int index_size = 1;          // 2^depth ≤ 2^L_max
-  int texture_width = 4096;    // T_max, in texels
-  int texture_rows = 0;
-  std::vector<std::array<float, 4>> texels_a;   // texture_rows × texture_width, row-major
-  std::vector<std::array<float, 4>> texels_b;
-  std::vector<std::array<float, 4>> texels_c;   // empty unless a function is rotated
-  std::vector<std::array<std::uint32_t, 4>> index;  // index_size³ voxels
-  std::uint64_t bytes() const;  // texture memory: both parameter textures and the index grid
-};
-
-PackedHierarchy pack(const Hierarchy& hierarchy, int texture_width = 4096);
 
 }  // namespace funcvol

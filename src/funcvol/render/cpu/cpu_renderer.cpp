@@ -17,33 +17,6 @@ namespace {
 constexpr int kRowsPerBlock = 4;
 }  // namespace
 
-const char* to_string(RenderMethod method) {
-  return method == RenderMethod::RayCast ? "raycast" : "slice";
-}
-
-RenderMethod parse_render_method(std::string_view name) {
-  if (name == "raycast") return RenderMethod::RayCast;
-  if (name == "slice") return RenderMethod::Slice;
-  throw Error("unknown render method '" + std::string(name) + "' (raycast or slice)");
-}
-
-void RenderOptions::validate() const {
-  if (width < 1 || width > 16384 || height < 1 || height > 16384)
-    throw Error("render: image size " + std::to_string(width) + "x" + std::to_string(height) +
-                " out of range (1..16384)");
-  if (samples < 1 || samples > 65536)
-    throw Error("render: samples " + std::to_string(samples) + " out of range (1..65536)");
-  if (!(termination_opacity > 0))
-    throw Error("render: termination opacity must be positive (≥ 1 disables early termination)");
-  if (threads < 0) throw Error("render: threads must be ≥ 0");
-}
-
-std::string RenderStats::brief() const {
-  return fmt::format(
-      "rays={} samples={} skipped={} culled={} support_tests={} terminated={} s={:.4f}", rays,
-      samples, skipped, culled, support_tests, terminated, seconds);
-}
-
 Image render_cpu(const Scene& scene, const RenderField& field, const RenderOptions& options,
                  RenderStats* stats) {
   options.validate();
@@ -51,9 +24,9 @@ Image render_cpu(const Scene& scene, const RenderField& field, const RenderOptio
   const auto start = std::chrono::steady_clock::now();
   // Ray casting: each sample stands for one step, kReferenceSamples/S reference steps
   // (transfer_function.h); slicing works its ratio out per pixel.
-  const cpu_detail::Shading shading(scene.transfer_function,
+  const Shading shading(scene.transfer_function,
                                     float(double(kReferenceSamples) / options.samples));
-  const cpu_detail::EmptySpace empty(field, shading, options.skip_empty);
+  const EmptySpace empty(field, shading, options.skip_empty);
   const cpu_detail::Frame frame{scene,
                                 field,
                                 options,
@@ -87,6 +60,11 @@ Image render_cpu(const Scene& scene, const RenderField& field, const RenderOptio
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
   return image;
+}
+
+Image CpuRenderer::render(const Scene& scene, const RenderOptions& options, RenderStats* stats) {
+  if (!field_) throw Error("render: no field set");
+  return render_cpu(scene, *field_, options, stats);
 }
 
 }  // namespace funcvol

@@ -5,9 +5,9 @@
 #include <vector>
 
 #include "funcvol/core/error.h"
-#include "funcvol/render/cpu/compositing.h"
 #include "funcvol/render/gl/gl_objects.h"
 #include "funcvol/render/gl/shaders.h"
+#include "funcvol/render/shading.h"
 #include "funcvol/render/slice_polygon.h"
 
 namespace funcvol::gl {
@@ -167,8 +167,8 @@ void GlRenderer::draw(const Scene& scene, const RenderOptions& options, GlRender
   State& s = *state_;
   if (!s.uploaded) throw Error("GL renderer: draw() before upload()");
   const bool slicing = options.method == RenderMethod::Slice;
-  // The CPU renderer's tables (render/cpu/compositing.h), uploaded as they are.
-  const cpu_detail::Shading shading(scene.transfer_function,
+  // The tables both renderers read (render/shading.h), uploaded as they are.
+  const Shading shading(scene.transfer_function,
                                     float(double(kReferenceSamples) / options.samples));
   const auto& table = slicing ? shading.extinction : shading.corrected;
   // Re-uploaded only when they change (a new transfer function, sample count or method), not on
@@ -184,7 +184,7 @@ void GlRenderer::draw(const Scene& scene, const RenderOptions& options, GlRender
   }
   const bool skip = options.skip_empty && s.hierarchical;
   if (skip && s.empty_key != shading.opaque_before) {
-    const cpu_detail::EmptySpace empty(s.voxel_ranges, s.index_n, shading, true);
+    const EmptySpace empty(s.voxel_ranges, s.index_n, shading, true);
     std::vector<std::uint8_t> level(s.voxel_ranges.size(), 0);
     for (std::size_t v = 0; v < level.size(); ++v)
       if (empty.clear(int(v))) level[v] = std::uint8_t(empty.block_level(int(v)) + 1);
@@ -327,8 +327,10 @@ void GlRenderer::draw(const Scene& scene, const RenderOptions& options, GlRender
   check("drawing");
 }
 
-Image GlRenderer::render(const Scene& scene, const RenderOptions& options, GlRenderStats* stats) {
-  draw(scene, options, stats);
+Image GlRenderer::render(const Scene& scene, const RenderOptions& options, RenderStats* stats) {
+  GlRenderStats gl_stats;
+  draw(scene, options, &gl_stats);
+  if (stats) *stats = RenderStats{}, stats->seconds = gl_stats.seconds;
   State& s = *state_;
   std::vector<float> rgba(std::size_t(s.width) * s.height * 4);
   glGetTextureImage(s.colour.get(), 0, GL_RGBA, GL_FLOAT, GLsizei(rgba.size() * sizeof(float)),
@@ -346,6 +348,14 @@ Image GlRenderer::render(const Scene& scene, const RenderOptions& options, GlRen
                                : Rgb{p[0], p[1], p[2]};
     }
   return image;
+}
+
+std::string GlRenderer::description() const {
+  const auto text = [](GLenum name) {
+    const GLubyte* s = glGetString(name);
+    return s ? std::string(reinterpret_cast<const char*>(s)) : std::string("?");
+  };
+  return "gl: " + text(GL_RENDERER) + ", OpenGL " + text(GL_VERSION);
 }
 
 unsigned GlRenderer::colour_texture() const { return state_->colour.get(); }

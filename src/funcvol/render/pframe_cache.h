@@ -1,4 +1,4 @@
-// render/cpu/pframe_cache: P-frame rendering as paper §4.3 and Fig. 3. f(t − 1) — the I-frame of
+// render/pframe_cache: P-frame rendering as paper §4.3 and Fig. 3. f(t − 1) — the I-frame of
 // t's group plus the P-frames before t — is evaluated once into a 3D grid (the paper's "render to
 // 3D texture") and kept; stepping forward within the group adds only the new frame's functions,
 // so a P-frame's render evaluates its own few functions plus one trilinear lookup per sample. A
@@ -13,7 +13,7 @@
 #include <string>
 
 #include "funcvol/codec/sequence.h"
-#include "funcvol/render/cpu/value_grid.h"
+#include "funcvol/render/value_grid.h"
 
 namespace funcvol {
 

@@ -1,4 +1,4 @@
-#include "funcvol/render/cpu/render_field.h"
+#include "funcvol/render/render_field.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-// render/cpu/step_field: from an encoded Sequence to the RenderField of one step, the way the
+// render/step_field: from an encoded Sequence to the RenderField of one step, the way the
 // paper renders it (§4.2–4.3, Fig. 3): an I-frame evaluates its own functions; a P-frame
 // evaluates its own functions on top of the cached f(t − 1) (or, without the cache, every
 // function from its I-frame on, as Eq. 2 does). Global or through a BSP tree / octree. The
@@ -9,8 +9,8 @@
 #include <optional>
 
 #include "funcvol/codec/sequence.h"
-#include "funcvol/render/cpu/pframe_cache.h"
-#include "funcvol/render/cpu/render_field.h"
+#include "funcvol/render/pframe_cache.h"
+#include "funcvol/render/render_field.h"
 #include "funcvol/spatial/hierarchy.h"
 
 namespace funcvol {

@@ -1,4 +1,4 @@
-// RenderField::hierarchical: the paper's 3D index (§4.2, Fig. 6) as the CPU renderer reads it.
+// RenderField::hierarchical: the paper's 3D index (§4.2, Fig. 6) as both renderers read it.
 // The hierarchy's own index grid spans bounds() — the data box and every support, which an
 // elongated P-frame function can stretch far beyond the data — so the renderer lays a grid of
 // 2^L_max per side over the data box, where rays sample, and lists per voxel the functions
@@ -10,7 +10,7 @@
 
 #include "funcvol/core/error.h"
 #include "funcvol/core/parallel.h"
-#include "funcvol/render/cpu/render_field.h"
+#include "funcvol/render/render_field.h"
 #include "funcvol/spatial/hierarchy.h"
 
 namespace funcvol {

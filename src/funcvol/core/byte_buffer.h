@@ -1,5 +1,5 @@
-// io/byte_buffer: little-endian fixed-width encoding into a byte vector, and a bounds-checked
-// cursor that decodes it. For binary formats: io/'s (the .fvol container) and the frame messages
+// core/byte_buffer: little-endian fixed-width encoding into a byte vector, and a bounds-checked
+// cursor that decodes it. For binary formats: the .fvol container (io/) and the frame messages
 // between ranks (codec/frame_message). It knows nothing of sections or files; byte order is
 // spelled out with shifts rather than memcpy so that a file is the same bytes whatever the host's
 // endianness.
@@ -51,6 +51,8 @@ class ByteReader {
 
   std::size_t position() const { return position_; }
   std::size_t remaining() const { return bytes_.size() - position_; }
+  // The bytes not read yet, all of them (a nested payload that runs to the end).
+  std::span<const std::uint8_t> rest() { return take(remaining()); }
 
  private:
   std::span<const std::uint8_t> take(std::size_t n) {

@@ -1,4 +1,4 @@
-#include "funcvol/render/cpu/value_grid.h"
+#include "funcvol/render/value_grid.h"
 
 #include <algorithm>
 #include <cmath>

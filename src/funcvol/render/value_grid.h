@@ -1,5 +1,5 @@
-// render/cpu/value_grid: a scalar field pre-sampled on a regular grid in the unit frame, read
-// back by trilinear interpolation — the CPU's stand-in for the paper's "render to 3D texture"
+// render/value_grid: a scalar field pre-sampled on a regular grid in the unit frame, read
+// back by trilinear interpolation — what stands for the paper's "render to 3D texture"
 // (§4.3) that holds f(t − 1) for P-frame rendering. Nodes at origin + (i, j, k)·spacing, x fastest;
 // points outside the grid take the value at the nearest face (a texture's clamp-to-edge).
 #pragma once

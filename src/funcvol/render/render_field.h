@@ -1,4 +1,4 @@
-// render/cpu/render_field: one time step's scalar field in the form the CPU renderer samples —
+// render/render_field: one time step's scalar field in the form both renderers sample —
 //   f(x) = base(x) + s · Σ_j φ_j(x)      (paper Eq. 1–2; s the I-frame's normalisation scale)
 // where base is the I-frame's offset (I-frames, or P-frames evaluated directly from all their
 // frames) or the cached, trilinearly interpolated f(t − 1) (P-frames as §4.3, Fig. 3), and the
@@ -18,7 +18,7 @@
 
 #include "funcvol/codec/sequence.h"
 #include "funcvol/core/gaussian.h"
-#include "funcvol/render/cpu/value_grid.h"
+#include "funcvol/render/value_grid.h"
 
 namespace funcvol {
 

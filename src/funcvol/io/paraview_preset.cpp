@@ -1,6 +1,5 @@
-// TransferFunction::load_paraview / save_paraview: ParaView's colormap-preset JSON (what "Save as
-// preset" / the presets manager exports). Every number is checked before use; a problem is one
-// Error line naming the file.
+#include "funcvol/io/paraview_preset.h"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -10,7 +9,6 @@
 
 #include "funcvol/core/error.h"
 #include "funcvol/io/atomic_file.h"
-#include "funcvol/render/transfer_function.h"
 
 namespace funcvol {
 
@@ -41,8 +39,8 @@ std::vector<double> numbers(const json& preset, const char* key, std::size_t gro
 
 }  // namespace
 
-TransferFunction TransferFunction::load_paraview(const std::filesystem::path& file, double lo,
-                                                 double hi, std::string_view name) {
+TransferFunction load_paraview_preset(const std::filesystem::path& file, double lo, double hi,
+                                      std::string_view name) {
   const std::string where = file.string();
   std::ifstream in(file, std::ios::binary);
   if (!in) throw Error(where + ": cannot open the transfer function file");
@@ -83,7 +81,7 @@ TransferFunction TransferFunction::load_paraview(const std::filesystem::path& fi
     colour.push_back(
         {normalise(rgb[i]), {float(rgb[i + 1]), float(rgb[i + 2]), float(rgb[i + 3])}});
   }
-  std::vector<OpacityPoint> opacity = default_opacity();
+  std::vector<OpacityPoint> opacity = TransferFunction::default_opacity();
   if (preset.contains("Points")) {
     const std::vector<double> points = numbers(preset, "Points", 4, where);
     opacity.clear();
@@ -97,11 +95,12 @@ TransferFunction TransferFunction::load_paraview(const std::filesystem::path& fi
   return TransferFunction(label, colour, opacity, lo, hi);
 }
 
-void TransferFunction::save_paraview(const std::filesystem::path& file, bool overwrite) const {
-  const auto data = [&](double x) { return lo_ + x * (hi_ - lo_); };
-  // load_paraview maps the RGBPoints' first and last positions onto [lo, hi]: pin them there, or
+void save_paraview_preset(const TransferFunction& tf, const std::filesystem::path& file,
+                          bool overwrite) {
+  const auto data = [&](double x) { return tf.lo() + x * (tf.hi() - tf.lo()); };
+  // load_paraview_preset maps the RGBPoints' first and last positions onto [lo, hi]: pin them there, or
   // a preset whose colours start inside the range (tornado: at 45 %) would come back stretched.
-  std::vector<ColourPoint> colour = colour_;
+  std::vector<ColourPoint> colour(tf.colour_points().begin(), tf.colour_points().end());
   if (colour.front().x > 0) colour.insert(colour.begin(), {0.0, colour.front().colour});
   if (colour.back().x < 1) colour.push_back({1.0, colour.back().colour});
   json rgb = json::array(), points = json::array();
@@ -109,14 +108,21 @@ void TransferFunction::save_paraview(const std::filesystem::path& file, bool ove
     for (double v : {data(p.x), double(p.colour.r), double(p.colour.g), double(p.colour.b)})
       rgb.push_back(v);
   // ParaView's midpoint 0.5 and sharpness 0 are its linear ramp, which is what we interpolate.
-  for (const OpacityPoint& p : opacity_)
+  for (const OpacityPoint& p : tf.opacity_points())
     for (double v : {data(p.x), p.alpha, 0.5, 0.0}) points.push_back(v);
   const json doc = json::array(
-      {{{"Name", name_}, {"ColorSpace", "RGB"}, {"RGBPoints", rgb}, {"Points", points}}});
+      {{{"Name", tf.name()}, {"ColorSpace", "RGB"}, {"RGBPoints", rgb}, {"Points", points}}});
   const std::string text = doc.dump(1) + "\n";
   AtomicFile out(file, overwrite);
   out.write({reinterpret_cast<const std::uint8_t*>(text.data()), text.size()});
   out.commit();
+}
+
+TransferFunction transfer_function_from_argument(const std::string& argument, double lo,
+                                                 double hi) {
+  const std::filesystem::path p(argument);
+  if (p.extension() == ".json") return load_paraview_preset(p, lo, hi);
+  return TransferFunction::preset(argument, lo, hi);
 }
 
 }  // namespace funcvol

@@ -1,4 +1,4 @@
-#include "funcvol/render/cpu/step_field.h"
+#include "funcvol/render/step_field.h"
 
 #include <chrono>
 

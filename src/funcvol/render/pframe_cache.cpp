@@ -1,4 +1,4 @@
-#include "funcvol/render/cpu/pframe_cache.h"
+#include "funcvol/render/pframe_cache.h"
 
 #include <fmt/format.h>
 
