@@ -36,7 +36,7 @@ find_path(NANOFLANN_INCLUDE_DIR nanoflann.hpp REQUIRED)
 set(FUNCVOL_WARNINGS -Wall -Wextra -Wpedantic)
 
 # The library: one static archive per module (a folder of src/funcvol), linked only along the
-# arrows of docs/DESIGN.md ("Layers"), which this reads; scripts/check-layers (test `layers`)
+# arrows of docs/DESIGN.md ("Layers"), which this reads; scripts/check-layers (test Layers.*)
 # checks every include against the same table. Each module sees the headers of itself and of the
 # modules it links and no others: its headers are published through its own include tree
 # (build/include/<module>/funcvol/<folder>/, links to the sources), so an include that runs up
@@ -101,11 +101,24 @@ if(FUNCVOL_VIEWER)
 endif()
 add_subdirectory(apps/viewer)
 
+# What `render`, `view` and bench/bench_render share: a picture's options on a command line and
+# the renderer chosen by name.
+add_library(funcvol_cli_render STATIC apps/funcvol/render_setup.cpp apps/funcvol/render_backend.cpp)
+target_include_directories(funcvol_cli_render PUBLIC apps/funcvol)
+target_compile_options(funcvol_cli_render PRIVATE ${FUNCVOL_WARNINGS})
+target_link_libraries(funcvol_cli_render PUBLIC funcvol CLI11::CLI11 PRIVATE fmt::fmt)
+if(FUNCVOL_GL)
+  target_link_libraries(funcvol_cli_render PRIVATE funcvol_render_gl)
+endif()
+
 file(GLOB FUNCVOL_CLI_SOURCES CONFIGURE_DEPENDS apps/funcvol/*.cpp)
+list(REMOVE_ITEM FUNCVOL_CLI_SOURCES ${PROJECT_SOURCE_DIR}/apps/funcvol/render_setup.cpp
+     ${PROJECT_SOURCE_DIR}/apps/funcvol/render_backend.cpp)
 add_executable(funcvol_cli ${FUNCVOL_CLI_SOURCES})
 set_target_properties(funcvol_cli PROPERTIES OUTPUT_NAME funcvol)
 target_compile_options(funcvol_cli PRIVATE ${FUNCVOL_WARNINGS})
-target_link_libraries(funcvol_cli PRIVATE funcvol CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+target_link_libraries(funcvol_cli PRIVATE funcvol funcvol_cli_render CLI11::CLI11 fmt::fmt
+                      nlohmann_json::nlohmann_json)
 if(FUNCVOL_GL)
   target_link_libraries(funcvol_cli PRIVATE funcvol_render_gl)
 endif()

@@ -5,3 +5,5 @@ foreach(src ${FUNCVOL_BENCH_SOURCES})
   target_compile_options(${name} PRIVATE ${FUNCVOL_WARNINGS})
   target_link_libraries(${name} PRIVATE funcvol fmt::fmt)
 endforeach()
+# Table 3: the options of `funcvol render` (apps/funcvol/render_setup.h) and both renderers.
+target_link_libraries(bench_render PRIVATE funcvol_cli_render CLI11::CLI11)

@@ -90,8 +90,7 @@ void encode_command(const Args& args, MpiJob* job) {
     progress.update(++done, fmt::format("{} functions", frame.functions.size()));
   };
   DistributedOptions distributed;
-  distributed.assignment =
-      args.assignment == "blocks" ? GroupAssignment::Blocks : GroupAssignment::RoundRobin;
+  distributed.assignment = choice<GroupAssignment>(args.assignment);
   const EncodeSummary summary =
       job ? encode_series_distributed(*series, options, callbacks, *job, distributed).summary
           : encode_series(*series, options, callbacks);
@@ -163,7 +162,7 @@ void add_encode(CLI::App& app, const Globals& globals) {
                   "under mpirun: groups of GOF steps to ranks round-robin (less buffering on rank "
                   "0) or in contiguous blocks")
       ->capture_default_str()
-      ->check(CLI::IsMember({"round-robin", "blocks"}));
+      ->check(CLI::IsMember(choices<GroupAssignment>()));
   sub->add_flag("-f,--force", args->force, "overwrite existing outputs");
   sub->callback([args, &globals] {
     // Join the MPI job first: every rank must reach the same collective steps. A failure on a

@@ -29,7 +29,6 @@ void add_verify(CLI::App& app, const Globals& globals);
 void add_slice(CLI::App& app, const Globals& globals);
 void add_hierarchy(CLI::App& app, const Globals& globals);
 void add_render(CLI::App& app, const Globals& globals);
-void add_bench_render(CLI::App& app, const Globals& globals);
 void add_view(CLI::App& app, const Globals& globals);
 
 

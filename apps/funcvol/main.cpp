@@ -105,7 +105,6 @@ int main(int argc, char** argv) {
   cli::add_slice(app, globals);
   cli::add_hierarchy(app, globals);
   cli::add_render(app, globals);
-  cli::add_bench_render(app, globals);
   cli::add_view(app, globals);
   cli::refuse_negative_unsigned(app);
   // Subcommands run from their callbacks, inside parse().

@@ -18,11 +18,15 @@ void add_render_options(CLI::App* sub, RenderArgs& a, bool with_method) {
       ->capture_default_str();
   if (with_method)
     sub->add_option("--method", a.method, "raycast or slice (view-aligned slices)")
-        ->check(CLI::IsMember({"raycast", "slice"}))
+        ->check(CLI::IsMember(choices<RenderMethod>()))
         ->capture_default_str();
   sub->add_option("--hierarchy", a.hierarchy,
                   "bsp (paper §4.1), octree, or none (global: every function at every sample)")
-      ->check(CLI::IsMember({"bsp", "octree", "none"}))
+      ->check(CLI::IsMember([] {
+        auto names = choices<HierarchyType>();
+        names.push_back("none");
+        return names;
+      }()))
       ->capture_default_str();
   sub->add_option("--size", a.size, "image width and height in pixels")
       ->check(CLI::Range(1, 16384))

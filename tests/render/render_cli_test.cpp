@@ -1,4 +1,4 @@
-// `funcvol render` and `funcvol bench-render` end to end, on a small encoded tornado: pictures
+// `funcvol render` and bench/bench_render end to end, on a small encoded tornado: pictures
 // are written, bad input fails with one line naming the file and leaves no output.
 #include <gtest/gtest.h>
 #include <png.h>
@@ -209,8 +209,11 @@ TEST_F(RenderCli, CachedPFrameLooksLikeDirectEvaluation) {
   EXPECT_GE(funcvol::psnr(read_png(p("c.png")), read_png(p("d.png"))), 40.0);
 }
 
+#ifdef FUNCVOL_BENCH_RENDER
+// bench/bench_render (paper Table 3): the columns and rows, and a step out of range refused.
 TEST_F(RenderCli, BenchRenderPrintsTable3Columns) {
-  const Result r = run("bench-render " + file() +
+  const std::string bench = FUNCVOL_BENCH_RENDER;
+  const Result r = run_command(bench + " " + file() +
                        " --steps 2,4 --size 24 --samples 24 "
                        "--min-seconds 0 --ie " +
                        file());
@@ -220,7 +223,8 @@ TEST_F(RenderCli, BenchRenderPrintsTable3Columns) {
     EXPECT_NE(r.out.find(column), std::string::npos) << column << "\n" << r.out;
   EXPECT_NE(r.out.find("ours       2    P"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("ours       4    I"), std::string::npos) << r.out;
-  EXPECT_EQ(run("bench-render " + file() + " --steps 9").code, 1);
+  EXPECT_EQ(run_command(bench + " " + file() + " --steps 9").code, 1);
 }
+#endif
 
 }  // namespace

@@ -5,7 +5,10 @@
 // its own group). Encoding the groups apart and concatenating the frames in step order gives the
 // same frames, bit for bit, as one encoder running through the series. Knows nothing of transport.
 #pragma once
+#include <array>
 #include <cstddef>
+#include <cstdint>
+#include <string_view>
 #include <vector>
 
 #include "funcvol/codec/sequence.h"
@@ -17,10 +20,14 @@ struct StepGroup {
   std::size_t end = 0;    // one past the last step
 };
 
-enum class GroupAssignment {
+enum class GroupAssignment : std::uint8_t {
   RoundRobin,  // group g → worker g mod P: the workers advance through the series together, so
                // the in-order writer buffers few frames (the default)
   Blocks,      // contiguous runs of ⌈G/P⌉ groups: each worker reads one contiguous range of steps
+};
+template <>
+struct EnumNames<GroupAssignment> {
+  static constexpr std::array<std::string_view, 2> names{"round-robin", "blocks"};
 };
 
 class GroupPlan {

@@ -11,12 +11,10 @@
 
 namespace funcvol {
 
-const char* to_string(HierarchyType type) { return type == HierarchyType::Bsp ? "bsp" : "octree"; }
-
 HierarchyType parse_hierarchy_type(std::string_view name) {
-  if (name == "bsp") return HierarchyType::Bsp;
-  if (name == "octree") return HierarchyType::Octree;
-  throw Error("unknown hierarchy type '" + std::string(name) + "' (expected bsp or octree)");
+  if (const auto type = enum_from_string<HierarchyType>(name)) return *type;
+  throw Error("unknown hierarchy type '" + std::string(name) + "' (expected " +
+              enum_choices<HierarchyType>() + ")");
 }
 
 void HierarchyOptions::validate() const {

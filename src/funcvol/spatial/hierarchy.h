@@ -18,13 +18,18 @@
 #include <string_view>
 #include <vector>
 
+#include "funcvol/core/encoding.h"
+
 #include "funcvol/core/gaussian.h"
 #include "funcvol/core/size_limits.h"
 
 namespace funcvol {
 
 enum class HierarchyType : std::uint8_t { Bsp = 0, Octree = 1 };
-const char* to_string(HierarchyType type);
+template <>
+struct EnumNames<HierarchyType> {
+  static constexpr std::array<std::string_view, 2> names{"bsp", "octree"};
+};
 HierarchyType parse_hierarchy_type(std::string_view name);  // "bsp" | "octree"; throws Error
 
 struct HierarchyOptions {

@@ -1,4 +1,4 @@
-// funcvol bench-render FILE [--steps 16,69] [--ie IE.fvol]: the paper's Table 3 for this
+// bench_render FILE [--steps 16,69] [--ie IE.fvol]: the paper's Table 3 for this
 // machine — per step its frame type, the functions evaluated (DE: the step's own P-frame with
 // the cache, or its I-frame; IE: the independently encoded step) and frames per second of
 // GR-DE / HR-DE slicing and ray casting and HR-IE slicing — beside the paper's tornado rows
@@ -13,11 +13,13 @@
 #include <sstream>
 #include <thread>
 
-#include "commands.h"
+#include <CLI/CLI.hpp>
+
 #include "funcvol/core/error.h"
 #include "funcvol/core/parallel.h"
+#include "funcvol/core/size_limits.h"
 #include "funcvol/io/container.h"
-#include "render_backend.h"
+#include "render_backend.h"  // apps/funcvol: the renderer by name, and the options of `render`
 #include "render_setup.h"
 
 namespace funcvol::cli {
@@ -73,20 +75,15 @@ Timing time_render(Renderer& backend, const Scene& scene, const RenderField& fie
   return t;
 }
 
-}  // namespace
+struct Args {
+  std::string file, ie;
+  std::vector<std::size_t> steps{16, 69};
+  double min_seconds = 1.0;
+  int threads = 0;
+  RenderArgs render;
+};
 
-void add_bench_render(CLI::App& app, const Globals& globals) {
-  struct Args {
-    std::string file, ie;
-    std::vector<std::size_t> steps{16, 69};
-    double min_seconds = 1.0;
-    RenderArgs render;
-  };
-  auto args = std::make_shared<Args>();
-  CLI::App* sub =
-      app.add_subcommand("bench-render",
-                         "frames per second of slicing and ray casting, global and hierarchical "
-                         "(paper Table 3), beside the paper's tornado rows");
+void add_options(CLI::App* sub, Args* args) {
   sub->add_option("file", args->file, ".fvol file (time-dependent encoding, DE)")->required();
   sub->add_option("--steps", args->steps, "steps to measure, comma separated")
       ->delimiter(',')
@@ -96,9 +93,13 @@ void add_bench_render(CLI::App& app, const Globals& globals) {
                   "render each configuration at least this long")
       ->check(CLI::Range(0.0, 600.0))
       ->capture_default_str();
+  sub->add_option("--threads", args->threads, "threads to use (0 = all cores)")
+      ->check(CLI::Range(0, 1024));
   add_render_options(sub, args->render, false);
-  sub->callback([args, &globals] {
-    args->render.memory = globals.memory();
+}
+
+void run(Args* args) {
+    set_default_threads(args->threads);
     check_render_args(args->render);
     std::size_t first = args->steps.empty() ? 0 : args->steps.front(), last = first;
     for (std::size_t t : args->steps) {
@@ -118,7 +119,7 @@ void add_bench_render(CLI::App& app, const Globals& globals) {
     StepFieldBuilder hr_de(hr), gr_de(gr), hr_ie(hr);
     const auto backend = make_render_backend(ra.backend);
 
-    std::printf("funcvol bench-render: %s%s%s\n", args->file.c_str(), ie ? ", IE " : "",
+    std::printf("bench_render: %s%s%s\n", args->file.c_str(), ie ? ", IE " : "",
                 args->ie.c_str());
     std::printf("backend: %s; CPU: %d threads, %s (%u hardware threads)\n",
                 backend->description().c_str(), default_threads(), cpu_model().c_str(),
@@ -182,7 +183,25 @@ void add_bench_render(CLI::App& app, const Globals& globals) {
     }
     std::printf("%s\n%s", table.c_str(), details.c_str());
     std::printf("load average at end: %s\n", load_average().c_str());
-  });
 }
 
+}  // namespace
 }  // namespace funcvol::cli
+
+int main(int argc, char** argv) {
+  using namespace funcvol;
+  CLI::App app{"frames per second of slicing and ray casting, global and hierarchical (paper "
+               "Table 3), beside the paper's tornado rows; prints figures, asserts nothing"};
+  cli::Args args;
+  cli::add_options(&app, &args);
+  try {
+    app.parse(argc, argv);
+    cli::run(&args);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_render: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
