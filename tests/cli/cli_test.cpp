@@ -269,7 +269,13 @@ TEST_F(Cli, NaNInRawSeriesIsRejectedWithTheFileName) {
 
 TEST_F(Cli, AbsurdOptionsAndExistingOutputsAreRefused) {
   ASSERT_EQ(run("gen gaussians --size 6 --steps 1 -o " + p("g")).code, 0);
-  EXPECT_NE(run("encode " + p("g") + " -o " + p("a.fvol") + " --error 2").code, 0);
+  // The library names its option (e_th), the CLI adds the flag that set it.
+  const Result error2 = run("encode " + p("g") + " -o " + p("a.fvol") + " --error 2 --gof 0");
+  EXPECT_EQ(error2.code, 1);
+  EXPECT_NE(error2.err.find("e_th must be in (0, 1), got 2"), std::string::npos) << error2.err;
+  EXPECT_NE(error2.err.find("(--error)"), std::string::npos) << error2.err;
+  const Result gof0 = run("encode " + p("g") + " -o " + p("a.fvol") + " --gof 0");
+  EXPECT_NE(gof0.err.find("gof must be in 1..10^6, got 0 (--gof)"), std::string::npos) << gof0.err;
   EXPECT_NE(run("encode " + p("g") + " -o " + p("a.fvol") + " --error -1").code, 0);
   EXPECT_NE(run("encode " + p("g") + " -o " + p("a.fvol") + " --normalize median").code, 0);
   EXPECT_NE(run("encode " + p("g") + " -o " + p("a.fvol") + " --coarse-to-fine 9").code, 0);
