@@ -45,14 +45,22 @@ int main(int argc, char** argv) try {
       if (i + 1 >= argc) throw Error(std::string(argv[i]) + " needs a value");
       return std::string(argv[++i]);
     };
-    if (!std::strcmp(argv[i], "--steps")) steps_arg = value();
-    else if (!std::strcmp(argv[i], "--lattice")) lattice = std::stoi(value());
-    else if (!std::strcmp(argv[i], "--max-per-cell")) options.max_per_cell = std::stoi(value());
-    else if (!std::strcmp(argv[i], "--max-level")) options.max_level = std::stoi(value());
-    else if (!std::strcmp(argv[i], "--threads")) threads = std::stoi(value());
-    else if (!std::strcmp(argv[i], "--evaluated")) evaluated = true;
-    else if (argv[i][0] == '-') throw Error(std::string("unknown option ") + argv[i]);
-    else file = argv[i];
+    if (!std::strcmp(argv[i], "--steps"))
+      steps_arg = value();
+    else if (!std::strcmp(argv[i], "--lattice"))
+      lattice = std::stoi(value());
+    else if (!std::strcmp(argv[i], "--max-per-cell"))
+      options.max_per_cell = std::stoi(value());
+    else if (!std::strcmp(argv[i], "--max-level"))
+      options.max_level = std::stoi(value());
+    else if (!std::strcmp(argv[i], "--threads"))
+      threads = std::stoi(value());
+    else if (!std::strcmp(argv[i], "--evaluated"))
+      evaluated = true;
+    else if (argv[i][0] == '-')
+      throw Error(std::string("unknown option ") + argv[i]);
+    else
+      file = argv[i];
   }
   if (file.empty()) throw Error("usage: bench_hierarchy FILE.fvol [--steps 0,16] [--lattice 64]");
   set_default_threads(threads);
@@ -71,11 +79,11 @@ int main(int argc, char** argv) try {
   fmt::print("{}: {} points per evaluation ({}×{}×{} lattice), {} threads, M_max {}, L_max {}\n",
              file, points.size(), dims[0], dims[1], dims[2], resolve_threads(threads),
              options.max_per_cell, options.max_level);
-  fmt::print("{:>5} {:>2} {:>9} | {:>7} {:>7} {:>9} {:>8} | {:>7} {:>7} {:>9} {:>8} | {:>8} {:>8}"
-             " {:>8} {:>8}\n",
-             "step", "IP", "functions", "oct_cells", "oct_ms", "oct_store", "oct_Mpt/s",
-             "bsp_cells", "bsp_ms", "bsp_store", "bsp_Mpt/s", "brute", "lattice", "bsp/brute",
-             "lat/brute");
+  fmt::print(
+      "{:>5} {:>2} {:>9} | {:>7} {:>7} {:>9} {:>8} | {:>7} {:>7} {:>9} {:>8} | {:>8} {:>8}"
+      " {:>8} {:>8}\n",
+      "step", "IP", "functions", "oct_cells", "oct_ms", "oct_store", "oct_Mpt/s", "bsp_cells",
+      "bsp_ms", "bsp_store", "bsp_Mpt/s", "brute", "lattice", "bsp/brute", "lat/brute");
   int mismatches = 0;
   std::size_t start = 0;
   while (start <= steps_arg.size()) {
@@ -96,11 +104,13 @@ int main(int argc, char** argv) try {
     std::array<std::vector<double>, 3> axes;
     for (int a = 0; a < 3; ++a)
       for (int i = 0; i < dims[a]; ++i) axes[a].push_back(domain.lo[a] + i * h);
-    const double lattice_s = timed([&] {
-      lattice_values = Hierarchy(functions, domain, options).evaluate_lattice(axes);
-    });
+    const double lattice_s = timed(
+        [&] { lattice_values = Hierarchy(functions, domain, options).evaluate_lattice(axes); });
     mismatches += lattice_values != brute;
-    struct Row { HierarchyStats stats; double build_s, eval_s; };
+    struct Row {
+      HierarchyStats stats;
+      double build_s, eval_s;
+    };
     auto run = [&](HierarchyType type) {
       HierarchyOptions o = options;
       o.type = type;
@@ -115,15 +125,17 @@ int main(int argc, char** argv) try {
     };
     const Row oct = run(HierarchyType::Octree), bsp = run(HierarchyType::Bsp);
     const double n = double(points.size()) / 1e6;
-    fmt::print("{:>5} {:>2} {:>9} | {:>9} {:>7.2f} {:>9} {:>9.2f} | {:>9} {:>7.2f} {:>9} {:>9.2f} |"
-               " {:>8.2f} {:>8.2f} {:>8.1f}× {:>7.2f}×\n",
-               t, seq.frames[t].type == FrameType::I ? "I" : "P", functions.size(),
-               oct.stats.cells, oct.build_s * 1e3, oct.stats.functions_stored, n / oct.eval_s,
-               bsp.stats.cells, bsp.build_s * 1e3, bsp.stats.functions_stored, n / bsp.eval_s,
-               n / brute_s, n / lattice_s, brute_s / bsp.eval_s, brute_s / lattice_s);
+    fmt::print(
+        "{:>5} {:>2} {:>9} | {:>9} {:>7.2f} {:>9} {:>9.2f} | {:>9} {:>7.2f} {:>9} {:>9.2f} |"
+        " {:>8.2f} {:>8.2f} {:>8.1f}× {:>7.2f}×\n",
+        t, seq.frames[t].type == FrameType::I ? "I" : "P", functions.size(), oct.stats.cells,
+        oct.build_s * 1e3, oct.stats.functions_stored, n / oct.eval_s, bsp.stats.cells,
+        bsp.build_s * 1e3, bsp.stats.functions_stored, n / bsp.eval_s, n / brute_s, n / lattice_s,
+        brute_s / bsp.eval_s, brute_s / lattice_s);
   }
-  fmt::print("(Mpt/s = million points evaluated per second; oct_ms/bsp_ms = build; lattice = BSP "
-             "evaluate_lattice incl. build, Mpt/s)\n");
+  fmt::print(
+      "(Mpt/s = million points evaluated per second; oct_ms/bsp_ms = build; lattice = BSP "
+      "evaluate_lattice incl. build, Mpt/s)\n");
   if (mismatches) {
     fmt::print(stderr, "bench_hierarchy: {} evaluations differ from brute force\n", mismatches);
     return 1;

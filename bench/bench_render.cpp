@@ -99,90 +99,88 @@ void add_options(CLI::App* sub, Args* args) {
 }
 
 void run(Args* args) {
-    set_default_threads(args->threads);
-    check_render_args(args->render);
-    std::size_t first = args->steps.empty() ? 0 : args->steps.front(), last = first;
-    for (std::size_t t : args->steps) {
-      first = std::min(first, t);
-      last = std::max(last, t);
-    }
-    const Sequence de = read_steps(args->file, first, last);
-    std::optional<Sequence> ie;
-    if (!args->ie.empty()) ie = read_steps(args->ie, first, last);
-    const RenderArgs& ra = args->render;
-    RenderOptions slice = render_options(ra), ray = slice;
-    slice.method = RenderMethod::Slice;
-    ray.method = RenderMethod::RayCast;
-    StepFieldOptions hr = step_field_options(ra), gr = hr;
-    if (!hr.hierarchy) hr.hierarchy = HierarchyType::Bsp;  // HR needs a hierarchy
-    gr.hierarchy = std::nullopt;
-    StepFieldBuilder hr_de(hr), gr_de(gr), hr_ie(hr);
-    const auto backend = make_render_backend(ra.backend);
+  set_default_threads(args->threads);
+  check_render_args(args->render);
+  std::size_t first = args->steps.empty() ? 0 : args->steps.front(), last = first;
+  for (std::size_t t : args->steps) {
+    first = std::min(first, t);
+    last = std::max(last, t);
+  }
+  const Sequence de = read_steps(args->file, first, last);
+  std::optional<Sequence> ie;
+  if (!args->ie.empty()) ie = read_steps(args->ie, first, last);
+  const RenderArgs& ra = args->render;
+  RenderOptions slice = render_options(ra), ray = slice;
+  slice.method = RenderMethod::Slice;
+  ray.method = RenderMethod::RayCast;
+  StepFieldOptions hr = step_field_options(ra), gr = hr;
+  if (!hr.hierarchy) hr.hierarchy = HierarchyType::Bsp;  // HR needs a hierarchy
+  gr.hierarchy = std::nullopt;
+  StepFieldBuilder hr_de(hr), gr_de(gr), hr_ie(hr);
+  const auto backend = make_render_backend(ra.backend);
 
-    std::printf("bench_render: %s%s%s\n", args->file.c_str(), ie ? ", IE " : "",
-                args->ie.c_str());
-    std::printf("backend: %s; CPU: %d threads, %s (%u hardware threads)\n",
-                backend->description().c_str(), default_threads(), cpu_model().c_str(),
-                std::thread::hardware_concurrency());
-    std::printf(
-        "viewport %dx%d, %d slices / %d ray samples, hierarchy %s (M_max %d, L_max %d), "
-        "P-frame cache %s, tf %s, early termination at %.2f\n",
-        slice.width, slice.height, slice.samples, ray.samples, to_string(*hr.hierarchy),
-        hr.max_per_cell, hr.max_level, hr.use_cache ? "on" : "off", ra.tf.c_str(),
-        slice.termination_opacity);
-    std::printf("paper: GeForce GTX 295, 600x600, 256 slices / 256 ray samples\n");
-    std::printf("load average at start: %s (fps fall when other work shares the cores)\n\n",
-                load_average().c_str());
-    const std::string header = fmt::format(
-        "{:<6} {:>5} {:>4} {:>6} {:>6} {:>11} {:>11} {:>11} {:>11} {:>11}\n", "", "step", "type",
-        "fn DE", "fn IE", "GR-DE slc", "HR-DE slc", "GR-DE ray", "HR-DE ray", "HR-IE slc");
-    std::string table = header, details;
-    for (std::size_t t : args->steps) {
-      const Scene scene = make_scene(ra, de.info, value_range(de, t, t));
-      const StepField g = gr_de.build(de, t), h = hr_de.build(de, t);
-      const Timing gs = time_render(*backend, scene, g.field, slice, args->min_seconds);
-      const Timing hs = time_render(*backend, scene, h.field, slice, args->min_seconds);
-      const Timing gray = time_render(*backend, scene, g.field, ray, args->min_seconds);
-      const Timing hray = time_render(*backend, scene, h.field, ray, args->min_seconds);
-      std::string ie_functions = "-", ie_fps = "-";
-      std::optional<Timing> is;
-      if (ie) {
-        const StepField i = hr_ie.build(*ie, t);
-        is = time_render(*backend, scene, i.field, slice, args->min_seconds);
-        ie_functions = std::to_string(i.functions);
-        ie_fps = fmt::format("{:.2f}", is->fps);
-      }
-      table += fmt::format(
-          "{:<6} {:>5} {:>4} {:>6} {:>6} {:>11.2f} {:>11.2f} {:>11.2f} {:>11.2f} {:>11}\n", "ours",
-          t, h.type == FrameType::I ? "I" : "P", h.functions, ie_functions, gs.fps, hs.fps,
-          gray.fps, hray.fps, ie_fps);
-      for (const PaperRow& p : kPaper)
-        if (p.step == t)
-          table += fmt::format(
-              "{:<6} {:>5} {:>4} {:>6} {:>6} {:>11.1f} {:>11.1f} {:>11.1f} {:>11.1f} {:>11.1f}\n",
-              "paper", p.step, p.type, p.de, p.ie, p.fps[0], p.fps[1], p.fps[2], p.fps[3],
-              p.fps[4]);
-      details += fmt::format(
-          "step {}: HR/GR speed-up slice {:.1f}x, ray casting {:.1f}x; "
-          "field build GR {:.3f} s, HR {:.3f} s (cache: {}; voxel lists "
-          "{:.1f} functions per voxel)\n",
-          t, hs.fps / gs.fps, hray.fps / gray.fps, g.seconds, h.seconds,
-          h.type == FrameType::P ? h.cache.brief() : "not needed",
-          double(h.field.voxel_list_entries()) / std::pow(double(h.field.index_size()), 3));
-      auto line = [&](const char* name, const Timing& x) {
-        // The GL backend counts nothing per sample: only its draw time is known.
-        const std::string what = ra.backend == "gl" ? fmt::format("s={:.4f}", x.stats.seconds)
-                                                    : x.stats.brief();
-        details += fmt::format("  {:<14} {:>3} runs  {}\n", name, x.runs, what);
-      };
-      line("GR-DE slice", gs);
-      line("HR-DE slice", hs);
-      line("GR-DE raycast", gray);
-      line("HR-DE raycast", hray);
-      if (is) line("HR-IE slice", *is);
+  std::printf("bench_render: %s%s%s\n", args->file.c_str(), ie ? ", IE " : "", args->ie.c_str());
+  std::printf("backend: %s; CPU: %d threads, %s (%u hardware threads)\n",
+              backend->description().c_str(), default_threads(), cpu_model().c_str(),
+              std::thread::hardware_concurrency());
+  std::printf(
+      "viewport %dx%d, %d slices / %d ray samples, hierarchy %s (M_max %d, L_max %d), "
+      "P-frame cache %s, tf %s, early termination at %.2f\n",
+      slice.width, slice.height, slice.samples, ray.samples, to_string(*hr.hierarchy),
+      hr.max_per_cell, hr.max_level, hr.use_cache ? "on" : "off", ra.tf.c_str(),
+      slice.termination_opacity);
+  std::printf("paper: GeForce GTX 295, 600x600, 256 slices / 256 ray samples\n");
+  std::printf("load average at start: %s (fps fall when other work shares the cores)\n\n",
+              load_average().c_str());
+  const std::string header = fmt::format(
+      "{:<6} {:>5} {:>4} {:>6} {:>6} {:>11} {:>11} {:>11} {:>11} {:>11}\n", "", "step", "type",
+      "fn DE", "fn IE", "GR-DE slc", "HR-DE slc", "GR-DE ray", "HR-DE ray", "HR-IE slc");
+  std::string table = header, details;
+  for (std::size_t t : args->steps) {
+    const Scene scene = make_scene(ra, de.info, value_range(de, t, t));
+    const StepField g = gr_de.build(de, t), h = hr_de.build(de, t);
+    const Timing gs = time_render(*backend, scene, g.field, slice, args->min_seconds);
+    const Timing hs = time_render(*backend, scene, h.field, slice, args->min_seconds);
+    const Timing gray = time_render(*backend, scene, g.field, ray, args->min_seconds);
+    const Timing hray = time_render(*backend, scene, h.field, ray, args->min_seconds);
+    std::string ie_functions = "-", ie_fps = "-";
+    std::optional<Timing> is;
+    if (ie) {
+      const StepField i = hr_ie.build(*ie, t);
+      is = time_render(*backend, scene, i.field, slice, args->min_seconds);
+      ie_functions = std::to_string(i.functions);
+      ie_fps = fmt::format("{:.2f}", is->fps);
     }
-    std::printf("%s\n%s", table.c_str(), details.c_str());
-    std::printf("load average at end: %s\n", load_average().c_str());
+    table += fmt::format(
+        "{:<6} {:>5} {:>4} {:>6} {:>6} {:>11.2f} {:>11.2f} {:>11.2f} {:>11.2f} {:>11}\n", "ours", t,
+        h.type == FrameType::I ? "I" : "P", h.functions, ie_functions, gs.fps, hs.fps, gray.fps,
+        hray.fps, ie_fps);
+    for (const PaperRow& p : kPaper)
+      if (p.step == t)
+        table += fmt::format(
+            "{:<6} {:>5} {:>4} {:>6} {:>6} {:>11.1f} {:>11.1f} {:>11.1f} {:>11.1f} {:>11.1f}\n",
+            "paper", p.step, p.type, p.de, p.ie, p.fps[0], p.fps[1], p.fps[2], p.fps[3], p.fps[4]);
+    details += fmt::format(
+        "step {}: HR/GR speed-up slice {:.1f}x, ray casting {:.1f}x; "
+        "field build GR {:.3f} s, HR {:.3f} s (cache: {}; voxel lists "
+        "{:.1f} functions per voxel)\n",
+        t, hs.fps / gs.fps, hray.fps / gray.fps, g.seconds, h.seconds,
+        h.type == FrameType::P ? h.cache.brief() : "not needed",
+        double(h.field.voxel_list_entries()) / std::pow(double(h.field.index_size()), 3));
+    auto line = [&](const char* name, const Timing& x) {
+      // The GL backend counts nothing per sample: only its draw time is known.
+      const std::string what =
+          ra.backend == "gl" ? fmt::format("s={:.4f}", x.stats.seconds) : x.stats.brief();
+      details += fmt::format("  {:<14} {:>3} runs  {}\n", name, x.runs, what);
+    };
+    line("GR-DE slice", gs);
+    line("HR-DE slice", hs);
+    line("GR-DE raycast", gray);
+    line("HR-DE raycast", hray);
+    if (is) line("HR-IE slice", *is);
+  }
+  std::printf("%s\n%s", table.c_str(), details.c_str());
+  std::printf("load average at end: %s\n", load_average().c_str());
 }
 
 }  // namespace
@@ -190,8 +188,9 @@ void run(Args* args) {
 
 int main(int argc, char** argv) {
   using namespace funcvol;
-  CLI::App app{"frames per second of slicing and ray casting, global and hierarchical (paper "
-               "Table 3), beside the paper's tornado rows; prints figures, asserts nothing"};
+  CLI::App app{
+      "frames per second of slicing and ray casting, global and hierarchical (paper "
+      "Table 3), beside the paper's tornado rows; prints figures, asserts nothing"};
   cli::Args args;
   cli::add_options(&app, &args);
   try {

@@ -23,8 +23,8 @@ namespace fs = std::filesystem;
 // /tmp/funcvol-fuzz-TARGET-PID (a file or a directory, as the target needs); removed at exit.
 inline const fs::path& scratch_path(const std::string& target) {
   static const fs::path path = [&] {
-    fs::path p = fs::temp_directory_path() /
-                 ("funcvol-fuzz-" + target + "-" + std::to_string(::getpid()));
+    fs::path p =
+        fs::temp_directory_path() / ("funcvol-fuzz-" + target + "-" + std::to_string(::getpid()));
     std::error_code ec;
     fs::remove_all(p, ec);
     std::atexit([] {

@@ -14,7 +14,8 @@ namespace {
 using funcvol::fuzz::fs::path;
 
 void write_floats(const path& file, const std::vector<float>& v) {
-  funcvol::fuzz::write_file(file, {reinterpret_cast<const char*>(v.data()), v.size() * sizeof(float)});
+  funcvol::fuzz::write_file(file,
+                            {reinterpret_cast<const char*>(v.data()), v.size() * sizeof(float)});
 }
 
 const path& series_dir() {
@@ -47,7 +48,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   funcvol::fuzz::write_file(dir / "series.json", input.substr(0, nul));
   std::error_code ec;
   funcvol::fuzz::fs::remove(dir / "d.f32", ec);
-  if (nul != std::string_view::npos) funcvol::fuzz::write_file(dir / "d.f32", input.substr(nul + 1));
+  if (nul != std::string_view::npos)
+    funcvol::fuzz::write_file(dir / "d.f32", input.substr(nul + 1));
   try {
     auto series = funcvol::open_series(dir.string());
     for (std::size_t i = 0; i < series->step_count(); ++i) (void)series->read_step(i);

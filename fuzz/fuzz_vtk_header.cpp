@@ -11,7 +11,6 @@
 #include "fuzz_common.h"
 #include "fuzz_inputs.h"
 
-
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const funcvol::fuzz::fs::path dir = [] {
     auto p = funcvol::fuzz::scratch_path("vtk_header");
@@ -19,7 +18,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     return p;
   }();
   const std::string_view bytes = funcvol::fuzz::as_text(data, size);
-  const funcvol::fuzz::fs::path file = dir / (std::string("input") + funcvol::fuzz::vtk_extension_for(bytes));
+  const funcvol::fuzz::fs::path file =
+      dir / (std::string("input") + funcvol::fuzz::vtk_extension_for(bytes));
   try {
     funcvol::precheck_vtk_xml(bytes, file.string());
   } catch (const funcvol::Error& e) {

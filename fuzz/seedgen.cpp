@@ -77,8 +77,8 @@ vtkNew<vtkPoints> lattice_points() {
   return points;
 }
 
-void write(vtkXMLWriter* writer, vtkDataObject* data, const fs::path& file, int mode,
-           bool compress, bool encode = true, bool uint64 = false) {
+void write(vtkXMLWriter* writer, vtkDataObject* data, const fs::path& file, int mode, bool compress,
+           bool encode = true, bool uint64 = false) {
   writer->SetInputData(data);
   writer->SetFileName(file.c_str());
   writer->SetDataMode(mode);
@@ -99,7 +99,8 @@ int vtk_files(const fs::path& out) {
   }
   {
     vtkNew<vtkXMLImageDataWriter> w;
-    write(w, image, out / "image_appended_raw_uint64.vti", vtkXMLWriter::Appended, false, false, true);
+    write(w, image, out / "image_appended_raw_uint64.vti", vtkXMLWriter::Appended, false, false,
+          true);
   }
 
   vtkNew<vtkUnstructuredGrid> grid;
@@ -165,8 +166,9 @@ int vtk_files(const fs::path& out) {
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::fprintf(stderr, "usage: fuzz_seedgen frame_message OUT_DIR FILE.fvol…\n"
-                         "       fuzz_seedgen vtk OUT_DIR\n");
+    std::fprintf(stderr,
+                 "usage: fuzz_seedgen frame_message OUT_DIR FILE.fvol…\n"
+                 "       fuzz_seedgen vtk OUT_DIR\n");
     return 2;
   }
   const std::string what = argv[1];

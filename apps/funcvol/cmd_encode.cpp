@@ -13,8 +13,8 @@
 #include "funcvol/codec/distributed_encode.h"
 #include "funcvol/codec/encoder.h"
 #include "funcvol/core/error.h"
-#include "funcvol/io/point_files.h"
 #include "funcvol/io/container.h"
+#include "funcvol/io/point_files.h"
 #include "funcvol/io/series_reader.h"
 #include "mpi_job.h"
 #include "progress.h"
@@ -26,7 +26,8 @@ namespace {
 
 struct Args {
   bool force = false;
-  std::string input, out, stats, field, normalize = "range", norm = "h1", pframe_norm = "l2", temporal = "de";
+  std::string input, out, stats, field, normalize = "range", norm = "h1", pframe_norm = "l2",
+                                        temporal = "de";
   double error = 0.05, alpha = 0.6;
   int gof = 16;
   std::uint32_t max_functions = 0;
@@ -101,10 +102,10 @@ void encode_command(const Args& args, MpiJob* job) {
   if (!args.stats.empty()) write_stats(args.stats, rows, line, args.force);
   std::printf("%s\n", line.c_str());
   if (summary.steps_over_threshold > 0)
-    throw Error(fmt::format("{}: {} of {} steps did not meet e_th = {} (function cap {}); the "
-                            "file is written, see the warnings above",
-                            args.out, summary.steps_over_threshold, summary.steps, args.error,
-                            args.max_functions));
+    throw Error(fmt::format(
+        "{}: {} of {} steps did not meet e_th = {} (function cap {}); the "
+        "file is written, see the warnings above",
+        args.out, summary.steps_over_threshold, summary.steps, args.error, args.max_functions));
 }
 
 }  // namespace

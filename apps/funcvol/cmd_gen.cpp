@@ -20,9 +20,10 @@ void add_gen(CLI::App& app, const Globals& globals) {
   };
   auto args = std::make_shared<Args>();
   CLI::App* sub = app.add_subcommand(
-      "gen", "write a built-in data set: the paper's tornado, synthetic turbulence (vorticity "
-             "magnitude of random Fourier modes, Kolmogorov spectrum), or moving Gaussians with "
-             "known parameters");
+      "gen",
+      "write a built-in data set: the paper's tornado, synthetic turbulence (vorticity "
+      "magnitude of random Fourier modes, Kolmogorov spectrum), or moving Gaussians with "
+      "known parameters");
   sub->add_option("dataset", args->which, "tornado | turbulence | gaussians")
       ->required()
       ->check(CLI::IsMember({"tornado", "turbulence", "gaussians"}));
@@ -46,7 +47,7 @@ void add_gen(CLI::App& app, const Globals& globals) {
     // One step in memory: positions, values, gradients and the generator's own arrays.
     const std::uint64_t n = std::uint64_t(args->size);
     globals.memory().require(checked_mul(n * n * n, 48),
-                              fmt::format("gen {} --size {}", args->which, args->size));
+                             fmt::format("gen {} --size {}", args->which, args->size));
     auto series = generated_series(which, args->size, args->steps, args->seed);
     const std::string field = series->field_name();
     Progress progress("gen", series->step_count());

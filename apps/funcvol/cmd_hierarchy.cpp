@@ -64,9 +64,9 @@ void add_hierarchy(CLI::App& app, const Globals& globals) {
     domain.expand(info.domain.unit_from_world(info.world_bounds.lo));
     domain.expand(info.domain.unit_from_world(info.world_bounds.hi));
 
-    std::string table = fmt::format("{:>5} {:>2} {:>9} {:>7} {:>9} {:>6} {:>8} {:>5} {:>11}\n",
-                                    "step", "IP", "functions", "cells", "stored", "max", "mean",
-                                    "depth", "texture_KB");
+    std::string table =
+        fmt::format("{:>5} {:>2} {:>9} {:>7} {:>9} {:>6} {:>8} {:>5} {:>11}\n", "step", "IP",
+                    "functions", "cells", "stored", "max", "mean", "depth", "texture_KB");
     nlohmann::json rows = nlohmann::json::array();
     HierarchyStats total;
     const std::size_t first = args->step ? *args->step : 0;
@@ -91,37 +91,48 @@ void add_hierarchy(CLI::App& app, const Globals& globals) {
       table += fmt::format("{:>5} {:>2} {:>9} {:>7} {:>9} {:>6} {:>8.2f} {:>5} {:>11.1f}\n", t, ip,
                            s.functions, s.cells, s.functions_stored, s.max_per_cell,
                            s.mean_per_cell, s.depth, double(s.texture_bytes) / 1024);
-      rows.push_back({{"step", t}, {"frame", ip}, {"functions", s.functions}, {"cells", s.cells},
-                      {"functions_stored", s.functions_stored}, {"max_per_cell", s.max_per_cell},
-                      {"mean_per_cell", s.mean_per_cell}, {"depth", s.depth},
+      rows.push_back({{"step", t},
+                      {"frame", ip},
+                      {"functions", s.functions},
+                      {"cells", s.cells},
+                      {"functions_stored", s.functions_stored},
+                      {"max_per_cell", s.max_per_cell},
+                      {"mean_per_cell", s.mean_per_cell},
+                      {"depth", s.depth},
                       {"texture_bytes", s.texture_bytes}});
     }
     total.mean_per_cell = total.cells ? double(total.functions_stored) / double(total.cells) : 0;
     if (args->json) {
-      const nlohmann::json j = {
-          {"file", args->file}, {"type", to_string(args->options.type)},
-          {"max_per_cell_limit", args->options.max_per_cell},
-          {"max_level", args->options.max_level}, {"texture_width", args->texture_width},
-          {"evaluated", args->evaluated}, {"steps", rows.size()},
-          {"functions", total.functions}, {"cells", total.cells},
-          {"functions_stored", total.functions_stored}, {"max_per_cell", total.max_per_cell},
-          {"mean_per_cell", total.mean_per_cell}, {"depth", total.depth},
-          {"texture_bytes", total.texture_bytes}, {"per_step", rows}};
+      const nlohmann::json j = {{"file", args->file},
+                                {"type", to_string(args->options.type)},
+                                {"max_per_cell_limit", args->options.max_per_cell},
+                                {"max_level", args->options.max_level},
+                                {"texture_width", args->texture_width},
+                                {"evaluated", args->evaluated},
+                                {"steps", rows.size()},
+                                {"functions", total.functions},
+                                {"cells", total.cells},
+                                {"functions_stored", total.functions_stored},
+                                {"max_per_cell", total.max_per_cell},
+                                {"mean_per_cell", total.mean_per_cell},
+                                {"depth", total.depth},
+                                {"texture_bytes", total.texture_bytes},
+                                {"per_step", rows}};
       std::printf("%s\n", j.dump(1).c_str());
       return;
     }
     std::printf("%s: %s, M_max %d, L_max %d, T_max %d%s\n", args->file.c_str(),
-                to_string(args->options.type), args->options.max_per_cell,
-                args->options.max_level, args->texture_width,
-                args->evaluated ? ", all functions evaluated per step" : "");
+                to_string(args->options.type), args->options.max_per_cell, args->options.max_level,
+                args->texture_width, args->evaluated ? ", all functions evaluated per step" : "");
     std::printf("%s", table.c_str());
-    std::printf("steps=%zu functions=%llu cells=%llu stored=%llu max=%llu mean=%.2f "
-                "texture_bytes=%llu\n",
-                rows.size(), static_cast<unsigned long long>(total.functions),
-                static_cast<unsigned long long>(total.cells),
-                static_cast<unsigned long long>(total.functions_stored),
-                static_cast<unsigned long long>(total.max_per_cell), total.mean_per_cell,
-                static_cast<unsigned long long>(total.texture_bytes));
+    std::printf(
+        "steps=%zu functions=%llu cells=%llu stored=%llu max=%llu mean=%.2f "
+        "texture_bytes=%llu\n",
+        rows.size(), static_cast<unsigned long long>(total.functions),
+        static_cast<unsigned long long>(total.cells),
+        static_cast<unsigned long long>(total.functions_stored),
+        static_cast<unsigned long long>(total.max_per_cell), total.mean_per_cell,
+        static_cast<unsigned long long>(total.texture_bytes));
   });
 }
 

@@ -27,10 +27,10 @@ void add_info(CLI::App& app, const Globals& /*globals*/) {
     std::uint64_t functions = 0;
     double e_max = 0;
     nlohmann::json frames = nlohmann::json::array();
-    std::string table = fmt::format(
-        "{:>5} {:>10} {:>2} {:>4} {:>9} {:>9} {:>9} {:>10} {:>10} {:>9} {:>9} {:>8}\n", "step",
-        "time", "IP", "mode", "functions", "evaluated", "bytes", "e_max_prev", "e_rms_prev",
-        "e_max", "e_rms", "seconds");
+    std::string table =
+        fmt::format("{:>5} {:>10} {:>2} {:>4} {:>9} {:>9} {:>9} {:>10} {:>10} {:>9} {:>9} {:>8}\n",
+                    "step", "time", "IP", "mode", "functions", "evaluated", "bytes", "e_max_prev",
+                    "e_rms_prev", "e_max", "e_rms", "seconds");
     for (std::size_t t = 0; t < reader.frame_count(); ++t) {
       const Frame f = reader.read_frame(t);
       functions += f.functions.size();
@@ -39,17 +39,24 @@ void add_info(CLI::App& app, const Globals& /*globals*/) {
       // e^prev is −1 where the step was not measured against f(t−1) (forced I-frames).
       auto prev = [](double v) { return v < 0 ? std::string("-") : fmt::format("{:.5f}", v); };
       table += fmt::format(
-          "{:>5} {:>10.4g} {:>2} {:>4} {:>9} {:>9} {:>9} {:>10} {:>10} {:>9.5f} {:>9.5f} {:>8.3f}{}\n",
+          "{:>5} {:>10.4g} {:>2} {:>4} {:>9} {:>9} {:>9} {:>10} {:>10} {:>9.5f} {:>9.5f} "
+          "{:>8.3f}{}\n",
           t, f.time, f.type == FrameType::I ? "I" : "P", int(f.mode), f.functions.size(),
           f.stats.evaluated, fbytes, prev(f.stats.e_max_prev), prev(f.stats.e_rms_prev),
           f.stats.e_max_curr, f.stats.e_rms_curr, f.stats.seconds,
           f.stats.met_threshold ? "" : "  over e_th");
-      frames.push_back({{"step", t}, {"time", f.time}, {"frame", f.type == FrameType::I ? "I" : "P"},
-                        {"mode", int(f.mode)}, {"functions", f.functions.size()},
+      frames.push_back({{"step", t},
+                        {"time", f.time},
+                        {"frame", f.type == FrameType::I ? "I" : "P"},
+                        {"mode", int(f.mode)},
+                        {"functions", f.functions.size()},
                         {"evaluated_functions", f.stats.evaluated},
-                        {"e_max_prev", f.stats.e_max_prev}, {"e_rms_prev", f.stats.e_rms_prev},
-                        {"function_bytes", fbytes}, {"e_max", f.stats.e_max_curr},
-                        {"e_rms", f.stats.e_rms_curr}, {"seconds", f.stats.seconds},
+                        {"e_max_prev", f.stats.e_max_prev},
+                        {"e_rms_prev", f.stats.e_rms_prev},
+                        {"function_bytes", fbytes},
+                        {"e_max", f.stats.e_max_curr},
+                        {"e_rms", f.stats.e_rms_curr},
+                        {"seconds", f.stats.seconds},
                         {"met_threshold", f.stats.met_threshold}});
     }
     const char* basis = info.settings.basis == Basis::Oriented ? "oriented" : "axis";
@@ -74,12 +81,12 @@ void add_info(CLI::App& app, const Globals& /*globals*/) {
       return;
     }
     std::printf("%s: %s\n", args->file.c_str(), info.source.c_str());
-    std::printf("e_th %g (normalize %s), norm %s, basis %s (format version %u), cutoff %g, "
-                "%llu points per step\n",
-                info.settings.e_th, to_string(info.settings.normalize),
-                to_string(info.settings.norm), basis, unsigned(reader.format_version()),
-                info.settings.cutoff,
-                static_cast<unsigned long long>(info.points_per_step));
+    std::printf(
+        "e_th %g (normalize %s), norm %s, basis %s (format version %u), cutoff %g, "
+        "%llu points per step\n",
+        info.settings.e_th, to_string(info.settings.normalize), to_string(info.settings.norm),
+        basis, unsigned(reader.format_version()), info.settings.cutoff,
+        static_cast<unsigned long long>(info.points_per_step));
     std::printf("%s", table.c_str());
     std::printf("steps=%zu functions=%llu bytes=%llu input_bytes=%llu ratio=%.4g emax=%.5g\n",
                 reader.frame_count(), static_cast<unsigned long long>(functions),

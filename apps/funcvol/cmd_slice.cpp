@@ -81,12 +81,13 @@ void add_slice(CLI::App& app, const Globals& globals) {
     double lo = *std::min_element(decoded.begin(), decoded.end());
     double hi = *std::max_element(decoded.begin(), decoded.end());
     if (!args->input.empty()) {
-      auto series = open_series(args->input, ReadOptions{args->field.empty() ? sequence.info.field
-                                                                             : args->field});
+      auto series = open_series(
+          args->input, ReadOptions{args->field.empty() ? sequence.info.field : args->field});
       Samples s = series->read_step(args->step);
       if (!s.points->grid || s.points->grid->dims != volume.dims)
-        throw Error(args->input + ": --input must be the gridded series the file was encoded "
-                                  "from (same grid) to show the original beside");
+        throw Error(args->input +
+                    ": --input must be the gridded series the file was encoded "
+                    "from (same grid) to show the original beside");
       std::vector<double> original(plane.point_count()), error(plane.point_count());
       const Normalisation norm = normalisation_of(s.values, sequence.info.settings.normalize);
       for (int j = 0; j < plane.dims[1]; ++j)

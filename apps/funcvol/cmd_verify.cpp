@@ -9,8 +9,8 @@
 #include "funcvol/codec/encoder.h"
 #include "funcvol/core/error.h"
 #include "funcvol/io/container.h"
-#include "funcvol/io/step_cursor.h"
 #include "funcvol/io/series_reader.h"
+#include "funcvol/io/step_cursor.h"
 #include "progress.h"
 
 namespace funcvol::cli {
@@ -28,8 +28,8 @@ void add_verify(CLI::App& app, const Globals& /*globals*/) {
   sub->callback([args] {
     StepCursor cursor(args->file);
     const SequenceInfo& info = cursor.info();
-    auto series = open_series(args->input,
-                              ReadOptions{args->field.empty() ? info.field : args->field});
+    auto series =
+        open_series(args->input, ReadOptions{args->field.empty() ? info.field : args->field});
     if (series->step_count() != cursor.steps())
       throw Error(fmt::format("{}: {} steps, but {} has {}", args->file, cursor.steps(),
                               args->input, series->step_count()));

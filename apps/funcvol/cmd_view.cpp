@@ -26,8 +26,9 @@ void add_view(CLI::App& app, const Globals& globals) {
   };
   auto args = std::make_shared<Args>();
   CLI::App* sub = app.add_subcommand(
-      "view", "interactive viewer (GLFW + OpenGL 4.5): play the steps, orbit, change the "
-              "renderer and edit the transfer function");
+      "view",
+      "interactive viewer (GLFW + OpenGL 4.5): play the steps, orbit, change the "
+      "renderer and edit the transfer function");
   sub->add_option("file", args->file, ".fvol file")->required();
   sub->add_option("--step", args->step, "step shown first (and the one --screenshot draws)");
   auto* shot = sub->add_option("--screenshot", args->screenshot,
@@ -38,16 +39,18 @@ void add_view(CLI::App& app, const Globals& globals) {
       ->excludes(shot);
   sub->add_flag("--fixed-quality", args->fixed_quality,
                 "always draw at full size and samples (default: reduced while interacting)");
-  sub->add_flag("-f,--force", args->force, "screenshots and saved transfer functions may "
-                                              "overwrite existing files");
+  sub->add_flag("-f,--force", args->force,
+                "screenshots and saved transfer functions may "
+                "overwrite existing files");
   add_render_options(sub, args->render, true);
   // The viewer always draws with OpenGL in its window; --size is the window's size.
   sub->remove_option(sub->get_option("--backend"));
   sub->callback([args, &globals] {
 #ifndef FUNCVOL_HAVE_VIEWER
-    throw Error("view: this funcvol was built without the viewer (it needs GLFW, Dear ImGui and "
-                "OpenGL: install libglfw3-dev libimgui-dev, then reconfigure with "
-                "-DFUNCVOL_VIEWER=ON)");
+    throw Error(
+        "view: this funcvol was built without the viewer (it needs GLFW, Dear ImGui and "
+        "OpenGL: install libglfw3-dev libimgui-dev, then reconfigure with "
+        "-DFUNCVOL_VIEWER=ON)");
 #else
     args->render.memory = globals.memory();
     check_render_args(args->render);
@@ -61,8 +64,8 @@ void add_view(CLI::App& app, const Globals& globals) {
     viewer::ViewerConfig config;
     config.file = args->file;
     // One colour scale for the whole sequence, as `render --steps 0:N-1` uses.
-    config.scene = make_scene(args->render, sequence.info,
-                              value_range(sequence, 0, sequence.size() - 1));
+    config.scene =
+        make_scene(args->render, sequence.info, value_range(sequence, 0, sequence.size() - 1));
     config.render = render_options(args->render);
     config.field = step_field_options(args->render);
     config.step = step;

@@ -15,8 +15,8 @@ namespace funcvol::cli {
 
 // The options before the subcommand, owned by main() and handed to every subcommand.
 struct Globals {
-  int threads = 0;         // --threads (0: all cores); main() gives it to OpenMP
-  std::string max_memory;  // --max-memory as given ("8G"); empty: half the machine's memory
+  int threads = 0;              // --threads (0: all cores); main() gives it to OpenMP
+  std::string max_memory;       // --max-memory as given ("8G"); empty: half the machine's memory
   MemoryBudget memory() const;  // throws Error when max_memory does not parse
 };
 
@@ -30,7 +30,6 @@ void add_slice(CLI::App& app, const Globals& globals);
 void add_hierarchy(CLI::App& app, const Globals& globals);
 void add_render(CLI::App& app, const Globals& globals);
 void add_view(CLI::App& app, const Globals& globals);
-
 
 // Throws Error "PATH: exists; use --force to overwrite" unless `force`, and refuses to replace
 // anything but a regular file even with it (io/atomic_path.h); call before any work.

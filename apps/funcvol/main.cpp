@@ -18,7 +18,8 @@ MemoryBudget Globals::memory() const {
   budget.source = "--max-memory";
   if (max_memory.empty()) return budget;
   const auto bytes = parse_byte_size(max_memory);
-  if (!bytes) throw Error("--max-memory " + max_memory + ": expected a size such as 8G, 512M or 1.5GiB");
+  if (!bytes)
+    throw Error("--max-memory " + max_memory + ": expected a size such as 8G, 512M or 1.5GiB");
   budget.limit_bytes = *bytes;
   return budget;
 }
@@ -118,12 +119,14 @@ int main(int argc, char** argv) {
     // --help and --version exit 0; any other command-line problem exits 2.
     return app.exit(e) == 0 ? 0 : 2;
   } catch (const std::bad_alloc&) {
-    std::fprintf(stderr, "funcvol: out of memory; ask for less (a smaller grid, size or step "
-                         "range) or lower --max-memory so the size is refused up front\n");
+    std::fprintf(stderr,
+                 "funcvol: out of memory; ask for less (a smaller grid, size or step "
+                 "range) or lower --max-memory so the size is refused up front\n");
     return 1;
   } catch (const funcvol::OptionError& e) {
     const std::string flag = cli::flag_of(e.option());
-    std::fprintf(stderr, "funcvol: %s%s\n", e.what(), flag.empty() ? "" : (" (" + flag + ")").c_str());
+    std::fprintf(stderr, "funcvol: %s%s\n", e.what(),
+                 flag.empty() ? "" : (" (" + flag + ")").c_str());
     return 1;
   } catch (const funcvol::Error& e) {
     std::fprintf(stderr, "funcvol: %s\n", e.what());

@@ -6,9 +6,9 @@
 #include <cmath>
 
 #include "commands.h"
-#include "funcvol/io/paraview_preset.h"
 #include "funcvol/core/error.h"
 #include "funcvol/io/container.h"
+#include "funcvol/io/paraview_preset.h"
 #include "funcvol/io/step_cursor.h"
 
 namespace funcvol::cli {

@@ -11,8 +11,8 @@
 #include "funcvol/codec/sequence.h"
 #include "funcvol/core/size_limits.h"
 #include "funcvol/render/cpu/cpu_renderer.h"
-#include "funcvol/render/step_field.h"
 #include "funcvol/render/scene.h"
+#include "funcvol/render/step_field.h"
 
 namespace funcvol::cli {
 

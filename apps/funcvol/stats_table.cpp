@@ -12,7 +12,8 @@ namespace funcvol::cli {
 
 namespace {
 bool ends_with(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 }  // namespace
 
@@ -45,8 +46,9 @@ void write_stats(const std::string& path, const std::vector<StatsRow>& rows,
     }
     text = j.dump(1) + "\n";
   } else {
-    text = "step,time,frame,mode,new_functions,evaluated_functions,one_point_functions,"
-           "e_max_prev,e_rms_prev,e_max_curr,e_rms_curr,points,met_threshold,seconds\n";
+    text =
+        "step,time,frame,mode,new_functions,evaluated_functions,one_point_functions,"
+        "e_max_prev,e_rms_prev,e_max_curr,e_rms_curr,points,met_threshold,seconds\n";
     for (const StatsRow& r : rows) {
       const FrameStats& s = r.frame.stats;
       text += fmt::format("{},{},{},{},{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{},{},{:.4f}\n", r.step,

@@ -19,8 +19,8 @@ std::vector<double> coarse_values(const Sequence& sequence, std::size_t t, int p
 
 struct Histogram {
   double lo = 0, hi = 1;
-  std::vector<std::uint32_t> counts;  // bins of equal width over [lo, hi]
-  std::uint64_t below = 0, above = 0; // values outside [lo, hi]
+  std::vector<std::uint32_t> counts;   // bins of equal width over [lo, hi]
+  std::uint64_t below = 0, above = 0;  // values outside [lo, hi]
   std::uint32_t max_count() const;
 };
 

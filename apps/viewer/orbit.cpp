@@ -13,8 +13,7 @@ OrbitControl::OrbitControl(Camera home, OrbitOptions options)
 
 void OrbitControl::orbit(double dx, double dy) {
   camera_.azimuth = std::remainder(camera_.azimuth - options_.degrees_per_pixel * dx, 360.0);
-  camera_.elevation =
-      std::clamp(camera_.elevation + options_.degrees_per_pixel * dy, -89.0, 89.0);
+  camera_.elevation = std::clamp(camera_.elevation + options_.degrees_per_pixel * dy, -89.0, 89.0);
 }
 
 void OrbitControl::zoom(double notches) {

@@ -14,9 +14,12 @@ namespace {
 
 const char* mode_name(Mode m) {
   switch (m) {
-    case Mode::Residual: return "residual P-frame";
-    case Mode::Reoptimise: return "re-optimised";
-    case Mode::Independent: return "independent";
+    case Mode::Residual:
+      return "residual P-frame";
+    case Mode::Reoptimise:
+      return "re-optimised";
+    case Mode::Independent:
+      return "independent";
   }
   return "?";
 }
@@ -82,8 +85,7 @@ void Viewer::time_panel() {
     ImGui::Text("%.1f fps, %.1f drawings/s", fps_, draws_per_second_);
   else
     ImGui::TextDisabled("idle (redraws when something changes)");
-  if (playback_.playing())
-    ImGui::Text("playing at %.1f steps/s", playback_.achieved_speed());
+  if (playback_.playing()) ImGui::Text("playing at %.1f steps/s", playback_.achieved_speed());
 }
 
 void Viewer::render_panel() {
@@ -94,7 +96,9 @@ void Viewer::render_panel() {
   set_method(RenderMethod(method));
 
   // 0 global, 1 BSP, 2 octree
-  int hierarchy = !field_options_.hierarchy ? 0 : *field_options_.hierarchy == HierarchyType::Bsp ? 1 : 2;
+  int hierarchy = !field_options_.hierarchy                         ? 0
+                  : *field_options_.hierarchy == HierarchyType::Bsp ? 1
+                                                                    : 2;
   const int before = hierarchy;
   ImGui::RadioButton("global", &hierarchy, 0);
   ImGui::SameLine();
@@ -143,8 +147,9 @@ void Viewer::render_panel() {
     }
   }
   ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
-  ImGui::TextWrapped("drag: orbit, shift/right drag: pan, wheel: zoom; R: reset the view, "
-                     "S: screenshot, space: play, arrows: step, H: hide the panels");
+  ImGui::TextWrapped(
+      "drag: orbit, shift/right drag: pan, wheel: zoom; R: reset the view, "
+      "S: screenshot, space: play, arrows: step, H: hide the panels");
   ImGui::TextWrapped("%s", window_.renderer().c_str());
   ImGui::PopStyleColor();
 }

@@ -61,8 +61,7 @@ void Presenter::draw(unsigned texture, bool premultiplied, Rgb background, int w
   glBindSampler(0, 0);  // ImGui samples its font through the texture's own state
 }
 
-void Presenter::hold(unsigned texture, int texture_width, int texture_height,
-                     bool premultiplied) {
+void Presenter::hold(unsigned texture, int texture_width, int texture_height, bool premultiplied) {
   if (!held_ || held_width_ != texture_width || held_height_ != texture_height) {
     held_ = gl::create_texture(GL_TEXTURE_2D);
     glTextureStorage2D(held_.get(), 1, GL_RGBA32F, texture_width, texture_height);

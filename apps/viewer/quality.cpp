@@ -6,9 +6,7 @@ namespace funcvol::viewer {
 
 namespace {
 
-DrawSize full_size(int width, int height, int samples) {
-  return {width, height, samples, 1, true};
-}
+DrawSize full_size(int width, int height, int samples) { return {width, height, samples, 1, true}; }
 
 DrawSize reduced(int width, int height, int samples, int k, int divisor, int min_samples) {
   return {std::max(1, width / k), std::max(1, height / k),
@@ -20,7 +18,7 @@ DrawSize reduced(int width, int height, int samples, int k, int divisor, int min
 struct Level {
   int k, divisor;
 };
-constexpr Level kLadder[] = {{1, 2}, {2, 2}, {3, 2}, {4, 2},  {6, 2},
+constexpr Level kLadder[] = {{1, 2}, {2, 2}, {3, 2},  {4, 2}, {6, 2},
                              {8, 2}, {8, 4}, {12, 4}, {16, 4}};
 
 }  // namespace
@@ -61,8 +59,8 @@ DrawSize QualityControl::interactive_size(int width, int height, int samples, in
   return d;
 }
 
-std::optional<DrawSize> QualityControl::plan(double now, bool changed, bool interacting,
-                                             int width, int height, int samples, int key) {
+std::optional<DrawSize> QualityControl::plan(double now, bool changed, bool interacting, int width,
+                                             int height, int samples, int key) {
   if (interacting || changed) last_activity_ = now;
   if (!options_.adaptive) {
     refine_pending_ = false;

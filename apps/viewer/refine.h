@@ -27,7 +27,7 @@ class BandedRefine {
 
  private:
   RenderOptions options_;
-  int height_ = 0, done_ = 0;   // rows drawn so far, from the bottom (GL's row order)
+  int height_ = 0, done_ = 0;  // rows drawn so far, from the bottom (GL's row order)
   int band_ = 8;
   double seconds_per_row_ = -1;
   double total_ = 0;

@@ -89,7 +89,9 @@ bool parse_number(const std::string& word, double& x) {
 }
 
 void check_values(const ScriptCommand& c, std::size_t steps, const std::string& where) {
-  auto fail = [&](const std::string& problem) { throw Error(where + ": " + c.verb + ": " + problem); };
+  auto fail = [&](const std::string& problem) {
+    throw Error(where + ": " + c.verb + ": " + problem);
+  };
   if (c.numbers.empty()) return;
   const double x = c.numbers[0];
   const bool integer = x == std::floor(x);
@@ -103,7 +105,8 @@ void check_values(const ScriptCommand& c, std::size_t steps, const std::string& 
   if (c.verb == "distance" && !(x > 0)) fail("expected a distance > 0");
   if (c.verb == "elevation" && !(std::abs(x) < 90)) fail("expected degrees in (-90, 90)");
   if (c.verb == "range" && !(c.numbers[1] > c.numbers[0])) fail("LO must be below HI");
-  if (c.verb == "drag" && (!integer || x < 1 || x > 100000)) fail("expected FRAMES DX DY, FRAMES ≥ 1");
+  if (c.verb == "drag" && (!integer || x < 1 || x > 100000))
+    fail("expected FRAMES DX DY, FRAMES ≥ 1");
 }
 
 }  // namespace

@@ -2,8 +2,8 @@
 // run in order by the viewer (for tests and for recording a session):
 //   step T · method raycast|slice · hierarchy bsp|octree|none · samples N · cache on|off|N
 //   tf PRESET|FILE.json · range LO HI|auto · azimuth DEG · elevation DEG · distance D
-//   orbit DX DY · pan DX DY · zoom NOTCHES · drag FRAMES DX DY · reset · play · pause · loop on|off · speed S
-//   adaptive on|off · wait SECONDS · status · screenshot FILE.png · window-shot FILE.png
+//   orbit DX DY · pan DX DY · zoom NOTCHES · drag FRAMES DX DY · reset · play · pause · loop on|off
+//   · speed S adaptive on|off · wait SECONDS · status · screenshot FILE.png · window-shot FILE.png
 //   panels on|off|all · save-tf FILE.json · quit
 // (screenshot: the volume alone at the render size; window-shot: the window with its panels.)
 // Blank lines and lines starting with # are skipped. The whole file is checked before the viewer

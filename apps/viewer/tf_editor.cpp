@@ -8,8 +8,8 @@
 #include <cmath>
 #include <filesystem>
 
-#include "funcvol/io/paraview_preset.h"
 #include "funcvol/core/error.h"
+#include "funcvol/io/paraview_preset.h"
 #include "viewer_app.h"
 
 namespace funcvol::viewer {

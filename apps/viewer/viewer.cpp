@@ -61,8 +61,8 @@ int Viewer::run() {
 }
 
 void Viewer::frame() {
-  const bool busy = redraw_ || playback_.playing() || quality_.refine_pending() || refine_.active() ||
-                    drag_frames_ > 0 || (script_.active() && !script_.done());
+  const bool busy = redraw_ || playback_.playing() || quality_.refine_pending() ||
+                    refine_.active() || drag_frames_ > 0 || (script_.active() && !script_.done());
   busy_ = busy;
   if (busy)
     window_.poll_events();

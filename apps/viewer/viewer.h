@@ -9,21 +9,21 @@
 
 #include "funcvol/codec/sequence.h"
 #include "funcvol/render/cpu/cpu_renderer.h"
-#include "funcvol/render/step_field.h"
 #include "funcvol/render/scene.h"
+#include "funcvol/render/step_field.h"
 
 namespace funcvol::viewer {
 
 struct ViewerConfig {
-  std::filesystem::path file;       // for the title and screenshot names
-  Scene scene;                      // the start (and R-reset) camera, transfer function, background
-  RenderOptions render;             // method, samples, termination; width × height: the window
-  StepFieldOptions field;           // hierarchy and cache
+  std::filesystem::path file;  // for the title and screenshot names
+  Scene scene;                 // the start (and R-reset) camera, transfer function, background
+  RenderOptions render;        // method, samples, termination; width × height: the window
+  StepFieldOptions field;      // hierarchy and cache
   std::size_t step = 0;
-  std::filesystem::path screenshot; // non-empty: draw `step` once into this PNG and exit
-  std::filesystem::path script;     // non-empty: run these commands (script.h)
-  bool overwrite = false;           // --force: screenshots may replace existing files
-  bool adaptive = true;             // reduced drawings while interacting (quality.h)
+  std::filesystem::path screenshot;  // non-empty: draw `step` once into this PNG and exit
+  std::filesystem::path script;      // non-empty: run these commands (script.h)
+  bool overwrite = false;            // --force: screenshots may replace existing files
+  bool adaptive = true;              // reduced drawings while interacting (quality.h)
 };
 
 // Opens the window and runs until it is closed or the script quits; returns the exit code.

@@ -53,8 +53,8 @@ class Viewer {
 
   const Sequence& sequence_;
   ViewerConfig config_;
-  StepView step_;            // built before the window opens: bad data fails without one
-  ScriptRunner script_;      // parsed before the window opens, likewise
+  StepView step_;        // built before the window opens: bad data fails without one
+  ScriptRunner script_;  // parsed before the window opens, likewise
   OrbitControl orbit_;
   Playback playback_;
   QualityControl quality_;
@@ -62,26 +62,26 @@ class Viewer {
   StepFieldOptions field_options_;  // what the panels ask for; step_ follows in apply_changes
   RenderOptions render_options_;    // method, samples, termination (size from the window)
 
-  Window window_;            // its context must outlive the renderer and presenter
+  Window window_;  // its context must outlive the renderer and presenter
   gl::GlRenderer renderer_;
   Presenter presenter_;
 
   BandedRefine refine_;
-  bool showing_held_ = false;       // the presenter shows its copy while bands are drawn
+  bool showing_held_ = false;  // the presenter shows its copy while bands are drawn
 
   Scene scene_;
-  std::uint64_t uploaded_ = 0;      // StepView generation on the GPU
-  std::uint64_t tf_revision_ = 0;   // TfModel revision in scene_
-  bool redraw_ = true;              // the picture is out of date
-  int width_ = 0, height_ = 0;      // the framebuffer at the last drawing
-  DrawSize drawn_;                  // what the renderer's texture holds
+  std::uint64_t uploaded_ = 0;     // StepView generation on the GPU
+  std::uint64_t tf_revision_ = 0;  // TfModel revision in scene_
+  bool redraw_ = true;             // the picture is out of date
+  int width_ = 0, height_ = 0;     // the framebuffer at the last drawing
+  DrawSize drawn_;                 // what the renderer's texture holds
   RenderMethod drawn_method_ = RenderMethod::RayCast;
   double draw_seconds_ = 0;
-  double frame_drawing_ = 0;        // seconds of volume drawing in this frame
+  double frame_drawing_ = 0;  // seconds of volume drawing in this frame
   bool show_panels_ = true;
-  bool open_all_panels_ = false;    // open every panel section in the next frame
-  bool busy_ = true;                // polling (not waiting for events): fps means something
-  int dragged_point_ = -1;          // the opacity point under the mouse button
+  bool open_all_panels_ = false;  // open every panel section in the next frame
+  bool busy_ = true;              // polling (not waiting for events): fps means something
+  int dragged_point_ = -1;        // the opacity point under the mouse button
 
   struct MouseDrag {
     bool active = false, pan = false;
@@ -105,7 +105,7 @@ class Viewer {
   std::filesystem::path window_shot_;  // `window-shot FILE`: written at the end of this frame
   std::string message_;  // the last screenshot written, or a problem with a panel's input
   char tf_path_[512] = "transfer_function.json";
-  int quit_code_ = -1;   // ≥ 0: leave run() with this code
+  int quit_code_ = -1;  // ≥ 0: leave run() with this code
 };
 
 }  // namespace funcvol::viewer

@@ -2,8 +2,8 @@
 // command that fails is an Error naming the script's line; the viewer then closes and exits 1.
 #include <cstdio>
 
-#include "funcvol/io/paraview_preset.h"
 #include "funcvol/core/error.h"
+#include "funcvol/io/paraview_preset.h"
 #include "funcvol/io/png_writer.h"
 #include "viewer_app.h"
 
@@ -18,8 +18,7 @@ void Viewer::run_script(double now) {
     try {
       apply(*command, now);
     } catch (const Error& e) {
-      throw Error(config_.script.string() + ":" + std::to_string(command->line) + ": " +
-                  e.what());
+      throw Error(config_.script.string() + ":" + std::to_string(command->line) + ": " + e.what());
     }
   }
 }
@@ -55,8 +54,9 @@ void Viewer::apply(const ScriptCommand& c, double now) {
     else
       tf_.set_range(number(0), number(1));
   } else if (v == "azimuth" || v == "elevation" || v == "distance") {
-    (v == "azimuth" ? camera.azimuth : v == "elevation" ? camera.elevation : camera.distance) =
-        number(0);
+    (v == "azimuth"     ? camera.azimuth
+     : v == "elevation" ? camera.elevation
+                        : camera.distance) = number(0);
     orbit_.set_camera(camera);
     redraw_ = true;
   } else if (v == "orbit") {
@@ -154,16 +154,15 @@ std::string Viewer::status_line() const {
   std::snprintf(line, sizeof line,
                 "step %zu/%zu %s mode %d, %zu functions, e_max %.4f e_rms %.4f, %s %s, "
                 "drawn %dx%d x %d%s in %.4f s, %.1f fps, %.1f drawings/s",
-                step_.step(), step_.steps() - 1, s.type == FrameType::I ? "I" : "P",
-                int(f.mode), s.functions, f.stats.e_max_curr, f.stats.e_rms_curr,
-                to_string(drawn_method_),
+                step_.step(), step_.steps() - 1, s.type == FrameType::I ? "I" : "P", int(f.mode),
+                s.functions, f.stats.e_max_curr, f.stats.e_rms_curr, to_string(drawn_method_),
                 step_.options().hierarchy ? to_string(*step_.options().hierarchy) : "global",
                 drawn_.width, drawn_.height, drawn_.samples, drawn_.full ? "" : " (reduced)",
                 draw_seconds_, fps_, draws_per_second_);
   std::string text = line;
   const Camera& camera = orbit_.camera();
-  std::snprintf(line, sizeof line, ", camera azimuth %.1f elevation %.1f distance %.3f", camera.azimuth,
-                camera.elevation, camera.distance);
+  std::snprintf(line, sizeof line, ", camera azimuth %.1f elevation %.1f distance %.3f",
+                camera.azimuth, camera.elevation, camera.distance);
   text += line;
   if (playback_.playing()) {
     std::snprintf(line, sizeof line, ", playing at %.1f steps/s", playback_.achieved_speed());

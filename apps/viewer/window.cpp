@@ -21,7 +21,9 @@ std::string& last_glfw_error() {
   return message;
 }
 
-void on_glfw_error(int, const char* description) { last_glfw_error() = description ? description : ""; }
+void on_glfw_error(int, const char* description) {
+  last_glfw_error() = description ? description : "";
+}
 
 std::string glfw_problem() {
   return last_glfw_error().empty() ? std::string() : " (" + last_glfw_error() + ")";
@@ -34,8 +36,9 @@ Window::Window(int width, int height, const std::string& title, bool visible) {
   const char* display = std::getenv("DISPLAY");
   const char* wayland = std::getenv("WAYLAND_DISPLAY");
   if ((!display || !*display) && (!wayland || !*wayland))
-    throw Error("view: no display to open a window on (DISPLAY is not set); on a machine "
-                "without one, run it under xvfb-run");
+    throw Error(
+        "view: no display to open a window on (DISPLAY is not set); on a machine "
+        "without one, run it under xvfb-run");
   if (!glfwInit()) throw Error("view: cannot initialise GLFW" + glfw_problem());
   glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 4);
   glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 5);
@@ -111,7 +114,8 @@ std::vector<std::uint8_t> Window::read_back(int& width, int& height) const {
   glReadPixels(0, 0, width, height, GL_RGB, GL_UNSIGNED_BYTE, rows.data());
   const std::size_t row = std::size_t(width) * 3;
   for (int y = 0; y < height; ++y)  // GL's rows run bottom-up
-    std::copy_n(rows.data() + std::size_t(height - 1 - y) * row, row, rgb.data() + std::size_t(y) * row);
+    std::copy_n(rows.data() + std::size_t(height - 1 - y) * row, row,
+                rgb.data() + std::size_t(y) * row);
   return rgb;
 }
 

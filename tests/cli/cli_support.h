@@ -31,8 +31,9 @@ class TempDirTest : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = std::filesystem::temp_directory_path() /
-           ("funcvol_" + std::string(::testing::UnitTest::GetInstance()->current_test_suite()->name()) +
-            "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name() + "_" +
+           ("funcvol_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_suite()->name()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name() + "_" +
             std::to_string(getpid()));
     std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_);

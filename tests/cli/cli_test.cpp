@@ -63,7 +63,8 @@ TEST_F(Cli, ReproducibleEncodesAreByteIdentical) {
   ASSERT_EQ(run("--threads 2 encode " + p("g") + " -o " + p("c.fvol")).code, 0);
   EXPECT_TRUE(slurp(p("a.fvol")) == slurp(p("b.fvol")));
   EXPECT_FALSE(slurp(p("a.fvol")) == slurp(p("c.fvol")));
-  for (const funcvol::Frame& f : funcvol::read_sequence(p("a.fvol")).frames) EXPECT_EQ(f.stats.seconds, 0);
+  for (const funcvol::Frame& f : funcvol::read_sequence(p("a.fvol")).frames)
+    EXPECT_EQ(f.stats.seconds, 0);
 }
 
 // Streaming: the encoder holds one step (plus f(t−1)), so 40 steps of 64,000 points need no more
@@ -84,7 +85,8 @@ TEST_F(Cli, EncoderMemoryDoesNotGrowWithTheNumberOfSteps) {
   const std::string env;
 #endif
   auto encode = [&](const std::string& in) {
-    return run_command(env + FUNCVOL_CLI + " --threads 1 encode " + p(in) + " -o " + p(in + ".fvol"));
+    return run_command(env + FUNCVOL_CLI + " --threads 1 encode " + p(in) + " -o " +
+                       p(in + ".fvol"));
   };
   const Result short_run = encode("g4");
   const Result long_run = encode("g40");
@@ -145,7 +147,8 @@ TEST_F(Cli, GenTurbulenceIsDeterministicPerSeed) {
 
 TEST_F(Cli, GenEncodeInfoVerifyEvalExportOnTheTornado) {
   ASSERT_EQ(run("gen tornado --size 12 --steps 3 -o " + p("t")).code, 0);
-  Result enc = run("encode " + p("t") + " -o " + p("t.fvol") + " --normalize max --stats " + p("s.csv"));
+  Result enc =
+      run("encode " + p("t") + " -o " + p("t.fvol") + " --normalize max --stats " + p("s.csv"));
   ASSERT_EQ(enc.code, 0) << enc.err;
   EXPECT_NE(enc.out.find("steps=3 functions="), std::string::npos) << enc.out;
   EXPECT_NE(enc.out.find("psnr="), std::string::npos);
@@ -187,7 +190,8 @@ TEST_F(Cli, GenEncodeInfoVerifyEvalExportOnTheTornado) {
     for (int i = 0; i < 12; i += 3)
       for (int k = 0; k < 12; k += 4) pts << i / 11.0 << "," << 5 / 11.0 << "," << k / 11.0 << "\n";
   }
-  Result ev = run("eval " + p("t.fvol") + " --step 2 --points " + p("pts.csv") + " -o " + p("v.csv"));
+  Result ev =
+      run("eval " + p("t.fvol") + " --step 2 --points " + p("pts.csv") + " -o " + p("v.csv"));
   ASSERT_EQ(ev.code, 0) << ev.err;
   const auto truth = funcvol::tornado_magnitude(12, 2);
   const double ymax = *std::max_element(truth.begin(), truth.end());
@@ -251,7 +255,8 @@ TEST_F(Cli, NaNInRawSeriesIsRejectedWithTheFileName) {
   ASSERT_EQ(run("gen gaussians --size 6 --steps 2 -o " + p("g")).code, 0);
   fs::path values;
   for (const auto& e : fs::directory_iterator(p("g")))
-    if (e.path().extension() == ".f32" && e.path().filename().string().find("0001") != std::string::npos)
+    if (e.path().extension() == ".f32" &&
+        e.path().filename().string().find("0001") != std::string::npos)
       values = e.path();
   ASSERT_FALSE(values.empty());
   {
@@ -361,7 +366,8 @@ TEST_F(Cli, OrientedBasisWritesVersion2AndVerifiesOnEveryPoint) {
   EXPECT_NE(info.out.find("\"oriented\""), std::string::npos) << info.out;
   const auto j = nlohmann::json::parse(info.out);
   for (const auto& frame : j["frames"])  // 11 floats per function in version 2
-    EXPECT_EQ(frame["function_bytes"].get<std::uint64_t>(), 44 * frame["functions"].get<std::uint64_t>());
+    EXPECT_EQ(frame["function_bytes"].get<std::uint64_t>(),
+              44 * frame["functions"].get<std::uint64_t>());
   EXPECT_EQ(run("export " + p("o.fvol") + " --grid 8 -o " + p("o.pvd")).code, 0);
   ASSERT_EQ(run("encode " + p("t") + " -o " + p("a.fvol")).code, 0);
   EXPECT_EQ(version(p("a.fvol")), 1u);

@@ -39,7 +39,9 @@ class MpiEncode : public funcvol::testing::TempDirTest {
 #endif
   }
   // The summary line without its timing fields (s=, peak_mb=), which differ between any two runs.
-  static std::string untimed(const std::string& summary) { return summary.substr(0, summary.find(" s=")); }
+  static std::string untimed(const std::string& summary) {
+    return summary.substr(0, summary.find(" s="));
+  }
   // The stats CSV without its last column (seconds).
   static std::string without_seconds(const std::string& csv) {
     std::istringstream in(csv);
@@ -51,8 +53,8 @@ class MpiEncode : public funcvol::testing::TempDirTest {
     const Result one = run("--threads 1 encode " + input + " -o " + p("one.fvol") + " --stats " +
                            p("one.csv") + " --reproducible " + options);
     ASSERT_EQ(one.code, 0) << one.err;
-    const Result two = mpirun("encode " + input + " -o " + p("two.fvol") + " --stats " + p("two.csv") +
-                              " --reproducible " + options);
+    const Result two = mpirun("encode " + input + " -o " + p("two.fvol") + " --stats " +
+                              p("two.csv") + " --reproducible " + options);
     ASSERT_EQ(two.code, 0) << two.err;
     const std::string a = slurp(p("one.fvol")), b = slurp(p("two.fvol"));
     ASSERT_GT(a.size(), 100u);

@@ -36,7 +36,9 @@ class Reliability : public funcvol::testing::TempDirTest {
     std::sort(n.begin(), n.end());
     return n;
   }
-  static std::size_t lines(const std::string& s) { return std::size_t(std::count(s.begin(), s.end(), '\n')); }
+  static std::size_t lines(const std::string& s) {
+    return std::size_t(std::count(s.begin(), s.end(), '\n'));
+  }
 };
 
 // "-1" for an unsigned option was read as 2⁶⁴ − 1: render --step -1 looped forever.
@@ -69,12 +71,13 @@ TEST_F(Reliability, AFileWithoutStepsSaysSo) {
   funcvol::Sequence empty;
   empty.info.domain.scale = 1;
   funcvol::write_sequence(p("z.fvol"), empty, false);
-  for (const std::string& args : {"render " + p("z.fvol") + " --step 0 -o " + p("x.png"),
-                                  "eval " + p("z.fvol") + " --step 0 --points " + p("p.csv") +
-                                      " -o " + p("v.csv")}) {
+  for (const std::string& args :
+       {"render " + p("z.fvol") + " --step 0 -o " + p("x.png"),
+        "eval " + p("z.fvol") + " --step 0 --points " + p("p.csv") + " -o " + p("v.csv")}) {
     const Result r = run(args);
     EXPECT_EQ(r.code, 1);
-    EXPECT_NE(r.err.find("step 0 out of range (the file holds no steps)"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("step 0 out of range (the file holds no steps)"), std::string::npos)
+        << r.err;
   }
 }
 

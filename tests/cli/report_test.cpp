@@ -24,7 +24,8 @@ using funcvol::testing::Result;
 using funcvol::testing::slurp;
 
 bool has_png_signature(const fs::path& p) {
-  static constexpr std::array<unsigned char, 8> signature{0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  static constexpr std::array<unsigned char, 8> signature{0x89, 'P',  'N',  'G',
+                                                          '\r', '\n', 0x1a, '\n'};
   const std::string bytes = slurp(p);
   if (bytes.size() < signature.size()) return false;
   for (std::size_t i = 0; i < signature.size(); ++i)
@@ -94,7 +95,8 @@ TEST_F(Report, GofSweepTakesTheGofFromTheFileNames) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(has_png_signature(dir_ / "sweep" / "gof_sweep.png"));
   // The printed table has one row per file with its GOF and the total of new_functions (132).
-  for (const char* gof : {" 4 ", " 8 ", " 16 "}) EXPECT_NE(r.out.find(gof), std::string::npos) << r.out;
+  for (const char* gof : {" 4 ", " 8 ", " 16 "})
+    EXPECT_NE(r.out.find(gof), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("132"), std::string::npos) << r.out;
 }
 

@@ -53,7 +53,8 @@ TEST(Gaussian, SupportIsWhereMagnitudeReachesTheCutoff) {
 }
 
 TEST(Gaussian, TruncatedSumSkipsPointsOutsideTheSupport) {
-  const std::vector<Gaussian> gs = {sample_gaussian(), {-0.3f, {0.7f, 0.7f, 0.7f}, {0.05f, 0.05f, 0.05f}}};
+  const std::vector<Gaussian> gs = {sample_gaussian(),
+                                    {-0.3f, {0.7f, 0.7f, 0.7f}, {0.05f, 0.05f, 0.05f}}};
   const Vec3 inside_first{0.45, 0.5, 0.6};
   EXPECT_NEAR(evaluate_sum(gs, inside_first), gs[0].value(inside_first), 1e-15);
   const Vec3 far{0.0, 0.0, 0.0};

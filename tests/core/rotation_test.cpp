@@ -35,7 +35,8 @@ TEST(Rotation, MatrixIsOrthonormalAndQuaternionRoundTrips) {
     EXPECT_NEAR((m.transpose() * m - Eigen::Matrix3d::Identity()).norm(), 0, 1e-6);
     EXPECT_NEAR(m.determinant(), 1, 1e-6);
     // Eigen's own quaternion → matrix (w first in its constructor).
-    const Eigen::Matrix3d e = Eigen::Quaterniond(q.w, q.x, q.y, q.z).normalized().toRotationMatrix();
+    const Eigen::Matrix3d e =
+        Eigen::Quaterniond(q.w, q.x, q.y, q.z).normalized().toRotationMatrix();
     EXPECT_NEAR((m - e).norm(), 0, 1e-6);
     const Rot3 back = rotation_matrix(quaternion_of(r));
     for (int i = 0; i < 3; ++i)
@@ -49,8 +50,10 @@ TEST(OrientedGaussian, ValueIsTheCovarianceForm) {
   std::uniform_real_distribution<double> u(0.3, 0.7);
   for (int t = 0; t < 20; ++t) {
     const Gaussian g = rotated(rng);
-    const Eigen::Matrix3d r = Eigen::Quaterniond(g.rotation.w, g.rotation.x, g.rotation.y,
-                                                 g.rotation.z).normalized().toRotationMatrix();
+    const Eigen::Matrix3d r =
+        Eigen::Quaterniond(g.rotation.w, g.rotation.x, g.rotation.y, g.rotation.z)
+            .normalized()
+            .toRotationMatrix();
     const Eigen::Vector3d s2(double(g.sigma.x) * g.sigma.x, double(g.sigma.y) * g.sigma.y,
                              double(g.sigma.z) * g.sigma.z);
     const Eigen::Matrix3d cov = r * s2.asDiagonal() * r.transpose();

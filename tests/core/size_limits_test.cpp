@@ -43,8 +43,9 @@ TEST(SizeLimits, BudgetRefusesWithWhatItNeeds) {
     budget.require((1 << 20) + 1, "a grid");
     ADD_FAILURE();
   } catch (const Error& e) {
-    EXPECT_STREQ(e.what(), "a grid needs 1.00 MiB, more than the memory limit of 1.00 MiB "
-                           "(--max-memory)");
+    EXPECT_STREQ(e.what(),
+                 "a grid needs 1.00 MiB, more than the memory limit of 1.00 MiB "
+                 "(--max-memory)");
   }
   EXPECT_THROW(budget.require(std::nullopt, "an overflow"), Error);
   EXPECT_GE(MemoryBudget{}.limit(), 256ull << 20);

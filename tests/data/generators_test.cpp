@@ -7,10 +7,10 @@
 #include <cstdlib>
 #include <cstring>
 
-#include "funcvol/core/error.h"
-#include "funcvol/data/turbulence.h"
 #include <filesystem>
 #include <fstream>
+#include "funcvol/core/error.h"
+#include "funcvol/data/turbulence.h"
 
 namespace funcvol {
 namespace {
@@ -28,9 +28,9 @@ TEST(Tornado, EqualsTheIndependentNumpyReference) {
   const int n = 17;
   for (int t : {0, 37, 99}) {
     const std::string cmd = std::string(FUNCVOL_PYTHON) + " -c \"import sys; sys.path.insert(0, '" +
-                            ref.parent_path().string() + "'); import tornado; tornado.tornado_magnitude(" +
-                            std::to_string(n) + ", " + std::to_string(t) + ").tofile('" + out.string() +
-                            "')\"";
+                            ref.parent_path().string() +
+                            "'); import tornado; tornado.tornado_magnitude(" + std::to_string(n) +
+                            ", " + std::to_string(t) + ").tofile('" + out.string() + "')\"";
     ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
     std::vector<float> expected(std::size_t(n) * n * n);
     std::ifstream in(out, std::ios::binary);

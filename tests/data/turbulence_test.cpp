@@ -81,7 +81,8 @@ TEST(Turbulence, GridVorticityMagnitudeEqualsTheCurlOfTheVelocityOnAFineGrid) {
         for (int i = 1; i < 8; ++i) {
           auto du = [&](int axis) {  // ∂u/∂x_axis, central difference on the grid
             const int di = axis == 0, dj = axis == 1, dk = axis == 2;
-            return (0.5 / h) * (u[g.index(i + di, j + dj, k + dk)] - u[g.index(i - di, j - dj, k - dk)]);
+            return (0.5 / h) *
+                   (u[g.index(i + di, j + dj, k + dk)] - u[g.index(i - di, j - dj, k - dk)]);
           };
           const Vec3 dx = du(0), dy = du(1), dz = du(2);
           const Vec3 curl{dy.z - dz.y, dz.x - dx.z, dx.y - dy.x};
@@ -90,7 +91,8 @@ TEST(Turbulence, GridVorticityMagnitudeEqualsTheCurlOfTheVelocityOnAFineGrid) {
         }
     ASSERT_GT(largest, 1.0);
     // Truncation error of the central difference: h² |k|³ |u| / 6 ≈ 4e-4 relative at k_max.
-    EXPECT_LT(worst, 2e-3 * largest) << "patch at " << corner.x << " " << corner.y << " " << corner.z;
+    EXPECT_LT(worst, 2e-3 * largest)
+        << "patch at " << corner.x << " " << corner.y << " " << corner.z;
   }
 }
 
@@ -124,7 +126,8 @@ TEST(Turbulence, ShellEnergiesFollowTheKolmogorovSpectrum) {
       k = norm(mode.k);
       // ê ⟂ k to rounding, the divergence-free construction.
       EXPECT_LT(std::abs(mode.k.x * mode.amplitude.x + mode.k.y * mode.amplitude.y +
-                         mode.k.z * mode.amplitude.z), 1e-12 * k * a);
+                         mode.k.z * mode.amplitude.z),
+                1e-12 * k * a);
     }
     total += e;
     const double lo = o.k_min * std::pow(ratio, n);

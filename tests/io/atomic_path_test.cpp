@@ -52,8 +52,9 @@ TEST(AtomicPath, DirectoryReplacesAnExistingDirectoryWeWroteWhole) {
   fs::create_directories(dir / "d");
   write_text(dir / "d" / "old.txt", "old");
   // Not ours: kept, even with overwrite.
-  EXPECT_NE(error_of([&] { AtomicPath(dir / "d", true, OutputKind::Directory); })
-                .find("a directory funcvol did not write"),
+  EXPECT_NE(error_of([&] {
+              AtomicPath(dir / "d", true, OutputKind::Directory);
+            }).find("a directory funcvol did not write"),
             std::string::npos);
   EXPECT_EQ(read_text(dir / "d" / "old.txt"), "old");
   mark_output_directory(dir / "d");
@@ -99,8 +100,9 @@ TEST(AtomicPath, AnInputIsNeverAnOutput) {
   write_text(dir / "in.vti", "x");
   fs::create_directories(dir / "sub");
   const fs::path same = dir / "sub" / ".." / "in.vti";
-  EXPECT_NE(error_of([&] { refuse_input_as_output(same, {dir / "other", dir / "in.vti"}); })
-                .find("is also an input"),
+  EXPECT_NE(error_of([&] {
+              refuse_input_as_output(same, {dir / "other", dir / "in.vti"});
+            }).find("is also an input"),
             std::string::npos);
   EXPECT_NO_THROW(refuse_input_as_output(dir / "out.fvol", {dir / "in.vti"}));
 }
@@ -117,9 +119,7 @@ TEST(AtomicPath, StaleTemporariesOfDeadRunsAreRemoved) {
   write_text(dir / (".a.fvol.tmp." + alive), "live");
   write_text(dir / (".a.fvol.tmp." + dead + "x"), "not ours");
   write_text(dir / (".b.fvol.tmp." + dead), "other target");
-  {
-    AtomicFile f(dir / "a.fvol", false);
-  }
+  { AtomicFile f(dir / "a.fvol", false); }
   std::vector<std::string> left;
   for (const auto& e : fs::directory_iterator(dir.path())) left.push_back(e.path().filename());
   std::sort(left.begin(), left.end());

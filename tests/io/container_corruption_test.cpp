@@ -18,7 +18,9 @@ std::string read_error_tracked(const fs::path& p, std::size_t* largest) {
   return message;
 }
 
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+bool contains(const std::string& s, const std::string& part) {
+  return s.find(part) != std::string::npos;
+}
 
 class ContainerCorruption : public ::testing::Test {
  protected:
@@ -58,8 +60,8 @@ TEST_F(ContainerCorruption, EveryTruncationIsRejectedAsTruncated) {
   const Section& frame3 = sections[4];
   const std::size_t cut = frame3.payload() + 10;
   EXPECT_EQ(reject(Bytes(good.begin(), good.begin() + std::ptrdiff_t(cut))),
-            bad.string() + ": truncated: section FRAM 3 needs " + std::to_string(frame3.length + 8) +
-                " bytes, 10 left");
+            bad.string() + ": truncated: section FRAM 3 needs " +
+                std::to_string(frame3.length + 8) + " bytes, 10 left");
 }
 
 TEST_F(ContainerCorruption, EverySingleBitFlipIsRejected) {
@@ -80,7 +82,8 @@ TEST_F(ContainerCorruption, EverySingleBitFlipIsRejected) {
       put(byte, good[byte]);
       if (message.rfind(bad.string() + ": ", 0) != 0) {
         ++accepted;
-        ADD_FAILURE() << "flip of bit " << bit << " in byte " << byte << " gave \"" << message << "\"";
+        ADD_FAILURE() << "flip of bit " << bit << " in byte " << byte << " gave \"" << message
+                      << "\"";
       }
     }
   EXPECT_EQ(accepted, 0u) << "of " << 8 * good.size() << " flips";
@@ -96,15 +99,16 @@ TEST_F(ContainerCorruption, FlippedPayloadBitReportsChecksumOfThatSection) {
 }
 
 TEST_F(ContainerCorruption, ForeignFilesAreNotContainers) {
-  const Bytes png = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n', 0, 0, 0, 13, 'I', 'H', 'D', 'R',
-                     0,    0,   0,   1,   0,    0,    0,    1,    8, 6, 0, 0,  0};
+  const Bytes png = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n', 0, 0, 0, 13, 'I', 'H', 'D',
+                     'R',  0,   0,   0,   1,    0,    0,    0,    1, 8, 6, 0,  0,   0};
   EXPECT_TRUE(contains(reject(png), "not a funcvol container (bad magic)"));
   EXPECT_TRUE(contains(reject({}), "not a funcvol container (empty file)"));
   const std::string text = "time,x,y,z,value\n0,0,0,0,1\n";
   EXPECT_TRUE(contains(reject(Bytes(text.begin(), text.end())), "bad magic"));
   EXPECT_TRUE(contains(reject({'F', 'V'}), "truncated: header"));
 
-  EXPECT_TRUE(contains(read_error(dir / "missing.fvol"), (dir / "missing.fvol").string() + ": cannot open"));
+  EXPECT_TRUE(contains(read_error(dir / "missing.fvol"),
+                       (dir / "missing.fvol").string() + ": cannot open"));
   EXPECT_TRUE(contains(read_error(dir.path()), "is a directory"));
 }
 
@@ -197,8 +201,10 @@ TEST_F(ContainerCorruption, OutOfRangeFieldsAreRejectedEvenWithValidChecksum) {
       {0, 2, 1, 2, "met_threshold is 2"},
       {0, 3, 1, 7, "reserved byte is 7"},
       {3, 4, 4, 9, "says it is step 9, but it is frame 3"},
-      {0, 8, 8, std::bit_cast<std::uint64_t>(std::numeric_limits<double>::quiet_NaN()), "time is nan"},
-      {0, 24, 8, std::bit_cast<std::uint64_t>(-std::numeric_limits<double>::infinity()), "scale is -inf"},
+      {0, 8, 8, std::bit_cast<std::uint64_t>(std::numeric_limits<double>::quiet_NaN()),
+       "time is nan"},
+      {0, 24, 8, std::bit_cast<std::uint64_t>(-std::numeric_limits<double>::infinity()),
+       "scale is -inf"},
       {0, sigma_y_of_1, 4, 0, "function 1: σ"},
       {0, sigma_y_of_1, 4, std::bit_cast<std::uint32_t>(-1.0f), "function 1: σ"},
       {0, sigma_y_of_1, 4, std::bit_cast<std::uint32_t>(nan), "function 1: σ"},
@@ -223,9 +229,11 @@ TEST_F(ContainerCorruption, BadMetadataIsRejectedEvenWithValidChecksum) {
   const std::string json(good.begin() + std::ptrdiff_t(meta.payload()),
                          good.begin() + std::ptrdiff_t(meta.payload() + meta.length));
   const std::pair<std::string, std::string> edits[] = {
-      {"\"gof\":8", "\"gof\":\"8\""}, {"\"norm\":\"l2\"", "\"norm\":\"l3\""},
+      {"\"gof\":8", "\"gof\":\"8\""},
+      {"\"norm\":\"l2\"", "\"norm\":\"l3\""},
       {"\"scale\":3.0000000000000004", "\"scale\":-3.000000000000004"},
-      {"\"field\":", "\"fielx\":"},   {"{", "["},
+      {"\"field\":", "\"fielx\":"},
+      {"{", "["},
       // 2²¹·2²¹·2²² wraps a 64-bit node count to 0 (render and export wrote out of bounds).
       {"\"dims\":[32,16,1]", "\"dims\":[2097152,2097152,4194304]"},
   };

@@ -50,7 +50,8 @@ class TempDir {
   fs::path operator/(const std::string& name) const { return path_ / name; }
   std::vector<std::string> entries() const {
     std::vector<std::string> names;
-    for (const auto& e : fs::directory_iterator(path_)) names.push_back(e.path().filename().string());
+    for (const auto& e : fs::directory_iterator(path_))
+      names.push_back(e.path().filename().string());
     std::sort(names.begin(), names.end());
     return names;
   }
@@ -65,7 +66,8 @@ inline Bytes read_bytes(const fs::path& p) {
 }
 inline void write_bytes(const fs::path& p, const Bytes& bytes) {
   std::ofstream out(p, std::ios::binary | std::ios::trunc);
-  out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  out.write(reinterpret_cast<const char*>(bytes.data()),
+            static_cast<std::streamsize>(bytes.size()));
 }
 
 inline std::uint64_t load_le(const Bytes& b, std::size_t at, int n) {
@@ -76,9 +78,13 @@ inline std::uint64_t load_le(const Bytes& b, std::size_t at, int n) {
 inline void store_le(Bytes& b, std::size_t at, std::uint64_t v, int n) {
   for (int i = 0; i < n; ++i) b.at(at + std::size_t(i)) = std::uint8_t(v >> (8 * i));
 }
-inline std::uint32_t load_u32(const Bytes& b, std::size_t at) { return std::uint32_t(load_le(b, at, 4)); }
+inline std::uint32_t load_u32(const Bytes& b, std::size_t at) {
+  return std::uint32_t(load_le(b, at, 4));
+}
 inline std::uint64_t load_u64(const Bytes& b, std::size_t at) { return load_le(b, at, 8); }
-inline double load_f64(const Bytes& b, std::size_t at) { return std::bit_cast<double>(load_u64(b, at)); }
+inline double load_f64(const Bytes& b, std::size_t at) {
+  return std::bit_cast<double>(load_u64(b, at));
+}
 
 // One section as docs/FORMAT.md lays it out: tag, u64 length, payload, u64 XXH64.
 struct Section {
@@ -168,20 +174,20 @@ inline Sequence awkward_sequence() {
                             gaussian(denorm, {-fmax, fmax, 0}, {1, 2, 3})}));
   s.frames[0].offset = -273.15;
   s.frames[0].scale = 5e-324;
-  s.frames[0].stats = {-1, -1, 0.049, 0.01, 1e-300, std::numeric_limits<std::uint64_t>::max(), 3,
-                       true};
+  s.frames[0].stats = {-1, -1,  0.049, 0.01, 1e-300, std::numeric_limits<std::uint64_t>::max(),
+                       3,  true};
   s.frames.push_back(frame(FrameType::P, Mode::Residual, 0.2,
                            {gaussian(-0.0f, {0.1f, 0.2f, 0.3f}, {0.01f, 0.02f, 0.03f})}));
-  s.frames[1].stats = {0.02, 0.005, 0.0499, 0.02, 0.5, 32768,
-                       std::numeric_limits<std::uint32_t>::max(), false};
+  s.frames[1].stats = {
+      0.02, 0.005, 0.0499, 0.02, 0.5, 32768, std::numeric_limits<std::uint32_t>::max(), false};
   s.frames.push_back(frame(FrameType::P, Mode::Residual, 0.30000000000000004, {}));  // adds nothing
   s.frames.push_back(frame(FrameType::I, Mode::Reoptimise, 0.4,
                            {gaussian(2.0f, {0.3f, 0.3f, 0.3f}, {0.5f, 0.5f, 0.5f}),
                             gaussian(-1e-30f, {0.7f, 0.1f, 0.9f}, {denorm, denorm, denorm})}));
   s.frames[3].offset = 1e-310;
   s.frames[3].scale = -2.5;
-  s.frames.push_back(frame(FrameType::P, Mode::Residual, 0.5,
-                           {gaussian(fmax, {0, 0, 0}, {fmax, fmax, fmax})}));
+  s.frames.push_back(
+      frame(FrameType::P, Mode::Residual, 0.5, {gaussian(fmax, {0, 0, 0}, {fmax, fmax, fmax})}));
   s.frames.push_back(frame(FrameType::I, Mode::Independent, 1e300,
                            {gaussian(1, {0.5f, 0.5f, 0.5f}, {0.1f, 0.1f, 0.1f})}));
   return s;

@@ -232,7 +232,8 @@ TEST(ContainerWriter, RefusesExistingFileWithoutOverwriteAndLeavesItUnchanged) {
     ContainerWriter writer(dir / "out.fvol", awkward_sequence().info, false);
     FAIL() << "no Error";
   } catch (const Error& e) {
-    EXPECT_EQ(std::string(e.what()), (dir / "out.fvol").string() + ": exists; use --force to overwrite");
+    EXPECT_EQ(std::string(e.what()),
+              (dir / "out.fvol").string() + ": exists; use --force to overwrite");
   }
   EXPECT_EQ(read_bytes(dir / "out.fvol"), old);
   EXPECT_EQ(dir.entries(), std::vector<std::string>{"out.fvol"});
@@ -340,7 +341,6 @@ TEST(ContainerRoundTrip, CoarseLevelsAreWrittenOnlyWhenUsed) {
   EXPECT_EQ(read_sequence(dir / "b.fvol").info.settings.coarse_levels, 2);
 }
 
-
 // Format version 2: the oriented basis. Each function is 11 floats (λ, μ, σ, then the quaternion
 // w, x, y, z); the file says settings.basis "oriented"; files of the axis-aligned basis stay
 // version 1 with 7 floats, and a rotated function cannot go into one.
@@ -369,8 +369,8 @@ TEST(ContainerOriented, Version2LayoutAndBitExactRoundTrip) {
     ASSERT_EQ(sec.length, 88 + 44 * f.functions.size());
     for (std::size_t j = 0; j < f.functions.size(); ++j) {
       const Gaussian& g = f.functions[j];
-      const float expected[11] = {g.weight,  g.center.x,   g.center.y,   g.center.z,
-                                  g.sigma.x, g.sigma.y,    g.sigma.z,    g.rotation.w,
+      const float expected[11] = {g.weight,     g.center.x,   g.center.y,  g.center.z,
+                                  g.sigma.x,    g.sigma.y,    g.sigma.z,   g.rotation.w,
                                   g.rotation.x, g.rotation.y, g.rotation.z};
       for (std::size_t k = 0; k < 11; ++k)
         EXPECT_EQ(load_u32(b, sec.payload() + 88 + 44 * j + 4 * k),
@@ -381,7 +381,8 @@ TEST(ContainerOriented, Version2LayoutAndBitExactRoundTrip) {
   const Sequence read = read_sequence(dir / "o.fvol");
   EXPECT_EQ(read.info.settings.basis, Basis::Oriented);
   ASSERT_EQ(read.frames.size(), s.frames.size());
-  for (std::size_t i = 0; i < s.frames.size(); ++i) expect_same_frame(s.frames[i], read.frames[i], i);
+  for (std::size_t i = 0; i < s.frames.size(); ++i)
+    expect_same_frame(s.frames[i], read.frames[i], i);
   ContainerReader reader(dir / "o.fvol");
   EXPECT_EQ(reader.format_version(), 2u);
   EXPECT_EQ(reader.function_count(0), s.frames[0].functions.size());
@@ -400,7 +401,8 @@ TEST(ContainerOriented, AxisAlignedFilesStayVersion1AndRefuseRotatedFunctions) {
     ADD_FAILURE() << "a rotated function was written into a version-1 file";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("function 0 is rotated, but format version 1"),
-              std::string::npos) << e.what();
+              std::string::npos)
+        << e.what();
   }
   EXPECT_FALSE(std::filesystem::exists(dir / "b.fvol"));
 }
@@ -415,4 +417,3 @@ TEST(ContainerOriented, NonUnitQuaternionIsRefused) {
 
 }  // namespace
 }  // namespace funcvol::test
-

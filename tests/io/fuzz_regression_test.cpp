@@ -1,9 +1,10 @@
 // Inputs found by the libFuzzer targets in fuzz/ (scripts/fuzz), kept as regressions: every file
 // in tests/data/fuzz-regressions/TARGET/ must be read or rejected with funcvol::Error — never a
-// crash, a hang or another exception (VTK files: refused by the precheck, see below). The seed corpora in fuzz/corpus/TARGET/ run too and, being
-// valid files, must be read without error. Each check does what the fuzz target does, so a
-// reproducer fails here the way it failed there (a memory error crashes this test; the
-// sanitizers of the fuzz build are needed to see undefined behaviour that does not crash).
+// crash, a hang or another exception (VTK files: refused by the precheck, see below). The seed
+// corpora in fuzz/corpus/TARGET/ run too and, being valid files, must be read without error. Each
+// check does what the fuzz target does, so a reproducer fails here the way it failed there (a
+// memory error crashes this test; the sanitizers of the fuzz build are needed to see undefined
+// behaviour that does not crash).
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -15,13 +16,13 @@
 #include <typeinfo>
 #include <vector>
 
+#include "../../fuzz/fuzz_inputs.h"
 #include "funcvol/codec/frame_message.h"
 #include "funcvol/codec/sequence.h"
 #include "funcvol/core/error.h"
 #include "funcvol/io/container.h"
 #include "funcvol/io/series_reader.h"
 #include "funcvol/io/vtk_precheck.h"
-#include "../../fuzz/fuzz_inputs.h"
 
 namespace funcvol {
 namespace {
@@ -39,7 +40,9 @@ std::vector<fs::path> files_in(const fs::path& dir) {
   std::sort(files.begin(), files.end());
   return files;
 }
-std::vector<fs::path> seeds(const char* target) { return files_in(kSourceDir / "fuzz/corpus" / target); }
+std::vector<fs::path> seeds(const char* target) {
+  return files_in(kSourceDir / "fuzz/corpus" / target);
+}
 std::vector<fs::path> regressions(const char* target) {
   return files_in(kSourceDir / "tests/data/fuzz-regressions" / target);
 }
@@ -61,7 +64,6 @@ void expect_read_or_error(F&& read) {
     ADD_FAILURE() << "threw something that is not a std::exception";
   }
 }
-
 
 TEST(FuzzRegression, ContainerSeedsAreReadAndReproducersRejected) {
   const auto valid = seeds("container");
@@ -91,8 +93,9 @@ TEST(FuzzRegression, FrameMessageSeedsDecodeAndReproducersAreRejected) {
   }
 }
 
-// As fuzz/fuzz_vtk_header.cpp (fuzz/fuzz_inputs.h): the precheck, then VTK's reader through open_series (whose
-// vtk_reader runs the precheck again) on a copy named with the extension the target gives it.
+// As fuzz/fuzz_vtk_header.cpp (fuzz/fuzz_inputs.h): the precheck, then VTK's reader through
+// open_series (whose vtk_reader runs the precheck again) on a copy named with the extension the
+// target gives it.
 void read_vtk(const fs::path& file, const fs::path& scratch_dir) {
   const auto bytes = read_bytes(file);
   const std::string_view text(reinterpret_cast<const char*>(bytes.data()), bytes.size());
@@ -106,7 +109,8 @@ void read_vtk(const fs::path& file, const fs::path& scratch_dir) {
 TEST(FuzzRegression, VtkSeedsAreReadAndReproducersRejected) {
   const auto valid = seeds("vtk_header");
   ASSERT_FALSE(valid.empty()) << "no seeds in fuzz/corpus/vtk_header";
-  const fs::path dir = fs::temp_directory_path() / ("funcvol_fuzz_regression_" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("funcvol_fuzz_regression_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   for (const fs::path& file : valid) {
     SCOPED_TRACE(file.string());

@@ -13,8 +13,8 @@
 
 #include <atomic>
 #include <filesystem>
-#include <iterator>
 #include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 

@@ -102,9 +102,8 @@ TEST_F(ParaViewPresetFile, BrokenFilesAreRefusedWithTheFileNamed) {
 TEST_F(ParaViewPresetFile, SavedPresetLoadsBackToTheSameTable) {
   const ColourPoint colour[] = {{0.1, {0.2f, 0.3f, 0.4f}}, {0.7, {1, 0.5f, 0}}};
   const OpacityPoint opacity[] = {{0, 0}, {0.3, 0.05}, {0.9, 0.6}};
-  for (const TransferFunction& tf :
-       {TransferFunction::preset("tornado", 3, 11),
-        TransferFunction("edited", colour, opacity, -2, 5)}) {
+  for (const TransferFunction& tf : {TransferFunction::preset("tornado", 3, 11),
+                                     TransferFunction("edited", colour, opacity, -2, 5)}) {
     const fs::path p = dir_ / (tf.name() + ".json");
     save_paraview_preset(tf, p);
     const TransferFunction back = load_paraview_preset(p, tf.lo(), tf.hi());
@@ -125,10 +124,12 @@ TEST_F(ParaViewPresetFile, SavedPresetLoadsBackToTheSameTable) {
   const std::string text = read_text(p);
   EXPECT_NE(text.find("4.3"), std::string::npos) << text;
   save_paraview_preset(TransferFunction::preset("grayscale", 0, 1), dir_ / "g.json");
-  EXPECT_THROW(save_paraview_preset(TransferFunction::preset("grayscale", 0, 1), dir_ / "g.json", false),
-               Error);
-  EXPECT_THROW(save_paraview_preset(TransferFunction::preset("grayscale", 0, 1), dir_ / "no/such/g.json"),
-               Error);
+  EXPECT_THROW(
+      save_paraview_preset(TransferFunction::preset("grayscale", 0, 1), dir_ / "g.json", false),
+      Error);
+  EXPECT_THROW(
+      save_paraview_preset(TransferFunction::preset("grayscale", 0, 1), dir_ / "no/such/g.json"),
+      Error);
 }
 
 }  // namespace

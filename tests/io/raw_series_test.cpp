@@ -160,8 +160,9 @@ TEST(RawSeries, ExistingDirectoryNeedsOverwriteAndMustBeOurs) {
   EXPECT_EQ(error_of([&] { RawSeriesWriter(dir / "s", "T", points, false); }),
             dir.str("s") + ": exists; use --force to overwrite");
   // A directory of the user's stays, even with overwrite (gen --force used to empty it).
-  EXPECT_NE(error_of([&] { RawSeriesWriter(dir / "s", "T", points, true); })
-                .find("a directory funcvol did not write"),
+  EXPECT_NE(error_of([&] {
+              RawSeriesWriter(dir / "s", "T", points, true);
+            }).find("a directory funcvol did not write"),
             std::string::npos);
   EXPECT_EQ(read_text(dir / "s" / "old.txt"), "old");
   // One we wrote is replaced as a whole.

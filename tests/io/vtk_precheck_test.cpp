@@ -4,16 +4,16 @@
 #include "funcvol/io/vtk_precheck.h"
 
 #include <gtest/gtest.h>
+#include <vtkDoubleArray.h>
 #include <vtkFloatArray.h>
 #include <vtkImageData.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
-#include <vtkXMLImageDataWriter.h>
-#include <vtkXMLRectilinearGridWriter.h>
 #include <vtkRectilinearGrid.h>
-#include <vtkDoubleArray.h>
+#include <vtkXMLImageDataWriter.h>
 #include <vtkXMLPolyDataWriter.h>
+#include <vtkXMLRectilinearGridWriter.h>
 
 #include "funcvol/io/series_reader.h"
 #include "io_test_support.h"
@@ -92,15 +92,18 @@ TEST(VtkPrecheck, EveryLayoutVtkWritesPassesAndReads) {
 // The file `funcvol gen --format vti` writes (appended raw, zlib), with parts replaced.
 std::string appended_file(const std::string& extent, const std::string& header) {
   return R"(<VTKFile type="ImageData" version="0.1" byte_order="LittleEndian" header_type="UInt32" compressor="vtkZLibDataCompressor">
-  <ImageData WholeExtent=")" + extent + R"(" Origin="0 0 0" Spacing="1 1 1">
-    <Piece Extent=")" + extent + R"(">
+  <ImageData WholeExtent=")" +
+         extent + R"(" Origin="0 0 0" Spacing="1 1 1">
+    <Piece Extent=")" +
+         extent + R"(">
       <PointData Scalars="T">
         <DataArray type="Float32" Name="T" format="appended" offset="0"/>
       </PointData>
     </Piece>
   </ImageData>
   <AppendedData encoding="raw">
-   _)" + header + "\n  </AppendedData>\n</VTKFile>\n";
+   _)" + header +
+         "\n  </AppendedData>\n</VTKFile>\n";
 }
 
 std::string le32(std::initializer_list<std::uint32_t> words) {
@@ -125,7 +128,8 @@ TEST(VtkPrecheck, CraftedSizesAreRefusedBeforeVtkReadsThem) {
   EXPECT_EQ(refusal(ok), "");
   const std::pair<std::string, std::string> cases[] = {
       // An extent whose point count overflows VTK's int (crashed in ReadCompressedData).
-      {appended_file("0 2147483647 0 2147483647 0 3", le32({1, 32, 32, 10})), "is not a valid range"},
+      {appended_file("0 2147483647 0 2147483647 0 3", le32({1, 32, 32, 10})),
+       "is not a valid range"},
       // 10⁹ blocks in a 15 KB file (VTK allocated 8.2 GB for their sizes).
       {appended_file("0 1 0 1 0 1", le32({1000000000, 32, 32})), "1000000000 blocks"},
       {appended_file("0 1 0 1 0 1", le32({1, 32, 32, 4000})), "run past the end of the file"},

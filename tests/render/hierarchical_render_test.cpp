@@ -68,20 +68,21 @@ TEST(HierarchicalRender, BspAndOctreeEqualGlobalRenderingPixelForPixel) {
 TEST(HierarchicalRender, SkippingEmptySpaceChangesNoPixel) {
   // Also with oriented functions, whose bound over a voxel uses A's smallest eigenvalue.
   for (bool rotated : {false, true}) {
-  Fixture f;
-  if (rotated) testing::rotate_some(f.functions, 8);
-  const RenderField field = f.hierarchical(HierarchyType::Bsp);
-  for (RenderMethod m : {RenderMethod::RayCast, RenderMethod::Slice}) {
-    RenderOptions skip = small(m), all = small(m);
-    all.skip_empty = false;
-    RenderStats ss, sa;
-    const Image a = render_cpu(f.scene, field, skip, &ss), b = render_cpu(f.scene, field, all, &sa);
-    EXPECT_EQ(max_difference(a, b), 0.0) << to_string(m);
-    EXPECT_GT(ss.skipped, sa.samples / 10) << to_string(m);
-    // Every sample position is either evaluated or passed over, and the same rays end early.
-    EXPECT_EQ(ss.samples + ss.skipped, sa.samples) << to_string(m);
-    EXPECT_EQ(sa.skipped, 0u);
-  }
+    Fixture f;
+    if (rotated) testing::rotate_some(f.functions, 8);
+    const RenderField field = f.hierarchical(HierarchyType::Bsp);
+    for (RenderMethod m : {RenderMethod::RayCast, RenderMethod::Slice}) {
+      RenderOptions skip = small(m), all = small(m);
+      all.skip_empty = false;
+      RenderStats ss, sa;
+      const Image a = render_cpu(f.scene, field, skip, &ss),
+                  b = render_cpu(f.scene, field, all, &sa);
+      EXPECT_EQ(max_difference(a, b), 0.0) << to_string(m);
+      EXPECT_GT(ss.skipped, sa.samples / 10) << to_string(m);
+      // Every sample position is either evaluated or passed over, and the same rays end early.
+      EXPECT_EQ(ss.samples + ss.skipped, sa.samples) << to_string(m);
+      EXPECT_EQ(sa.skipped, 0u);
+    }
   }
 }
 
@@ -154,7 +155,8 @@ TEST(HierarchicalRender, VoxelRangesHoldEveryValueWithRotatedFunctions) {
     const int vx = v % n, vy = (v / n) % n, vz = v / (n * n);
     const auto range = field.voxel_ranges()[std::size_t(v)];
     for (int s = 0; s < 40; ++s) {
-      const float x = lo[0] + (float(vx) + u(rng)) * size[0], y = lo[1] + (float(vy) + u(rng)) * size[1],
+      const float x = lo[0] + (float(vx) + u(rng)) * size[0],
+                  y = lo[1] + (float(vy) + u(rng)) * size[1],
                   z = lo[2] + (float(vz) + u(rng)) * size[2];
       const float value = field.value(x, y, z);
       ASSERT_GE(value, range[0]) << "voxel " << v;

@@ -70,8 +70,9 @@ TEST(PFrameCache, GridAboveTheMemoryBudgetIsRefusedBeforeAllocating) {
     cache.prepare(s, 1);
     ADD_FAILURE() << "no error";
   } catch (const Error& e) {
-    EXPECT_EQ(std::string(e.what()), "the P-frame cache's 100×100×100 grid needs 11.4 MiB, "
-                                     "more than the memory limit of 1.00 MiB (max_memory)");
+    EXPECT_EQ(std::string(e.what()),
+              "the P-frame cache's 100×100×100 grid needs 11.4 MiB, "
+              "more than the memory limit of 1.00 MiB (max_memory)");
   }
   PFrameCache fits(cache_options(100, 12'000'000));
   EXPECT_NO_THROW(fits.prepare(s, 1));

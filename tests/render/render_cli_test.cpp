@@ -214,9 +214,9 @@ TEST_F(RenderCli, CachedPFrameLooksLikeDirectEvaluation) {
 TEST_F(RenderCli, BenchRenderPrintsTable3Columns) {
   const std::string bench = FUNCVOL_BENCH_RENDER;
   const Result r = run_command(bench + " " + file() +
-                       " --steps 2,4 --size 24 --samples 24 "
-                       "--min-seconds 0 --ie " +
-                       file());
+                               " --steps 2,4 --size 24 --samples 24 "
+                               "--min-seconds 0 --ie " +
+                               file());
   ASSERT_EQ(r.code, 0) << r.err;
   for (const char* column : {"GR-DE slc", "HR-DE slc", "GR-DE ray", "HR-DE ray", "HR-IE slc",
                              "backend: cpu", "GeForce GTX 295"})

@@ -68,7 +68,8 @@ inline Sequence synthetic_sequence(int base, int pframes, int per_p, unsigned se
   }
   if (rotated) {
     s.info.settings.basis = Basis::Oriented;
-    for (std::size_t t = 0; t < s.frames.size(); ++t) rotate_some(s.frames[t].functions, seed + unsigned(t));
+    for (std::size_t t = 0; t < s.frames.size(); ++t)
+      rotate_some(s.frames[t].functions, seed + unsigned(t));
   }
   return s;
 }

@@ -14,7 +14,6 @@
 namespace funcvol {
 namespace {
 
-
 TEST(TransferFunction, InterpolatesLinearlyBetweenControlPointsOverTheValueRange) {
   const ColourPoint colour[] = {{0, {0, 0, 1}}, {0.5, {1, 0, 0}}, {1, {1, 1, 0}}};
   const OpacityPoint opacity[] = {{0, 0}, {1, 0.8}};

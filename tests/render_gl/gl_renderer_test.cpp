@@ -1,13 +1,13 @@
 // The GL renderer against the CPU reference renderer on the same fields and scenes: ray casting
 // and slicing, global and hierarchical, an I-frame and a P-frame drawn over the cached f(t − 1).
 // Runs on whatever EGL gives (Mesa's llvmpipe here, a GPU driver elsewhere).
-#include "funcvol/render/cpu/cpu_renderer.h"
 #include "funcvol/render/gl/gl_renderer.h"
+#include "funcvol/render/cpu/cpu_renderer.h"
 
 #include <gtest/gtest.h>
 
-#include "funcvol/render/step_field.h"
 #include "funcvol/render/gl/gl_context.h"
+#include "funcvol/render/step_field.h"
 #include "render/render_test_support.h"
 
 namespace funcvol {
@@ -102,7 +102,8 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{"slice_global_iframe", RenderMethod::Slice, false, 0},
                       Case{"slice_bsp_pframe_cache", RenderMethod::Slice, true, 2},
                       Case{"raycast_bsp_oriented", RenderMethod::RayCast, true, 0, true},
-                      Case{"raycast_global_oriented_pframe", RenderMethod::RayCast, false, 2, true}),
+                      Case{"raycast_global_oriented_pframe", RenderMethod::RayCast, false, 2,
+                           true}),
     [](const auto& info) { return std::string(info.param.name); });
 
 TEST(GlContext, ReportsAnOpenGL45Renderer) {

@@ -134,7 +134,7 @@ TEST_P(BothTypes, LatticeEqualsPointEvaluation) {
   const std::array<int, 3> dims{25, 27, 17};
   for (int a = 0; a < 3; ++a)
     for (int i = 0; i < dims[a]; ++i) axes[a].push_back(-0.1 + i * (1.3 / (dims[a] - 1)));
-  axes[1][3] = 0.5;  // a coordinate on the root's split plane
+  axes[1][3] = 0.5;                              // a coordinate on the root's split plane
   std::reverse(axes[2].begin(), axes[2].end());  // a decreasing axis works too
   const auto values = h.evaluate_lattice(axes);
   ASSERT_EQ(values.size(), std::size_t(25 * 27 * 17));

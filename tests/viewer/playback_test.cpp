@@ -9,7 +9,7 @@ namespace {
 
 TEST(Playback, AdvancesOneStepPerPeriodAndKeepsTheRemainder) {
   Playback p(10);
-  p.speed = 4;  // a step every 0.25 s
+  p.speed = 4;                      // a step every 0.25 s
   EXPECT_FALSE(p.advance(1.0, 0));  // not playing
   EXPECT_FALSE(p.play(0));
   std::size_t t = 0;

@@ -39,8 +39,8 @@ TEST(QualityControl, InteractionDrawsReducedThenTheRestingViewIsRefinedOnce) {
 
 TEST(QualityControl, CostsAreKeptPerKindOfDrawing) {
   QualityControl q;
-  q.record({100, 100, 100, 1, true}, 1.0, /*key=*/1);     // an I-frame: slow
-  q.record({100, 100, 100, 1, true}, 0.001, /*key=*/2);   // a P-frame over the cache: fast
+  q.record({100, 100, 100, 1, true}, 1.0, /*key=*/1);    // an I-frame: slow
+  q.record({100, 100, 100, 1, true}, 0.001, /*key=*/2);  // a P-frame over the cache: fast
   EXPECT_NEAR(q.predict(100, 100, 100, 1), 1.0, 1e-12);
   EXPECT_NEAR(q.predict(100, 100, 100, 2), 0.001, 1e-12);
   EXPECT_LT(q.predict(100, 100, 100, 3), 0);

@@ -9,9 +9,9 @@
 
 #include <random>
 
-#include "funcvol/render/step_field.h"
 #include "funcvol/render/gl/gl_api.h"
 #include "funcvol/render/gl/gl_context.h"
+#include "funcvol/render/step_field.h"
 
 namespace funcvol::viewer {
 namespace {
@@ -31,7 +31,8 @@ Sequence sequence() {
 
 std::vector<float> texels(unsigned texture, int width, int height) {
   std::vector<float> rgba(std::size_t(width) * height * 4);
-  glGetTextureImage(texture, 0, GL_RGBA, GL_FLOAT, GLsizei(rgba.size() * sizeof(float)), rgba.data());
+  glGetTextureImage(texture, 0, GL_RGBA, GL_FLOAT, GLsizei(rgba.size() * sizeof(float)),
+                    rgba.data());
   return rgba;
 }
 

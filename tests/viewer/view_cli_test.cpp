@@ -26,7 +26,8 @@ std::vector<Gaussian> random_gaussians(int n, unsigned seed, float s_lo, float s
   std::mt19937 rng(seed);
   std::uniform_real_distribution<float> u(0.15f, 0.85f), s(s_lo, s_hi), w(w_lo, 1.0f);
   std::vector<Gaussian> gs;
-  for (int i = 0; i < n; ++i) gs.push_back({w(rng), {u(rng), u(rng), u(rng)}, {s(rng), s(rng), s(rng)}});
+  for (int i = 0; i < n; ++i)
+    gs.push_back({w(rng), {u(rng), u(rng), u(rng)}, {s(rng), s(rng), s(rng)}});
   return gs;
 }
 
@@ -144,10 +145,14 @@ TEST_F(ViewCommand, ScriptedScreenshotsAreWhatTheCpuRendererDraws) {
   SkipUnlessRunnable();
   std::ofstream(p("script.txt")) << "# P-frame through the cache, sliced through the BSP tree\n"
                                     "step 3\nmethod slice\nhierarchy bsp\n"
-                                    "screenshot " << p("slice.png") << "\n"
+                                    "screenshot "
+                                 << p("slice.png")
+                                 << "\n"
                                     "# back a step, ray cast, global\n"
                                     "step 2\nmethod raycast\nhierarchy none\n"
-                                    "screenshot " << p("raycast.png") << "\n"
+                                    "screenshot "
+                                 << p("raycast.png")
+                                 << "\n"
                                     "status\nquit\n";
   const std::string options = " --size 96 --samples 96 --tf viridis --termination 2";
   const Result r = view(p("s.fvol") + options + " --script " + p("script.txt"));
@@ -155,9 +160,13 @@ TEST_F(ViewCommand, ScriptedScreenshotsAreWhatTheCpuRendererDraws) {
   EXPECT_NE(r.out.find("step 2/3 P"), std::string::npos) << r.out;  // the status line
   // The CPU reference, stepping through all steps (one colour scale, as the viewer's).
   ASSERT_EQ(cli("render " + p("s.fvol") + " --backend cpu --steps 0:3 -o " + p("cpu_slice") +
-                "/ --method slice --hierarchy bsp" + options).code, 0);
+                "/ --method slice --hierarchy bsp" + options)
+                .code,
+            0);
   ASSERT_EQ(cli("render " + p("s.fvol") + " --backend cpu --steps 0:3 -o " + p("cpu_ray") +
-                "/ --method raycast --hierarchy none" + options).code, 0);
+                "/ --method raycast --hierarchy none" + options)
+                .code,
+            0);
   expect_same_picture(p("slice.png"), p("cpu_slice/s_0003.png"), 96, p("cpu_slice/s_0002.png"));
   expect_same_picture(p("raycast.png"), p("cpu_ray/s_0002.png"), 96, p("cpu_ray/s_0003.png"));
 }
@@ -168,8 +177,10 @@ TEST_F(ViewCommand, ScreenshotOptionDrawsOneFrameAndExits) {
       " --size 64 --samples 64 --tf viridis --azimuth 120 --elevation -30 --termination 2";
   Result r = view(p("s.fvol") + " --step 1 --screenshot " + p("one.png") + options);
   ASSERT_EQ(r.code, 0) << r.err;
-  ASSERT_EQ(cli("render " + p("s.fvol") + " --backend cpu --steps 0:3 -o " + p("cpu") + "/" +
-                options).code, 0);
+  ASSERT_EQ(
+      cli("render " + p("s.fvol") + " --backend cpu --steps 0:3 -o " + p("cpu") + "/" + options)
+          .code,
+      0);
   expect_same_picture(p("one.png"), p("cpu/s_0001.png"), 64, p("cpu/s_0002.png"));
   // An existing file is not replaced without --force, and nothing opens before that is known.
   r = view(p("s.fvol") + " --screenshot " + p("one.png"));
@@ -185,8 +196,10 @@ TEST_F(ViewCommand, SavedTransferFunctionDrawsTheSamePictureInTheRenderer) {
                                  << "screenshot " << p("shot.png") << "\nquit\n";
   const std::string options = " --size 64 --samples 64 --hierarchy octree --termination 2";
   ASSERT_EQ(view(p("s.fvol") + options + " --script " + p("script.txt")).code, 0);
-  ASSERT_EQ(cli("render " + p("s.fvol") + " --backend cpu --step 0 -o " + p("cpu.png") +
-                " --tf " + p("tf.json") + " --range 2.5 4" + options).code, 0);
+  ASSERT_EQ(cli("render " + p("s.fvol") + " --backend cpu --step 0 -o " + p("cpu.png") + " --tf " +
+                p("tf.json") + " --range 2.5 4" + options)
+                .code,
+            0);
   expect_same_picture(p("shot.png"), p("cpu.png"), 64);
 }
 

@@ -15,14 +15,14 @@ enum class Mode : std::uint8_t { Residual = 1, Reoptimise = 2, Independent = 3 }
 
 // Per-step measures, normalised by the step's own normalisation (paper Eq. 4–7).
 struct FrameStats {
-  double e_max_prev = -1;  // Eq. 4; −1 when there is no previous step
-  double e_rms_prev = -1;  // Eq. 5
-  double e_max_curr = 0;   // Eq. 6, over every input point
-  double e_rms_curr = 0;   // Eq. 7
-  double seconds = 0;      // encode time of this step
-  std::uint64_t points = 0;      // N, input points of the step
-  std::uint32_t evaluated = 0;   // functions needed to evaluate the step (I-frame … t)
-  bool met_threshold = true;     // false when the function cap stopped the fit above e_th
+  double e_max_prev = -1;       // Eq. 4; −1 when there is no previous step
+  double e_rms_prev = -1;       // Eq. 5
+  double e_max_curr = 0;        // Eq. 6, over every input point
+  double e_rms_curr = 0;        // Eq. 7
+  double seconds = 0;           // encode time of this step
+  std::uint64_t points = 0;     // N, input points of the step
+  std::uint32_t evaluated = 0;  // functions needed to evaluate the step (I-frame … t)
+  bool met_threshold = true;    // false when the function cap stopped the fit above e_th
 };
 
 struct Frame {

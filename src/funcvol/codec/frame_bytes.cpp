@@ -43,8 +43,8 @@ std::vector<std::uint8_t> encode_frame(const Frame& frame, std::uint32_t index,
   return w.take();
 }
 
-Frame decode_frame(std::span<const std::uint8_t> payload, std::size_t index,
-                   std::uint32_t version, const std::string& context) {
+Frame decode_frame(std::span<const std::uint8_t> payload, std::size_t index, std::uint32_t version,
+                   const std::string& context) {
   auto fail = [&](const std::string& problem) { throw Error(context + ": " + problem); };
   ByteReader r(payload, context);
   Frame f;
@@ -132,8 +132,10 @@ std::string frame_problem(const Frame& f, std::size_t index, std::uint32_t versi
                          g.sigma.y, g.sigma.z);
     if (g.axis_aligned()) continue;
     if (version < 2)
-      return fmt::format("function {} is rotated, but format version {} holds axis-aligned "
-                         "functions only (settings.basis must be oriented)", j, version);
+      return fmt::format(
+          "function {} is rotated, but format version {} holds axis-aligned "
+          "functions only (settings.basis must be oriented)",
+          j, version);
     // A unit quaternion, to float rounding (1e-4 covers any float rounding of a unit one).
     const Quatf& q = g.rotation;
     const double n2 = double(q.w) * q.w + double(q.x) * q.x + double(q.y) * q.y + double(q.z) * q.z;

@@ -15,8 +15,8 @@
 
 namespace funcvol {
 
-inline constexpr std::uint64_t kFrameFixedBytes = 88;     // FRAM payload before the functions
-inline constexpr std::uint64_t kFunctionBytes = 28;       // 7 × float32 (format version 1)
+inline constexpr std::uint64_t kFrameFixedBytes = 88;        // FRAM payload before the functions
+inline constexpr std::uint64_t kFunctionBytes = 28;          // 7 × float32 (format version 1)
 inline constexpr std::uint64_t kOrientedFunctionBytes = 44;  // 11 × float32 (version 2)
 constexpr std::uint64_t function_bytes(std::uint32_t version) {
   return version >= 2 ? kOrientedFunctionBytes : kFunctionBytes;
@@ -28,8 +28,8 @@ std::vector<std::uint8_t> encode_frame(const Frame& frame, std::uint32_t index,
                                        std::uint32_t version);
 // The whole of `payload` as frame `index`; throws Error starting with `context` when it is not a
 // valid one (frame_problem).
-Frame decode_frame(std::span<const std::uint8_t> payload, std::size_t index,
-                   std::uint32_t version, const std::string& context);
+Frame decode_frame(std::span<const std::uint8_t> payload, std::size_t index, std::uint32_t version,
+                   const std::string& context);
 // Empty when `frame` is a valid step `index` of a sequence stored in format `version`; otherwise
 // the problem, for a message.
 std::string frame_problem(const Frame& frame, std::size_t index, std::uint32_t version);

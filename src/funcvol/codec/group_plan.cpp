@@ -11,7 +11,8 @@ GroupPlan::GroupPlan(std::size_t steps, const EncoderSettings& settings, int wor
                      GroupAssignment assignment)
     : workers_(workers), assignment_(assignment) {
   if (workers < 1) throw Error("need at least one worker, got " + std::to_string(workers));
-  if (settings.gof < 1) throw OptionError("gof", "must be at least 1, got " + std::to_string(settings.gof));
+  if (settings.gof < 1)
+    throw OptionError("gof", "must be at least 1, got " + std::to_string(settings.gof));
   // The forced mode-3 steps of TemporalEncoder::encode: t = 0, t mod GOF = 0, every step for ie.
   group_size_ = settings.temporal == Temporal::IE ? 1 : std::size_t(settings.gof);
   for (std::size_t b = 0; b < steps; b += group_size_)

@@ -23,7 +23,7 @@ struct StepGroup {
 enum class GroupAssignment : std::uint8_t {
   RoundRobin,  // group g → worker g mod P: the workers advance through the series together, so
                // the in-order writer buffers few frames (the default)
-  Blocks,      // contiguous runs of ⌈G/P⌉ groups: each worker reads one contiguous range of steps
+  Blocks,  // contiguous runs of ⌈G/P⌉ groups: each worker reads one contiguous range of steps
 };
 template <>
 struct EnumNames<GroupAssignment> {

@@ -56,8 +56,8 @@ std::vector<double> decode_points(std::span<const Gaussian> functions, double of
 
 std::vector<double> Sequence::evaluate(std::size_t t, std::span<const Vec3f> world) const {
   const Frame& base = frames[iframe_of(t)];
-  return decode_points(functions_for(t), base.offset, base.scale, info.domain,
-                       info.settings.cutoff, world);
+  return decode_points(functions_for(t), base.offset, base.scale, info.domain, info.settings.cutoff,
+                       world);
 }
 
 std::vector<double> Sequence::evaluate_grid(std::size_t t, const Grid& grid,

@@ -19,7 +19,7 @@ namespace funcvol {
 struct EncoderSettings {
   double e_th = 0.05;
   Normalize normalize = Normalize::Range;
-  Norm norm = Norm::H1;         // LM cost of I-frame fits (modes 2, 3)
+  Norm norm = Norm::H1;  // LM cost of I-frame fits (modes 2, 3)
   // LM cost of mode-1 residual fits. L2 by default: r(t) is dominated by the moved jumps of the
   // data, whose finite-difference gradients H1 would chase (tornado 32³ × 100: P-frames need 39
   // functions on average with L2, 68 with H1).
@@ -29,7 +29,7 @@ struct EncoderSettings {
   Temporal temporal = Temporal::DE;  // DE: modes 1–3 (paper); IE: every step mode 3
   double cutoff = kDefaultCutoff;
   std::uint32_t max_functions = 0;
-  int coarse_levels = 0;  // I-frames fitted coarse to fine over this many levels (0: off)
+  int coarse_levels = 0;      // I-frames fitted coarse to fine over this many levels (0: off)
   Basis basis = Basis::Axis;  // Oriented: the encoder may rotate ellipsoids (format version 2)
 };
 
@@ -37,11 +37,11 @@ struct SequenceInfo {
   Domain domain;
   Box3 world_bounds;
   EncoderSettings settings;
-  std::string source;              // description of the input
-  std::string field;               // name of the scalar field
-  std::uint64_t input_bytes = 0;   // Σ_t N_t · 4 (float32 values of the input)
+  std::string source;                 // description of the input
+  std::string field;                  // name of the scalar field
+  std::uint64_t input_bytes = 0;      // Σ_t N_t · 4 (float32 values of the input)
   std::uint64_t points_per_step = 0;  // N of the first step
-  std::vector<Grid> grids;         // the input's grid, if it had one (0 or 1 entries)
+  std::vector<Grid> grids;            // the input's grid, if it had one (0 or 1 entries)
   std::string program_version;
 };
 

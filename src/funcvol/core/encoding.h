@@ -26,7 +26,9 @@ template <class E>
 struct EnumNames;
 // The enums that have a name table (so that the templates below never take an int).
 template <class E>
-concept NamedEnum = std::is_enum_v<E> && requires { EnumNames<E>::names; };
+concept NamedEnum = std::is_enum_v<E> && requires {
+  EnumNames<E>::names;
+};
 template <>
 struct EnumNames<Normalize> {
   static constexpr std::array<std::string_view, 2> names{"max", "range"};

@@ -47,7 +47,8 @@ struct Gaussian {
   double extent(int axis, const Rot3& r) const {
     if (axis_aligned()) return double(sigma[axis]);
     double s2 = 0;
-    for (int b = 0; b < 3; ++b) s2 += r.m[axis][b] * r.m[axis][b] * double(sigma[b]) * double(sigma[b]);
+    for (int b = 0; b < 3; ++b)
+      s2 += r.m[axis][b] * r.m[axis][b] * double(sigma[b]) * double(sigma[b]);
     return std::sqrt(s2);
   }
   Box3 support(double cutoff = kDefaultCutoff) const {

@@ -36,16 +36,16 @@ void parallel_blocks(std::size_t n, Body&& body, std::size_t block = kParallelBl
 
 // Map each block to a T, then fold the block results in block order (deterministic).
 template <class T, class Map, class Fold>
-T parallel_reduce(std::size_t n, T init, Map&& map, Fold&& fold,
-                  std::size_t block = kParallelBlock, int threads = 0) {
+T parallel_reduce(std::size_t n, T init, Map&& map, Fold&& fold, std::size_t block = kParallelBlock,
+                  int threads = 0) {
   // One result per block in a vector<T>: vector<bool> packs bits, and threads writing
   // neighbouring blocks' bits would race.
   static_assert(!std::is_same_v<T, bool>, "parallel_reduce: reduce over int, not bool");
   const std::size_t blocks = (n + block - 1) / block;
   std::vector<T> partial(blocks, init);
   parallel_blocks(
-      n, [&](std::size_t b0, std::size_t b1, std::size_t bi) { partial[bi] = map(b0, b1); },
-      block, threads);
+      n, [&](std::size_t b0, std::size_t b1, std::size_t bi) { partial[bi] = map(b0, b1); }, block,
+      threads);
   T acc = init;
   for (const T& p : partial) acc = fold(acc, p);
   return acc;

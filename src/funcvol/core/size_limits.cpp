@@ -42,7 +42,11 @@ std::string byte_size_text(std::uint64_t bytes) {
   while (v >= 1024 && u < 5) v /= 1024, ++u;
   char text[32];
   // Three significant digits, so that a need just above a limit does not print as the limit.
-  std::snprintf(text, sizeof text, v < 10 ? "%.2f %s" : v < 100 ? "%.1f %s" : "%.0f %s", v, units[u]);
+  std::snprintf(text, sizeof text,
+                v < 10    ? "%.2f %s"
+                : v < 100 ? "%.1f %s"
+                          : "%.0f %s",
+                v, units[u]);
   return text;
 }
 

@@ -27,7 +27,7 @@ std::optional<std::uint64_t> parse_byte_size(const std::string& text);
 
 // The most memory one allocation-heavy step (a grid, a cache, an image, a tree) may ask for.
 struct MemoryBudget {
-  std::uint64_t limit_bytes = 0;  // 0: machine_default()
+  std::uint64_t limit_bytes = 0;      // 0: machine_default()
   std::string source = "max_memory";  // where a user raises it, for the message ("--max-memory")
 
   // Half of the machine's physical memory (at least 256 MiB): room for the rest of the process

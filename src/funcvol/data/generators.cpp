@@ -40,12 +40,16 @@ double tornado_magnitude_at(Vec3 p, int t) {
 std::vector<float> tornado_magnitude(int n, int t) {
   const Grid g = unit_grid(n);
   std::vector<float> out(g.point_count());
-  parallel_blocks(std::size_t(n), [&](std::size_t k0, std::size_t k1, std::size_t) {
-    for (int k = int(k0); k < int(k1); ++k)
-      for (int j = 0; j < n; ++j)
-        for (int i = 0; i < n; ++i)
-          out[g.index(i, j, k)] = static_cast<float>(tornado_magnitude_at(g.position(i, j, k), t));
-  }, 1);
+  parallel_blocks(
+      std::size_t(n),
+      [&](std::size_t k0, std::size_t k1, std::size_t) {
+        for (int k = int(k0); k < int(k1); ++k)
+          for (int j = 0; j < n; ++j)
+            for (int i = 0; i < n; ++i)
+              out[g.index(i, j, k)] =
+                  static_cast<float>(tornado_magnitude_at(g.position(i, j, k), t));
+      },
+      1);
   return out;
 }
 
@@ -90,13 +94,20 @@ class GeneratedSeries final : public Series {
   }
   std::size_t step_count() const override { return std::size_t(steps_); }
   Samples read_step(std::size_t i) override {
-    if (i >= step_count()) throw Error("generated series: step " + std::to_string(i) + " out of range");
+    if (i >= step_count())
+      throw Error("generated series: step " + std::to_string(i) + " out of range");
     Samples s;
     s.points = points_;
     switch (which_) {
-      case Generator::Tornado: s.values = tornado_magnitude(size_, int(i)); break;
-      case Generator::Gaussians: s.values = gaussians_field(*points_, int(i)); break;
-      case Generator::Turbulence: s.values = turbulence_->vorticity_magnitude(*points_->grid, int(i)); break;
+      case Generator::Tornado:
+        s.values = tornado_magnitude(size_, int(i));
+        break;
+      case Generator::Gaussians:
+        s.values = gaussians_field(*points_, int(i));
+        break;
+      case Generator::Turbulence:
+        s.values = turbulence_->vorticity_magnitude(*points_->grid, int(i));
+        break;
     }
     s.time = double(i);
     s.source = description() + " step " + std::to_string(i);
@@ -104,9 +115,12 @@ class GeneratedSeries final : public Series {
   }
   std::string field_name() const override {
     switch (which_) {
-      case Generator::Tornado: return "magnitude";
-      case Generator::Turbulence: return "vorticity";
-      case Generator::Gaussians: break;
+      case Generator::Tornado:
+        return "magnitude";
+      case Generator::Turbulence:
+        return "vorticity";
+      case Generator::Gaussians:
+        break;
     }
     return "value";
   }
@@ -129,8 +143,7 @@ class GeneratedSeries final : public Series {
 
 }  // namespace
 
-std::unique_ptr<Series> generated_series(Generator which, int size, int steps,
-                                         std::uint64_t seed) {
+std::unique_ptr<Series> generated_series(Generator which, int size, int steps, std::uint64_t seed) {
   return std::make_unique<GeneratedSeries>(which, size, steps, seed);
 }
 

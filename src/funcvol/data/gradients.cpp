@@ -15,24 +15,28 @@ void grid_gradients(Samples& s, const Grid& g, int threads) {
   s.gradients.assign(v.size(), Vec3f{});
   const int n[3] = {g.dims[0], g.dims[1], g.dims[2]};
   const std::size_t stride[3] = {1, std::size_t(n[0]), std::size_t(n[0]) * n[1]};
-  parallel_blocks(std::size_t(n[2]), [&](std::size_t k0, std::size_t k1, std::size_t) {
-    for (int k = int(k0); k < int(k1); ++k)
-      for (int j = 0; j < n[1]; ++j)
-        for (int i = 0; i < n[0]; ++i) {
-          const int ijk[3] = {i, j, k};
-          const std::size_t c = g.index(i, j, k);
-          Vec3f grad;
-          for (int a = 0; a < 3; ++a) {
-            if (n[a] < 2) continue;
-            // Central difference inside, one-sided at the faces.
-            std::size_t lo = ijk[a] > 0 ? c - stride[a] : c;
-            std::size_t hi = ijk[a] < n[a] - 1 ? c + stride[a] : c;
-            double steps = (ijk[a] > 0) + (ijk[a] < n[a] - 1);
-            grad[a] = static_cast<float>((double(v[hi]) - double(v[lo])) / (steps * g.spacing[a]));
-          }
-          s.gradients[c] = grad;
-        }
-  }, 1, threads);
+  parallel_blocks(
+      std::size_t(n[2]),
+      [&](std::size_t k0, std::size_t k1, std::size_t) {
+        for (int k = int(k0); k < int(k1); ++k)
+          for (int j = 0; j < n[1]; ++j)
+            for (int i = 0; i < n[0]; ++i) {
+              const int ijk[3] = {i, j, k};
+              const std::size_t c = g.index(i, j, k);
+              Vec3f grad;
+              for (int a = 0; a < 3; ++a) {
+                if (n[a] < 2) continue;
+                // Central difference inside, one-sided at the faces.
+                std::size_t lo = ijk[a] > 0 ? c - stride[a] : c;
+                std::size_t hi = ijk[a] < n[a] - 1 ? c + stride[a] : c;
+                double steps = (ijk[a] > 0) + (ijk[a] < n[a] - 1);
+                grad[a] =
+                    static_cast<float>((double(v[hi]) - double(v[lo])) / (steps * g.spacing[a]));
+              }
+              s.gradients[c] = grad;
+            }
+      },
+      1, threads);
 }
 
 struct CloudAdaptor {
@@ -40,11 +44,14 @@ struct CloudAdaptor {
   std::size_t kdtree_get_point_count() const { return points.size(); }
   float kdtree_get_pt(std::size_t i, std::size_t dim) const { return points[i][int(dim)]; }
   template <class B>
-  bool kdtree_get_bbox(B&) const { return false; }
+  bool kdtree_get_bbox(B&) const {
+    return false;
+  }
 };
 
-using KdTree = nanoflann::KDTreeSingleIndexAdaptor<
-    nanoflann::L2_Simple_Adaptor<float, CloudAdaptor>, CloudAdaptor, 3, std::uint32_t>;
+using KdTree =
+    nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, CloudAdaptor>,
+                                        CloudAdaptor, 3, std::uint32_t>;
 
 void scattered_gradients(Samples& s, int k_requested, int threads) {
   const auto& pts = s.points->positions;
@@ -55,29 +62,32 @@ void scattered_gradients(Samples& s, int k_requested, int threads) {
   CloudAdaptor cloud{pts};
   KdTree tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
   tree.buildIndex();
-  parallel_blocks(n, [&](std::size_t b0, std::size_t b1, std::size_t) {
-    std::vector<std::uint32_t> idx(k);
-    std::vector<float> dist2(k);
-    for (std::size_t i = b0; i < b1; ++i) {
-      const float q[3] = {pts[i].x, pts[i].y, pts[i].z};
-      const std::size_t found = tree.knnSearch(q, k, idx.data(), dist2.data());
-      // Weighted least squares for v(x) ≈ c + g·(x − x_i); weights fall with distance so that
-      // the plane is local, normalised by the k-th distance so the fit is scale free.
-      const double h2 = std::max<double>(dist2[found - 1], 1e-30);
-      Eigen::Matrix4d ata = Eigen::Matrix4d::Zero();
-      Eigen::Vector4d atb = Eigen::Vector4d::Zero();
-      for (std::size_t m = 0; m < found; ++m) {
-        const Vec3f& p = pts[idx[m]];
-        Eigen::Vector4d row(1.0, double(p.x) - q[0], double(p.y) - q[1], double(p.z) - q[2]);
-        const double w = 1.0 / (1.0 + dist2[m] / h2);
-        ata += w * row * row.transpose();
-        atb += w * row * double(s.values[idx[m]]);
-      }
-      Eigen::Vector4d sol = ata.ldlt().solve(atb);
-      if (!sol.allFinite()) sol.setZero();  // degenerate neighbourhood (coplanar points)
-      s.gradients[i] = {float(sol[1]), float(sol[2]), float(sol[3])};
-    }
-  }, 1024, threads);
+  parallel_blocks(
+      n,
+      [&](std::size_t b0, std::size_t b1, std::size_t) {
+        std::vector<std::uint32_t> idx(k);
+        std::vector<float> dist2(k);
+        for (std::size_t i = b0; i < b1; ++i) {
+          const float q[3] = {pts[i].x, pts[i].y, pts[i].z};
+          const std::size_t found = tree.knnSearch(q, k, idx.data(), dist2.data());
+          // Weighted least squares for v(x) ≈ c + g·(x − x_i); weights fall with distance so that
+          // the plane is local, normalised by the k-th distance so the fit is scale free.
+          const double h2 = std::max<double>(dist2[found - 1], 1e-30);
+          Eigen::Matrix4d ata = Eigen::Matrix4d::Zero();
+          Eigen::Vector4d atb = Eigen::Vector4d::Zero();
+          for (std::size_t m = 0; m < found; ++m) {
+            const Vec3f& p = pts[idx[m]];
+            Eigen::Vector4d row(1.0, double(p.x) - q[0], double(p.y) - q[1], double(p.z) - q[2]);
+            const double w = 1.0 / (1.0 + dist2[m] / h2);
+            ata += w * row * row.transpose();
+            atb += w * row * double(s.values[idx[m]]);
+          }
+          Eigen::Vector4d sol = ata.ldlt().solve(atb);
+          if (!sol.allFinite()) sol.setZero();  // degenerate neighbourhood (coplanar points)
+          s.gradients[i] = {float(sol[1]), float(sol[2]), float(sol[3])};
+        }
+      },
+      1024, threads);
 }
 
 }  // namespace

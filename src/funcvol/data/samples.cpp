@@ -19,7 +19,8 @@ PointSet PointSet::from_grid(const Grid& grid) {
   set.positions.reserve(grid.point_count());
   for (int k = 0; k < grid.dims[2]; ++k)
     for (int j = 0; j < grid.dims[1]; ++j)
-      for (int i = 0; i < grid.dims[0]; ++i) set.positions.push_back(to_float(grid.position(i, j, k)));
+      for (int i = 0; i < grid.dims[0]; ++i)
+        set.positions.push_back(to_float(grid.position(i, j, k)));
   return set;
 }
 

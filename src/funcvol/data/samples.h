@@ -48,10 +48,10 @@ struct PointSet {
 
 struct Samples {
   std::shared_ptr<const PointSet> points;
-  std::vector<float> values;        // one per point, in the data's units
-  std::vector<Vec3f> gradients;     // ∇Y per point (data units per world unit); may be empty
-  double time = 0;                  // the step's time value (from the series), not its index
-  std::string source;               // file (or generator) it came from, for messages
+  std::vector<float> values;     // one per point, in the data's units
+  std::vector<Vec3f> gradients;  // ∇Y per point (data units per world unit); may be empty
+  double time = 0;               // the step's time value (from the series), not its index
+  std::string source;            // file (or generator) it came from, for messages
 
   std::size_t size() const { return values.size(); }
   // Throws Error naming `source` on count mismatch, empty input or a NaN/Inf value or position.

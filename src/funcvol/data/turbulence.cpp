@@ -39,9 +39,11 @@ class Random {
 }  // namespace
 
 void TurbulenceOptions::validate() const {
-  if (shells < 1 || shells > 64) throw Error("turbulence: shells must be in 1..64, got " + std::to_string(shells));
+  if (shells < 1 || shells > 64)
+    throw Error("turbulence: shells must be in 1..64, got " + std::to_string(shells));
   if (modes_per_shell < 1 || modes_per_shell > 1024)
-    throw Error("turbulence: modes per shell must be in 1..1024, got " + std::to_string(modes_per_shell));
+    throw Error("turbulence: modes per shell must be in 1..1024, got " +
+                std::to_string(modes_per_shell));
   if (!(k_min > 0) || !(k_max > k_min) || !std::isfinite(k_max))
     throw Error("turbulence: need 0 < k_min < k_max, got " + std::to_string(k_min) + ", " +
                 std::to_string(k_max));
@@ -89,7 +91,8 @@ TurbulenceField::TurbulenceField(const TurbulenceOptions& options) : options_(op
 
 Vec3 TurbulenceField::velocity(Vec3 x, double t) const {
   Vec3 u{0, 0, 0};
-  for (const FourierMode& m : modes_) u = u + std::cos(dot(m.k, x) + m.phase + m.frequency * t) * m.amplitude;
+  for (const FourierMode& m : modes_)
+    u = u + std::cos(dot(m.k, x) + m.phase + m.frequency * t) * m.amplitude;
   return u;
 }
 
@@ -109,33 +112,39 @@ std::vector<float> TurbulenceField::vorticity_magnitude(const Grid& grid, int t)
   std::vector<C> ex(nm * std::size_t(nx)), ey(nm * std::size_t(ny)), ez(nm * std::size_t(nz));
   for (std::size_t m = 0; m < nm; ++m) {
     const FourierMode& f = modes_[m];
-    for (int i = 0; i < nx; ++i) ex[m * nx + i] = std::polar(1.0, f.k.x * (grid.origin.x + i * grid.spacing.x));
-    for (int j = 0; j < ny; ++j) ey[m * ny + j] = std::polar(1.0, f.k.y * (grid.origin.y + j * grid.spacing.y));
+    for (int i = 0; i < nx; ++i)
+      ex[m * nx + i] = std::polar(1.0, f.k.x * (grid.origin.x + i * grid.spacing.x));
+    for (int j = 0; j < ny; ++j)
+      ey[m * ny + j] = std::polar(1.0, f.k.y * (grid.origin.y + j * grid.spacing.y));
     for (int k = 0; k < nz; ++k)
-      ez[m * nz + k] = std::polar(1.0, f.k.z * (grid.origin.z + k * grid.spacing.z) + f.phase + f.frequency * t);
+      ez[m * nz + k] =
+          std::polar(1.0, f.k.z * (grid.origin.z + k * grid.spacing.z) + f.phase + f.frequency * t);
   }
   std::vector<float> out(grid.point_count());
   const std::size_t rows = std::size_t(ny) * std::size_t(nz);
-  parallel_blocks(rows, [&](std::size_t r0, std::size_t r1, std::size_t) {
-    std::vector<Vec3> w(static_cast<std::size_t>(nx));
-    for (std::size_t r = r0; r < r1; ++r) {
-      const int j = int(r % std::size_t(ny)), k = int(r / std::size_t(ny));
-      std::fill(w.begin(), w.end(), Vec3{0, 0, 0});
-      for (std::size_t m = 0; m < nm; ++m) {
-        const C yz = ey[m * ny + j] * ez[m * nz + k];
-        const Vec3 c = modes_[m].curl_factor;
-        const C* row = &ex[m * nx];
-        for (int i = 0; i < nx; ++i) {
-          const double s = (row[i] * yz).imag();  // sin θ_m
-          w[std::size_t(i)] = w[std::size_t(i)] - s * c;
+  parallel_blocks(
+      rows,
+      [&](std::size_t r0, std::size_t r1, std::size_t) {
+        std::vector<Vec3> w(static_cast<std::size_t>(nx));
+        for (std::size_t r = r0; r < r1; ++r) {
+          const int j = int(r % std::size_t(ny)), k = int(r / std::size_t(ny));
+          std::fill(w.begin(), w.end(), Vec3{0, 0, 0});
+          for (std::size_t m = 0; m < nm; ++m) {
+            const C yz = ey[m * ny + j] * ez[m * nz + k];
+            const Vec3 c = modes_[m].curl_factor;
+            const C* row = &ex[m * nx];
+            for (int i = 0; i < nx; ++i) {
+              const double s = (row[i] * yz).imag();  // sin θ_m
+              w[std::size_t(i)] = w[std::size_t(i)] - s * c;
+            }
+          }
+          for (int i = 0; i < nx; ++i) {
+            const Vec3 v = w[std::size_t(i)];
+            out[grid.index(i, j, k)] = static_cast<float>(std::sqrt(dot(v, v)));
+          }
         }
-      }
-      for (int i = 0; i < nx; ++i) {
-        const Vec3 v = w[std::size_t(i)];
-        out[grid.index(i, j, k)] = static_cast<float>(std::sqrt(dot(v, v)));
-      }
-    }
-  }, 16);
+      },
+      16);
   return out;
 }
 

@@ -45,9 +45,9 @@ struct TurbulenceOptions {
 };
 
 struct FourierMode {
-  Vec3 k;            // wave vector
-  Vec3 amplitude;    // a_m ê_m, ⟂ k
-  Vec3 curl_factor;  // k × a_m ê_m
+  Vec3 k;                // wave vector
+  Vec3 amplitude;        // a_m ê_m, ⟂ k
+  Vec3 curl_factor;      // k × a_m ê_m
   double phase = 0;      // φ_m
   double frequency = 0;  // ω_m, radians per step
 };

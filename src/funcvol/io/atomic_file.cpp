@@ -51,7 +51,8 @@ AtomicFile::AtomicFile(fs::path target, bool overwrite)
   base += ".tmp.";
   base += std::to_string(::getpid());
   for (int attempt = 0; attempt < 1000 && !file_; ++attempt) {
-    temporary_ = target_.parent_path() / (attempt == 0 ? base : base + "." + std::to_string(attempt));
+    temporary_ =
+        target_.parent_path() / (attempt == 0 ? base : base + "." + std::to_string(attempt));
     file_.reset(std::fopen(temporary_.c_str(), "wbx"));
     if (!file_ && errno != EEXIST) break;
   }

@@ -50,13 +50,15 @@ void check_replaceable(const fs::path& target, OutputKind kind, bool overwrite) 
     if (fs::is_directory(st))
       throw Error(name + ": is a directory; --force replaces only regular files");
     if (!fs::is_regular_file(st))
-      throw Error(name + ": not a regular file (a device, FIFO or socket); --force replaces only "
-                         "regular files");
+      throw Error(name +
+                  ": not a regular file (a device, FIFO or socket); --force replaces only "
+                  "regular files");
     return;
   }
   if (!fs::is_directory(st))
-    throw Error(name + ": exists and is not a directory; --force replaces only a directory "
-                       "funcvol wrote");
+    throw Error(name +
+                ": exists and is not a directory; --force replaces only a directory "
+                "funcvol wrote");
   if (!fs::is_regular_file(fs::symlink_status(target / kOutputMarker, ec)))
     throw Error(name + ": a directory funcvol did not write (no " + kOutputMarker +
                 " in it); --force will not replace it: remove it yourself or choose another name");
@@ -66,7 +68,8 @@ void mark_output_directory(const fs::path& dir) {
   const fs::path marker = dir / kOutputMarker;
   std::FILE* f = std::fopen(marker.c_str(), "wx");
   if (!f) throw Error(marker.string() + ": cannot create: " + std::strerror(errno));
-  std::fputs("Written by funcvol; `funcvol ... --force` may replace this directory as a whole.\n", f);
+  std::fputs("Written by funcvol; `funcvol ... --force` may replace this directory as a whole.\n",
+             f);
   if (std::fclose(f) != 0) throw Error(marker.string() + ": write failed");
 }
 

@@ -23,7 +23,8 @@ namespace funcvol {
 inline constexpr std::uint32_t kContainerFormatVersion = 2;  // the newest this build reads
 // Version 1 holds axis-aligned functions only (7 floats each); version 2 adds each function's
 // orientation (11 floats). A file is written as version 2 exactly when its settings.basis is
-// oriented, so files of the default (axis-aligned) encoder stay version 1, readable by older builds.
+// oriented, so files of the default (axis-aligned) encoder stay version 1, readable by older
+// builds.
 
 class ContainerWriter {
  public:

@@ -1,4 +1,5 @@
-// Section tags and checksums of the container (docs/FORMAT.md); FRAM payloads are codec/frame_bytes.
+// Section tags and checksums of the container (docs/FORMAT.md); FRAM payloads are
+// codec/frame_bytes.
 #include <fmt/format.h>
 #include <xxhash.h>
 

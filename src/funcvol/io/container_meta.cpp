@@ -44,7 +44,7 @@ class Fields {
                        std::int64_t lo, std::int64_t hi) const {
     const json& v = member(object, key, path);
     // Checked in the type JSON parsed it as: get<int64_t> on a large unsigned would wrap.
-    bool ok = v.is_number_unsigned()   ? v.get<std::uint64_t>() <= std::uint64_t(hi)
+    bool ok = v.is_number_unsigned()  ? v.get<std::uint64_t>() <= std::uint64_t(hi)
               : v.is_number_integer() ? v.get<std::int64_t>() >= lo && v.get<std::int64_t>() <= hi
                                       : false;
     if (!ok) fail(join(path, key), fmt::format("must be an integer in [{}, {}]", lo, hi));
@@ -94,10 +94,12 @@ std::vector<std::uint8_t> encode_meta(const SequenceInfo& info) {
   const EncoderSettings& s = info.settings;
   json grids = json::array();
   for (const Grid& g : info.grids)
-    grids.push_back({{"dims", g.dims}, {"origin", to_json(g.origin)}, {"spacing", to_json(g.spacing)}});
+    grids.push_back(
+        {{"dims", g.dims}, {"origin", to_json(g.origin)}, {"spacing", to_json(g.spacing)}});
   json j = {
       {"domain", {{"origin", to_json(info.domain.origin)}, {"scale", info.domain.scale}}},
-      {"world_bounds", {{"lo", to_json(info.world_bounds.lo)}, {"hi", to_json(info.world_bounds.hi)}}},
+      {"world_bounds",
+       {{"lo", to_json(info.world_bounds.lo)}, {"hi", to_json(info.world_bounds.hi)}}},
       {"settings",
        {{"e_th", s.e_th},
         {"normalize", to_string(s.normalize)},
@@ -154,7 +156,8 @@ SequenceInfo decode_meta(std::span<const std::uint8_t> payload, const std::strin
   e.gof = static_cast<int>(f.integer(s, "gof", "settings", -kIntMax - 1, kIntMax));
   e.temporal = parse_enum<Temporal>(f, s, "temporal");
   e.cutoff = f.number(s, "cutoff", "settings");
-  e.max_functions = static_cast<std::uint32_t>(f.integer(s, "max_functions", "settings", 0, kU32Max));
+  e.max_functions =
+      static_cast<std::uint32_t>(f.integer(s, "max_functions", "settings", 0, kU32Max));
   if (s.contains("coarse_levels"))  // optional: absent means 0
     e.coarse_levels = static_cast<int>(f.integer(s, "coarse_levels", "settings", 0, 6));
   if (s.contains("basis")) e.basis = parse_enum<Basis>(f, s, "basis");  // absent: axis-aligned
@@ -169,7 +172,8 @@ SequenceInfo decode_meta(std::span<const std::uint8_t> payload, const std::strin
     const std::string path = fmt::format("grids[{}]", i);
     const json& g = grids[i];
     const json& dims = f.member(g, "dims", path);
-    if (!dims.is_array() || dims.size() != 3) f.fail(path + ".dims", "must be an array of 3 integers");
+    if (!dims.is_array() || dims.size() != 3)
+      f.fail(path + ".dims", "must be an array of 3 integers");
     Grid grid;
     for (int a = 0; a < 3; ++a) {
       const json& d = dims[static_cast<std::size_t>(a)];
@@ -193,8 +197,10 @@ SequenceInfo decode_meta(std::span<const std::uint8_t> payload, const std::strin
 std::string info_problem(const SequenceInfo& info) {
   const EncoderSettings& s = info.settings;
   std::vector<std::pair<std::string, double>> values = {
-      {"domain.scale", info.domain.scale}, {"settings.e_th", s.e_th},
-      {"settings.alpha", s.alpha},         {"settings.cutoff", s.cutoff},
+      {"domain.scale", info.domain.scale},
+      {"settings.e_th", s.e_th},
+      {"settings.alpha", s.alpha},
+      {"settings.cutoff", s.cutoff},
   };
   for (int a = 0; a < 3; ++a) {
     values.push_back({"domain.origin", info.domain.origin[a]});
@@ -208,17 +214,20 @@ std::string info_problem(const SequenceInfo& info) {
   // JSON has no NaN or infinity; nlohmann would write null and the reader would refuse the file.
   for (const auto& [name, v] : values)
     if (!std::isfinite(v)) return fmt::format("{} is {}, not a finite number", name, v);
-  if (!(info.domain.scale > 0)) return fmt::format("domain.scale is {}, must be > 0", info.domain.scale);
+  if (!(info.domain.scale > 0))
+    return fmt::format("domain.scale is {}, must be > 0", info.domain.scale);
   for (const Grid& g : info.grids)
     for (int d : g.dims)
       if (d < 0) return fmt::format("a grid dimension is {}, must be ≥ 0", d);
   auto unknown = [](auto e) { return name_of(e) == "?"; };
   if (unknown(s.normalize))
-    return fmt::format("settings.normalize is {}, not {}", int(s.normalize), enum_choices<Normalize>());
+    return fmt::format("settings.normalize is {}, not {}", int(s.normalize),
+                       enum_choices<Normalize>());
   if (unknown(s.norm) || unknown(s.pframe_norm))
     return fmt::format("settings.norm is {}, not {}", int(s.norm), enum_choices<Norm>());
   if (unknown(s.temporal))
-    return fmt::format("settings.temporal is {}, not {}", int(s.temporal), enum_choices<Temporal>());
+    return fmt::format("settings.temporal is {}, not {}", int(s.temporal),
+                       enum_choices<Temporal>());
   if (unknown(s.basis))
     return fmt::format("settings.basis is {}, not {}", int(s.basis), enum_choices<Basis>());
   return {};

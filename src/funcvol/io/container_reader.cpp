@@ -9,11 +9,11 @@
 #include <limits>
 #include <system_error>
 
-#include "funcvol/core/error.h"
 #include "funcvol/core/byte_buffer.h"
+#include "funcvol/core/error.h"
 #include "funcvol/io/container.h"
-#include "funcvol/io/step_cursor.h"
 #include "funcvol/io/container_format.h"
+#include "funcvol/io/step_cursor.h"
 
 namespace funcvol {
 using namespace container;
@@ -54,7 +54,9 @@ ContainerReader::ContainerReader(std::filesystem::path file)
   read_sections();
 }
 
-void ContainerReader::fail(const std::string& problem) const { throw Error(name_ + ": " + problem); }
+void ContainerReader::fail(const std::string& problem) const {
+  throw Error(name_ + ": " + problem);
+}
 
 void ContainerReader::require(std::uint64_t position, std::uint64_t needed,
                               const std::string& what) const {
@@ -77,17 +79,21 @@ void ContainerReader::read_header() {
   if (file_size_ == 0) fail("not a funcvol container (empty file)");
   auto head = read_at(0, std::min(file_size_, kHeaderBytes));
   const std::size_t compared = std::min<std::size_t>(head.size(), kMagic.size());
-  if (!std::equal(head.begin(), head.begin() + static_cast<std::ptrdiff_t>(compared), kMagic.begin())) {
+  if (!std::equal(head.begin(), head.begin() + static_cast<std::ptrdiff_t>(compared),
+                  kMagic.begin())) {
     if (looks_line_converted(head))
-      fail("not a funcvol container (bad magic: its line-end bytes were converted, as by a "
-           "text-mode copy; copy the file in binary mode)");
+      fail(
+          "not a funcvol container (bad magic: its line-end bytes were converted, as by a "
+          "text-mode copy; copy the file in binary mode)");
     fail("not a funcvol container (bad magic)");
   }
   require(0, kHeaderBytes, "header");
   const std::uint32_t version = ByteReader({head.data() + 8, 4}, name_).u32();
   if (version > kContainerFormatVersion)
-    fail(fmt::format("format version {} is newer than this funcvol reads (up to {}); "
-                     "use a newer funcvol", version, kContainerFormatVersion));
+    fail(
+        fmt::format("format version {} is newer than this funcvol reads (up to {}); "
+                    "use a newer funcvol",
+                    version, kContainerFormatVersion));
   if (version < 1) fail(fmt::format("unsupported format version {}", version));
   version_ = version;
 }
@@ -121,16 +127,19 @@ void ContainerReader::read_sections() {
     fail(fmt::format("first section is '{}', expected META (file corrupt)", tag_name(meta.tag)));
   info_ = decode_meta(read_payload(meta, "section META"), name_ + ": section META");
   if (format_version_for(info_.settings) != version_)
-    fail(fmt::format("section META: settings.basis is {} but the file is format version {} "
-                     "(version 2 is exactly the oriented basis; file corrupt)",
-                     info_.settings.basis == Basis::Oriented ? "oriented" : "axis", version_));
+    fail(
+        fmt::format("section META: settings.basis is {} but the file is format version {} "
+                    "(version 2 is exactly the oriented basis; file corrupt)",
+                    info_.settings.basis == Basis::Oriented ? "oriented" : "axis", version_));
 
   std::uint64_t position = meta.offset + kSectionHeaderBytes + meta.length + kChecksumBytes;
   for (;;) {
     const std::size_t k = frames_.size();
     if (position == file_size_)
-      fail(fmt::format("truncated: the file ends after {} frames with no INDX section "
-                       "(the writer did not finish)", k));
+      fail(
+          fmt::format("truncated: the file ends after {} frames with no INDX section "
+                      "(the writer did not finish)",
+                      k));
     const std::string after = k == 0 ? "META" : fmt::format("FRAM {}", k - 1);
     SectionHeader s = read_section_header(position, "the section header after " + after);
     if (s.tag == kTagIndex) {
@@ -142,7 +151,8 @@ void ContainerReader::read_sections() {
                        tag_name(s.tag), position, after));
     const std::string what = fmt::format("section FRAM {}", k);
     // Only the shape here; the payload is checksummed and decoded by read_frame.
-    if (s.length < kFrameFixedBytes || (s.length - kFrameFixedBytes) % function_bytes(version_) != 0)
+    if (s.length < kFrameFixedBytes ||
+        (s.length - kFrameFixedBytes) % function_bytes(version_) != 0)
       fail(fmt::format("{} is {} bytes; a frame is {} + {}·n bytes (file corrupt)", what, s.length,
                        kFrameFixedBytes, function_bytes(version_)));
     require(position + kSectionHeaderBytes, with_checksum(s.length), what);
@@ -159,7 +169,8 @@ void ContainerReader::read_index(const SectionHeader& index) {
   ByteReader r(payload, name_ + ": section INDX");
   const std::uint64_t count = r.u64();
   if (count != (index.length - 8) / 8)
-    fail(fmt::format("section INDX lists {} frames in {} bytes (file corrupt)", count, index.length));
+    fail(fmt::format("section INDX lists {} frames in {} bytes (file corrupt)", count,
+                     index.length));
   if (count != frames_.size())
     fail(fmt::format("section INDX lists {} frames, the file holds {} (file corrupt)", count,
                      frames_.size()));
@@ -200,7 +211,8 @@ Sequence read_sequence(const std::filesystem::path& file) {
   Sequence sequence;
   sequence.info = reader.info();
   sequence.frames.reserve(reader.frame_count());  // bounded: each frame occupies ≥ 108 bytes
-  for (std::size_t i = 0; i < reader.frame_count(); ++i) sequence.frames.push_back(reader.read_frame(i));
+  for (std::size_t i = 0; i < reader.frame_count(); ++i)
+    sequence.frames.push_back(reader.read_frame(i));
   return sequence;
 }
 

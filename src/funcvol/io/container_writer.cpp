@@ -2,8 +2,8 @@
 
 #include <stdexcept>
 
-#include "funcvol/core/error.h"
 #include "funcvol/core/byte_buffer.h"
+#include "funcvol/core/error.h"
 #include "funcvol/io/container.h"
 #include "funcvol/io/container_format.h"
 
@@ -45,7 +45,8 @@ void ContainerWriter::write_frame(const Frame& frame) {
   const std::size_t index = frame_offsets_.size();
   // Refuse here what the reader would refuse, so that a file we write is always a file we read.
   if (std::string problem = frame_problem(frame, index, version_); !problem.empty())
-    throw Error(fmt::format("{}: cannot write frame {}: {}", file_.target().string(), index, problem));
+    throw Error(
+        fmt::format("{}: cannot write frame {}: {}", file_.target().string(), index, problem));
   const std::uint64_t offset = file_.size();
   write_section(kTagFrame, encode_frame(frame, static_cast<std::uint32_t>(index), version_));
   frame_offsets_.push_back(offset);

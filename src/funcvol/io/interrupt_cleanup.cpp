@@ -117,7 +117,8 @@ void remove_stale_temporaries(const fs::path& target) {
       // PID, optionally ".N" (AtomicFile's counter); nothing else.
       const std::string rest = entry_name.substr(prefix.size());
       std::size_t digits = 0;
-      while (digits < rest.size() && std::isdigit(static_cast<unsigned char>(rest[digits]))) ++digits;
+      while (digits < rest.size() && std::isdigit(static_cast<unsigned char>(rest[digits])))
+        ++digits;
       if (digits == 0 || digits > 9) continue;
       std::size_t end = digits;
       if (end < rest.size() && rest[end] == '.') {

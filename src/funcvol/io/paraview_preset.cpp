@@ -98,8 +98,9 @@ TransferFunction load_paraview_preset(const std::filesystem::path& file, double 
 void save_paraview_preset(const TransferFunction& tf, const std::filesystem::path& file,
                           bool overwrite) {
   const auto data = [&](double x) { return tf.lo() + x * (tf.hi() - tf.lo()); };
-  // load_paraview_preset maps the RGBPoints' first and last positions onto [lo, hi]: pin them there, or
-  // a preset whose colours start inside the range (tornado: at 45 %) would come back stretched.
+  // load_paraview_preset maps the RGBPoints' first and last positions onto [lo, hi]: pin them
+  // there, or a preset whose colours start inside the range (tornado: at 45 %) would come back
+  // stretched.
   std::vector<ColourPoint> colour(tf.colour_points().begin(), tf.colour_points().end());
   if (colour.front().x > 0) colour.insert(colour.begin(), {0.0, colour.front().colour});
   if (colour.back().x < 1) colour.push_back({1.0, colour.back().colour});

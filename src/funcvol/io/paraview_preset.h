@@ -27,7 +27,6 @@ TransferFunction load_paraview_preset(const std::filesystem::path& file, double 
 void save_paraview_preset(const TransferFunction& tf, const std::filesystem::path& file,
                           bool overwrite = true);
 // A --tf argument: a preset name (TransferFunction::preset), or a path ending in .json.
-TransferFunction transfer_function_from_argument(const std::string& argument, double lo,
-                                                 double hi);
+TransferFunction transfer_function_from_argument(const std::string& argument, double lo, double hi);
 
 }  // namespace funcvol

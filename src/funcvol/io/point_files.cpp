@@ -21,8 +21,10 @@ std::vector<Vec3f> read_points_f32(const std::filesystem::path& file) {
   const auto bytes = std::filesystem::file_size(file, ec);
   if (ec) throw Error(file.string() + ": cannot read (" + ec.message() + ")");
   if (bytes % 12 != 0)
-    throw Error(fmt::format("{}: {} bytes is not a whole number of points (12 bytes each: x y z "
-                            "float32)", file.string(), bytes));
+    throw Error(
+        fmt::format("{}: {} bytes is not a whole number of points (12 bytes each: x y z "
+                    "float32)",
+                    file.string(), bytes));
   std::vector<Vec3f> points(bytes / 12);
   std::ifstream in(file, std::ios::binary);
   in.read(reinterpret_cast<char*>(points.data()), std::streamsize(bytes));
@@ -55,7 +57,8 @@ std::vector<Vec3f> read_points_csv(const std::filesystem::path& file) {
         throw Error(fmt::format("{}:{}: '{}' is not a finite number", file.string(), number, cell));
       ++n;
     }
-    if (n != 3) throw Error(fmt::format("{}:{}: expected 3 columns x,y,z, got {}", file.string(), number, n));
+    if (n != 3)
+      throw Error(fmt::format("{}:{}: expected 3 columns x,y,z, got {}", file.string(), number, n));
     points.push_back({xyz[0], xyz[1], xyz[2]});
   }
   return points;
@@ -66,9 +69,12 @@ std::vector<Vec3f> read_points_csv(const std::filesystem::path& file) {
 std::vector<Vec3f> read_points(const std::filesystem::path& file) {
   if (!std::filesystem::exists(file)) throw Error(file.string() + ": no such file");
   std::vector<Vec3f> points;
-  if (has_extension(file, ".f32")) points = read_points_f32(file);
-  else if (has_extension(file, ".csv")) points = read_points_csv(file);
-  else throw Error(file.string() + ": points must be .f32 (N×3 float32) or .csv (x,y,z)");
+  if (has_extension(file, ".f32"))
+    points = read_points_f32(file);
+  else if (has_extension(file, ".csv"))
+    points = read_points_csv(file);
+  else
+    throw Error(file.string() + ": points must be .f32 (N×3 float32) or .csv (x,y,z)");
   if (points.empty()) throw Error(file.string() + ": no points");
   return points;
 }

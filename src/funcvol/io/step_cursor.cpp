@@ -22,9 +22,10 @@ const Sequence& StepCursor::advance(std::size_t last, std::size_t keep) {
   // T_I(keep): frames before it are never needed again.
   const std::size_t iframe = sequence_.iframe_of(keep);
   if (iframe < keep_)
-    throw Error(fmt::format("{}: step {} needs frames from step {} on, freed already (steps are "
-                            "read in increasing order)",
-                            name, keep, iframe));
+    throw Error(
+        fmt::format("{}: step {} needs frames from step {} on, freed already (steps are "
+                    "read in increasing order)",
+                    name, keep, iframe));
   for (std::size_t i = keep_; i < iframe; ++i) sequence_.frames[i].functions = {};
   keep_ = iframe;
   return sequence_;

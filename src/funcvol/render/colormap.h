@@ -21,7 +21,7 @@ struct ScalarImage {
 };
 
 // Panels left to right with a `gap`-pixel dark border; returns width·height·3 bytes.
-std::vector<std::uint8_t> compose_panels(std::span<const ScalarImage> panels, int gap,
-                                         int* width, int* height);
+std::vector<std::uint8_t> compose_panels(std::span<const ScalarImage> panels, int gap, int* width,
+                                         int* height);
 
 }  // namespace funcvol

@@ -22,7 +22,7 @@ struct PFrameCacheOptions {
   // else kDefaultResolution.
   int resolution = 0;
   static constexpr int kDefaultResolution = 128;
-  MemoryBudget memory;  // the grid (float) and its running sum (double): 12 bytes per node
+  MemoryBudget memory;    // the grid (float) and its running sum (double): 12 bytes per node
   void validate() const;  // 0 or 2..1024
 };
 

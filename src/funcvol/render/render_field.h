@@ -30,10 +30,10 @@ class Hierarchy;
 // its diagonal, kxy, kxz, kyz twice its off-diagonal entries (0 for axis-aligned functions, whose
 // q is then exactly Σ k_a d_a²).
 struct PackedGaussian {
-  float cx = 0, cy = 0, cz = 0, weight = 0;   // μ; s·λ
-  float kx = 0, ky = 0, kz = 0, kxy = 0;      // A's diagonal; 2·A_xy
-  float lox = 0, loy = 0, loz = 0, kxz = 0;   // support box; 2·A_xz
-  float hix = 0, hiy = 0, hiz = 0, kyz = 0;   // 2·A_yz
+  float cx = 0, cy = 0, cz = 0, weight = 0;  // μ; s·λ
+  float kx = 0, ky = 0, kz = 0, kxy = 0;     // A's diagonal; 2·A_xy
+  float lox = 0, loy = 0, loz = 0, kxz = 0;  // support box; 2·A_xz
+  float hix = 0, hiy = 0, hiz = 0, kyz = 0;  // 2·A_yz
 
   static PackedGaussian pack(const Gaussian& g, double scale, double cutoff);
   bool empty() const { return lox > hix; }

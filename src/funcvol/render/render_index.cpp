@@ -18,8 +18,8 @@ namespace funcvol {
 namespace {
 
 // A lower bound of q(x) = dᵀAd, d = x − μ, over a box, for a rotated function (A not diagonal).
-// q is convex, so its tangent plane at any x₀ lies below it: min_box q ≥ q(x₀) + min_box ∇q(x₀)·(x −
-// x₀), and the linear minimum over a box is at a corner. x₀ comes from a few sweeps of exact
+// q is convex, so its tangent plane at any x₀ lies below it: min_box q ≥ q(x₀) + min_box ∇q(x₀)·(x
+// − x₀), and the linear minimum over a box is at a corner. x₀ comes from a few sweeps of exact
 // coordinate minimisation clamped to the box, which makes the bound close to the true minimum.
 double quadratic_min_over(const PackedGaussian& g, const Box3& box) {
   const double c[3] = {g.cx, g.cy, g.cz};

@@ -36,7 +36,9 @@ std::vector<Vec3> slice_polygon(const Box3& box, Vec3 eye, Vec3 forward, Vec3 ri
   Vec3 centre{0, 0, 0};
   for (const Vec3& p : points) centre = centre + p;
   centre = (1.0 / double(points.size())) * centre;
-  auto angle = [&](const Vec3& p) { return std::atan2(dot(p - centre, up), dot(p - centre, right)); };
+  auto angle = [&](const Vec3& p) {
+    return std::atan2(dot(p - centre, up), dot(p - centre, right));
+  };
   std::sort(points.begin(), points.end(),
             [&](const Vec3& p, const Vec3& q) { return angle(p) < angle(q); });
   const double tolerance = 1e-12 * (1 + length(box.extent()));

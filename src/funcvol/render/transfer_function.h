@@ -1,10 +1,10 @@
 // render/transfer_function: a 1D RGBA table over a value range, the map from a sample's value to
 // its colour and opacity in volume rendering (paper §4, Figs. 15–17). Built from control points
-// (the presets here, or ParaView's colormap presets via io/paraview_preset); the table is what the CPU renderer reads
-// and what a GL renderer would upload as a 1D texture. Opacity is per *reference step* — a segment
-// of 1/kReferenceSamples of the rendered box's diagonal — so a renderer corrects it for its own
-// step length (1 − (1 − α)^(Δ/Δ_ref)) and a picture does not change with the sample count.
-// No rendering and no I/O here.
+// (the presets here, or ParaView's colormap presets via io/paraview_preset); the table is what the
+// CPU renderer reads and what a GL renderer would upload as a 1D texture. Opacity is per *reference
+// step* — a segment of 1/kReferenceSamples of the rendered box's diagonal — so a renderer corrects
+// it for its own step length (1 − (1 − α)^(Δ/Δ_ref)) and a picture does not change with the sample
+// count. No rendering and no I/O here.
 #pragma once
 #include <array>
 #include <cstdint>
@@ -55,7 +55,6 @@ class TransferFunction {
   static std::span<const std::string_view> preset_names();
   // The opacity ramp of the presets: transparent below 20 % of the range, then rising.
   static std::vector<OpacityPoint> default_opacity();
-
 
   const std::string& name() const { return name_; }
   double lo() const { return lo_; }

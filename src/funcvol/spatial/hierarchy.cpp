@@ -19,7 +19,8 @@ HierarchyType parse_hierarchy_type(std::string_view name) {
 
 void HierarchyOptions::validate() const {
   if (max_per_cell < 1 || max_per_cell > (1 << 24))
-    throw OptionError("max_per_cell", "must be in [1, 16777216], got " + std::to_string(max_per_cell));
+    throw OptionError("max_per_cell",
+                      "must be in [1, 16777216], got " + std::to_string(max_per_cell));
   // 2^10 per side is already 2^30 index voxels (16 GiB packed); beyond that is no hierarchy.
   if (max_level < 0 || max_level > 10)
     throw OptionError("max_level", "must be in [0, 10], got " + std::to_string(max_level));
@@ -32,7 +33,8 @@ namespace {
 struct Node {
   std::array<int, 3> lo{}, hi{};
   std::array<std::uint8_t, 3> level{};
-  std::uint8_t futile = 0;  // futile splits on the way to this node since the last one that parted functions
+  std::uint8_t futile =
+      0;  // futile splits on the way to this node since the last one that parted functions
   std::vector<std::uint32_t> list;
 };
 
@@ -154,8 +156,7 @@ void Hierarchy::build(const std::vector<std::uint32_t>& all) {
         largest = std::max(largest, c.list.size());
         with_all += c.list.size() == node.list.size();
       }
-      const auto futile =
-          futile_after(node.futile, node.list.size(), largest, with_all);
+      const auto futile = futile_after(node.futile, node.list.size(), largest, with_all);
       if (!futile) return emit(node);
       node.list.clear();
       node.list.shrink_to_fit();
@@ -178,8 +179,7 @@ void Hierarchy::build(const std::vector<std::uint32_t>& all) {
       lo.list = filter(node.list, box_of(lo.lo, lo.hi));
       hi.list = filter(node.list, box_of(hi.lo, hi.hi));
       const std::array<std::size_t, 3> key{lo.list.size() + hi.list.size(),
-                                           std::max(lo.list.size(), hi.list.size()),
-                                           node.level[a]};
+                                           std::max(lo.list.size(), hi.list.size()), node.level[a]};
       if (best < 0 || key < best_key) {
         best = a, best_key = key;
         best_lo = std::move(lo), best_hi = std::move(hi);
@@ -187,8 +187,9 @@ void Hierarchy::build(const std::vector<std::uint32_t>& all) {
     }
     if (best < 0) return emit(node);
     const std::size_t n = node.list.size();
-    const auto futile = futile_after(node.futile, n, std::max(best_lo.list.size(), best_hi.list.size()),
-                                     int(best_lo.list.size() == n) + int(best_hi.list.size() == n));
+    const auto futile =
+        futile_after(node.futile, n, std::max(best_lo.list.size(), best_hi.list.size()),
+                     int(best_lo.list.size() == n) + int(best_hi.list.size() == n));
     if (!futile) return emit(node);
     best_lo.futile = best_hi.futile = *futile;
     node.list.clear();
@@ -270,7 +271,9 @@ std::vector<double> Hierarchy::evaluate_lattice(
   const std::size_t nx = axes[0].size(), ny = axes[1].size(), nz = axes[2].size();
   const auto plane = checked_mul(nx, ny);
   const auto count = plane ? checked_mul(*plane, nz) : std::nullopt;
-  if (!count) throw Error("lattice " + std::to_string(nx) + "×" + std::to_string(ny) + "×" + std::to_string(nz) + ": node count overflows 64 bits");
+  if (!count)
+    throw Error("lattice " + std::to_string(nx) + "×" + std::to_string(ny) + "×" +
+                std::to_string(nz) + ": node count overflows 64 bits");
   std::vector<double> out(*count, 0.0);
   // Lattice index range [lo, hi) of the coordinates in [v0, v1) voxels along axis a (the voxel
   // arrays are monotone where the axes are increasing; other axes fall back to a full scan).
@@ -280,35 +283,38 @@ std::vector<double> Hierarchy::evaluate_lattice(
     for (std::size_t i = 0; i < v.size(); ++i)
       if (v[i] >= v0 && v[i] < v1) *lo = std::min(*lo, i), *hi = i + 1;
   };
-  parallel_blocks(cells_.size(), [&](std::size_t c0, std::size_t c1, std::size_t) {
-    for (std::size_t c = c0; c < c1; ++c) {
-      const HierarchyCell& cell = cells_[c];
-      if (cell.count == 0) continue;
-      std::array<std::size_t, 3> lo, hi;
-      for (int a = 0; a < 3; ++a)
-        range(a, cell_origin_[c][a], cell_origin_[c][a] + (n >> cell.level[a]), &lo[a], &hi[a]);
-      if (lo[0] >= hi[0] || lo[1] >= hi[1] || lo[2] >= hi[2]) continue;
-      for (std::uint32_t f : cell_functions(c)) {
-        const Box3& s = supports_[f];
-        for (std::size_t k = lo[2]; k < hi[2]; ++k) {
-          const double z = axes[2][k];
-          if (z < s.lo.z || z > s.hi.z) continue;
-          for (std::size_t j = lo[1]; j < hi[1]; ++j) {
-            const double y = axes[1][j];
-            if (y < s.lo.y || y > s.hi.y) continue;
-            for (std::size_t i = lo[0]; i < hi[0]; ++i) {
-              const double x = axes[0][i];
-              if (x < s.lo.x || x > s.hi.x) continue;
-              // The point may lie in the range of this leaf but belong to another (a
-              // non-monotone axis); only its own leaf adds to it.
-              if (index_[voxel_index(voxel[0][i], voxel[1][j], voxel[2][k])] != c) continue;
-              out[i + nx * (j + ny * k)] += functions_[f].value({x, y, z}, axes_[f]);
+  parallel_blocks(
+      cells_.size(),
+      [&](std::size_t c0, std::size_t c1, std::size_t) {
+        for (std::size_t c = c0; c < c1; ++c) {
+          const HierarchyCell& cell = cells_[c];
+          if (cell.count == 0) continue;
+          std::array<std::size_t, 3> lo, hi;
+          for (int a = 0; a < 3; ++a)
+            range(a, cell_origin_[c][a], cell_origin_[c][a] + (n >> cell.level[a]), &lo[a], &hi[a]);
+          if (lo[0] >= hi[0] || lo[1] >= hi[1] || lo[2] >= hi[2]) continue;
+          for (std::uint32_t f : cell_functions(c)) {
+            const Box3& s = supports_[f];
+            for (std::size_t k = lo[2]; k < hi[2]; ++k) {
+              const double z = axes[2][k];
+              if (z < s.lo.z || z > s.hi.z) continue;
+              for (std::size_t j = lo[1]; j < hi[1]; ++j) {
+                const double y = axes[1][j];
+                if (y < s.lo.y || y > s.hi.y) continue;
+                for (std::size_t i = lo[0]; i < hi[0]; ++i) {
+                  const double x = axes[0][i];
+                  if (x < s.lo.x || x > s.hi.x) continue;
+                  // The point may lie in the range of this leaf but belong to another (a
+                  // non-monotone axis); only its own leaf adds to it.
+                  if (index_[voxel_index(voxel[0][i], voxel[1][j], voxel[2][k])] != c) continue;
+                  out[i + nx * (j + ny * k)] += functions_[f].value({x, y, z}, axes_[f]);
+                }
+              }
             }
           }
         }
-      }
-    }
-  }, 1);
+      },
+      1);
   return out;
 }
 

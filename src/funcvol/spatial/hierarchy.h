@@ -6,10 +6,10 @@
 // fewest functions after the split.
 //
 // Leaves are aligned with a grid of 2^depth ≤ 2^L_max cells per side over bounds() (the paper's
-// 3D index texture), so the leaf holding a point is one lookup. Each leaf lists its functions in ascending
-// function order, and evaluation sums them in that order: equal, bit for bit, to the brute-force
-// truncated sum (core/gaussian.h evaluate_sum). Works in the unit frame of the encoding; knows
-// nothing of files, GL or the CLI.
+// 3D index texture), so the leaf holding a point is one lookup. Each leaf lists its functions in
+// ascending function order, and evaluation sums them in that order: equal, bit for bit, to the
+// brute-force truncated sum (core/gaussian.h evaluate_sum). Works in the unit frame of the
+// encoding; knows nothing of files, GL or the CLI.
 #pragma once
 #include <array>
 #include <cstdint>
@@ -34,11 +34,11 @@ HierarchyType parse_hierarchy_type(std::string_view name);  // "bsp" | "octree";
 
 struct HierarchyOptions {
   HierarchyType type = HierarchyType::Bsp;
-  int max_per_cell = 32;  // M_max-percell: a cell listing more is split
-  int max_level = 6;      // L_max: no cell is split more than L_max times along any axis
+  int max_per_cell = 32;           // M_max-percell: a cell listing more is split
+  int max_level = 6;               // L_max: no cell is split more than L_max times along any axis
   double cutoff = kDefaultCutoff;  // influence range: |φ| ≥ cutoff
   MemoryBudget memory;             // for the index grid: 4 bytes per voxel, (2^depth)³ voxels
-  void validate() const;  // throws Error on absurd values
+  void validate() const;           // throws Error on absurd values
 };
 
 // A leaf cell. Its functions are function_ids()[first, first + count).
@@ -56,7 +56,7 @@ struct HierarchyStats {
   std::uint64_t functions_stored = 0;  // Σ over leaves of their list lengths (with duplicates)
   std::uint64_t max_per_cell = 0;
   double mean_per_cell = 0;
-  int depth = 0;                       // deepest level reached along any axis
+  int depth = 0;  // deepest level reached along any axis
   // What the paper's Fig. 6 packing would take: each leaf's list laid out consecutively in two
   // float RGBA textures of width T_max (λ, μ; σ — three when a function is rotated: its
   // quaternion), a list moving to the next row when it would cross a row's end (one longer than
@@ -113,7 +113,7 @@ class Hierarchy {
   std::vector<std::uint32_t> ids_;
   std::vector<std::uint32_t> index_;
   std::vector<std::array<int, 3>> cell_origin_;  // each leaf's first index voxel
-  std::array<double, 3> voxel_{1, 1, 1};  // index voxel size per axis
+  std::array<double, 3> voxel_{1, 1, 1};         // index voxel size per axis
   int depth_ = 0;
 
   void build(const std::vector<std::uint32_t>& all);

@@ -47,11 +47,13 @@ HierarchyStats Hierarchy::stats(int texture_width) const {
   for (const Box3& b : supports_) s.functions += b.empty() ? 0 : 1;
   s.cells = cells_.size();
   s.functions_stored = ids_.size();
-  for (const HierarchyCell& c : cells_) s.max_per_cell = std::max<std::uint64_t>(s.max_per_cell, c.count);
+  for (const HierarchyCell& c : cells_)
+    s.max_per_cell = std::max<std::uint64_t>(s.max_per_cell, c.count);
   s.depth = depth_;
   s.mean_per_cell = s.cells ? double(s.functions_stored) / double(s.cells) : 0;
   const int width = effective_width(*this, texture_width);
-  s.texture_bytes = packed_bytes(width, texture_rows(*this, width), index_size(), any_rotated(*this));
+  s.texture_bytes =
+      packed_bytes(width, texture_rows(*this, width), index_size(), any_rotated(*this));
   return s;
 }
 

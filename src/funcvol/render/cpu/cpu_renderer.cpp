@@ -25,7 +25,7 @@ Image render_cpu(const Scene& scene, const RenderField& field, const RenderOptio
   // Ray casting: each sample stands for one step, kReferenceSamples/S reference steps
   // (transfer_function.h); slicing works its ratio out per pixel.
   const Shading shading(scene.transfer_function,
-                                    float(double(kReferenceSamples) / options.samples));
+                        float(double(kReferenceSamples) / options.samples));
   const EmptySpace empty(field, shading, options.skip_empty);
   const cpu_detail::Frame frame{scene,
                                 field,

@@ -32,7 +32,8 @@ std::vector<EGLDisplay> candidate_displays() {
   }
   auto query_devices =
       reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(eglGetProcAddress("eglQueryDevicesEXT"));
-  if (platform_display && query_devices && ext.find("EGL_EXT_platform_device") != std::string::npos) {
+  if (platform_display && query_devices &&
+      ext.find("EGL_EXT_platform_device") != std::string::npos) {
     EGLDeviceEXT devices[8];
     EGLint count = 0;
     if (query_devices(8, devices, &count))
@@ -64,10 +65,13 @@ HeadlessContext::HeadlessContext() {
     EGLConfig config = nullptr;
     EGLint configs = 0;
     eglChooseConfig(display, config_attributes, &config, 1, &configs);
-    const EGLint context_attributes[] = {EGL_CONTEXT_MAJOR_VERSION, 4,
-                                         EGL_CONTEXT_MINOR_VERSION, 5,
+    const EGLint context_attributes[] = {EGL_CONTEXT_MAJOR_VERSION,
+                                         4,
+                                         EGL_CONTEXT_MINOR_VERSION,
+                                         5,
                                          EGL_CONTEXT_OPENGL_PROFILE_MASK,
-                                         EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
+                                         EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
+                                         EGL_NONE};
     EGLContext context = eglCreateContext(display, configs ? config : EGLConfig(nullptr),
                                           EGL_NO_CONTEXT, context_attributes);
     if (context == EGL_NO_CONTEXT) {

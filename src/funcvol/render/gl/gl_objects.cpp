@@ -43,8 +43,9 @@ GLuint compile(const std::string& name, GLenum type, const std::string& source) 
     std::vector<char> log(std::size_t(std::max(length, 1)));
     glGetShaderInfoLog(shader, GLsizei(log.size()), nullptr, log.data());
     glDeleteShader(shader);
-    throw Error("OpenGL: compiling " + name + (type == GL_VERTEX_SHADER ? " (vertex)" : " (fragment)") +
-                ": " + std::string(log.data()));
+    throw Error("OpenGL: compiling " + name +
+                (type == GL_VERTEX_SHADER ? " (vertex)" : " (fragment)") + ": " +
+                std::string(log.data()));
   }
   return shader;
 }

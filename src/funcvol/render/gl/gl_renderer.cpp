@@ -15,7 +15,9 @@ namespace funcvol::gl {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 // A buffer texture over `bytes` of data in `format` (functions, leaves, transfer tables).
 struct BufferTexture {
@@ -25,7 +27,8 @@ struct BufferTexture {
     buffer = create_buffer();
     // An empty list still gets one element, so every sampler has storage behind it.
     static const std::uint32_t zero[4] = {0, 0, 0, 0};
-    glNamedBufferStorage(buffer.get(), GLsizeiptr(bytes ? bytes : sizeof zero), bytes ? data : zero, 0);
+    glNamedBufferStorage(buffer.get(), GLsizeiptr(bytes ? bytes : sizeof zero), bytes ? data : zero,
+                         0);
     texture = create_texture(GL_TEXTURE_BUFFER);
     glTextureBuffer(texture.get(), format, buffer.get());
   }
@@ -44,10 +47,15 @@ Texture texture_3d(GLenum internal, GLenum format, GLenum type, int nx, int ny, 
 
 int n_of(const RenderField& field) { return field.index_size(); }
 
-void set(GLuint program, const char* name, float v) { glProgramUniform1f(program, glGetUniformLocation(program, name), v); }
-void set(GLuint program, const char* name, int v) { glProgramUniform1i(program, glGetUniformLocation(program, name), v); }
+void set(GLuint program, const char* name, float v) {
+  glProgramUniform1f(program, glGetUniformLocation(program, name), v);
+}
+void set(GLuint program, const char* name, int v) {
+  glProgramUniform1i(program, glGetUniformLocation(program, name), v);
+}
 void set(GLuint program, const char* name, Vec3 v) {
-  glProgramUniform3f(program, glGetUniformLocation(program, name), float(v.x), float(v.y), float(v.z));
+  glProgramUniform3f(program, glGetUniformLocation(program, name), float(v.x), float(v.y),
+                     float(v.z));
 }
 void set(GLuint program, const char* name, const std::array<float, 3>& v) {
   glProgramUniform3f(program, glGetUniformLocation(program, name), v[0], v[1], v[2]);
@@ -79,8 +87,8 @@ struct GlRenderer::State {
   // The part of the box outside the clear voxels (for that transfer function): slicing's proxy
   // polygons are cut from it when empty space is skipped (empty when everything is clear).
   Box3 occupied;
-  std::vector<std::array<float, 4>> tf_uploaded;     // what tf_table holds
-  std::vector<std::uint32_t> opaque_uploaded;        // what tf_opaque holds
+  std::vector<std::array<float, 4>> tf_uploaded;  // what tf_table holds
+  std::vector<std::uint32_t> opaque_uploaded;     // what tf_opaque holds
   double upload_seconds = 0;
   // The framebuffer.
   Framebuffer fbo;
@@ -148,8 +156,8 @@ void GlRenderer::upload(const RenderField& field) {
       s.grid_top[a] = float(g.dims[a] - 1);
       s.grid_last_cell[a] = g.dims[a] - 2;
     }
-    s.base_grid = texture_3d(GL_R32F, GL_RED, GL_FLOAT, g.dims[0], g.dims[1], g.dims[2],
-                             g.values.data());
+    s.base_grid =
+        texture_3d(GL_R32F, GL_RED, GL_FLOAT, g.dims[0], g.dims[1], g.dims[2], g.values.data());
   } else {
     const float zero = 0;
     s.base_grid = texture_3d(GL_R32F, GL_RED, GL_FLOAT, 1, 1, 1, &zero);
@@ -169,7 +177,7 @@ void GlRenderer::draw(const Scene& scene, const RenderOptions& options, GlRender
   const bool slicing = options.method == RenderMethod::Slice;
   // The tables both renderers read (render/shading.h), uploaded as they are.
   const Shading shading(scene.transfer_function,
-                                    float(double(kReferenceSamples) / options.samples));
+                        float(double(kReferenceSamples) / options.samples));
   const auto& table = slicing ? shading.extinction : shading.corrected;
   // Re-uploaded only when they change (a new transfer function, sample count or method), not on
   // every frame of a playback.
@@ -198,7 +206,8 @@ void GlRenderer::draw(const Scene& scene, const RenderOptions& options, GlRender
                         int(v / (std::size_t(n) * std::size_t(n)))};
       for (int a = 0; a < 3; ++a) {
         const double lo = c[a] == 0 ? s.box.lo[a] : s.index_lo[a] + double(c[a]) * s.voxel[a];
-        const double hi = c[a] == n - 1 ? s.box.hi[a] : s.index_lo[a] + double(c[a] + 1) * s.voxel[a];
+        const double hi =
+            c[a] == n - 1 ? s.box.hi[a] : s.index_lo[a] + double(c[a] + 1) * s.voxel[a];
         s.occupied.lo[a] = std::min(s.occupied.lo[a], std::max(lo, s.box.lo[a]));
         s.occupied.hi[a] = std::max(s.occupied.hi[a], std::min(hi, s.box.hi[a]));
       }
@@ -254,8 +263,8 @@ void GlRenderer::draw(const Scene& scene, const RenderOptions& options, GlRender
   set(program, "tf_last", shading.last);
 
   const GLuint textures[7] = {s.functions.texture.get(), s.voxel_functions.texture.get(),
-                              s.voxel_entry.get(),        s.empty_level.get(),
-                              s.base_grid.get(),          s.tf_table.texture.get(),
+                              s.voxel_entry.get(),       s.empty_level.get(),
+                              s.base_grid.get(),         s.tf_table.texture.get(),
                               s.tf_opaque.texture.get()};
   glBindTextures(0, 7, textures);
   glBindFramebuffer(GL_FRAMEBUFFER, s.fbo.get());
@@ -341,7 +350,8 @@ Image GlRenderer::render(const Scene& scene, const RenderOptions& options, Rende
   const Rgb bg = scene.background;
   for (int y = 0; y < s.height; ++y)
     for (int x = 0; x < s.width; ++x) {
-      const float* p = &rgba[(std::size_t(s.height - 1 - y) * s.width + x) * 4];  // GL: bottom row first
+      const float* p =
+          &rgba[(std::size_t(s.height - 1 - y) * s.width + x) * 4];  // GL: bottom row first
       // Slicing leaves premultiplied colour and opacity: composite over the background here.
       image.at(x, y) = slicing ? Rgb{p[0] + (1 - p[3]) * bg.r, p[1] + (1 - p[3]) * bg.g,
                                      p[2] + (1 - p[3]) * bg.b}
