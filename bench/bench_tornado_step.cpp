@@ -37,18 +37,18 @@ int main(int argc, char** argv) {
     else if (a == "--l2") picked = pick_l2 = true;
     else if (a == "--h1") picked = true;
     else if (a == "--range") normalize = Normalize::Range;
-    else if (a == "--window" && i + 1 < argc) options.fit_extra.window_scale = std::atof(argv[++i]);
-    else if (a == "--iters" && i + 1 < argc) options.fit_extra.lm_iterations = std::atoi(argv[++i]);
-    else if (a == "--joint" && i + 1 < argc) options.fit_extra.joint_neighbours = std::atoi(argv[++i]);
-    else if (a == "--jiters" && i + 1 < argc) options.fit_extra.joint_iterations = std::atoi(argv[++i]);
-    else if (a == "--jratio" && i + 1 < argc) options.fit_extra.joint_size_ratio = std::atof(argv[++i]);
+    else if (a == "--window" && i + 1 < argc) options.tuning.window_scale = std::atof(argv[++i]);
+    else if (a == "--iters" && i + 1 < argc) options.tuning.lm_iterations = std::atoi(argv[++i]);
+    else if (a == "--joint" && i + 1 < argc) options.tuning.joint_neighbours = std::atoi(argv[++i]);
+    else if (a == "--jiters" && i + 1 < argc) options.tuning.joint_iterations = std::atoi(argv[++i]);
+    else if (a == "--jratio" && i + 1 < argc) options.tuning.joint_size_ratio = std::atof(argv[++i]);
     else if (a == "--threads" && i + 1 < argc) only_threads = std::atoi(argv[++i]);
-    else if (a == "--prune-refit") options.fit_extra.prune_refit = true;
-    else if (a == "--noprune") options.fit_extra.prune = false;
+    else if (a == "--prune-refit") options.tuning.prune_refit = true;
+    else if (a == "--noprune") options.tuning.prune = false;
     else if (a == "--oriented") picked = pick_oriented = true;
     else if (a == "--dump") dump = true;
-    else if (a == "--fit-points" && i + 1 < argc) options.fit_extra.max_fit_points = std::uint32_t(std::atoi(argv[++i]));
-    else if (a == "--glen" && i + 1 < argc) options.fit_extra.gradient_length = std::atof(argv[++i]);
+    else if (a == "--fit-points" && i + 1 < argc) options.tuning.max_fit_points = std::uint32_t(std::atoi(argv[++i]));
+    else if (a == "--glen" && i + 1 < argc) options.tuning.gradient_length = std::atof(argv[++i]);
   }
   if (picked)
     configs = {{pick_oriented ? Basis::Oriented : Basis::Axis, pick_l2 ? Norm::L2 : Norm::H1}};
@@ -61,6 +61,7 @@ int main(int argc, char** argv) {
   std::printf("%-9s %-5s %-8s %9s %8s %8s %9s %9s %10s\n", "basis", "norm", "threads",
               "functions", "spikes", "e_max", "e_rms", "seconds", "ms/func");
   FitReport last;
+  FitProfile last_profile;
   for (const Config& c : configs) {
     options.settings.basis = c.basis;
     options.settings.norm = c.norm;
@@ -69,8 +70,10 @@ int main(int argc, char** argv) {
       if (only_threads && threads != only_threads) continue;
       set_default_threads(threads);
       StepReport report;
-      Frame f = encode_independent(s, domain, options, &report);
+      FitProfile profile;
+      Frame f = encode_independent(s, domain, options, &report, &profile);
       last = report.fit;
+      last_profile = profile;
       if (dump && threads == 1)
         for (const Gaussian& g : f.functions)
           std::fprintf(stderr, "%g %g %g %g %g %g %g %g %g %g %g\n", g.weight, g.center.x,
@@ -85,5 +88,14 @@ int main(int argc, char** argv) {
   std::printf("last run: %u joint refinements, %u pruned, %.0f points per function\n",
               last.joint_fits, last.pruned,
               double(last.joint_points) / std::max(1u, last.functions + last.pruned));
+  const FitProfile& p = last_profile;
+  std::printf("last run: single LM %llu fits, %.1f iterations and %.0f points per fit\n",
+              static_cast<unsigned long long>(p.lm_fits),
+              double(p.lm_iterations) / double(std::max<std::uint64_t>(1, p.lm_fits)),
+              double(p.lm_points) / double(std::max<std::uint64_t>(1, p.lm_fits)));
+  std::printf("last run: seconds by phase: single LM %.3f, add %.3f, joint gather %.3f, "
+              "joint LM %.3f, joint apply %.3f, prune %.3f\n",
+              p.seconds_single, p.seconds_add, p.seconds_joint_gather, p.seconds_joint_lm,
+              p.seconds_joint_apply, p.seconds_prune);
   std::printf("paper: 251-268 functions, 0.83 s per function (2009, 8 cores)\n");
 }

@@ -5,7 +5,7 @@
 //
 //   bench_turbulence_step [--size 128] [--step 0] [--seed 1] [--threads T] [--l2]
 //                         [--shells S] [--modes M] [--kmax CYCLES] [--error E]
-//                         [--joint NEIGHBOURS] [--fit-points N] [--coarse LEVELS] …  (FitOptions,
+//                         [--joint NEIGHBOURS] [--fit-points N] [--coarse LEVELS] …  (FitTuning,
 //                         to see what costs)
 #include <algorithm>
 #include <cstdio>
@@ -36,13 +36,13 @@ int main(int argc, char** argv) {
     else if (a == "--modes" && value) turbulence.modes_per_shell = std::atoi(argv[++i]);
     else if (a == "--kmax" && value) turbulence.k_max = turbulence.k_min * std::atof(argv[++i]);
     else if (a == "--error" && value) options.settings.e_th = std::atof(argv[++i]);
-    else if (a == "--joint" && value) options.fit_extra.joint_neighbours = std::atoi(argv[++i]);
-    else if (a == "--size-ratio" && value) options.fit_extra.joint_size_ratio = std::atof(argv[++i]);
-    else if (a == "--joint-points" && value) options.fit_extra.joint_fit_points = std::uint32_t(std::atoi(argv[++i]));
-    else if (a == "--joint-iterations" && value) options.fit_extra.joint_iterations = std::atoi(argv[++i]);
+    else if (a == "--joint" && value) options.tuning.joint_neighbours = std::atoi(argv[++i]);
+    else if (a == "--size-ratio" && value) options.tuning.joint_size_ratio = std::atof(argv[++i]);
+    else if (a == "--joint-points" && value) options.tuning.joint_fit_points = std::uint32_t(std::atoi(argv[++i]));
+    else if (a == "--joint-iterations" && value) options.tuning.joint_iterations = std::atoi(argv[++i]);
     else if (a == "--coarse" && value) options.settings.coarse_levels = std::atoi(argv[++i]);
-    else if (a == "--min-cosine" && value) options.fit_extra.joint_min_cosine = std::atof(argv[++i]);
-    else if (a == "--fit-points" && value) options.fit_extra.max_fit_points = std::uint32_t(std::atoi(argv[++i]));
+    else if (a == "--min-cosine" && value) options.tuning.joint_min_cosine = std::atof(argv[++i]);
+    else if (a == "--fit-points" && value) options.tuning.max_fit_points = std::uint32_t(std::atoi(argv[++i]));
     else if (a == "--l2") options.settings.norm = Norm::L2;
     else if (a == "--oriented") options.settings.basis = Basis::Oriented;
     else {
@@ -61,9 +61,10 @@ int main(int argc, char** argv) {
               size, step, static_cast<unsigned long long>(turbulence.seed), turbulence.shells,
               turbulence.modes_per_shell, turbulence.k_max / turbulence.k_min,
               to_string(options.settings.norm), options.settings.e_th, resolve_threads(threads),
-              options.fit_extra.joint_neighbours, options.fit_extra.max_fit_points);
+              options.tuning.joint_neighbours, options.tuning.max_fit_points);
   StepReport report;
-  const Frame f = encode_independent(s, domain, options, &report);
+  FitProfile profile;
+  const Frame f = encode_independent(s, domain, options, &report, &profile);
   std::printf("%9s %8s %8s %9s %9s %10s %8s\n", "functions", "spikes", "e_max", "e_rms", "seconds",
               "ms/func", "peak_mb");
   std::printf("%9zu %8u %8.4f %9.5f %9.3f %10.3f %8.1f\n", f.functions.size(), report.fit.spikes,
@@ -74,10 +75,10 @@ int main(int argc, char** argv) {
               report.fit.pruned,
               double(report.fit.joint_points) / std::max(1u, report.fit.functions + report.fit.pruned));
   std::printf("single LM: %llu fits, %.1f iterations and %.0f points per fit\n",
-              static_cast<unsigned long long>(report.fit.lm_fits),
-              double(report.fit.lm_iterations) / double(std::max<std::uint64_t>(1, report.fit.lm_fits)),
-              double(report.fit.lm_points) / double(std::max<std::uint64_t>(1, report.fit.lm_fits)));
-  const FitReport& fr = report.fit;
+              static_cast<unsigned long long>(profile.lm_fits),
+              double(profile.lm_iterations) / double(std::max<std::uint64_t>(1, profile.lm_fits)),
+              double(profile.lm_points) / double(std::max<std::uint64_t>(1, profile.lm_fits)));
+  const FitProfile& fr = profile;
   std::printf("seconds by phase: single LM %.2f, add %.2f, joint gather %.2f, joint LM %.2f, "
               "joint apply %.2f, prune %.2f\n",
               fr.seconds_single, fr.seconds_add, fr.seconds_joint_gather, fr.seconds_joint_lm,

@@ -137,7 +137,7 @@ TEST(Fitter, SameOutputForOneAndTwoThreads) {
   // Also the oriented basis with H1: its 10-parameter sums and the rotated rows of joint fits.
   for (bool oriented : {false, true}) {
     FitOptions o;
-    o.oriented = oriented;
+    o.basis = oriented ? Basis::Oriented : Basis::Axis;
     set_default_threads(1);
     const auto a = fit(p, o);
     set_default_threads(2);
@@ -239,7 +239,7 @@ TEST(Fitter, CoarseLevelsOutOfRangeAreRejected) {
   EXPECT_THROW(o.validate(), Error);
 }
 
-// The oriented basis (FitOptions::oriented): e_th on every point by brute force (Gaussian::value
+// The oriented basis (FitOptions::basis = Basis::Oriented): e_th on every point by brute force (Gaussian::value
 // with the rotation), exact bookkeeping, functions actually rotated, and fewer of them than
 // axis-aligned on the tornado's tilted shell (measured: 246 against 438 with L2).
 TEST(Fitter, OrientedMeetsThresholdEverywhereWithFewerFunctions) {
@@ -247,7 +247,7 @@ TEST(Fitter, OrientedMeetsThresholdEverywhereWithFewerFunctions) {
   for (bool grid : {false, true}) {
     FitOptions o;
     o.norm = Norm::L2;
-    o.oriented = true;
+    o.basis = Basis::Oriented;
     FitReport report;
     double tracked_max = 0, tracked_rms = 0;
     const std::array<int, 3> dims = grid ? std::array<int, 3>{32, 32, 32} : std::array<int, 3>{0, 0, 0};
@@ -261,7 +261,7 @@ TEST(Fitter, OrientedMeetsThresholdEverywhereWithFewerFunctions) {
     for (const Gaussian& g : fns) rotated += !g.axis_aligned();
     EXPECT_GT(rotated, fns.size() / 4);
     FitOptions axis = o;
-    axis.oriented = false;
+    axis.basis = Basis::Axis;
     EXPECT_LT(fns.size(), 0.8 * double(fit(p, axis, nullptr, nullptr, nullptr, dims).size()));
   }
 }

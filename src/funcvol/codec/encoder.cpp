@@ -28,13 +28,14 @@ void EncodeOptions::validate() const {
 }
 
 FitOptions EncodeOptions::fit_options() const {
-  FitOptions f = fit_extra;
+  FitOptions f;
   f.e_th = settings.e_th;
   f.norm = settings.norm;
   f.cutoff = settings.cutoff;
   f.max_functions = settings.max_functions;
   f.coarse_levels = settings.coarse_levels;
-  f.oriented = settings.basis == Basis::Oriented;
+  f.basis = settings.basis;
+  f.tuning = tuning;
   return f;
 }
 
@@ -82,11 +83,11 @@ ErrorMeasure measure_errors(std::span<const float> values, std::span<const doubl
 }
 
 Frame encode_independent(Samples samples, const Domain& domain, const EncodeOptions& options,
-                         StepReport* report) {
+                         StepReport* report, FitProfile* profile) {
   EncodeOptions ie = options;
   ie.settings.temporal = Temporal::IE;
   TemporalEncoder encoder(domain, ie);
-  return encoder.encode(std::move(samples), report);
+  return encoder.encode(std::move(samples), report, profile);
 }
 
 std::string EncodeSummary::brief(std::uint64_t file_bytes) const {

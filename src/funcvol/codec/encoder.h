@@ -14,14 +14,15 @@ namespace funcvol {
 
 struct EncodeOptions {
   EncoderSettings settings;     // e_th, normalisation, norm, cutoff, cap (stored in the file)
-  FitOptions fit_extra;         // window scale and LM iterations; e_th/norm/cutoff/cap come from settings
+  FitTuning tuning;             // how the fitter runs (not stored); the rest of FitOptions is settings
   GradientOptions gradients;
   // Joint refinement of mode-1 (P-frame) fits: the residual r(t) is a scatter of small, separate
   // corrections where the data moved, and refitting a new function together with its neighbours
   // makes them spread and overlap more, not less (tornado 32³ × 100, DE: 0 → 6,024 functions,
-  // 2 → 6,270, 4 → 6,370, 8 → 6,485). I-frames keep fit_extra.joint_neighbours (8: 602 → 425).
+  // 2 → 6,270, 4 → 6,370, 8 → 6,485). I-frames keep tuning.joint_neighbours (8: 602 → 425).
   int pframe_joint_neighbours = 0;
   void validate() const;
+  // The I-frame fit: settings' e_th, norm, cutoff, max_functions, coarse_levels, basis, and tuning.
   FitOptions fit_options() const;
 };
 
@@ -49,9 +50,10 @@ ErrorMeasure measure_errors(std::span<const float> values, std::span<const doubl
                             double scale);
 
 // Encodes one step independently (mode 3, I-frame). Fills the frame's stats from an
-// independent decode of its functions at every input point.
+// independent decode of its functions at every input point. profile (may be null): the fitter's
+// work counters and seconds by phase are added to it (benchmarks).
 Frame encode_independent(Samples samples, const Domain& domain, const EncodeOptions& options,
-                         StepReport* report = nullptr);
+                         StepReport* report = nullptr, FitProfile* profile = nullptr);
 
 struct EncodeSummary {
   std::size_t steps = 0;

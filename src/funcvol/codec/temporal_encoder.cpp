@@ -28,7 +28,7 @@ TemporalEncoder::TemporalEncoder(const Domain& domain, const EncodeOptions& opti
                            " is not a multiple of GOF " + std::to_string(options_.settings.gof));
 }
 
-Frame TemporalEncoder::encode(Samples samples, StepReport* report) {
+Frame TemporalEncoder::encode(Samples samples, StepReport* report, FitProfile* profile) {
   const auto t0 = std::chrono::steady_clock::now();
   samples.validate();
   const EncoderSettings& set = options_.settings;
@@ -62,7 +62,7 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report) {
     // fits with the P-frame norm if mode 1 follows.
     FitOptions pfit = fit;
     pfit.norm = set.pframe_norm;
-    pfit.joint_neighbours = options_.pframe_joint_neighbours;
+    pfit.tuning.joint_neighbours = options_.pframe_joint_neighbours;
     pfit.coarse_levels = 0;  // r(t) is small, separate corrections: no coarse level to fit
     const bool p_h1 = pfit.norm == Norm::H1;
     UnitStep unit = make_unit_step(samples, domain_, group_, h1 || p_h1);
@@ -86,7 +86,7 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report) {
         if (fitter.converged()) break;  // drop the rest
       }
       // Re-optimising every function may still leave points over e_th: insert as usual.
-      rep.fit = fitter.run(frame.functions);
+      rep.fit = fitter.run(frame.functions, profile);
       previous_ = frame.functions;
     } else if (frame.stats.e_rms_prev < set.alpha * set.e_th) {
       // Mode 1 (P-frame): encode only the residual; the frame stores only its new functions.
@@ -94,7 +94,7 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report) {
       frame.mode = Mode::Residual;
       unit = UnitStep{};  // the residual fitter holds its own copy (memory of large steps)
       std::vector<Vec3f>().swap(samples.gradients);
-      rep.fit = residual->run(frame.functions);
+      rep.fit = residual->run(frame.functions, profile);
       previous_.insert(previous_.end(), frame.functions.begin(), frame.functions.end());
     } else {
       forced = true;  // mode 3 below; keep the measured e^prev
@@ -108,7 +108,7 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report) {
     std::vector<Vec3f>().swap(samples.gradients);  // copied into unit (memory of large steps)
     Fitter fitter(std::move(unit.x), std::move(unit.y), std::move(unit.gradient), fit,
                   unit.grid_dims);
-    rep.fit = fitter.run(frame.functions);
+    rep.fit = fitter.run(frame.functions, profile);
     previous_ = frame.functions;
     group_ = own;
   }

@@ -20,8 +20,9 @@ class TemporalEncoder {
   // GOF, or any step with --temporal ie), so that an encoder started there makes the same frames
   // as one that ran through all earlier steps (codec/group_plan).
   TemporalEncoder(const Domain& domain, const EncodeOptions& options, std::size_t first_step = 0);
-  // Encodes step t (t counts from first_step and must increase by one per call).
-  Frame encode(Samples samples, StepReport* report = nullptr);
+  // Encodes step t (t counts from first_step and must increase by one per call). profile (may
+  // be null): the step's fit adds its work counters and seconds by phase to it.
+  Frame encode(Samples samples, StepReport* report = nullptr, FitProfile* profile = nullptr);
 
  private:
   Domain domain_;
