@@ -17,8 +17,9 @@ struct FitTuning {
   double window_scale = 1.5;       // fit window = window_scale × the initial support
   int lm_iterations = 50;
   // LM stops when a step changes Σ residual² by less than this fraction of the window's cost
-  // with no function, ½ Σ r² (TinySolver's rule, with a relative threshold) (TinySolver's absolute 1e-6 made ~22 iterations per fit where ~12 do: turbulence
-  // 64³, 1,107 → 1,115 functions, single-function LM 4.9 → 2.2 s; tornado t = 0, 415 → 412).
+  // with no function, ½ Σ r² (TinySolver's rule, with a relative threshold) (TinySolver's
+  // absolute 1e-6 made ~22 iterations per fit where ~12 do: turbulence 64³, 1,107 → 1,115
+  // functions, single-function LM 4.9 → 2.2 s; tornado t = 0, 415 → 412).
   double lm_relative_tolerance = 1e-4;
   // LM sees at most this many points of a window (evenly thinned; 0 = all). Bounds the cost of
   // fitting a large function; every point of its support is still updated and checked.

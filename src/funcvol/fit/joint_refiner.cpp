@@ -137,10 +137,12 @@ bool JointRefiner::refit_group(std::vector<Gaussian>& fns, std::vector<std::size
         b.sigma_hi[a] = std::max(3.0 * g.sigma[a], 2 * h);
       }
     }
-    const double gradient_weight = options_.tuning.gradient_length > 0 ? options_.tuning.gradient_length : h;
+    const double glen = options_.tuning.gradient_length;
+    const double gradient_weight = glen > 0 ? glen : h;
     PhaseTimer timer(phase_slot(profile_, &FitProfile::seconds_joint_lm));
     const JointFitResult res =
-        joint_fit(points, fitted, bounds, h1, gradient_weight, options_.tuning.joint_iterations, cutoff);
+        joint_fit(points, fitted, bounds, h1, gradient_weight, options_.tuning.joint_iterations,
+                  cutoff);
     changed = res.cost_after < res.cost_before;
   }
   if (!removed) {

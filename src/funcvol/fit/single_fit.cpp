@@ -82,7 +82,8 @@ SingleFit fit_single(const ResidualField& field, const Guess& guess, const FitOp
                             std::clamp<double>(guess.g.sigma.x, bounds.sigma_lo.x, bounds.sigma_hi.x),
                             std::clamp<double>(guess.g.sigma.y, bounds.sigma_lo.y, bounds.sigma_hi.y),
                             std::clamp<double>(guess.g.sigma.z, bounds.sigma_lo.z, bounds.sigma_hi.z)};
-  const double gradient_weight = options.tuning.gradient_length > 0 ? options.tuning.gradient_length : h;
+  const double glen = options.tuning.gradient_length;
+  const double gradient_weight = glen > 0 ? glen : h;
   GaussianCost cost(points, bounds, options.norm == Norm::H1, gradient_weight);
   SingleFit fit;
   fit.cost_before = cost.cost_without_function();
