@@ -32,23 +32,40 @@ int main(int argc, char** argv) {
   EncodeOptions options;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
-    if (a == "--size" && i + 1 < argc) size = std::atoi(argv[++i]);
-    else if (a == "--step" && i + 1 < argc) step = std::atoi(argv[++i]);
-    else if (a == "--l2") picked = pick_l2 = true;
-    else if (a == "--h1") picked = true;
-    else if (a == "--range") normalize = Normalize::Range;
-    else if (a == "--window" && i + 1 < argc) options.tuning.window_scale = std::atof(argv[++i]);
-    else if (a == "--iters" && i + 1 < argc) options.tuning.lm_iterations = std::atoi(argv[++i]);
-    else if (a == "--joint" && i + 1 < argc) options.tuning.joint_neighbours = std::atoi(argv[++i]);
-    else if (a == "--jiters" && i + 1 < argc) options.tuning.joint_iterations = std::atoi(argv[++i]);
-    else if (a == "--jratio" && i + 1 < argc) options.tuning.joint_size_ratio = std::atof(argv[++i]);
-    else if (a == "--threads" && i + 1 < argc) only_threads = std::atoi(argv[++i]);
-    else if (a == "--prune-refit") options.tuning.prune_refit = true;
-    else if (a == "--noprune") options.tuning.prune = false;
-    else if (a == "--oriented") picked = pick_oriented = true;
-    else if (a == "--dump") dump = true;
-    else if (a == "--fit-points" && i + 1 < argc) options.tuning.max_fit_points = std::uint32_t(std::atoi(argv[++i]));
-    else if (a == "--glen" && i + 1 < argc) options.tuning.gradient_length = std::atof(argv[++i]);
+    if (a == "--size" && i + 1 < argc)
+      size = std::atoi(argv[++i]);
+    else if (a == "--step" && i + 1 < argc)
+      step = std::atoi(argv[++i]);
+    else if (a == "--l2")
+      picked = pick_l2 = true;
+    else if (a == "--h1")
+      picked = true;
+    else if (a == "--range")
+      normalize = Normalize::Range;
+    else if (a == "--window" && i + 1 < argc)
+      options.tuning.window_scale = std::atof(argv[++i]);
+    else if (a == "--iters" && i + 1 < argc)
+      options.tuning.lm_iterations = std::atoi(argv[++i]);
+    else if (a == "--joint" && i + 1 < argc)
+      options.tuning.joint_neighbours = std::atoi(argv[++i]);
+    else if (a == "--jiters" && i + 1 < argc)
+      options.tuning.joint_iterations = std::atoi(argv[++i]);
+    else if (a == "--jratio" && i + 1 < argc)
+      options.tuning.joint_size_ratio = std::atof(argv[++i]);
+    else if (a == "--threads" && i + 1 < argc)
+      only_threads = std::atoi(argv[++i]);
+    else if (a == "--prune-refit")
+      options.tuning.prune_refit = true;
+    else if (a == "--noprune")
+      options.tuning.prune = false;
+    else if (a == "--oriented")
+      picked = pick_oriented = true;
+    else if (a == "--dump")
+      dump = true;
+    else if (a == "--fit-points" && i + 1 < argc)
+      options.tuning.max_fit_points = std::uint32_t(std::atoi(argv[++i]));
+    else if (a == "--glen" && i + 1 < argc)
+      options.tuning.gradient_length = std::atof(argv[++i]);
   }
   if (picked)
     configs = {{pick_oriented ? Basis::Oriented : Basis::Axis, pick_l2 ? Norm::L2 : Norm::H1}};
@@ -58,8 +75,8 @@ int main(int argc, char** argv) {
   options.settings.normalize = normalize;
   const Domain domain = Domain::fit(s.points->bounds());
   std::printf("tornado %d^3 step %d, normalize %s, e_th 5%%\n", size, step, to_string(normalize));
-  std::printf("%-9s %-5s %-8s %9s %8s %8s %9s %9s %10s\n", "basis", "norm", "threads",
-              "functions", "spikes", "e_max", "e_rms", "seconds", "ms/func");
+  std::printf("%-9s %-5s %-8s %9s %8s %8s %9s %9s %10s\n", "basis", "norm", "threads", "functions",
+              "spikes", "e_max", "e_rms", "seconds", "ms/func");
   FitReport last;
   FitProfile last_profile;
   for (const Config& c : configs) {
@@ -93,9 +110,10 @@ int main(int argc, char** argv) {
               static_cast<unsigned long long>(p.lm_fits),
               double(p.lm_iterations) / double(std::max<std::uint64_t>(1, p.lm_fits)),
               double(p.lm_points) / double(std::max<std::uint64_t>(1, p.lm_fits)));
-  std::printf("last run: seconds by phase: single LM %.3f, add %.3f, joint gather %.3f, "
-              "joint LM %.3f, joint apply %.3f, prune %.3f\n",
-              p.seconds_single, p.seconds_add, p.seconds_joint_gather, p.seconds_joint_lm,
-              p.seconds_joint_apply, p.seconds_prune);
+  std::printf(
+      "last run: seconds by phase: single LM %.3f, add %.3f, joint gather %.3f, "
+      "joint LM %.3f, joint apply %.3f, prune %.3f\n",
+      p.seconds_single, p.seconds_add, p.seconds_joint_gather, p.seconds_joint_lm,
+      p.seconds_joint_apply, p.seconds_prune);
   std::printf("paper: 251-268 functions, 0.83 s per function (2009, 8 cores)\n");
 }

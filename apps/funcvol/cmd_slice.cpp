@@ -89,7 +89,7 @@ void add_slice(CLI::App& app, const Globals& globals) {
                     ": --input must be the gridded series the file was encoded "
                     "from (same grid) to show the original beside");
       std::vector<double> original(plane.point_count()), error(plane.point_count());
-      const Normalisation norm = normalisation_of(s.values, sequence.info.settings.normalize);
+      const ValueScaling norm = value_scaling_of(s.values, sequence.info.settings.normalize);
       for (int j = 0; j < plane.dims[1]; ++j)
         for (int i = 0; i < plane.dims[0]; ++i)
           for (int kk = 0; kk < plane.dims[2]; ++kk) {

@@ -42,7 +42,7 @@ void add_verify(CLI::App& app, const Globals& /*globals*/) {
       const Sequence& sequence = cursor.advance(t);
       Samples s = series->read_step(t);
       // The step's own normalisation, recomputed from the data (not trusted from the file).
-      const Normalisation norm = normalisation_of(s.values, info.settings.normalize);
+      const ValueScaling norm = value_scaling_of(s.values, info.settings.normalize);
       const auto decoded = sequence.evaluate(t, s.points->positions);
       const ErrorMeasure m = measure_errors(s.values, decoded, norm.scale);
       worst = std::max(worst, m.e_max);

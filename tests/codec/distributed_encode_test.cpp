@@ -80,7 +80,8 @@ class ThreadTransport final : public RankTransport {
 // A series that fails at one step, as a bad file would.
 class FailingSeries final : public Series {
  public:
-  FailingSeries(std::unique_ptr<Series> inner, std::size_t bad) : inner_(std::move(inner)), bad_(bad) {}
+  FailingSeries(std::unique_ptr<Series> inner, std::size_t bad)
+      : inner_(std::move(inner)), bad_(bad) {}
   std::size_t step_count() const override { return inner_->step_count(); }
   Samples read_step(std::size_t i) override {
     if (i == bad_) throw Error("step_" + std::to_string(i) + ".vti: truncated");
@@ -102,7 +103,9 @@ struct Encoded {
 
 EncodeCallbacks recorder(Encoded& out) {
   EncodeCallbacks c;
-  c.frame = [&out](const Frame& f, const StepReport& r) { out.frames.push_back(encode_step_message(f, r)); };
+  c.frame = [&out](const Frame& f, const StepReport& r) {
+    out.frames.push_back(encode_step_message(f, r));
+  };
   return c;
 }
 
@@ -112,7 +115,8 @@ Encoded run_distributed(int ranks, const EncodeOptions& options, const Distribut
   Encoded out;
   std::vector<std::thread> workers;
   auto series_for = [&] {
-    return std::make_unique<FailingSeries>(generated_series(Generator::Gaussians, 9, 11), failing_step);
+    return std::make_unique<FailingSeries>(generated_series(Generator::Gaussians, 9, 11),
+                                           failing_step);
   };
   for (int r = 1; r < ranks; ++r)
     workers.emplace_back([&, r] {
@@ -157,10 +161,12 @@ void expect_same(const Encoded& a, const Encoded& b) {
   ASSERT_EQ(a.frames.size(), b.frames.size());
   for (std::size_t t = 0; t < a.frames.size(); ++t) {
     // Every field but the timings, which differ between any two runs.
-    StepMessage x = decode_step_message(a.frames[t], "a"), y = decode_step_message(b.frames[t], "b");
+    StepMessage x = decode_step_message(a.frames[t], "a"),
+                y = decode_step_message(b.frames[t], "b");
     x.frame.stats.seconds = y.frame.stats.seconds = 0;
     x.report.fit.seconds = y.report.fit.seconds = 0;
-    EXPECT_EQ(encode_step_message(x.frame, x.report), encode_step_message(y.frame, y.report)) << "step " << t;
+    EXPECT_EQ(encode_step_message(x.frame, x.report), encode_step_message(y.frame, y.report))
+        << "step " << t;
   }
   EXPECT_EQ(a.summary.brief(1000).substr(0, a.summary.brief(1000).find(" s=")),
             b.summary.brief(1000).substr(0, b.summary.brief(1000).find(" s=")));
@@ -177,7 +183,8 @@ TEST_F(DistributedEncode, ThreeRanksMakeTheFramesOfOneProcessInOrder) {
   const EncodeOptions o = small_options(Temporal::DE, 3);  // groups 0-2, 3-5, 6-8, 9-10
   const Encoded one = run_single(o);
   int p_frames = 0;
-  for (const auto& f : one.frames) p_frames += decode_step_message(f, "x").frame.type == FrameType::P;
+  for (const auto& f : one.frames)
+    p_frames += decode_step_message(f, "x").frame.type == FrameType::P;
   ASSERT_GT(p_frames, 0) << "the series should exercise P-frames across group boundaries";
   const Encoded three = run_distributed(3, o, {});
   ASSERT_EQ(three.error, "");
@@ -191,7 +198,8 @@ TEST_F(DistributedEncode, BlocksIndependentStepsAndIdleRanksToo) {
   expect_same(run_single(de), run_distributed(2, de, blocks));
   const EncodeOptions ie = small_options(Temporal::IE, 16);
   expect_same(run_single(ie), run_distributed(4, ie, {}));
-  const EncodeOptions one_group = small_options(Temporal::DE, 16);  // ranks 1 and 2 have nothing to do
+  const EncodeOptions one_group =
+      small_options(Temporal::DE, 16);  // ranks 1 and 2 have nothing to do
   expect_same(run_single(one_group), run_distributed(3, one_group, {}));
 }
 

@@ -8,16 +8,16 @@
 namespace funcvol {
 namespace {
 
-TEST(Normalisation, MaxIsThePapersAndRangeHasAnOffset) {
+TEST(ValueScaling, MaxIsThePapersAndRangeHasAnOffset) {
   const std::vector<float> v = {300.f, 310.f, 305.f};
-  const Normalisation m = normalisation_of(v, Normalize::Max);
+  const ValueScaling m = value_scaling_of(v, Normalize::Max);
   EXPECT_EQ(m.offset, 0);
   EXPECT_EQ(m.scale, 310);
-  const Normalisation r = normalisation_of(v, Normalize::Range);
+  const ValueScaling r = value_scaling_of(v, Normalize::Range);
   EXPECT_EQ(r.offset, 300);
   EXPECT_EQ(r.scale, 10);
   const std::vector<float> constant = {4.f, 4.f};
-  EXPECT_EQ(normalisation_of(constant, Normalize::Range).scale, 1);
+  EXPECT_EQ(value_scaling_of(constant, Normalize::Range).scale, 1);
 }
 
 // Temperature-like data in kelvin: a 2 K bump on 300 K. With the range normalisation the bump
@@ -28,7 +28,8 @@ TEST(EncodeIndependent, OffsetDataMeetsThresholdOnEveryPointWithRangeNormalisati
   s.points = points;
   s.source = "kelvin";
   const Gaussian bump{2.0f, {0.5f, 0.4f, 0.6f}, {0.15f, 0.1f, 0.2f}};
-  for (const Vec3f& p : points->positions) s.values.push_back(300.f + float(bump.value(to_double(p))));
+  for (const Vec3f& p : points->positions)
+    s.values.push_back(300.f + float(bump.value(to_double(p))));
   EncodeOptions options;
   options.settings.normalize = Normalize::Range;
   const Domain domain = Domain::fit(points->bounds());

@@ -48,9 +48,7 @@ TEST(GroupPlan, EveryGroupHasExactlyOneOwnerUnderBothAssignments) {
   EXPECT_EQ(robin.groups_of(1), (std::vector<std::size_t>{1, 4, 7, 10}));
 }
 
-TEST(GroupPlan, RejectsNoWorkers) {
-  EXPECT_THROW(GroupPlan(4, EncoderSettings{}, 0), Error);
-}
+TEST(GroupPlan, RejectsNoWorkers) { EXPECT_THROW(GroupPlan(4, EncoderSettings{}, 0), Error); }
 
 }  // namespace
 }  // namespace funcvol

@@ -16,7 +16,8 @@ Sequence two_group_sequence() {
   Frame i0;
   i0.offset = 10;
   i0.scale = 2;
-  i0.functions = {{0.5f, {0.3f, 0.4f, 0.5f}, {0.1f, 0.2f, 0.1f}}, {-0.2f, {0.6f, 0.5f, 0.4f}, {0.05f, 0.05f, 0.3f}}};
+  i0.functions = {{0.5f, {0.3f, 0.4f, 0.5f}, {0.1f, 0.2f, 0.1f}},
+                  {-0.2f, {0.6f, 0.5f, 0.4f}, {0.05f, 0.05f, 0.3f}}};
   Frame p1;
   p1.type = FrameType::P;
   p1.mode = Mode::Residual;

@@ -67,7 +67,7 @@ TEST_F(TemporalModes, Mode2RefinesRotatedFunctionsFromTheirOrientation) {
   options_.settings.basis = Basis::Oriented;
   auto tilted = base_;
   tilted[0].rotation = {0.9238795f, 0.0f, 0.0f, 0.3826834f};  // 45° about z
-  tilted[1].rotation = {0.8660254f, 0.5f, 0.0f, 0.0f};         // 60° about x
+  tilted[1].rotation = {0.8660254f, 0.5f, 0.0f, 0.0f};        // 60° about x
   const Sequence seq = encode({step(tilted, 0), step(tilted, 1)});
   std::size_t rotated = 0;
   for (const Gaussian& g : seq.frames[0].functions) rotated += !g.axis_aligned();

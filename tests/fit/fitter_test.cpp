@@ -239,9 +239,9 @@ TEST(Fitter, CoarseLevelsOutOfRangeAreRejected) {
   EXPECT_THROW(o.validate(), Error);
 }
 
-// The oriented basis (FitOptions::basis = Basis::Oriented): e_th on every point by brute force (Gaussian::value
-// with the rotation), exact bookkeeping, functions actually rotated, and fewer of them than
-// axis-aligned on the tornado's tilted shell (measured: 246 against 438 with L2).
+// The oriented basis (FitOptions::basis = Basis::Oriented): e_th on every point by brute force
+// (Gaussian::value with the rotation), exact bookkeeping, functions actually rotated, and fewer of
+// them than axis-aligned on the tornado's tilted shell (measured: 246 against 438 with L2).
 TEST(Fitter, OrientedMeetsThresholdEverywhereWithFewerFunctions) {
   const Problem p = tornado(32);
   for (bool grid : {false, true}) {
@@ -250,7 +250,8 @@ TEST(Fitter, OrientedMeetsThresholdEverywhereWithFewerFunctions) {
     o.basis = Basis::Oriented;
     FitReport report;
     double tracked_max = 0, tracked_rms = 0;
-    const std::array<int, 3> dims = grid ? std::array<int, 3>{32, 32, 32} : std::array<int, 3>{0, 0, 0};
+    const std::array<int, 3> dims =
+        grid ? std::array<int, 3>{32, 32, 32} : std::array<int, 3>{0, 0, 0};
     const auto fns = fit(p, o, &report, &tracked_max, &tracked_rms, dims);
     ASSERT_EQ(report.status, FitStatus::Converged);
     const Errors e = brute_force(p, fns, o.cutoff);

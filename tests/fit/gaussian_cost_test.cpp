@@ -20,7 +20,8 @@ std::vector<WindowPoint> some_points() {
   std::vector<WindowPoint> pts;
   for (double x : {0.3, 0.47, 0.6})
     for (double y : {0.41, 0.55})
-      for (double z : {0.35, 0.5, 0.62}) pts.push_back({{x, y, z}, 0.1 * x - 0.2 * y, {0.3, -0.1, 0.2}});
+      for (double z : {0.35, 0.5, 0.62})
+        pts.push_back({{x, y, z}, 0.1 * x - 0.2 * y, {0.3, -0.1, 0.2}});
   return pts;
 }
 
@@ -144,7 +145,7 @@ TEST(JointFit, RecoversTwoOverlappingGaussians) {
 // axes (the H1 rows rotated back to world axes), and the result is the truth.
 TEST(JointFit, RecoversTwoOverlappingRotatedGaussians) {
   const Quatf q0{0.9238795f, 0.0f, 0.0f, 0.3826834f};  // 45° about z
-  const Quatf q1{0.8660254f, 0.5f, 0.0f, 0.0f};         // 60° about x
+  const Quatf q1{0.8660254f, 0.5f, 0.0f, 0.0f};        // 60° about x
   const Gaussian truth[2] = {{0.8f, {0.45f, 0.5f, 0.5f}, {0.12f, 0.05f, 0.1f}, q0},
                              {-0.4f, {0.6f, 0.55f, 0.5f}, {0.06f, 0.1f, 0.04f}, q1}};
   const std::vector<WindowPoint> pts = sum_on_grid(truth);

@@ -26,7 +26,8 @@ std::vector<WindowPoint> window() {
   for (int k = 0; k < n; ++k)
     for (int j = 0; j < n; ++j)
       for (int i = 0; i < n; ++i) {
-        const Vec3 x{0.2 + 0.6 * i / (n - 1.0), 0.2 + 0.6 * j / (n - 1.0), 0.2 + 0.6 * k / (n - 1.0)};
+        const Vec3 x{0.2 + 0.6 * i / (n - 1.0), 0.2 + 0.6 * j / (n - 1.0),
+                     0.2 + 0.6 * k / (n - 1.0)};
         WindowPoint w{x, truth.value(x) + 0.02 * x.x, truth.gradient(x)};
         w.grad_r.x += 0.02;
         pts.push_back(w);
@@ -130,13 +131,15 @@ TEST(PointIndex, BoxQueriesReachEveryPointInsideInDouble) {
   for (std::size_t k = 0; k < dp.size(); ++k) position[index.order()[k]] = int(k);
   for (int trial = 0; trial < 300; ++trial) {
     // Box edges exactly on points' double coordinates.
-    const Vec3 a = dp[std::size_t(trial) * 37 % dp.size()], b = dp[std::size_t(trial) * 91 % dp.size()];
+    const Vec3 a = dp[std::size_t(trial) * 37 % dp.size()],
+               b = dp[std::size_t(trial) * 91 % dp.size()];
     Box3 box;
     box.expand(a);
     box.expand(b);
     std::vector<char> reached(dp.size(), 0);
     index.for_each_bucket(box, [&](std::size_t bucket) {
-      for (std::size_t k = index.bucket_begin(bucket); k < index.bucket_end(bucket); ++k) reached[k] = 1;
+      for (std::size_t k = index.bucket_begin(bucket); k < index.bucket_end(bucket); ++k)
+        reached[k] = 1;
     });
     for (std::size_t i = 0; i < dp.size(); ++i)
       if (box.contains(dp[i])) {

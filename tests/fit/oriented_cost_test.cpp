@@ -20,8 +20,9 @@ TEST(OrientedCost, RodriguesIsEigensAngleAxisAndLogInvertsIt) {
     double w[3] = {u(rng), u(rng), u(rng)};
     if (t == 0) w[0] = w[1] = w[2] = 1e-7;  // the series branch
     const Eigen::Vector3d v(w[0], w[1], w[2]);
-    const Eigen::Matrix3d e = v.norm() > 0 ? Eigen::AngleAxisd(v.norm(), v.normalized()).toRotationMatrix()
-                                           : Eigen::Matrix3d::Identity();
+    const Eigen::Matrix3d e = v.norm() > 0
+                                  ? Eigen::AngleAxisd(v.norm(), v.normalized()).toRotationMatrix()
+                                  : Eigen::Matrix3d::Identity();
     const Rot3 r = rodrigues(w);
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j) EXPECT_NEAR(r.m[i][j], e(i, j), 1e-12);
@@ -89,7 +90,8 @@ TEST(OrientedCost, LmRecoversARotatedGaussianThatNoAxisAlignedOneFits) {
   // Data: one thin ellipsoid tilted 40° about z and 25° about x; start axis-aligned.
   const double angle_z = 40 * M_PI / 180, angle_x = 25 * M_PI / 180;
   const Eigen::Matrix3d rot = (Eigen::AngleAxisd(angle_z, Eigen::Vector3d::UnitZ()) *
-                               Eigen::AngleAxisd(angle_x, Eigen::Vector3d::UnitX())).toRotationMatrix();
+                               Eigen::AngleAxisd(angle_x, Eigen::Vector3d::UnitX()))
+                                  .toRotationMatrix();
   Rot3 truth_r;
   for (int i = 0; i < 3; ++i)
     for (int k = 0; k < 3; ++k) truth_r.m[i][k] = rot(i, k);
@@ -120,7 +122,8 @@ TEST(OrientedCost, LmRecoversARotatedGaussianThatNoAxisAlignedOneFits) {
   EXPECT_LT(s.final_cost, 1e-8 * s.initial_cost);
   double theta[10];
   cost.natural(p, theta, nullptr);
-  const Gaussian fitted{float(theta[0]), {float(theta[1]), float(theta[2]), float(theta[3])},
+  const Gaussian fitted{float(theta[0]),
+                        {float(theta[1]), float(theta[2]), float(theta[3])},
                         {float(theta[4]), float(theta[5]), float(theta[6])},
                         quaternion_of(rodrigues(theta + 7))};
   double worst = 0;

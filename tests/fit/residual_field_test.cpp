@@ -116,12 +116,12 @@ TEST(ResidualField, SeveralTermsInOnePassGiveTheSameResidualAsOneByOne) {
     }
     all.apply(terms);
     ASSERT_EQ(one.size(), all.size());
-    EXPECT_EQ(std::memcmp(one.residual().data(), all.residual().data(),
-                          one.size() * sizeof(double)), 0) << grid;
+    EXPECT_EQ(
+        std::memcmp(one.residual().data(), all.residual().data(), one.size() * sizeof(double)), 0)
+        << grid;
     // ∇r is rounded to float once in one pass and per term one by one.
     for (std::size_t k = 0; k < one.size(); ++k)
-      for (int a = 0; a < 3; ++a)
-        ASSERT_NEAR(one.gradients()[k][a], all.gradients()[k][a], 1e-5);
+      for (int a = 0; a < 3; ++a) ASSERT_NEAR(one.gradients()[k][a], all.gradients()[k][a], 1e-5);
     EXPECT_EQ(one.residual_max(), all.residual_max());
   }
 }

@@ -8,9 +8,9 @@
 
 #include "funcvol/codec/frame_message.h"
 #include "funcvol/codec/temporal_encoder.h"
+#include "funcvol/core/byte_buffer.h"
 #include "funcvol/core/error.h"
 #include "funcvol/core/memory.h"
-#include "funcvol/core/byte_buffer.h"
 
 namespace funcvol {
 
@@ -27,7 +27,8 @@ std::vector<std::uint8_t> u64_message(std::uint64_t v) {
 }
 
 std::uint64_t u64_of(const RankTransport::Message& m) {
-  ByteReader r(m.bytes, "message " + std::to_string(m.tag) + " from rank " + std::to_string(m.from));
+  ByteReader r(m.bytes,
+               "message " + std::to_string(m.tag) + " from rank " + std::to_string(m.from));
   return r.u64();
 }
 
@@ -90,7 +91,8 @@ void run_worker(Series& series, const EncodeOptions& options, RankTransport& tra
 }  // namespace
 
 void report_worker_error(RankTransport& transport, const std::string& what) {
-  transport.send(0, kError, std::span(reinterpret_cast<const std::uint8_t*>(what.data()), what.size()));
+  transport.send(0, kError,
+                 std::span(reinterpret_cast<const std::uint8_t*>(what.data()), what.size()));
 }
 
 void DistributedOptions::validate() const {
@@ -105,8 +107,8 @@ DistributedSummary encode_series_distributed(Series& series, const EncodeOptions
   options.validate();
   distributed.validate();
   const int ranks = transport.size();
-  const std::size_t lookahead = std::size_t(
-      distributed.lookahead_groups > 0 ? distributed.lookahead_groups : 2 * ranks);
+  const std::size_t lookahead =
+      std::size_t(distributed.lookahead_groups > 0 ? distributed.lookahead_groups : 2 * ranks);
   if (transport.rank() != 0) {
     run_worker(series, options, transport, distributed, lookahead);
     return {};
@@ -123,7 +125,8 @@ DistributedSummary encode_series_distributed(Series& series, const EncodeOptions
   {
     ByteWriter w;
     w.u64(steps);
-    for (double v : {info.domain.origin.x, info.domain.origin.y, info.domain.origin.z, info.domain.scale})
+    for (double v :
+         {info.domain.origin.x, info.domain.origin.y, info.domain.origin.z, info.domain.scale})
       w.f64(v);
     for (int r = 1; r < ranks; ++r) transport.send(r, kSetup, w.bytes());
   }
@@ -175,21 +178,22 @@ DistributedSummary encode_series_distributed(Series& series, const EncodeOptions
       handle(transport.receive());
       flush();
     }
-    encode_group(series, plan.groups()[g], info.domain, options, first, [&](Frame f, StepReport rep) {
-      const std::size_t t = rep.step;
-      pending.emplace(t, StepMessage{std::move(f), std::move(rep)});
-      result.max_buffered_frames = std::max(result.max_buffered_frames, pending.size());
-      while (auto m = transport.poll()) handle(*m);
-      flush();
-    });
+    encode_group(
+        series, plan.groups()[g], info.domain, options, first, [&](Frame f, StepReport rep) {
+          const std::size_t t = rep.step;
+          pending.emplace(t, StepMessage{std::move(f), std::move(rep)});
+          result.max_buffered_frames = std::max(result.max_buffered_frames, pending.size());
+          while (auto m = transport.poll()) handle(*m);
+          flush();
+        });
   }
   while (next < steps || done < ranks - 1) {
     handle(transport.receive());
     flush();
   }
-  result.summary = tally.summary(
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
-      std::max(peak, peak_resident_bytes()));
+  result.summary =
+      tally.summary(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
+                    std::max(peak, peak_resident_bytes()));
   return result;
 }
 

@@ -46,8 +46,8 @@ struct DistributedOptions {
 };
 
 struct DistributedSummary {
-  EncodeSummary summary;                 // rank 0: as encode_series' (peak memory: max over ranks)
-  std::size_t max_buffered_frames = 0;   // rank 0: most frames waiting for an earlier step
+  EncodeSummary summary;                // rank 0: as encode_series' (peak memory: max over ranks)
+  std::size_t max_buffered_frames = 0;  // rank 0: most frames waiting for an earlier step
 };
 
 // Collective: every rank calls it with the same input and options. Rank 0 reads step 0 (the

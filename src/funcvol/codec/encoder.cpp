@@ -1,20 +1,21 @@
 #include "funcvol/codec/encoder.h"
 
+#include <fmt/format.h>
 #include <chrono>
 #include <cmath>
-#include <fmt/format.h>
 
+#include "funcvol/codec/temporal_encoder.h"
 #include "funcvol/core/error.h"
 #include "funcvol/core/memory.h"
 #include "funcvol/core/parallel.h"
-#include "funcvol/codec/temporal_encoder.h"
 
 namespace funcvol {
 
 void EncodeOptions::validate() const {
   fit_options().validate();
   if (settings.max_functions > 100'000'000u)
-    throw OptionError("max_functions", std::to_string(settings.max_functions) + " is absurd (> 10^8)");
+    throw OptionError("max_functions",
+                      std::to_string(settings.max_functions) + " is absurd (> 10^8)");
   if (!(settings.alpha > 0 && settings.alpha <= 10))
     throw OptionError("alpha", "must be in (0, 10], got " + std::to_string(settings.alpha));
   if (settings.gof < 1 || settings.gof > 1000000)
@@ -39,13 +40,13 @@ FitOptions EncodeOptions::fit_options() const {
   return f;
 }
 
-Normalisation normalisation_of(std::span<const float> values, Normalize mode) {
+ValueScaling value_scaling_of(std::span<const float> values, Normalize mode) {
   float lo = values.empty() ? 0.f : values[0], hi = lo;
   for (float v : values) {
     lo = std::min(lo, v);
     hi = std::max(hi, v);
   }
-  Normalisation n;
+  ValueScaling n;
   if (mode == Normalize::Max) {
     // Paper §3.1: errors relative to Y_max. Data that is never positive falls back to max |Y|.
     n.offset = 0;
@@ -74,7 +75,9 @@ ErrorMeasure measure_errors(std::span<const float> values, std::span<const doubl
         }
         return a;
       },
-      [](Acc a, Acc b) { return Acc{std::max(a.max, b.max), a.sum + b.sum}; });
+      [](Acc a, Acc b) {
+        return Acc{std::max(a.max, b.max), a.sum + b.sum};
+      });
   ErrorMeasure m;
   m.e_max = acc.max / scale;
   m.e_rms = values.empty() ? 0 : std::sqrt(acc.sum / double(values.size())) / scale;
@@ -92,11 +95,11 @@ Frame encode_independent(Samples samples, const Domain& domain, const EncodeOpti
 
 std::string EncodeSummary::brief(std::uint64_t file_bytes) const {
   // e_max is printed to 6 digits: it sits just under e_th and must not round up to it.
-  return fmt::format("steps={} functions={} bytes={} ratio={:.4g} emax={:.6g} rms={:.4g} "
-                     "psnr={:.4g} s={:.4g} peak_mb={:.1f}",
-                     steps, functions, file_bytes,
-                     file_bytes ? double(input_bytes) / double(file_bytes) : 0.0, e_max, e_rms,
-                     psnr, seconds, double(peak_memory) / (1 << 20));
+  return fmt::format(
+      "steps={} functions={} bytes={} ratio={:.4g} emax={:.6g} rms={:.4g} "
+      "psnr={:.4g} s={:.4g} peak_mb={:.1f}",
+      steps, functions, file_bytes, file_bytes ? double(input_bytes) / double(file_bytes) : 0.0,
+      e_max, e_rms, psnr, seconds, double(peak_memory) / (1 << 20));
 }
 
 void SummaryTally::add(const Frame& frame, const StepReport& report) {
@@ -125,7 +128,8 @@ EncodeSummary SummaryTally::summary(double seconds, std::uint64_t peak_memory) c
   return s;
 }
 
-SequenceInfo sequence_info(const Series& series, const Samples& first, const EncodeOptions& options) {
+SequenceInfo sequence_info(const Series& series, const Samples& first,
+                           const EncodeOptions& options) {
   SequenceInfo info;
   info.world_bounds = first.points->bounds();
   info.domain = Domain::fit(info.world_bounds);
@@ -161,8 +165,8 @@ EncodeSummary encode_series(Series& series, const EncodeOptions& options,
       frame = encoder->encode(std::move(samples), &report);
     } catch (const Error& e) {
       // A problem of this step's data: say which step and file it came from.
-      throw Error((source.empty() ? series.description() : source) + ": step " +
-                  std::to_string(t) + ": " + e.what());
+      throw Error((source.empty() ? series.description() : source) + ": step " + std::to_string(t) +
+                  ": " + e.what());
     }
     tally.add(frame, report);
     if (callbacks.frame) callbacks.frame(frame, report);

@@ -13,8 +13,8 @@
 namespace funcvol {
 
 struct EncodeOptions {
-  EncoderSettings settings;     // e_th, normalisation, norm, cutoff, cap (stored in the file)
-  FitTuning tuning;             // how the fitter runs (not stored); the rest of FitOptions is settings
+  EncoderSettings settings;  // e_th, normalisation, norm, cutoff, cap (stored in the file)
+  FitTuning tuning;          // how the fitter runs (not stored); the rest of FitOptions is settings
   GradientOptions gradients;
   // Joint refinement of mode-1 (P-frame) fits: the residual r(t) is a scatter of small, separate
   // corrections where the data moved, and refitting a new function together with its neighbours
@@ -26,23 +26,24 @@ struct EncodeOptions {
   FitOptions fit_options() const;
 };
 
-// y_unit = (y − offset) / scale for one step (paper: divide by Y_max; "range": by max − min).
-struct Normalisation {
+// What a Normalize rule gives for one step: y_unit = (y − offset) / scale (paper: divide by Y_max;
+// "range": by max − min). Not to be confused with Norm, the LM cost's norm (H1 or L2).
+struct ValueScaling {
   double offset = 0;
   double scale = 1;
 };
-Normalisation normalisation_of(std::span<const float> values, Normalize mode);
+ValueScaling value_scaling_of(std::span<const float> values, Normalize mode);
 
 struct StepReport {
   std::size_t step = 0;
   FitReport fit;
-  double sum_sq_data = 0;  // Σ (y − f)² over the step's points, in data units
+  double sum_sq_data = 0;               // Σ (y − f)² over the step's points, in data units
   double value_min = 0, value_max = 0;  // of the step's input values (PSNR over the series)
 };
 
 struct ErrorMeasure {
-  double e_max = 0;  // normalised (Eq. 6)
-  double e_rms = 0;  // normalised (Eq. 7)
+  double e_max = 0;        // normalised (Eq. 6)
+  double e_rms = 0;        // normalised (Eq. 7)
   double sum_sq_data = 0;  // Σ (y − f)² in data units, for PSNR over a series
 };
 // Errors of decoded values against the samples, normalised by `scale`.
@@ -58,14 +59,14 @@ Frame encode_independent(Samples samples, const Domain& domain, const EncodeOpti
 struct EncodeSummary {
   std::size_t steps = 0;
   std::uint64_t functions = 0;
-  std::uint64_t points = 0;        // Σ_t N_t
-  std::uint64_t input_bytes = 0;   // Σ_t N_t · 4
-  double e_max = 0;                // max over steps (normalised)
-  double e_rms = 0;                // RMS over all points of all steps (normalised)
-  double psnr = 0;                 // 20 log10(data range / RMS error in data units)
+  std::uint64_t points = 0;       // Σ_t N_t
+  std::uint64_t input_bytes = 0;  // Σ_t N_t · 4
+  double e_max = 0;               // max over steps (normalised)
+  double e_rms = 0;               // RMS over all points of all steps (normalised)
+  double psnr = 0;                // 20 log10(data range / RMS error in data units)
   double seconds = 0;
   std::size_t steps_over_threshold = 0;
-  std::uint64_t peak_memory = 0;   // peak resident bytes of the process at the end
+  std::uint64_t peak_memory = 0;  // peak resident bytes of the process at the end
   // zfp-style one line: steps= functions= bytes= ratio= emax= rms= psnr= s= peak_mb=
   std::string brief(std::uint64_t file_bytes) const;
 };
@@ -86,7 +87,8 @@ class SummaryTally {
 
 // The container's metadata, from the series and its first step (paper §3: the unit domain is
 // fitted to step 0's bounds and kept for the whole series).
-SequenceInfo sequence_info(const Series& series, const Samples& first, const EncodeOptions& options);
+SequenceInfo sequence_info(const Series& series, const Samples& first,
+                           const EncodeOptions& options);
 
 struct EncodeCallbacks {
   // Called once, after the first step is read, with the metadata the container needs first.

@@ -29,7 +29,7 @@ struct Frame {
   FrameType type = FrameType::I;
   Mode mode = Mode::Independent;
   double time = 0;  // the step's time value
-  // Normalisation of this step's values: y_unit = (y − offset) / scale. Evaluation of a step
+  // ValueScaling of this step's values: y_unit = (y − offset) / scale. Evaluation of a step
   // uses the offset and scale of its I-frame (so P-frames add in the same units).
   double offset = 0;
   double scale = 1;

@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <stdexcept>
 #include <string>
-#include <cmath>
 
 #include "funcvol/codec/unit_step.h"
 #include "funcvol/core/error.h"
@@ -23,7 +23,8 @@ TemporalEncoder::TemporalEncoder(const Domain& domain, const EncodeOptions& opti
                                  std::size_t first_step)
     : domain_(domain), options_(options), t_(first_step) {
   options_.validate();
-  if (options_.settings.temporal != Temporal::IE && first_step % std::size_t(options_.settings.gof) != 0)
+  if (options_.settings.temporal != Temporal::IE &&
+      first_step % std::size_t(options_.settings.gof) != 0)
     throw std::logic_error("TemporalEncoder: first step " + std::to_string(first_step) +
                            " is not a multiple of GOF " + std::to_string(options_.settings.gof));
 }
@@ -36,7 +37,7 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report, FitProfile* p
   const bool h1 = fit.norm == Norm::H1;
   const bool any_h1 = h1 || set.pframe_norm == Norm::H1;
   if (any_h1 && samples.gradients.empty()) estimate_gradients(samples, options_.gradients);
-  const Normalisation own = normalisation_of(samples.values, set.normalize);
+  const ValueScaling own = value_scaling_of(samples.values, set.normalize);
   StepReport local;
   StepReport& rep = report ? *report : local;
   rep.step = t_;
@@ -114,7 +115,7 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report, FitProfile* p
   }
   // P-frames are evaluated in their I-frame's units; the frame records the group's (offset,
   // scale) for I-frames (used for evaluation) and the step's own for P-frames (information).
-  const Normalisation stored = frame.type == FrameType::P ? own : group_;
+  const ValueScaling stored = frame.type == FrameType::P ? own : group_;
   frame.offset = stored.offset;
   frame.scale = stored.scale;
 

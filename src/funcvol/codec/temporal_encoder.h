@@ -5,8 +5,8 @@
 //   mode 2 → I-frame: e_max^prev < e_th; re-optimise f(t−1)'s functions one at a time, in order,
 //            stop as soon as e_max^curr < e_th, drop the rest;
 //   mode 3 → I-frame: otherwise, at t = 0 and every GOF-th step; encode Y(t) independently.
-// With settings.temporal == Temporal::IE every step is mode 3. Holds only f(t−1) between steps: memory
-// O(N + functions of the current group), never O(N·T). Knows nothing of files.
+// With settings.temporal == Temporal::IE every step is mode 3. Holds only f(t−1) between steps:
+// memory O(N + functions of the current group), never O(N·T). Knows nothing of files.
 #pragma once
 #include <vector>
 
@@ -29,7 +29,7 @@ class TemporalEncoder {
   EncodeOptions options_;
   std::size_t t_ = 0;
   std::vector<Gaussian> previous_;  // f(t−1): the current group's functions, I-frame first
-  Normalisation group_;             // the current I-frame's normalisation (P-frames add in it)
+  ValueScaling group_;              // the current I-frame's normalisation (P-frames add in it)
 };
 
 }  // namespace funcvol

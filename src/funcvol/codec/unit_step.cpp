@@ -4,7 +4,7 @@
 
 namespace funcvol {
 
-UnitStep make_unit_step(const Samples& samples, const Domain& domain, const Normalisation& norm,
+UnitStep make_unit_step(const Samples& samples, const Domain& domain, const ValueScaling& norm,
                         bool with_gradients) {
   const std::size_t n = samples.size();
   const auto& world = samples.points->positions;

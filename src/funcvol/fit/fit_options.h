@@ -14,7 +14,7 @@ namespace funcvol {
 
 // How a fit runs (not stored in a file).
 struct FitTuning {
-  double window_scale = 1.5;       // fit window = window_scale × the initial support
+  double window_scale = 1.5;  // fit window = window_scale × the initial support
   int lm_iterations = 50;
   // LM stops when a step changes Σ residual² by less than this fraction of the window's cost
   // with no function, ½ Σ r² (TinySolver's rule, with a relative threshold) (TinySolver's
@@ -49,10 +49,10 @@ struct FitTuning {
 };
 
 struct FitOptions {
-  double e_th = 0.05;              // stop when every |residual| < e_th (normalised units)
-  Norm norm = Norm::H1;            // LM cost: H1 (paper Eq. 8) or L2
-  double cutoff = kDefaultCutoff;  // support of a function: |φ| ≥ cutoff
-  std::uint32_t max_functions = 0; // cap per fit; 0 = number of points. Hitting it is reported.
+  double e_th = 0.05;               // stop when every |residual| < e_th (normalised units)
+  Norm norm = Norm::H1;             // LM cost: H1 (paper Eq. 8) or L2
+  double cutoff = kDefaultCutoff;   // support of a function: |φ| ≥ cutoff
+  std::uint32_t max_functions = 0;  // cap per fit; 0 = number of points. Hitting it is reported.
   // Coarse to fine: first fit the points of a grid subsampled by 2^coarse_levels per axis
   // (scattered points: every 8^coarse_levels-th in bucket order), recursively, then add those
   // functions here and go on inserting until every point is under e_th. 0 = off (the paper's

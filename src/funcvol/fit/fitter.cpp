@@ -74,8 +74,8 @@ bool Fitter::fit_coarse(std::vector<Gaussian>& out, FitReport& report, FitProfil
     for (std::size_t k = 0; k < n; ++k) {
       const GridCell& c = *field_.cell(k);
       if (c[0] % 2 || c[1] % 2 || c[2] % 2) continue;
-      take(k, std::size_t(c[0] / 2) +
-                  std::size_t(dims[0]) * (std::size_t(c[1] / 2) + std::size_t(dims[1]) * (c[2] / 2)));
+      take(k, std::size_t(c[0] / 2) + std::size_t(dims[0]) * (std::size_t(c[1] / 2) +
+                                                              std::size_t(dims[1]) * (c[2] / 2)));
     }
   } else {
     // Every 8th point in bucket order: spread evenly over space, like one level of a grid.
@@ -158,8 +158,8 @@ FitReport Fitter::run(std::vector<Gaussian>& out, FitProfile* profile) {
       }
       // LM may trade the peak for the gradients; if the peak barely moved, fix it directly so
       // every insertion makes progress.
-      use_spike = std::abs(r[k]) > 0.9 * r0 && std::abs(r[k]) >= threshold_ &&
-                  report.functions < cap;
+      use_spike =
+          std::abs(r[k]) > 0.9 * r0 && std::abs(r[k]) >= threshold_ && report.functions < cap;
     }
     if (use_spike) {
       Gaussian s = spike(field_, k);

@@ -30,9 +30,10 @@ void GaussianBounds::free(const double* theta, double* p) const {
   constexpr double inside = 1 - 1e-6;
   p[0] = std::atanh(std::clamp(theta[0] / lambda_max, -inside, inside));
   for (int a = 0; a < 3; ++a) {
-    p[1 + a] = std::atanh(std::clamp((theta[1 + a] - centre[a]) / centre_range[a], -inside, inside));
-    const double u = std::clamp((theta[4 + a] - sigma_lo[a]) / (sigma_hi[a] - sigma_lo[a]),
-                                1 - inside, inside);
+    p[1 + a] =
+        std::atanh(std::clamp((theta[1 + a] - centre[a]) / centre_range[a], -inside, inside));
+    const double u =
+        std::clamp((theta[4 + a] - sigma_lo[a]) / (sigma_hi[a] - sigma_lo[a]), 1 - inside, inside);
     p[4 + a] = std::log(u / (1 - u));
   }
 }
@@ -81,19 +82,22 @@ bool GaussianCost::operator()(const double* p, double* residuals, double* jacobi
   const std::size_t rows = n * per_point_;
   const bool h1 = per_point_ == 4;
   // Each point writes its own rows: parallel over points is deterministic.
-  parallel_blocks(n, [&](std::size_t b0, std::size_t b1, std::size_t) {
-    double r[4], j[28];
-    for (std::size_t i = b0; i < b1; ++i) {
-      gaussian_point_residuals(theta, points_[i], h1, r, jacobian ? j : nullptr);
-      for (int k = 0; k < per_point_; ++k) {
-        const std::size_t row = i * per_point_ + k;
-        const double w = k == 0 ? 1.0 : gradient_weight_;
-        residuals[row] = w * r[k];
-        if (jacobian)
-          for (int c = 0; c < 7; ++c) jacobian[c * rows + row] = w * j[7 * k + c] * dtheta[c];
-      }
-    }
-  }, 8192);
+  parallel_blocks(
+      n,
+      [&](std::size_t b0, std::size_t b1, std::size_t) {
+        double r[4], j[28];
+        for (std::size_t i = b0; i < b1; ++i) {
+          gaussian_point_residuals(theta, points_[i], h1, r, jacobian ? j : nullptr);
+          for (int k = 0; k < per_point_; ++k) {
+            const std::size_t row = i * per_point_ + k;
+            const double w = k == 0 ? 1.0 : gradient_weight_;
+            residuals[row] = w * r[k];
+            if (jacobian)
+              for (int c = 0; c < 7; ++c) jacobian[c * rows + row] = w * j[7 * k + c] * dtheta[c];
+          }
+        }
+      },
+      8192);
   for (std::size_t i = 0; i < rows; ++i)
     if (!std::isfinite(residuals[i])) return false;
   return true;
@@ -105,7 +109,9 @@ double GaussianCost::normal_equations(const double* p, double* jtj, double* jtr)
   const bool h1 = per_point_ == 4;
   return sum_normal_equations<7>(
       points_.size(), per_point_, gradient_weight_, dtheta,
-      [&](std::size_t i, double* r, double* j) { gaussian_point_residuals(theta, points_[i], h1, r, j); },
+      [&](std::size_t i, double* r, double* j) {
+        gaussian_point_residuals(theta, points_[i], h1, r, j);
+      },
       jtj, jtr);
 }
 

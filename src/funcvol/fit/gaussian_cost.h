@@ -40,7 +40,10 @@ class GaussianCost {
   // gradient_weight multiplies the derivative residuals (1 = paper Eq. 8 in unit coordinates).
   GaussianCost(std::span<const WindowPoint> points, const GaussianBounds& bounds, bool h1,
                double gradient_weight = 1.0)
-      : points_(points), bounds_(bounds), per_point_(h1 ? 4 : 1), gradient_weight_(gradient_weight) {}
+      : points_(points),
+        bounds_(bounds),
+        per_point_(h1 ? 4 : 1),
+        gradient_weight_(gradient_weight) {}
 
   int NumResiduals() const { return int(points_.size()) * per_point_; }
   // Residuals φ(x_i) − r_i (and ∂φ/∂x_a − ∂r/∂x_a for H1); jacobian column-major, may be null.

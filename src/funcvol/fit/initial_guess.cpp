@@ -42,7 +42,8 @@ double half_width(const ResidualField& field, std::size_t k, int axis, int dir) 
     });
     std::sort(line.begin(), line.end());
     for (const auto& [d, v] : line) {
-      if (v < half) return std::max(0.25 * h, prev_d + (d - prev_d) * (prev_v - half) / (prev_v - v));
+      if (v < half)
+        return std::max(0.25 * h, prev_d + (d - prev_d) * (prev_v - half) / (prev_v - v));
       prev_d = d;
       prev_v = v;
     }

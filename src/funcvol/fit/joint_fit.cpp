@@ -26,8 +26,14 @@ class Problem {
   // parameters are in its own axes: θ = (λ, ν = Rᵀμ, σ), evaluated at y = Rᵀx.
   Problem(std::span<const WindowPoint> points, std::span<const GaussianBounds> bounds, bool h1,
           double w, double cutoff, std::vector<Rot3> rotations, std::vector<char> rotated)
-      : points_(points), bounds_(bounds), rows_(h1 ? 4 : 1), w_(w), m_(int(bounds.size())),
-        cutoff_(cutoff), rotations_(std::move(rotations)), rotated_(std::move(rotated)) {}
+      : points_(points),
+        bounds_(bounds),
+        rows_(h1 ? 4 : 1),
+        w_(w),
+        m_(int(bounds.size())),
+        cutoff_(cutoff),
+        rotations_(std::move(rotations)),
+        rotated_(std::move(rotated)) {}
 
   int size() const { return 7 * m_; }
 
@@ -50,81 +56,86 @@ class Problem {
     const std::size_t count = points_.size();
     const std::size_t blocks = (count + kBlock - 1) / kBlock;
     std::vector<Normal> partial(blocks);
-    parallel_blocks(count, [&](std::size_t b0, std::size_t b1, std::size_t bi) {
-      Normal& out = partial[bi];
-      if (normal) {
-        out.a.assign(std::size_t(n) * n, 0.0);
-        out.g.assign(n, 0.0);
-      }
-      std::vector<int> active;
-      std::vector<double> jb(std::size_t(m_) * 28);
-      double r[4], j[28];
-      for (std::size_t i = b0; i < b1; ++i) {
-        const WindowPoint& q = points_[i];
-        WindowPoint zero{q.x, 0.0, {}};
-        double res[4] = {-q.r, -q.grad_r.x, -q.grad_r.y, -q.grad_r.z};
-        active.clear();
-        for (int f = 0; f < m_; ++f) {
-          const double* t = &theta[7 * f];
-          const Vec3 y = rotated_[f] ? rotations_[f].to_local(q.x) : q.x;
-          double q2 = 0;
-          for (int a = 0; a < 3; ++a) {
-            const double d = (y[a] - t[1 + a]) / t[4 + a];
-            q2 += d * d;
-          }
-          if (q2 > reach[f]) continue;
-          zero.x = y;
-          gaussian_point_residuals(t, zero, rows_ == 4, r, normal ? j : nullptr);
-          if (rotated_[f] && rows_ == 4) {  // ∇ and its rows back to world axes: R · local
-            const Rot3& rf = rotations_[f];
-            const Vec3 g = rf.to_world({r[1], r[2], r[3]});
-            r[1] = g.x, r[2] = g.y, r[3] = g.z;
-            if (normal)
-              for (int c = 0; c < 7; ++c) {
-                const Vec3 col = rf.to_world({j[7 + c], j[14 + c], j[21 + c]});
-                j[7 + c] = col.x, j[14 + c] = col.y, j[21 + c] = col.z;
-              }
-          }
-          for (int k = 0; k < rows_; ++k) res[k] += r[k];
+    parallel_blocks(
+        count,
+        [&](std::size_t b0, std::size_t b1, std::size_t bi) {
+          Normal& out = partial[bi];
           if (normal) {
-            double* blk = &jb[std::size_t(active.size()) * 28];
-            for (int k = 0; k < rows_; ++k) {
-              const double wk = k == 0 ? 1.0 : w_;
-              for (int c = 0; c < 7; ++c) blk[7 * k + c] = wk * j[7 * k + c] * dtheta[7 * f + c];
+            out.a.assign(std::size_t(n) * n, 0.0);
+            out.g.assign(n, 0.0);
+          }
+          std::vector<int> active;
+          std::vector<double> jb(std::size_t(m_) * 28);
+          double r[4], j[28];
+          for (std::size_t i = b0; i < b1; ++i) {
+            const WindowPoint& q = points_[i];
+            WindowPoint zero{q.x, 0.0, {}};
+            double res[4] = {-q.r, -q.grad_r.x, -q.grad_r.y, -q.grad_r.z};
+            active.clear();
+            for (int f = 0; f < m_; ++f) {
+              const double* t = &theta[7 * f];
+              const Vec3 y = rotated_[f] ? rotations_[f].to_local(q.x) : q.x;
+              double q2 = 0;
+              for (int a = 0; a < 3; ++a) {
+                const double d = (y[a] - t[1 + a]) / t[4 + a];
+                q2 += d * d;
+              }
+              if (q2 > reach[f]) continue;
+              zero.x = y;
+              gaussian_point_residuals(t, zero, rows_ == 4, r, normal ? j : nullptr);
+              if (rotated_[f] && rows_ == 4) {  // ∇ and its rows back to world axes: R · local
+                const Rot3& rf = rotations_[f];
+                const Vec3 g = rf.to_world({r[1], r[2], r[3]});
+                r[1] = g.x, r[2] = g.y, r[3] = g.z;
+                if (normal)
+                  for (int c = 0; c < 7; ++c) {
+                    const Vec3 col = rf.to_world({j[7 + c], j[14 + c], j[21 + c]});
+                    j[7 + c] = col.x, j[14 + c] = col.y, j[21 + c] = col.z;
+                  }
+              }
+              for (int k = 0; k < rows_; ++k) res[k] += r[k];
+              if (normal) {
+                double* blk = &jb[std::size_t(active.size()) * 28];
+                for (int k = 0; k < rows_; ++k) {
+                  const double wk = k == 0 ? 1.0 : w_;
+                  for (int c = 0; c < 7; ++c)
+                    blk[7 * k + c] = wk * j[7 * k + c] * dtheta[7 * f + c];
+                }
+              }
+              active.push_back(f);
+            }
+            for (int k = 1; k < rows_; ++k) res[k] *= w_;
+            for (int k = 0; k < rows_; ++k) out.cost += res[k] * res[k];
+            if (!normal) continue;
+            const int na = int(active.size());
+            for (int u = 0; u < na; ++u) {
+              const double* ju = &jb[std::size_t(u) * 28];
+              const int fu = active[u];
+              for (int c = 0; c < 7; ++c) {
+                double s = 0;
+                for (int k = 0; k < rows_; ++k) s += ju[7 * k + c] * res[k];
+                out.g[7 * fu + c] += s;
+              }
+              for (int v = u; v < na; ++v) {
+                const double* jv = &jb[std::size_t(v) * 28];
+                const int fv = active[v];
+                // fu < fv because active is in function order: block (fu, fv) is upper.
+                double* block = &out.a[std::size_t(7 * fu) * n + 7 * fv];
+                if (rows_ == 4) {  // fixed sizes: Eigen's vectorised 7×4 · 4×7 product
+                  using Rows = Eigen::Matrix<double, 4, 7, Eigen::RowMajor>;
+                  Eigen::Map<Eigen::Matrix<double, 7, 7, Eigen::RowMajor>, 0, Eigen::OuterStride<>>
+                      a_uv(block, 7, 7, Eigen::OuterStride<>(n));
+                  a_uv.noalias() +=
+                      Eigen::Map<const Rows>(ju).transpose() * Eigen::Map<const Rows>(jv);
+                  continue;
+                }
+                for (int c = 0; c < 7; ++c)
+                  for (int d = 0; d < 7; ++d) block[std::size_t(c) * n + d] += ju[c] * jv[d];
+              }
             }
           }
-          active.push_back(f);
-        }
-        for (int k = 1; k < rows_; ++k) res[k] *= w_;
-        for (int k = 0; k < rows_; ++k) out.cost += res[k] * res[k];
-        if (!normal) continue;
-        const int na = int(active.size());
-        for (int u = 0; u < na; ++u) {
-          const double* ju = &jb[std::size_t(u) * 28];
-          const int fu = active[u];
-          for (int c = 0; c < 7; ++c) {
-            double s = 0;
-            for (int k = 0; k < rows_; ++k) s += ju[7 * k + c] * res[k];
-            out.g[7 * fu + c] += s;
-          }
-          for (int v = u; v < na; ++v) {
-            const double* jv = &jb[std::size_t(v) * 28];
-            const int fv = active[v];
-            // fu < fv because active is in function order: block (fu, fv) is upper.
-            double* block = &out.a[std::size_t(7 * fu) * n + 7 * fv];
-            if (rows_ == 4) {  // fixed sizes: Eigen's vectorised 7×4 · 4×7 product
-              using Rows = Eigen::Matrix<double, 4, 7, Eigen::RowMajor>;
-              Eigen::Map<Eigen::Matrix<double, 7, 7, Eigen::RowMajor>, 0, Eigen::OuterStride<>>
-                  a_uv(block, 7, 7, Eigen::OuterStride<>(n));
-              a_uv.noalias() += Eigen::Map<const Rows>(ju).transpose() * Eigen::Map<const Rows>(jv);
-              continue;
-            }
-            for (int c = 0; c < 7; ++c)
-              for (int d = 0; d < 7; ++d) block[std::size_t(c) * n + d] += ju[c] * jv[d];
-          }
-        }
-      }
-    }, kBlock);
+        },
+        kBlock);
     double cost = 0;
     if (normal) {
       normal->a.assign(std::size_t(n) * n, 0.0);
@@ -138,7 +149,8 @@ class Problem {
     }
     if (normal) {
       for (int r0 = 0; r0 < n; ++r0)
-        for (int c = 0; c < r0; ++c) normal->a[std::size_t(r0) * n + c] = normal->a[std::size_t(c) * n + r0];
+        for (int c = 0; c < r0; ++c)
+          normal->a[std::size_t(r0) * n + c] = normal->a[std::size_t(c) * n + r0];
       normal->cost = 0.5 * cost;
     }
     return 0.5 * cost;
@@ -175,8 +187,8 @@ JointFitResult joint_fit(std::span<const WindowPoint> points, std::span<Gaussian
     rotations[j] = rotation_matrix(functions[j].rotation);
     centre[j] = rotations[j].to_local(centre[j]);
     local[j].centre = rotations[j].to_local(bounds[j].centre);
-    const double range = std::max({bounds[j].centre_range.x, bounds[j].centre_range.y,
-                                   bounds[j].centre_range.z});
+    const double range =
+        std::max({bounds[j].centre_range.x, bounds[j].centre_range.y, bounds[j].centre_range.z});
     local[j].centre_range = {range, range, range};
   }
   Problem problem(points, local, h1, gradient_weight, cutoff, rotations, rotated);

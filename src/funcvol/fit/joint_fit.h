@@ -23,7 +23,8 @@ struct JointFitResult {
 // Refines `functions` in place so that Σ_j φ_j ≈ points[i].r (and ∇ ≈ grad_r with h1), each
 // function j kept inside bounds[j]. gradient_weight scales the derivative residuals as in
 // GaussianCost. The model is truncated like the representation: φ_j counts at a point only where
-// |φ_j| ≥ cutoff (to within the box/ellipsoid difference). Returns the costs; `functions` is left unchanged when LM made no progress.
+// |φ_j| ≥ cutoff (to within the box/ellipsoid difference). Returns the costs; `functions` is left
+// unchanged when LM made no progress.
 JointFitResult joint_fit(std::span<const WindowPoint> points, std::span<Gaussian> functions,
                          std::span<const GaussianBounds> bounds, bool h1, double gradient_weight,
                          int max_iterations, double cutoff = kDefaultCutoff);

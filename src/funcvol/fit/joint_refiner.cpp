@@ -43,8 +43,9 @@ JointRefiner::JointRefiner(ResidualField& field, const FitOptions& options, doub
                            std::vector<WindowPoint>& window, FitProfile* profile)
     : field_(field), options_(options), threshold_(threshold), window_(window), profile_(profile) {}
 
-std::vector<std::size_t> JointRefiner::neighbours(const std::vector<Gaussian>& fns, std::size_t first,
-                                                  const Gaussian& g, std::size_t exclude,
+std::vector<std::size_t> JointRefiner::neighbours(const std::vector<Gaussian>& fns,
+                                                  std::size_t first, const Gaussian& g,
+                                                  std::size_t exclude,
                                                   const std::vector<char>& frozen,
                                                   const SupportGrid* grid) const {
   std::vector<std::size_t> set;
@@ -140,9 +141,8 @@ bool JointRefiner::refit_group(std::vector<Gaussian>& fns, std::vector<std::size
     const double glen = options_.tuning.gradient_length;
     const double gradient_weight = glen > 0 ? glen : h;
     PhaseTimer timer(phase_slot(profile_, &FitProfile::seconds_joint_lm));
-    const JointFitResult res =
-        joint_fit(points, fitted, bounds, h1, gradient_weight, options_.tuning.joint_iterations,
-                  cutoff);
+    const JointFitResult res = joint_fit(points, fitted, bounds, h1, gradient_weight,
+                                         options_.tuning.joint_iterations, cutoff);
     changed = res.cost_after < res.cost_before;
   }
   if (!removed) {

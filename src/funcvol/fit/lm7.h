@@ -26,7 +26,7 @@ struct Lm7Summary {
   double initial_cost = 0;  // ½ Σ residual² at the start
   double final_cost = 0;
   int iterations = 0;
-  bool ok = false;          // false when the start was not finite
+  bool ok = false;  // false when the start was not finite
 };
 
 // Minimises cost over the free variables p (in place).

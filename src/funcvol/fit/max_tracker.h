@@ -11,7 +11,7 @@ namespace funcvol {
 class MaxTracker {
  public:
   struct Entry {
-    double value = -1;             // |r|, −1 for an empty bucket
+    double value = -1;  // |r|, −1 for an empty bucket
     std::uint32_t point = 0xffffffffu;
   };
   explicit MaxTracker(std::size_t buckets = 0);

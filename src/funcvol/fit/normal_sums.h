@@ -26,27 +26,30 @@ double sum_normal_equations(std::size_t n, int per_point, double gradient_weight
   // Blocks of 2,048 points: a fit of 8,192 points is 4 blocks for the threads to share.
   constexpr std::size_t kBlock = 2048;
   std::vector<Partial> partial((n + kBlock - 1) / kBlock);
-  parallel_blocks(n, [&](std::size_t b0, std::size_t b1, std::size_t bi) {
-    Partial acc;
-    double r[4], j[4 * P];
-    for (std::size_t i = b0; i < b1; ++i) {
-      point(i, r, normal ? j : nullptr);
-      for (int k = 0; k < per_point; ++k) {
-        const double w = k == 0 ? 1.0 : gradient_weight;
-        const double rk = w * r[k];
-        acc.cost += rk * rk;
-        if (!normal) continue;
-        double jk[P];
-        for (int c = 0; c < P; ++c) jk[c] = w * j[P * k + c] * dtheta[c];
-        int e = 0;
-        for (int c = 0; c < P; ++c) {
-          acc.g[c] += jk[c] * rk;
-          for (int d = c; d < P; ++d) acc.a[e++] += jk[c] * jk[d];
+  parallel_blocks(
+      n,
+      [&](std::size_t b0, std::size_t b1, std::size_t bi) {
+        Partial acc;
+        double r[4], j[4 * P];
+        for (std::size_t i = b0; i < b1; ++i) {
+          point(i, r, normal ? j : nullptr);
+          for (int k = 0; k < per_point; ++k) {
+            const double w = k == 0 ? 1.0 : gradient_weight;
+            const double rk = w * r[k];
+            acc.cost += rk * rk;
+            if (!normal) continue;
+            double jk[P];
+            for (int c = 0; c < P; ++c) jk[c] = w * j[P * k + c] * dtheta[c];
+            int e = 0;
+            for (int c = 0; c < P; ++c) {
+              acc.g[c] += jk[c] * rk;
+              for (int d = c; d < P; ++d) acc.a[e++] += jk[c] * jk[d];
+            }
+          }
         }
-      }
-    }
-    partial[bi] = acc;
-  }, kBlock);
+        partial[bi] = acc;
+      },
+      kBlock);
   Partial total;
   for (const Partial& part : partial) {
     total.cost += part.cost;

@@ -141,7 +141,8 @@ void point_residuals(const double* theta, const Rot3& r, const double (&jr)[3][3
       m[b][c] = s;
     }
   for (int b = 0; b < 3; ++b)
-    for (int c = 0; c < 3; ++c) loc[b][7 + c] = m[b][0] * jr[0][c] + m[b][1] * jr[1][c] + m[b][2] * jr[2][c];
+    for (int c = 0; c < 3; ++c)
+      loc[b][7 + c] = m[b][0] * jr[0][c] + m[b][1] * jr[1][c] + m[b][2] * jr[2][c];
   // ∂G/∂μ is already in world terms on its column side; every row needs R on the left.
   for (int b = 0; b < 3; ++b) {
     double* row = out_j + 10 * (1 + b);
@@ -176,7 +177,9 @@ double OrientedGaussianCost::normal_equations(const double* p, double* jtj, doub
   right_jacobian(theta + 7, jr);
   return sum_normal_equations<10>(
       points_.size(), per_point_, gradient_weight_, dtheta,
-      [&](std::size_t i, double* r, double* j) { point_residuals(theta, rot, jr, points_[i], h1, r, j); },
+      [&](std::size_t i, double* r, double* j) {
+        point_residuals(theta, rot, jr, points_[i], h1, r, j);
+      },
       jtj, jtr);
 }
 

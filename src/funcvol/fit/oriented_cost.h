@@ -27,7 +27,10 @@ class OrientedGaussianCost {
  public:
   OrientedGaussianCost(std::span<const WindowPoint> points, const GaussianBounds& bounds, bool h1,
                        double gradient_weight = 1.0)
-      : points_(points), bounds_(bounds), per_point_(h1 ? 4 : 1), gradient_weight_(gradient_weight) {}
+      : points_(points),
+        bounds_(bounds),
+        per_point_(h1 ? 4 : 1),
+        gradient_weight_(gradient_weight) {}
 
   // ½ Σ residual² at p; with jtj/jtr, the 10×10 normal equations (row-major) and Jᵀr. NaN if not
   // finite.

@@ -10,7 +10,8 @@ namespace funcvol {
 PointIndex::PointIndex(std::span<const Vec3f> points, double per_bucket) {
   const std::size_t n = points.size();
   if (n == 0) throw Error("point index: no points");
-  if (n >= (std::size_t(1) << 32) - 1) throw Error("point index: more than 2^32 points in one step");
+  if (n >= (std::size_t(1) << 32) - 1)
+    throw Error("point index: more than 2^32 points in one step");
   for (const Vec3f& p : points) bounds_.expand(to_double(p));
   const Vec3 e = bounds_.extent();
   const double emax = std::max({e.x, e.y, e.z});

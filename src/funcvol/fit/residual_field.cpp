@@ -31,8 +31,7 @@ GridAxes grid_axes(std::span<const Vec3> x, std::array<int, 3> dims) {
       [&](std::size_t b0, std::size_t b1) {
         for (std::size_t n = b0; n < b1; ++n) {
           const std::size_t i = n % nx, j = (n / nx) % ny, k = n / (nx * ny);
-          if (x[n].x != g.axis[0][i] || x[n].y != g.axis[1][j] || x[n].z != g.axis[2][k])
-            return 0;
+          if (x[n].x != g.axis[0][i] || x[n].y != g.axis[1][j] || x[n].z != g.axis[2][k]) return 0;
         }
         return 1;
       },
@@ -80,7 +79,8 @@ void ResidualField::build(std::span<const Vec3> unit_positions, std::span<const 
     parallel_blocks(n, [&](std::size_t b0, std::size_t b1, std::size_t) {
       for (std::size_t k = b0; k < b1; ++k) {
         const std::size_t m = order[k];
-        cell_[k] = {std::uint16_t(m % nx), std::uint16_t((m / nx) % ny), std::uint16_t(m / (nx * ny))};
+        cell_[k] = {std::uint16_t(m % nx), std::uint16_t((m / nx) % ny),
+                    std::uint16_t(m / (nx * ny))};
       }
     });
   }
@@ -95,8 +95,10 @@ void ResidualField::build(std::span<const Vec3> unit_positions, std::span<const 
   };
   permute(x_, unit_positions, own_positions);
   permute(r_, targets, own_targets);
-  if (h1) permute(gr_, target_gradients, own_gradients);
-  else if (own_gradients) std::vector<Vec3f>().swap(*own_gradients);
+  if (h1)
+    permute(gr_, target_gradients, own_gradients);
+  else if (own_gradients)
+    std::vector<Vec3f>().swap(*own_gradients);
   tracker_ = MaxTracker(index_.bucket_count());
   for (std::size_t b = 0; b < index_.bucket_count(); ++b) refresh_bucket(b);
 }
@@ -179,8 +181,10 @@ void ResidualField::apply(std::span<const Term> terms) {
     }
   };
   // Small supports are not worth waking threads for.
-  if (points > 20000) parallel_blocks(buckets.size(), update, 64);
-  else update(0, buckets.size(), 0);
+  if (points > 20000)
+    parallel_blocks(buckets.size(), update, 64);
+  else
+    update(0, buckets.size(), 0);
   for (std::size_t b : buckets) refresh_bucket(b);
 }
 
@@ -219,49 +223,55 @@ double ResidualField::gather_union(const Box3& all, std::span<const Box3> boxes,
   // bound (all points of the cells reached) thinned windows that would fit whole (tornado
   // t = 0: 412 → 438 functions).
   std::vector<std::size_t> offset(buckets.size() + 1, 0);
-  parallel_blocks(buckets.size(), [&](std::size_t i0, std::size_t i1, std::size_t) {
-    std::vector<PointIndex::Reach> reach;
-    for (std::size_t i = i0; i < i1; ++i) {
-      const std::size_t b = buckets[i];
-      reaching(b, reach);
-      std::size_t c = 0;
-      if (!reach.empty())
-        for (std::size_t q = index_.bucket_begin(b); q < index_.bucket_end(b); ++q)
-          c += inside(x_[q], reach);
-      offset[i + 1] = c;
-    }
-  }, 1024);
+  parallel_blocks(
+      buckets.size(),
+      [&](std::size_t i0, std::size_t i1, std::size_t) {
+        std::vector<PointIndex::Reach> reach;
+        for (std::size_t i = i0; i < i1; ++i) {
+          const std::size_t b = buckets[i];
+          reaching(b, reach);
+          std::size_t c = 0;
+          if (!reach.empty())
+            for (std::size_t q = index_.bucket_begin(b); q < index_.bucket_end(b); ++q)
+              c += inside(x_[q], reach);
+          offset[i + 1] = c;
+        }
+      },
+      1024);
   for (std::size_t i = 0; i < buckets.size(); ++i) offset[i + 1] += offset[i];
   const std::size_t count = offset.back();
   const std::size_t stride = limit == 0 || count <= limit ? 1 : (count + limit - 1) / limit;
   // Pass 2: every stride-th of them (the inside point numbered n goes to n / stride).
   points.resize((count + stride - 1) / stride);
   std::vector<double> block_max((buckets.size() + 1023) / 1024, 0.0);
-  parallel_blocks(buckets.size(), [&](std::size_t i0, std::size_t i1, std::size_t bi) {
-    std::vector<PointIndex::Reach> reach;
-    double m = 0;
-    for (std::size_t i = i0; i < i1; ++i) {
-      if (offset[i + 1] == offset[i]) continue;
-      const std::size_t b = buckets[i];
-      reaching(b, reach);
-      std::size_t n = offset[i];
-      for (std::size_t q = index_.bucket_begin(b); q < index_.bucket_end(b); ++q) {
-        const Vec3 x = x_[q];
-        if (!inside(x, reach)) continue;
-        if (n++ % stride != 0) continue;
-        WindowPoint w{x, r_[q], h1 ? to_double(gr_[q]) : Vec3{}};
-        for (const auto& [s, test] : reach) {
-          if (test && !boxes[s].contains(x)) continue;
-          const double v = fn[s]->value(x, axes[s]);
-          w.r += v;
-          if (h1) w.grad_r = w.grad_r + fn[s]->gradient_from_value(x, v, axes[s]);
+  parallel_blocks(
+      buckets.size(),
+      [&](std::size_t i0, std::size_t i1, std::size_t bi) {
+        std::vector<PointIndex::Reach> reach;
+        double m = 0;
+        for (std::size_t i = i0; i < i1; ++i) {
+          if (offset[i + 1] == offset[i]) continue;
+          const std::size_t b = buckets[i];
+          reaching(b, reach);
+          std::size_t n = offset[i];
+          for (std::size_t q = index_.bucket_begin(b); q < index_.bucket_end(b); ++q) {
+            const Vec3 x = x_[q];
+            if (!inside(x, reach)) continue;
+            if (n++ % stride != 0) continue;
+            WindowPoint w{x, r_[q], h1 ? to_double(gr_[q]) : Vec3{}};
+            for (const auto& [s, test] : reach) {
+              if (test && !boxes[s].contains(x)) continue;
+              const double v = fn[s]->value(x, axes[s]);
+              w.r += v;
+              if (h1) w.grad_r = w.grad_r + fn[s]->gradient_from_value(x, v, axes[s]);
+            }
+            points[(n - 1) / stride] = w;
+            m = std::max(m, std::abs(w.r));
+          }
         }
-        points[(n - 1) / stride] = w;
-        m = std::max(m, std::abs(w.r));
-      }
-    }
-    block_max[bi] = m;
-  }, 1024);
+        block_max[bi] = m;
+      },
+      1024);
   for (double m : block_max) t_max = std::max(t_max, m);
   return t_max;
 }

@@ -98,9 +98,9 @@ class ResidualField {
 
   double cutoff_;
   PointIndex index_;
-  std::vector<Vec3> x_;      // unit positions, bucket order
-  std::vector<double> r_;    // residual r = target − Σφ, bucket order
-  std::vector<Vec3f> gr_;    // ∇r (H1 only)
+  std::vector<Vec3> x_;    // unit positions, bucket order
+  std::vector<double> r_;  // residual r = target − Σφ, bucket order
+  std::vector<Vec3f> gr_;  // ∇r (H1 only)
   MaxTracker tracker_;
   GridAxes grid_;               // empty unless the points are a checked grid
   std::vector<GridCell> cell_;  // grid indices, bucket order (on_grid() only)

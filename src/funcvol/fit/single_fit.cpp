@@ -78,10 +78,14 @@ SingleFit fit_single(const ResidualField& field, const Guess& guess, const FitOp
     for (int a = 0; a < 3; ++a) s_hi = std::max(s_hi, bounds.sigma_hi[a]);
     for (int a = 0; a < 3; ++a) bounds.sigma_hi[a] = s_hi;
   }
-  const double theta0[7] = {guess.g.weight,   guess.g.center.x, guess.g.center.y, guess.g.center.z,
-                            std::clamp<double>(guess.g.sigma.x, bounds.sigma_lo.x, bounds.sigma_hi.x),
-                            std::clamp<double>(guess.g.sigma.y, bounds.sigma_lo.y, bounds.sigma_hi.y),
-                            std::clamp<double>(guess.g.sigma.z, bounds.sigma_lo.z, bounds.sigma_hi.z)};
+  const double theta0[7] = {
+      guess.g.weight,
+      guess.g.center.x,
+      guess.g.center.y,
+      guess.g.center.z,
+      std::clamp<double>(guess.g.sigma.x, bounds.sigma_lo.x, bounds.sigma_hi.x),
+      std::clamp<double>(guess.g.sigma.y, bounds.sigma_lo.y, bounds.sigma_hi.y),
+      std::clamp<double>(guess.g.sigma.z, bounds.sigma_lo.z, bounds.sigma_hi.z)};
   const double glen = options.tuning.gradient_length;
   const double gradient_weight = glen > 0 ? glen : h;
   GaussianCost cost(points, bounds, options.norm == Norm::H1, gradient_weight);

@@ -18,11 +18,11 @@
 namespace funcvol {
 
 struct SingleFit {
-  Gaussian g;               // the fitted function
-  double cost_before = 0;   // the window's cost with no function, ½ Σ r²(+ gradient terms)
-  double cost_after = 0;    // with g (not finite when LM failed)
-  int iterations = 0;       // LM iterations
-  std::size_t points = 0;   // window points LM saw (after thinning)
+  Gaussian g;              // the fitted function
+  double cost_before = 0;  // the window's cost with no function, ½ Σ r²(+ gradient terms)
+  double cost_after = 0;   // with g (not finite when LM failed)
+  int iterations = 0;      // LM iterations
+  std::size_t points = 0;  // window points LM saw (after thinning)
 };
 
 // Fits from guess.g over guess.window with options.basis and options.norm. `points` is scratch

@@ -75,7 +75,9 @@ class TermEval {
     return minus_lambda_ * std::exp(-0.5 * q);
   }
   // ∇ of the term at x given v = value(x): −sign·∇φ = −v·(x − μ)/σ² (axis-aligned).
-  double gradient(const Vec3& x, double v, int a) const { return -v * (x[a] - mu_[a]) * inv_s2_[a]; }
+  double gradient(const Vec3& x, double v, int a) const {
+    return -v * (x[a] - mu_[a]) * inv_s2_[a];
+  }
   // All three components: −v·R (u/σ²) for a rotated ellipsoid.
   Vec3 gradient(const Vec3& x, double v) const {
     if (!rotated_) return {gradient(x, v, 0), gradient(x, v, 1), gradient(x, v, 2)};
