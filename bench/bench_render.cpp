@@ -80,6 +80,7 @@ struct Args {
   std::vector<std::size_t> steps{16, 69};
   double min_seconds = 1.0;
   int threads = 0;
+  std::string max_memory;  // as funcvol's --max-memory; empty: half the machine's memory
   RenderArgs render;
 };
 
@@ -95,11 +96,20 @@ void add_options(CLI::App* sub, Args* args) {
       ->capture_default_str();
   sub->add_option("--threads", args->threads, "threads to use (0 = all cores)")
       ->check(CLI::Range(0, 1024));
+  sub->add_option("--max-memory", args->max_memory,
+                  "largest image or cache a step may allocate (8G, 512M; default: half the "
+                  "machine's memory)");
   add_render_options(sub, args->render, false);
 }
 
 void run(Args* args) {
-  set_default_threads(args->threads);
+  if (args->threads > 0) set_default_threads(args->threads);
+  args->render.memory.source = "--max-memory";
+  if (!args->max_memory.empty()) {
+    const auto bytes = parse_byte_size(args->max_memory);
+    if (!bytes) throw Error("--max-memory " + args->max_memory + ": expected a size such as 8G");
+    args->render.memory.limit_bytes = *bytes;
+  }
   check_render_args(args->render);
   std::size_t first = args->steps.empty() ? 0 : args->steps.front(), last = first;
   for (std::size_t t : args->steps) {

@@ -73,7 +73,7 @@ std::string flag_of(const std::string& option) {
       {"width", "--size"},
       {"samples", "--samples"},
       {"termination_opacity", "--termination"},
-      {"cache_size", "--cache-size"},
+      {"resolution", "--cache-size"},
   };
   for (const auto& [name, flag] : kFlags)
     if (name == option) return std::string(flag);
@@ -110,7 +110,7 @@ int main(int argc, char** argv) {
   cli::refuse_negative_unsigned(app);
   // Subcommands run from their callbacks, inside parse().
   app.parse_complete_callback([&globals] {
-    set_default_threads(globals.threads);
+    if (globals.threads > 0) set_default_threads(globals.threads);  // else OMP_NUM_THREADS or all
     (void)globals.memory();  // a malformed --max-memory fails before any subcommand runs
   });
   try {

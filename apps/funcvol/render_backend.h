@@ -1,5 +1,5 @@
-// The renderer behind `render` (and `bench-render`): the CPU reference renderer or the OpenGL one
-// (headless EGL), chosen by name, behind the library's one Renderer interface.
+// The renderer behind `render` (and bench/bench_render): the CPU reference renderer or the OpenGL
+// one (headless EGL), chosen by name, behind the library's one Renderer interface.
 #pragma once
 #include <memory>
 #include <string>

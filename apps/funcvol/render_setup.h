@@ -1,5 +1,5 @@
-// What `render` and `bench-render` share: the command-line options that describe a picture
-// (camera, transfer function, method, hierarchy, cache) and how they become the library's
+// What `render`, `view` and bench/bench_render share: the command-line options that describe a
+// picture (camera, transfer function, method, hierarchy, cache) and how they become the library's
 // Scene, RenderOptions and StepFieldOptions. Checked before any work, so a bad option fails
 // before anything is read or written.
 #pragma once
@@ -34,7 +34,7 @@ struct RenderArgs {
   MemoryBudget memory;  // --max-memory (Globals), for the image and the P-frame cache
 };
 
-// --backend … --max-level on `sub`; `with_method` adds --method (bench-render runs them all).
+// --backend … --max-level on `sub`; `with_method` adds --method (bench_render runs them all).
 void add_render_options(CLI::App* sub, RenderArgs& args, bool with_method);
 // Refuses "gl" (not built yet) and anything else but "cpu"; checks the numbers.
 void check_render_args(const RenderArgs& args);

@@ -120,6 +120,7 @@ Encoded run_distributed(int ranks, const EncodeOptions& options, const Distribut
   };
   for (int r = 1; r < ranks; ++r)
     workers.emplace_back([&, r] {
+      set_default_threads(1);  // OpenMP's setting is per thread: each "rank" one thread, as rank 0
       auto series = series_for();
       ThreadTransport t(hub, r, ranks);
       try {

@@ -97,7 +97,8 @@ void report_worker_error(RankTransport& transport, const std::string& what) {
 
 void DistributedOptions::validate() const {
   if (lookahead_groups < 0 || lookahead_groups > 1000000)
-    throw Error("lookahead must be in 0..10^6 groups, got " + std::to_string(lookahead_groups));
+    throw OptionError("lookahead_groups",
+                      "must be in 0..10^6, got " + std::to_string(lookahead_groups));
 }
 
 DistributedSummary encode_series_distributed(Series& series, const EncodeOptions& options,

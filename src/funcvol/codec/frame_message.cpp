@@ -1,5 +1,8 @@
 #include "funcvol/codec/frame_message.h"
 
+#include <fmt/format.h>
+
+#include <limits>
 #include <string>
 
 #include "funcvol/codec/frame_bytes.h"
@@ -31,6 +34,8 @@ std::vector<std::uint8_t> encode_step_message(const Frame& frame, const StepRepo
   w.f64(report.sum_sq_data);
   w.f64(report.value_min);
   w.f64(report.value_max);
+  if (report.step > std::numeric_limits<std::uint32_t>::max())
+    throw Error(fmt::format("step {} does not fit a frame's u32 step index", report.step));
   encode_frame(w, frame, static_cast<std::uint32_t>(report.step), kFrameVersion);
   return w.take();
 }

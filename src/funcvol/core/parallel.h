@@ -13,8 +13,8 @@ namespace funcvol {
 int resolve_threads(int requested);
 // The team size of a loop called with threads == 0 is OpenMP's own setting for the calling thread
 // (its nthreads ICV: OMP_NUM_THREADS, else all cores); funcvol keeps no thread state of its own.
-// set_default_threads(n) sets that ICV (0: all hardware threads), as the CLI's --threads does;
-// options structs with a `threads` field override it per call.
+// set_default_threads(n) sets that ICV for the calling thread (0: all hardware threads), as the
+// CLI's --threads N does; options structs with a `threads` field override it per call.
 void set_default_threads(int threads);
 int default_threads();
 

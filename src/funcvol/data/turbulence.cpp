@@ -40,15 +40,15 @@ class Random {
 
 void TurbulenceOptions::validate() const {
   if (shells < 1 || shells > 64)
-    throw Error("turbulence: shells must be in 1..64, got " + std::to_string(shells));
+    throw OptionError("shells", "must be in 1..64, got " + std::to_string(shells));
   if (modes_per_shell < 1 || modes_per_shell > 1024)
-    throw Error("turbulence: modes per shell must be in 1..1024, got " +
-                std::to_string(modes_per_shell));
+    throw OptionError("modes_per_shell",
+                      "must be in 1..1024, got " + std::to_string(modes_per_shell));
   if (!(k_min > 0) || !(k_max > k_min) || !std::isfinite(k_max))
-    throw Error("turbulence: need 0 < k_min < k_max, got " + std::to_string(k_min) + ", " +
-                std::to_string(k_max));
+    throw OptionError("k_min", "and k_max need 0 < k_min < k_max, got " + std::to_string(k_min) +
+                                   ", " + std::to_string(k_max));
   if (!(drift >= 0) || !std::isfinite(drift))
-    throw Error("turbulence: drift must be ≥ 0, got " + std::to_string(drift));
+    throw OptionError("drift", "must be ≥ 0, got " + std::to_string(drift));
 }
 
 TurbulenceField::TurbulenceField(const TurbulenceOptions& options) : options_(options) {

@@ -2,12 +2,16 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include "funcvol/core/error.h"
 
 namespace funcvol {
 
 StepCursor::StepCursor(const std::filesystem::path& file) : reader_(file) {
   sequence_.info = reader_.info();
+  // Checked against the file's size when the reader opened it: at most one Frame per 100 bytes.
+  sequence_.frames.reserve(reader_.frame_count());
 }
 
 const Sequence& StepCursor::advance(std::size_t last, std::size_t keep) {
@@ -16,19 +20,25 @@ const Sequence& StepCursor::advance(std::size_t last, std::size_t keep) {
     throw Error(fmt::format("{}: step {} out of range ({})", name, last,
                             steps_held_text(reader_.frame_count())));
   if (keep > last) throw Error(fmt::format("{}: step {} after step {}", name, keep, last));
-  sequence_.frames.reserve(last + 1);
-  while (sequence_.frames.size() <= last)
-    sequence_.frames.push_back(reader_.read_frame(sequence_.frames.size()));
-  // T_I(keep): frames before it are never needed again.
-  const std::size_t iframe = sequence_.iframe_of(keep);
-  if (iframe < keep_)
+  if (keep < keep_)
     throw Error(
-        fmt::format("{}: step {} needs frames from step {} on, freed already (steps are "
-                    "read in increasing order)",
-                    name, keep, iframe));
-  for (std::size_t i = keep_; i < iframe; ++i) sequence_.frames[i].functions = {};
-  keep_ = iframe;
+        fmt::format("{}: step {} needs frames freed already (the cursor holds steps from "
+                    "{} on; steps are read in increasing order)",
+                    name, keep, keep_));
+  while (sequence_.frames.size() <= last) {
+    const std::size_t i = sequence_.frames.size();
+    sequence_.frames.push_back(reader_.read_frame(i));
+    // An I-frame at or before `keep` ends what the frames before it were needed for: free them as
+    // they are passed, so that reading far into a series holds one group, not all of it.
+    if (i <= keep && sequence_.frames[i].type == FrameType::I) free_before(i);
+  }
+  free_before(sequence_.iframe_of(keep));  // T_I(keep), when it was read by an earlier call
   return sequence_;
+}
+
+void StepCursor::free_before(std::size_t frame) {
+  for (std::size_t i = keep_; i < frame; ++i) sequence_.frames[i].functions = {};
+  keep_ = std::max(keep_, frame);
 }
 
 }  // namespace funcvol

@@ -3,8 +3,9 @@
 // functions of every frame from T_I(keep) — the I-frame that step `keep` builds on (paper Eq. 2)
 // — to `last`: exactly what evaluating any step in [keep, last] needs. Earlier frames keep their
 // stats but not their functions, so memory stays that of one group of frames, however long the
-// series. Used by every command that reads steps (verify, export, render, hierarchy, the viewer)
-// and by read_sequence_through.
+// series: an I-frame at or before `keep` frees what came before it as it is read. Used by every
+// command that reads steps in order (verify, export, render, hierarchy, eval, slice, through
+// read_sequence_through). The viewer, which jumps to any step, holds the whole sequence instead.
 #pragma once
 #include <cstddef>
 #include <filesystem>
@@ -29,10 +30,12 @@ class StepCursor {
   // The frames to evaluate step t.
   const Sequence& advance(std::size_t t) { return advance(t, t); }
   const Sequence& sequence() const { return sequence_; }
-  // Takes the sequence out (the cursor is spent).
+  // Takes the sequence out; the cursor is spent (call nothing on it afterwards).
   Sequence release() { return std::move(sequence_); }
 
  private:
+  void free_before(std::size_t frame);  // frees the functions of frames [keep_, frame)
+
   ContainerReader reader_;
   Sequence sequence_;
   std::size_t keep_ = 0;  // functions before frame keep_ are freed

@@ -13,8 +13,8 @@ namespace funcvol {
 
 void PFrameCacheOptions::validate() const {
   if (resolution != 0 && (resolution < 2 || resolution > 1024))
-    throw Error("P-frame cache: resolution " + std::to_string(resolution) +
-                " out of range (0 for the input's grid, or 2..1024)");
+    throw OptionError("resolution", std::to_string(resolution) +
+                                        " out of range (0 for the input's grid, or 2..1024)");
 }
 
 std::string CacheUpdate::brief() const {
