@@ -94,7 +94,8 @@ void add_options(CLI::App* sub, Args* args) {
                   "render each configuration at least this long")
       ->check(CLI::Range(0.0, 600.0))
       ->capture_default_str();
-  sub->add_option("--threads", args->threads, "threads to use (0 = all cores)")
+  sub->add_option("--threads", args->threads,
+                  "threads to use (0: OMP_NUM_THREADS if set, else all cores)")
       ->check(CLI::Range(0, 1024));
   sub->add_option("--max-memory", args->max_memory,
                   "largest image or cache a step may allocate (8G, 512M; default: half the "

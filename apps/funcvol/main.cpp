@@ -92,7 +92,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.fallthrough();
   cli::Globals globals;
-  app.add_option("--threads", globals.threads, "threads to use (0 = all cores)")
+  app.add_option("--threads", globals.threads,
+                 "threads to use (0: OMP_NUM_THREADS if set, else all cores)")
       ->check(CLI::Range(0, 1024));
   app.add_option("--max-memory", globals.max_memory,
                  "largest grid, cache, image or tree one step may allocate (8G, 512M; default: "
