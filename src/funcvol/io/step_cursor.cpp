@@ -10,8 +10,6 @@ namespace funcvol {
 
 StepCursor::StepCursor(const std::filesystem::path& file) : reader_(file) {
   sequence_.info = reader_.info();
-  // Checked against the file's size when the reader opened it: at most one Frame per 100 bytes.
-  sequence_.frames.reserve(reader_.frame_count());
 }
 
 const Sequence& StepCursor::advance(std::size_t last, std::size_t keep) {
