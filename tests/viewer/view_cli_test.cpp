@@ -99,13 +99,24 @@ class ViewCommand : public testing::TempDirTest {
     return run_command("timeout 120 " + std::string(FUNCVOL_CLI) + " " + args);
   }
   // `funcvol view` on a fresh virtual display. xvfb-run -a picks a free display number, which
-  // can race with another test starting one at the same moment: try again then.
+  // can race with another test starting one at the same moment: try again then. funcvol's exit
+  // status comes back through a file, because xvfb-run replaces it with its own when its cleanup
+  // races another display's ("problem while cleaning up temporary directory").
   Result view(const std::string& args) {
     Result r;
+    const std::string status = p("view.status");
     for (int attempt = 0; attempt < 3; ++attempt) {
-      r = run_command("timeout 120 xvfb-run -a -s '-screen 0 640x480x24' " +
-                      std::string(FUNCVOL_CLI) + " view " + args);
+      std::filesystem::remove(status);
+      r = run_command("timeout 120 xvfb-run -a -s '-screen 0 640x480x24' sh -c '" +
+                      std::string(FUNCVOL_CLI) + " view " + args + "; echo $? > " + status + "'");
       if (r.err.find("Xvfb failed to start") == std::string::npos) break;
+    }
+    std::ifstream in(status);
+    int code = 0;
+    if (in >> code) {
+      r.code = code;
+      const std::string noise = "xvfb-run: error: problem while cleaning up temporary directory\n";
+      if (const auto at = r.err.find(noise); at != std::string::npos) r.err.erase(at, noise.size());
     }
     return r;
   }
