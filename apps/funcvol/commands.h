@@ -47,8 +47,7 @@ std::vector<std::string> choices() {
 }
 template <NamedEnum E>
 E choice(const std::string& name) {
-  if (const auto e = enum_from_string<E>(name)) return *e;
-  throw Error("'" + name + "' is not " + enum_choices<E>());
+  return parse_choice<E>(name, "choice");
 }
 // The grid `export` and `slice` sample: the input's grid by default, else points_longest_axis
 // points along the longest side of the data's bounds.

@@ -10,6 +10,8 @@
 #include <string_view>
 #include <type_traits>
 
+#include "funcvol/core/error.h"
+
 namespace funcvol {
 
 // y_unit = (y − offset) / scale per step: the paper's Y_max ("max") or the value range ("range").
@@ -64,6 +66,15 @@ constexpr std::optional<E> enum_from_string(std::string_view name) {
   return std::nullopt;
 }
 // "a or b" / "a, b or c": the choices, for messages.
+template <NamedEnum E>
+std::string enum_choices();
+// The value `name` spells; throws Error "unknown WHAT 'name' (a or b)" when it is none of them.
+template <NamedEnum E>
+E parse_choice(std::string_view name, std::string_view what) {
+  if (const auto e = enum_from_string<E>(name)) return *e;
+  throw Error("unknown " + std::string(what) + " '" + std::string(name) + "' (" +
+              enum_choices<E>() + ")");
+}
 template <NamedEnum E>
 std::string enum_choices() {
   std::string s;

@@ -7,9 +7,7 @@
 namespace funcvol {
 
 RenderMethod parse_render_method(std::string_view name) {
-  if (const auto m = enum_from_string<RenderMethod>(name)) return *m;
-  throw Error("unknown render method '" + std::string(name) + "' (" + enum_choices<RenderMethod>() +
-              ")");
+  return parse_choice<RenderMethod>(name, "render method");
 }
 
 void RenderOptions::validate() const {

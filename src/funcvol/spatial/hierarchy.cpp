@@ -12,9 +12,7 @@
 namespace funcvol {
 
 HierarchyType parse_hierarchy_type(std::string_view name) {
-  if (const auto type = enum_from_string<HierarchyType>(name)) return *type;
-  throw Error("unknown hierarchy type '" + std::string(name) + "' (expected " +
-              enum_choices<HierarchyType>() + ")");
+  return parse_choice<HierarchyType>(name, "hierarchy type");
 }
 
 void HierarchyOptions::validate() const {

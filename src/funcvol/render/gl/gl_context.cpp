@@ -86,8 +86,7 @@ HeadlessContext::HeadlessContext() {
     display_ = display;
     context_ = context;
     renderer_ = current_renderer();
-    const GLubyte* v = glGetString(GL_VERSION);
-    version_ = v ? reinterpret_cast<const char*>(v) : "";
+    version_ = current_version();
     return;
   }
   throw Error(problem + " — the GL backend needs OpenGL 4.5 (Mesa's llvmpipe or a GPU driver)");
@@ -114,6 +113,11 @@ bool HeadlessContext::software() const {
 std::string current_renderer() {
   const GLubyte* r = glGetString(GL_RENDERER);
   return r ? reinterpret_cast<const char*>(r) : "unknown";
+}
+
+std::string current_version() {
+  const GLubyte* v = glGetString(GL_VERSION);
+  return v ? reinterpret_cast<const char*>(v) : "";
 }
 
 }  // namespace funcvol::gl

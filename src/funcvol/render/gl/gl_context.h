@@ -29,7 +29,8 @@ class HeadlessContext {
   std::string renderer_, version_;
 };
 
-// The renderer string of the current context (for benchmark reports).
+// GL_RENDERER and GL_VERSION of the current context (for reports).
 std::string current_renderer();
+std::string current_version();
 
 }  // namespace funcvol::gl

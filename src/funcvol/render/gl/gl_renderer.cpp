@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "funcvol/core/error.h"
+#include "funcvol/render/gl/gl_context.h"
 #include "funcvol/render/gl/gl_objects.h"
 #include "funcvol/render/gl/shaders.h"
 #include "funcvol/render/shading.h"
@@ -361,11 +362,7 @@ Image GlRenderer::render(const Scene& scene, const RenderOptions& options, Rende
 }
 
 std::string GlRenderer::description() const {
-  const auto text = [](GLenum name) {
-    const GLubyte* s = glGetString(name);
-    return s ? std::string(reinterpret_cast<const char*>(s)) : std::string("?");
-  };
-  return "gl: " + text(GL_RENDERER) + ", OpenGL " + text(GL_VERSION);
+  return "gl: " + current_renderer() + ", OpenGL " + current_version();
 }
 
 unsigned GlRenderer::colour_texture() const { return state_->colour.get(); }

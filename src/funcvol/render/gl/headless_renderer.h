@@ -20,8 +20,7 @@ class HeadlessRenderer final : public Renderer {
   }
   // "gl: llvmpipe (LLVM 15.0.6, 256 bits), OpenGL 4.5 … (software, no GPU)".
   std::string description() const override {
-    return "gl: " + context_.renderer() + ", OpenGL " + context_.version() +
-           (context_.software() ? " (software, no GPU)" : "");
+    return renderer_.description() + (context_.software() ? " (software, no GPU)" : "");
   }
 
  private:
