@@ -78,7 +78,8 @@ std::vector<std::uint8_t> serialize(Parsed& p, bool fix_up) {
   std::uint64_t index_offset = 0;
   bool has_index = false;
   for (Section& s : p.sections) {
-    if (fix_up && s.tag == container::kTagFrame &&
+    // Versions 1–2 only: a version-3 frame's fields are varints and a coded stream.
+    if (fix_up && version < 3 && s.tag == container::kTagFrame &&
         s.payload.size() >= container::kFrameFixedBytes) {
       set(s.payload, 4, frame_offsets.size(), 4);  // the step index is the frame's position
       const std::uint64_t functions = (s.payload.size() - container::kFrameFixedBytes) / fbytes;

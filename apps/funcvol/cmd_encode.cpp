@@ -33,6 +33,8 @@ struct Args {
   std::uint32_t max_functions = 0;
   int coarse_levels = 0;
   std::string basis = "axis";
+  std::uint32_t format_version = 3;
+  double quant_budget = kDefaultQuantBudget;
   bool reproducible = false;
   std::string assignment = "round-robin";
 };
@@ -52,6 +54,16 @@ void encode_command(const Args& args, MpiJob* job) {
   options.settings.max_functions = args.max_functions;
   options.settings.coarse_levels = args.coarse_levels;
   options.settings.basis = choice<Basis>(args.basis);
+  // Version 3 quantises (β = --quant-budget); 1 and 2 store float32 parameters, 2 exactly for
+  // the oriented basis (docs/FORMAT.md).
+  const bool oriented = options.settings.basis == Basis::Oriented;
+  if (args.format_version == 1 && oriented)
+    throw OptionError("format_version", "1 holds the axis basis only; use 2 for --basis oriented");
+  if (args.format_version == 2 && !oriented)
+    throw OptionError("format_version", "2 holds the oriented basis only; use 1 for --basis axis");
+  options.settings.quant_budget = args.format_version == 3 ? args.quant_budget : 0;
+  if (args.format_version == 3 && !(args.quant_budget > 0))
+    throw OptionError("quant_budget", "must be > 0 in format version 3");
   options.validate();
   if (!args.stats.empty() && !stats_format_known(args.stats))
     throw Error(args.stats + ": --stats must end in .csv or .json");
@@ -150,11 +162,21 @@ void add_encode(CLI::App& app, const Globals& globals) {
       ->capture_default_str()
       ->check(CLI::Range(0, 6));
   sub->add_option("--basis", args->basis,
-                  "axis: axis-aligned ellipsoids (paper §3.3, format version 1); oriented: "
-                  "ellipsoids of any orientation, 10 parameters fitted (format version 2; fewer "
-                  "functions where features are not axis-aligned)")
+                  "axis: axis-aligned ellipsoids (paper §3.3); oriented: ellipsoids of any "
+                  "orientation, 10 parameters fitted (fewer functions where features are not "
+                  "axis-aligned)")
       ->capture_default_str()
       ->check(CLI::IsMember(choices<Basis>()));
+  sub->add_option("--format-version", args->format_version,
+                  "3: quantised, range-coded functions (small files); 1 (axis) or 2 (oriented): "
+                  "float32 parameters, readable by older funcvol")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 3));
+  sub->add_option("--quant-budget", args->quant_budget,
+                  "β, format 3: quantising one function may cost at most β·e_th in e_max; later "
+                  "functions correct it (larger: fewer bytes per function, more functions)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
   sub->add_option("--stats", args->stats, "write per-step statistics (.csv or .json)");
   sub->add_flag("--reproducible", args->reproducible,
                 "store 0 as each step's encode time in the file, so that the same input gives the "

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "funcvol/codec/function_coding.h"
 #include "funcvol/io/container.h"
 
 namespace funcvol::cli {
@@ -24,25 +25,40 @@ void add_info(CLI::App& app, const Globals& /*globals*/) {
     const SequenceInfo& info = reader.info();
     const std::uint64_t bytes = reader.file_size();
     const double ratio = bytes ? double(info.input_bytes) / double(bytes) : 0;
-    std::uint64_t functions = 0;
+    std::uint64_t functions = 0, frame_bytes = 0, function_bytes = 0;
+    const bool rotated = info.settings.basis == Basis::Oriented;
     double e_max = 0;
     nlohmann::json frames = nlohmann::json::array();
     std::string table =
-        fmt::format("{:>5} {:>10} {:>2} {:>4} {:>9} {:>9} {:>9} {:>10} {:>10} {:>9} {:>9} {:>8}\n",
-                    "step", "time", "IP", "mode", "functions", "evaluated", "bytes", "e_max_prev",
-                    "e_rms_prev", "e_max", "e_rms", "seconds");
+        fmt::format("{:>5} {:>10} {:>2} {:>4} {:>9} {:>9} {:>7} {:>6} {:>10} {:>10} {:>9} {:>9} "
+                    "{:>8}\n",
+                    "step", "time", "IP", "mode", "functions", "evaluated", "bytes", "B/fn",
+                    "e_max_prev", "e_rms_prev", "e_max", "e_rms", "seconds");
     for (std::size_t t = 0; t < reader.frame_count(); ++t) {
       const Frame f = reader.read_frame(t);
       functions += f.functions.size();
       e_max = std::max(e_max, f.stats.e_max_curr);
-      const std::uint64_t fbytes = reader.bytes_per_function() * f.functions.size();
+      // The frame's whole section, and of it the functions: raw floats (versions 1–2) or the
+      // coded stream, re-coded here (the coder is deterministic) since the file stores no length.
+      const std::uint64_t bytes_here = reader.frame_bytes(t);
+      const std::uint64_t fbytes =
+          reader.format_version() >= 3
+              ? (f.functions.empty()
+                     ? 0
+                     : encode_functions(f.functions, Quantiser(f.budget, rotated)).size())
+              : reader.bytes_per_function() * f.functions.size();
+      frame_bytes += bytes_here;
+      function_bytes += fbytes;
+      const std::string per_function =
+          f.functions.empty() ? "-" : fmt::format("{:.2f}", double(fbytes) / double(f.functions.size()));
       // e^prev is −1 where the step was not measured against f(t−1) (forced I-frames).
       auto prev = [](double v) { return v < 0 ? std::string("-") : fmt::format("{:.5f}", v); };
       table += fmt::format(
-          "{:>5} {:>10.4g} {:>2} {:>4} {:>9} {:>9} {:>9} {:>10} {:>10} {:>9.5f} {:>9.5f} "
+          "{:>5} {:>10.4g} {:>2} {:>4} {:>9} {:>9} {:>7} {:>6} {:>10} {:>10} {:>9.5f} {:>9.5f} "
           "{:>8.3f}{}\n",
           t, f.time, f.type == FrameType::I ? "I" : "P", int(f.mode), f.functions.size(),
-          f.stats.evaluated, fbytes, prev(f.stats.e_max_prev), prev(f.stats.e_rms_prev),
+          f.stats.evaluated, bytes_here, per_function, prev(f.stats.e_max_prev),
+          prev(f.stats.e_rms_prev),
           f.stats.e_max_curr, f.stats.e_rms_curr, f.stats.seconds,
           f.stats.met_threshold ? "" : "  over e_th");
       frames.push_back({{"step", t},
@@ -53,7 +69,13 @@ void add_info(CLI::App& app, const Globals& /*globals*/) {
                         {"evaluated_functions", f.stats.evaluated},
                         {"e_max_prev", f.stats.e_max_prev},
                         {"e_rms_prev", f.stats.e_rms_prev},
+                        {"bytes", bytes_here},
                         {"function_bytes", fbytes},
+                        {"budget", f.budget},
+                        {"lambda_step",
+                         f.functions.empty() || f.budget <= 0
+                             ? 0.0
+                             : Quantiser(f.budget, rotated).lambda_step()},
                         {"e_max", f.stats.e_max_curr},
                         {"e_rms", f.stats.e_rms_curr},
                         {"seconds", f.stats.seconds},
@@ -74,6 +96,14 @@ void add_info(CLI::App& app, const Globals& /*globals*/) {
                           {"norm", to_string(info.settings.norm)},
                           {"basis", basis},
                           {"format_version", reader.format_version()},
+                          {"quant_budget", info.settings.quant_budget},
+                          {"frame_bytes", frame_bytes},
+                          {"function_bytes", function_bytes},
+                          {"bytes_per_function",
+                           functions ? double(function_bytes) / double(functions) : 0.0},
+                          {"bytes_per_frame", reader.frame_count() ? double(frame_bytes - function_bytes) /
+                                                                         double(reader.frame_count())
+                                                                   : 0.0},
                           {"e_max", e_max},
                           {"points_per_step", info.points_per_step},
                           {"frames", frames}};
@@ -87,7 +117,20 @@ void add_info(CLI::App& app, const Globals& /*globals*/) {
         info.settings.e_th, to_string(info.settings.normalize), to_string(info.settings.norm),
         basis, unsigned(reader.format_version()), info.settings.cutoff,
         static_cast<unsigned long long>(info.points_per_step));
+    if (reader.format_version() >= 3)
+      std::printf(
+          "quantised: budget b = %g·e_th per function (Δλ = 2b/%d; Δ ln σ, Δμ and the rotation's "
+          "step follow from b, |λ| and σ: docs/FORMAT.md)\n",
+          info.settings.quant_budget, rotated ? 10 : 7);
     std::printf("%s", table.c_str());
+    std::printf(
+        "functions: %llu bytes, %.2f per function; frames: %.1f bytes each besides their "
+        "functions; header, META and index: %llu bytes\n",
+        static_cast<unsigned long long>(function_bytes),
+        functions ? double(function_bytes) / double(functions) : 0.0,
+        reader.frame_count() ? double(frame_bytes - function_bytes) / double(reader.frame_count())
+                             : 0.0,
+        static_cast<unsigned long long>(bytes - frame_bytes));
     std::printf("steps=%zu functions=%llu bytes=%llu input_bytes=%llu ratio=%.4g emax=%.5g\n",
                 reader.frame_count(), static_cast<unsigned long long>(functions),
                 static_cast<unsigned long long>(bytes),

@@ -66,6 +66,8 @@ std::string flag_of(const std::string& option) {
       {"gof", "--gof"},
       {"max_functions", "--max-functions"},
       {"coarse_levels", "--coarse-to-fine"},
+      {"format_version", "--format-version"},
+      {"quant_budget", "--quant-budget"},
       {"max_per_cell", "--max-per-cell"},
       {"max_level", "--max-level"},
       {"size", "--size"},

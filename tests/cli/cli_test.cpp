@@ -348,10 +348,12 @@ TEST_F(Cli, CoarseToFineEncodeVerifiesOnEveryPoint) {
 }
 
 TEST_F(Cli, OrientedBasisWritesVersion2AndVerifiesOnEveryPoint) {
-  // A DE series (I- and P-frames) with rotated ellipsoids: a version-2 file that verify, info,
-  // eval and export read back; the axis-aligned default stays version 1.
+  // A DE series (I- and P-frames) with rotated ellipsoids: a version-2 file (--format-version 2)
+  // that verify, info, eval and export read back; --format-version 1 gives version 1, and the
+  // default is version 3 for either basis.
   ASSERT_EQ(run("gen tornado --size 16 --steps 3 -o " + p("t")).code, 0);
-  const Result enc = run("encode " + p("t") + " -o " + p("o.fvol") + " --basis oriented --norm l2");
+  const Result enc = run("encode " + p("t") + " -o " + p("o.fvol") +
+                         " --basis oriented --norm l2 --format-version 2");
   ASSERT_EQ(enc.code, 0) << enc.err;
   EXPECT_EQ(run("verify " + p("o.fvol") + " " + p("t")).code, 0);
   auto version = [](const fs::path& f) {
@@ -369,8 +371,16 @@ TEST_F(Cli, OrientedBasisWritesVersion2AndVerifiesOnEveryPoint) {
     EXPECT_EQ(frame["function_bytes"].get<std::uint64_t>(),
               44 * frame["functions"].get<std::uint64_t>());
   EXPECT_EQ(run("export " + p("o.fvol") + " --grid 8 -o " + p("o.pvd")).code, 0);
-  ASSERT_EQ(run("encode " + p("t") + " -o " + p("a.fvol")).code, 0);
+  ASSERT_EQ(run("encode " + p("t") + " -o " + p("a.fvol") + " --format-version 1").code, 0);
   EXPECT_EQ(version(p("a.fvol")), 1u);
+  ASSERT_EQ(run("encode " + p("t") + " -o " + p("o3.fvol") + " --basis oriented --norm l2").code,
+            0);
+  EXPECT_EQ(version(p("o3.fvol")), 3u);
+  EXPECT_EQ(run("verify " + p("o3.fvol") + " " + p("t")).code, 0);
+  // Each older layout holds one basis only.
+  const Result wrong = run("encode " + p("t") + " -o " + p("b.fvol") + " --format-version 2");
+  EXPECT_EQ(wrong.code, 1) << wrong.err;
+  EXPECT_NE(wrong.err.find("--format-version"), std::string::npos) << wrong.err;
   EXPECT_NE(run("encode " + p("t") + " -o " + p("b.fvol") + " --basis tilted").code, 0);
   EXPECT_FALSE(fs::exists(p("b.fvol")));
 }

@@ -63,7 +63,7 @@ TEST(FrameMessage, CarriesTheContainersFramePayload) {
   StepReport rep;
   rep.step = 7;
   const auto message = encode_step_message(f, rep);
-  const auto payload = encode_frame(f, 7, 2);
+  const auto payload = encode_frame(f, 7, FrameFormat{2, true});
   ASSERT_GT(message.size(), payload.size());
   EXPECT_TRUE(std::equal(payload.begin(), payload.end(), message.end() - payload.size()));
   const StepMessage m = decode_step_message(message, "test");

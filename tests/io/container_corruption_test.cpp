@@ -124,8 +124,11 @@ TEST_F(ContainerCorruption, TextModeCopyIsRecognised) {
 
 TEST_F(ContainerCorruption, NewerFormatVersionIsNamed) {
   Bytes b = good;
+  store_le(b, 8, 4, 4);
+  EXPECT_TRUE(contains(reject(b), "format version 4 is newer than this funcvol reads (up to 3)"));
+  // Version 3 frames its sections differently: the version-1 META does not read as one.
   store_le(b, 8, 3, 4);
-  EXPECT_TRUE(contains(reject(b), "format version 3 is newer than this funcvol reads (up to 2)"));
+  EXPECT_TRUE(contains(reject(b), "section META"));
   // Version 2 is the oriented basis; an axis-aligned file claiming it is corrupt.
   store_le(b, 8, 2, 4);
   EXPECT_TRUE(contains(reject(b), "settings.basis is axis but the file is format version 2"));

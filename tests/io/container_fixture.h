@@ -149,6 +149,7 @@ inline Sequence awkward_sequence() {
   info.settings.cutoff = 1e-30;
   info.settings.max_functions = 4294967295u;
   info.settings.coarse_levels = 3;  // optional key: written only when not 0
+  info.settings.quant_budget = 0;   // float32 functions: format version 1 (version 3: v3_sequence)
   info.source = "tornado_\xc3\xa9_{000..005}.vti \"quoted\"\n";
   info.field = "velocity magnitude";
   info.input_bytes = 9223372036854775813ull;

@@ -46,6 +46,7 @@ Sequence test_sequence() {
   s.info.grids = {g};
   s.info.source = "view_cli_test";
   s.info.field = "f";
+  s.info.settings.quant_budget = 0;  // random float32 functions: format version 1
   Frame i;
   i.offset = 2;
   i.scale = 5;

@@ -36,6 +36,7 @@ FitOptions EncodeOptions::fit_options() const {
   f.max_functions = settings.max_functions;
   f.coarse_levels = settings.coarse_levels;
   f.basis = settings.basis;
+  f.quant_budget = settings.quant_budget;
   f.tuning = tuning;
   return f;
 }

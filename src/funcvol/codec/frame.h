@@ -34,6 +34,9 @@ struct Frame {
   double offset = 0;
   double scale = 1;
   std::vector<Gaussian> functions;  // in unit coordinates and units of the I-frame's scale
+  // The quantisation error budget b of these functions (core/quantiser.h; format version 3):
+  // every function is on b's grid. 0: unquantised float32 parameters (format versions 1 and 2).
+  float budget = 0;
   FrameStats stats;
 };
 

@@ -3,13 +3,104 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 
+#include "funcvol/codec/function_coding.h"
 #include "funcvol/core/error.h"
+#include "funcvol/core/quantiser.h"
 
 namespace funcvol {
 
-void encode_frame(ByteWriter& w, const Frame& frame, std::uint32_t index, std::uint32_t version) {
+namespace {
+
+// Version 3 flags (docs/FORMAT.md): bit 0 P-frame, bits 1–2 mode, bit 3 met_threshold, bit 4 time
+// stored (else time = step index), bit 5 e^prev stored (else there was no previous step).
+constexpr std::uint8_t kFlagP = 1, kFlagMet = 8, kFlagTime = 16, kFlagPrev = 32;
+
+bool time_is_index(double time, std::uint32_t index) {
+  return time == double(index) && !std::signbit(time);
+}
+
+void encode_frame_v3(ByteWriter& w, const Frame& frame, std::uint32_t index, bool rotated) {
+  const bool has_prev = frame.stats.e_max_prev >= 0;
+  const bool has_time = !time_is_index(frame.time, index);
+  std::uint8_t flags = std::uint8_t(static_cast<std::uint8_t>(frame.mode) << 1);
+  if (frame.type == FrameType::P) flags |= kFlagP;
+  if (frame.stats.met_threshold) flags |= kFlagMet;
+  if (has_time) flags |= kFlagTime;
+  if (has_prev) flags |= kFlagPrev;
+  w.u8(flags);
+  w.varint(index);
+  if (has_time) w.f64(frame.time);
+  w.f32(float(frame.offset));
+  w.f32(float(frame.scale));
+  w.f32(float(frame.stats.e_max_curr));
+  w.f32(float(frame.stats.e_rms_curr));
+  if (has_prev) {
+    w.f32(float(frame.stats.e_max_prev));
+    w.f32(float(frame.stats.e_rms_prev));
+  }
+  w.f32(float(frame.stats.seconds));
+  w.varint(frame.stats.points);
+  w.varint(frame.stats.evaluated);
+  w.varint(frame.functions.size());
+  if (frame.functions.empty()) return;
+  w.f32(frame.budget);
+  w.raw(encode_functions(frame.functions, Quantiser(frame.budget, rotated)));
+}
+
+Frame decode_frame_v3(std::span<const std::uint8_t> payload, std::size_t index, bool rotated,
+                      const std::string& context) {
+  auto fail = [&](const std::string& problem) { throw Error(context + ": " + problem); };
+  ByteReader r(payload, context);
+  Frame f;
+  const std::uint8_t flags = r.u8();
+  if (flags & 0xC0) fail(fmt::format("flags 0x{:02x} set reserved bits", flags));
+  f.type = (flags & kFlagP) ? FrameType::P : FrameType::I;
+  f.mode = static_cast<Mode>((flags >> 1) & 3);
+  f.stats.met_threshold = (flags & kFlagMet) != 0;
+  if (std::uint64_t step = r.varint(); step != index)
+    fail(fmt::format("says it is step {}, but it is frame {} of the file", step, index));
+  f.time = (flags & kFlagTime) ? r.f64() : double(index);
+  if ((flags & kFlagTime) && time_is_index(f.time, std::uint32_t(index)))
+    fail("stores a time equal to its step index (which the layout leaves out)");
+  f.offset = r.f32();
+  f.scale = r.f32();
+  f.stats.e_max_curr = r.f32();
+  f.stats.e_rms_curr = r.f32();
+  if (flags & kFlagPrev) {
+    f.stats.e_max_prev = r.f32();
+    f.stats.e_rms_prev = r.f32();
+    if (!(f.stats.e_max_prev >= 0 && f.stats.e_rms_prev >= 0))
+      fail(fmt::format("e_max_prev {} and e_rms_prev {} must be ≥ 0", f.stats.e_max_prev,
+                       f.stats.e_rms_prev));
+  }
+  f.stats.seconds = r.f32();
+  f.stats.points = r.varint();
+  const std::uint64_t evaluated = r.varint();
+  if (evaluated > std::numeric_limits<std::uint32_t>::max())
+    fail(fmt::format("evaluated count {} does not fit 32 bits", evaluated));
+  f.stats.evaluated = std::uint32_t(evaluated);
+  const std::uint64_t count = r.varint();
+  if (count > 0) {
+    f.budget = r.f32();
+    if (!(std::isfinite(f.budget) && f.budget > 0))
+      fail(fmt::format("quantisation budget {} must be finite and > 0", f.budget));
+    // decode_functions bounds the count by the stream's length before allocating.
+    f.functions = decode_functions(r.rest(), count, Quantiser(f.budget, rotated), context);
+  } else if (r.remaining() != 0) {
+    fail(fmt::format("{} bytes follow a frame of no functions", r.remaining()));
+  }
+  if (std::string problem = frame_problem(f, index, {3, rotated}); !problem.empty()) fail(problem);
+  return f;
+}
+
+}  // namespace
+
+void encode_frame(ByteWriter& w, const Frame& frame, std::uint32_t index, FrameFormat format) {
+  if (format.version >= 3) return encode_frame_v3(w, frame, index, format.rotated);
+  const std::uint32_t version = format.version;
   w.reserve(w.bytes().size() + kFrameFixedBytes + function_bytes(version) * frame.functions.size());
   w.u8(static_cast<std::uint8_t>(frame.type));
   w.u8(static_cast<std::uint8_t>(frame.mode));
@@ -37,14 +128,16 @@ void encode_frame(ByteWriter& w, const Frame& frame, std::uint32_t index, std::u
 }
 
 std::vector<std::uint8_t> encode_frame(const Frame& frame, std::uint32_t index,
-                                       std::uint32_t version) {
+                                       FrameFormat format) {
   ByteWriter w;
-  encode_frame(w, frame, index, version);
+  encode_frame(w, frame, index, format);
   return w.take();
 }
 
-Frame decode_frame(std::span<const std::uint8_t> payload, std::size_t index, std::uint32_t version,
+Frame decode_frame(std::span<const std::uint8_t> payload, std::size_t index, FrameFormat format,
                    const std::string& context) {
+  if (format.version >= 3) return decode_frame_v3(payload, index, format.rotated, context);
+  const std::uint32_t version = format.version;
   auto fail = [&](const std::string& problem) { throw Error(context + ": " + problem); };
   ByteReader r(payload, context);
   Frame f;
@@ -84,11 +177,26 @@ Frame decode_frame(std::span<const std::uint8_t> payload, std::size_t index, std
     if (version >= 2)
       for (float* q : {&g.rotation.w, &g.rotation.x, &g.rotation.y, &g.rotation.z}) *q = r.f32();
   }
-  if (std::string problem = frame_problem(f, index, version); !problem.empty()) fail(problem);
+  if (std::string problem = frame_problem(f, index, format); !problem.empty()) fail(problem);
   return f;
 }
 
-std::string frame_problem(const Frame& f, std::size_t index, std::uint32_t version) {
+std::uint64_t frame_function_count(std::span<const std::uint8_t> payload, FrameFormat format,
+                                   const std::string& context) {
+  if (format.version < 3) return (payload.size() - kFrameFixedBytes) / function_bytes(format.version);
+  ByteReader r(payload, context);
+  const std::uint8_t flags = r.u8();
+  r.varint();
+  if (flags & kFlagTime) r.f64();
+  r.f32(), r.f32(), r.f32(), r.f32();
+  if (flags & kFlagPrev) r.f32(), r.f32();
+  r.f32();
+  r.varint(), r.varint();
+  return r.varint();
+}
+
+std::string frame_problem(const Frame& f, std::size_t index, FrameFormat format) {
+  const std::uint32_t version = format.version;
   const auto type = static_cast<unsigned>(f.type);
   const auto mode = static_cast<unsigned>(f.mode);
   if (type > 1) return fmt::format("frame type {} is neither I (0) nor P (1)", type);
@@ -117,6 +225,9 @@ std::string frame_problem(const Frame& f, std::size_t index, std::uint32_t versi
   for (const auto& [name, v] : values)
     if (!std::isfinite(v)) return fmt::format("{} is {}, not a finite number", name, v);
 
+  if (version >= 3 && !f.functions.empty() && !(std::isfinite(f.budget) && f.budget > 0))
+    return fmt::format("quantisation budget {} must be finite and > 0 in format version 3",
+                       f.budget);
   for (std::size_t j = 0; j < f.functions.size(); ++j) {
     const Gaussian& g = f.functions[j];
     bool finite = std::isfinite(g.weight);
@@ -130,6 +241,16 @@ std::string frame_problem(const Frame& f, std::size_t index, std::uint32_t versi
     if (!positive)
       return fmt::format("function {}: σ = ({}, {}, {}) must be finite and > 0", j, g.sigma.x,
                          g.sigma.y, g.sigma.z);
+    if (version >= 3) {
+      if (!format.rotated && !g.axis_aligned())
+        return fmt::format("function {} is rotated, but the file's basis is axis", j);
+      const Gaussian on_grid = Quantiser(f.budget, format.rotated).snap(g);
+      if (std::memcmp(&on_grid, &g, sizeof g) != 0)
+        return fmt::format(
+            "function {} is not on the quantisation grid of budget {} (format version 3 "
+            "stores quantised functions only)",
+            j, f.budget);
+    }
     if (g.axis_aligned()) continue;
     if (version < 2)
       return fmt::format(
@@ -143,6 +264,10 @@ std::string frame_problem(const Frame& f, std::size_t index, std::uint32_t versi
       return fmt::format("function {}: orientation ({}, {}, {}, {}) is not a unit quaternion", j,
                          q.w, q.x, q.y, q.z);
   }
+  // Version 3 stores offset and scale as float32; the encoder evaluates with exactly those.
+  if (version >= 3 && (round_to_float32(f.offset) != f.offset || round_to_float32(f.scale) != f.scale))
+    return fmt::format("offset {} and scale {} must be float32 values in format version 3",
+                       f.offset, f.scale);
   return {};
 }
 

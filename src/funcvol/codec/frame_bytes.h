@@ -1,7 +1,9 @@
 // codec/frame_bytes: a Frame as bytes — the FRAM payload of the .fvol container (docs/FORMAT.md,
-// "FRAM": 88 fixed bytes, then 7 float32 per function in format version 1, 11 with the rotation in
-// version 2) and the rules a frame must satisfy to be stored. The one serialisation of a Frame:
-// the container writes and reads it, and the frame messages between MPI ranks
+// "FRAM") — and the rules a frame must satisfy to be stored. Format versions 1 and 2: 88 fixed
+// bytes, then 7 float32 per function (11 with the rotation in version 2). Version 3: a compact
+// header (flags, varints, float32 statistics), the frame's quantisation budget and its functions
+// as a range-coded stream of quantisation codes (codec/function_coding). The one serialisation of
+// a Frame: the container writes and reads it, and the frame messages between MPI ranks
 // (codec/frame_message) carry it, so the two cannot drift apart. No file I/O; decoders check
 // every count against the bytes present before sizing anything by it.
 #pragma once
@@ -15,23 +17,33 @@
 
 namespace funcvol {
 
-inline constexpr std::uint64_t kFrameFixedBytes = 88;        // FRAM payload before the functions
+inline constexpr std::uint64_t kFrameFixedBytes = 88;        // versions 1–2: before the functions
 inline constexpr std::uint64_t kFunctionBytes = 28;          // 7 × float32 (format version 1)
 inline constexpr std::uint64_t kOrientedFunctionBytes = 44;  // 11 × float32 (version 2)
+inline constexpr std::uint64_t kMinFrameBytesV3 = 25;        // a version-3 FRAM with no functions
 constexpr std::uint64_t function_bytes(std::uint32_t version) {
   return version >= 2 ? kOrientedFunctionBytes : kFunctionBytes;
 }
 
-// Appends frame `index` as a FRAM payload of format `version` (1: the rotation is not stored).
-void encode_frame(ByteWriter& out, const Frame& frame, std::uint32_t index, std::uint32_t version);
-std::vector<std::uint8_t> encode_frame(const Frame& frame, std::uint32_t index,
-                                       std::uint32_t version);
+// How a frame is laid out: the format version, and (version 3) whether its quantisation codes
+// hold rotations (settings.basis is oriented; versions 1 and 2 imply it).
+struct FrameFormat {
+  std::uint32_t version = 1;
+  bool rotated = false;
+};
+
+// Appends frame `index` as a FRAM payload (version 1: the rotation is not stored).
+void encode_frame(ByteWriter& out, const Frame& frame, std::uint32_t index, FrameFormat format);
+std::vector<std::uint8_t> encode_frame(const Frame& frame, std::uint32_t index, FrameFormat format);
 // The whole of `payload` as frame `index`; throws Error starting with `context` when it is not a
 // valid one (frame_problem).
-Frame decode_frame(std::span<const std::uint8_t> payload, std::size_t index, std::uint32_t version,
+Frame decode_frame(std::span<const std::uint8_t> payload, std::size_t index, FrameFormat format,
                    const std::string& context);
-// Empty when `frame` is a valid step `index` of a sequence stored in format `version`; otherwise
-// the problem, for a message.
-std::string frame_problem(const Frame& frame, std::size_t index, std::uint32_t version);
+// Only the function count of a FRAM payload (version 3 reads the header; versions 1–2 divide).
+std::uint64_t frame_function_count(std::span<const std::uint8_t> payload, FrameFormat format,
+                                   const std::string& context);
+// Empty when `frame` is a valid step `index` of a sequence stored in `format`; otherwise
+// the problem, for a message. Version 3 needs budget > 0 and every function on its grid.
+std::string frame_problem(const Frame& frame, std::size_t index, FrameFormat format);
 
 }  // namespace funcvol

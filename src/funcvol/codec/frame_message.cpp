@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <limits>
 #include <string>
 
@@ -13,13 +14,14 @@ namespace funcvol {
 
 namespace {
 constexpr std::uint32_t kMagic = 0x46564d32;  // "FVM2"
-// The frame travels as a FRAM payload of format version 2, which keeps every rotation.
-constexpr std::uint32_t kFrameVersion = 2;
+// The frame travels as a FRAM payload of format version 2, which keeps every rotation and every
+// statistic as the encoder made it, after the frame's quantisation budget (a float32).
+constexpr FrameFormat kFrameFormat{2, true};
 }  // namespace
 
 std::vector<std::uint8_t> encode_step_message(const Frame& frame, const StepReport& report) {
   ByteWriter w;
-  w.reserve(100 + kFrameFixedBytes + function_bytes(kFrameVersion) * frame.functions.size());
+  w.reserve(100 + kFrameFixedBytes + function_bytes(kFrameFormat.version) * frame.functions.size());
   w.u32(kMagic);
   w.u64(report.step);
   const FitReport& f = report.fit;
@@ -36,7 +38,8 @@ std::vector<std::uint8_t> encode_step_message(const Frame& frame, const StepRepo
   w.f64(report.value_max);
   if (report.step > std::numeric_limits<std::uint32_t>::max())
     throw Error(fmt::format("step {} does not fit a frame's u32 step index", report.step));
-  encode_frame(w, frame, static_cast<std::uint32_t>(report.step), kFrameVersion);
+  w.f32(frame.budget);
+  encode_frame(w, frame, static_cast<std::uint32_t>(report.step), kFrameFormat);
   return w.take();
 }
 
@@ -59,7 +62,10 @@ StepMessage decode_step_message(std::span<const std::uint8_t> bytes, const std::
   m.report.sum_sq_data = r.f64();
   m.report.value_min = r.f64();
   m.report.value_max = r.f64();
-  m.frame = decode_frame(r.rest(), m.report.step, kFrameVersion, context);
+  const float budget = r.f32();
+  if (!(std::isfinite(budget) && budget >= 0)) throw Error(context + ": bad quantisation budget");
+  m.frame = decode_frame(r.rest(), m.report.step, kFrameFormat, context);
+  m.frame.budget = budget;
   return m;
 }
 

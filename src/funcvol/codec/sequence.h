@@ -15,6 +15,8 @@
 
 namespace funcvol {
 
+inline constexpr double kDefaultQuantBudget = 0.25;
+
 // What produced the file; stored in the container's metadata.
 struct EncoderSettings {
   double e_th = 0.05;
@@ -30,7 +32,11 @@ struct EncoderSettings {
   double cutoff = kDefaultCutoff;
   std::uint32_t max_functions = 0;
   int coarse_levels = 0;      // I-frames fitted coarse to fine over this many levels (0: off)
-  Basis basis = Basis::Axis;  // Oriented: the encoder may rotate ellipsoids (format version 2)
+  Basis basis = Basis::Axis;  // Oriented: the encoder may rotate ellipsoids
+  // β: the fraction of e_th that quantising one function may cost in e_max (core/quantiser.h);
+  // > 0 writes format version 3 (quantised, range-coded functions), 0 the float32 layouts of
+  // versions 1 (axis) and 2 (oriented). Measured in bench/rate_distortion.sh.
+  double quant_budget = kDefaultQuantBudget;
 };
 
 struct SequenceInfo {

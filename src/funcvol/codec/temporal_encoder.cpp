@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "funcvol/codec/function_coding.h"
 #include "funcvol/codec/unit_step.h"
 #include "funcvol/core/error.h"
 
@@ -15,6 +16,15 @@ namespace {
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Quantised frames (format version 3) record their budget and hold their functions in the order
+// the function stream codes best; this is the order they are evaluated in, here and by decoders.
+void order_for_coding(Frame& frame, const FitOptions& fit) {
+  const std::optional<Quantiser> q = fit.quantiser();
+  if (!q) return;
+  frame.budget = q->budget();
+  sort_for_coding(frame.functions);
 }
 
 }  // namespace
@@ -37,7 +47,12 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report, FitProfile* p
   const bool h1 = fit.norm == Norm::H1;
   const bool any_h1 = h1 || set.pframe_norm == Norm::H1;
   if (any_h1 && samples.gradients.empty()) estimate_gradients(samples, options_.gradients);
-  const ValueScaling own = value_scaling_of(samples.values, set.normalize);
+  ValueScaling own = value_scaling_of(samples.values, set.normalize);
+  if (fit.quant_budget > 0) {
+    // Format version 3 stores a frame's offset and scale as float32: evaluate with those.
+    own.offset = round_to_float32(own.offset);
+    own.scale = round_to_float32(own.scale);
+  }
   StepReport local;
   StepReport& rep = report ? *report : local;
   rep.step = t_;
@@ -82,12 +97,14 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report, FitProfile* p
       frame.mode = Mode::Reoptimise;
       for (const Gaussian& g : previous_) {
         const Gaussian refined = fitter.refine(g);
+        if (refined.support(fit.cutoff).empty()) continue;  // quantised to nothing
         fitter.add(refined);
         frame.functions.push_back(refined);
         if (fitter.converged()) break;  // drop the rest
       }
       // Re-optimising every function may still leave points over e_th: insert as usual.
       rep.fit = fitter.run(frame.functions, profile);
+      order_for_coding(frame, fit);
       previous_ = frame.functions;
     } else if (frame.stats.e_rms_prev < set.alpha * set.e_th) {
       // Mode 1 (P-frame): encode only the residual; the frame stores only its new functions.
@@ -96,6 +113,7 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report, FitProfile* p
       unit = UnitStep{};  // the residual fitter holds its own copy (memory of large steps)
       std::vector<Vec3f>().swap(samples.gradients);
       rep.fit = residual->run(frame.functions, profile);
+      order_for_coding(frame, pfit);
       previous_.insert(previous_.end(), frame.functions.begin(), frame.functions.end());
     } else {
       forced = true;  // mode 3 below; keep the measured e^prev
@@ -110,6 +128,7 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report, FitProfile* p
     Fitter fitter(std::move(unit.x), std::move(unit.y), std::move(unit.gradient), fit,
                   unit.grid_dims);
     rep.fit = fitter.run(frame.functions, profile);
+    order_for_coding(frame, fit);
     previous_ = frame.functions;
     group_ = own;
   }

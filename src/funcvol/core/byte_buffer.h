@@ -23,6 +23,14 @@ class ByteWriter {
   // Floats travel as their bit patterns, so NaN payloads, −0 and denormals survive exactly.
   void f32(float v) { u32(std::bit_cast<std::uint32_t>(v)); }
   void f64(double v) { u64(std::bit_cast<std::uint64_t>(v)); }
+  // LEB128: 7 bits per byte, low first, high bit set on every byte but the last.
+  void varint(std::uint64_t v) {
+    while (v >= 0x80) {
+      bytes_.push_back(static_cast<std::uint8_t>(v | 0x80));
+      v >>= 7;
+    }
+    bytes_.push_back(static_cast<std::uint8_t>(v));
+  }
   void raw(std::span<const std::uint8_t> b) { bytes_.insert(bytes_.end(), b.begin(), b.end()); }
   void reserve(std::size_t n) { bytes_.reserve(n); }
 
@@ -48,6 +56,22 @@ class ByteReader {
   std::uint64_t u64() { return get(8); }
   float f32() { return std::bit_cast<float>(u32()); }
   double f64() { return std::bit_cast<double>(u64()); }
+  // LEB128 as ByteWriter::varint writes it; refuses more than 10 bytes, a value past 2⁶⁴ and a
+  // padded (non-minimal) encoding, so that each value has one encoding.
+  std::uint64_t varint() {
+    std::uint64_t v = 0;
+    for (int i = 0; i < 10; ++i) {
+      const std::uint8_t b = u8();
+      if (i == 9 && b > 1) break;
+      v |= std::uint64_t(b & 0x7F) << (7 * i);
+      if (!(b & 0x80)) {
+        if (b == 0 && i > 0) break;
+        return v;
+      }
+    }
+    throw Error(context_ + ": malformed variable-length integer before byte " +
+                std::to_string(position_));
+  }
 
   std::size_t position() const { return position_; }
   std::size_t remaining() const { return bytes_.size() - position_; }

@@ -40,6 +40,8 @@ void FitOptions::validate() const {
     throw OptionError("coarse_levels", "must be in 0..6, got " + std::to_string(coarse_levels));
   if (basis != Basis::Axis && basis != Basis::Oriented)
     throw OptionError("basis", "is not a known basis (" + std::to_string(int(basis)) + ")");
+  if (!(quant_budget >= 0 && quant_budget <= 1))
+    throw OptionError("quant_budget", "must be in [0, 1], got " + std::to_string(quant_budget));
   tuning.validate();
 }
 

@@ -6,9 +6,11 @@
 // field. Knows nothing of codec/'s settings.
 #pragma once
 #include <cstdint>
+#include <optional>
 
 #include "funcvol/core/encoding.h"
 #include "funcvol/core/gaussian.h"
+#include "funcvol/core/quantiser.h"
 
 namespace funcvol {
 
@@ -64,7 +66,17 @@ struct FitOptions {
   // fit/oriented_cost.h, starting axis-aligned); joint refinement keeps rotations.
   // Basis::Axis: the paper's axis-aligned ellipsoids (7 parameters, fit/lm7.h).
   Basis basis = Basis::Axis;
+  // β > 0: every function is quantised (core/quantiser.h, budget b = β·e_th) before it touches
+  // the residual, so e_max is measured on what a decoder of format version 3 reconstructs and
+  // later functions correct what quantising cost (a video encoder's reconstruction loop).
+  // 0: functions stay float32 (format versions 1 and 2).
+  double quant_budget = 0;
   FitTuning tuning;
+  // The quantiser of quant_budget, or none when it is 0.
+  std::optional<Quantiser> quantiser() const {
+    if (!(quant_budget > 0)) return std::nullopt;
+    return Quantiser(quant_budget * e_th, basis == Basis::Oriented);
+  }
   // Throws OptionError naming the field when a value is absurd (the settings, then the tuning).
   void validate() const;
 };

@@ -27,6 +27,7 @@ Fitter::Fitter(std::span<const Vec3> unit_positions, std::span<const double> tar
                std::span<const Vec3f> target_gradients, const FitOptions& options,
                std::array<int, 3> grid_dims)
     : options_(validated(options)),
+      quantiser_(options_.quantiser()),
       field_(unit_positions, targets, target_gradients, options_.norm, options_.cutoff, grid_dims),
       threshold_(options_.e_th * (1 - 1e-6)) {}
 
@@ -34,14 +35,15 @@ Fitter::Fitter(std::vector<Vec3>&& unit_positions, std::vector<double>&& targets
                std::vector<Vec3f>&& target_gradients, const FitOptions& options,
                std::array<int, 3> grid_dims)
     : options_(validated(options)),
+      quantiser_(options_.quantiser()),
       field_(std::move(unit_positions), std::move(targets), std::move(target_gradients),
              options_.norm, options_.cutoff, grid_dims),
       threshold_(options_.e_th * (1 - 1e-6)) {}
 
 Gaussian Fitter::refine(const Gaussian& start) {
-  return fit_single(field_, warm_start(start, options_.cutoff, options_.tuning.window_scale),
-                    options_, window_)
-      .g;
+  return snap(fit_single(field_, warm_start(start, options_.cutoff, options_.tuning.window_scale),
+                         options_, window_)
+                  .g);
 }
 
 bool Fitter::fit_coarse(std::vector<Gaussian>& out, FitReport& report, FitProfile* profile) {
@@ -135,8 +137,9 @@ FitReport Fitter::run(std::vector<Gaussian>& out, FitProfile* profile) {
       profile->lm_iterations += std::uint64_t(fit.iterations);
       profile->lm_points += fit.points;
     }
-    const Gaussian g = fit.g;
-    bool use_spike = !(fit.cost_after < fit.cost_before) || !std::isfinite(fit.cost_after);
+    const Gaussian g = snap(fit.g);  // what a decoder gets (the fit itself when unquantised)
+    bool use_spike = !(fit.cost_after < fit.cost_before) || !std::isfinite(fit.cost_after) ||
+                     g.support(options_.cutoff).empty();
     if (!use_spike) {
       {
         PhaseTimer timer(phase_slot(profile, &FitProfile::seconds_add));
@@ -162,7 +165,7 @@ FitReport Fitter::run(std::vector<Gaussian>& out, FitProfile* profile) {
           std::abs(r[k]) > 0.9 * r0 && std::abs(r[k]) >= threshold_ && report.functions < cap;
     }
     if (use_spike) {
-      Gaussian s = spike(field_, k);
+      Gaussian s = snap(spike(field_, k));
       add(s);
       out.push_back(s);
       frozen.push_back(1);

@@ -43,6 +43,9 @@ class Fitter {
 
   // Subtract φ from the residual at the points inside its support (truncated sum, see gaussian.h).
   void add(const Gaussian& g) { field_.add(g); }
+  // g on the quantisation grid of options.quant_budget (g itself when it is 0): what run() and
+  // refine() hand out and apply, so that the residual is that of the decoded functions.
+  Gaussian snap(const Gaussian& g) const { return quantiser_ ? quantiser_->snap(g) : g; }
   double residual_max() const { return field_.residual_max(); }
   // Every |residual| under e_th (the loop condition of run()).
   bool converged() const { return residual_max() < threshold_; }
@@ -51,7 +54,7 @@ class Fitter {
   // Greedy insertion until residual_max() < e_th or the cap; appends the new functions to out.
   // profile (may be null): this run's work counters and seconds by phase are added to it.
   FitReport run(std::vector<Gaussian>& out, FitProfile* profile = nullptr);
-  // LM-refine `start` against the current residual (does not add it).
+  // LM-refine `start` against the current residual (does not add it); the result is snapped.
   Gaussian refine(const Gaussian& start);
   std::size_t size() const { return field_.size(); }
   // The residual, its points and their order (read-only).
@@ -63,6 +66,7 @@ class Fitter {
   bool fit_coarse(std::vector<Gaussian>& out, FitReport& report, FitProfile* profile);
 
   FitOptions options_;
+  std::optional<Quantiser> quantiser_;
   ResidualField field_;
   // A hair under e_th so that round-off between this residual and a decoder's sum cannot push a
   // point that passed here over e_th there.

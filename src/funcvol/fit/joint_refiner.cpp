@@ -41,7 +41,12 @@ double overlap_cosine(const Gaussian& a, const Gaussian& b) {
 
 JointRefiner::JointRefiner(ResidualField& field, const FitOptions& options, double threshold,
                            std::vector<WindowPoint>& window, FitProfile* profile)
-    : field_(field), options_(options), threshold_(threshold), window_(window), profile_(profile) {}
+    : field_(field),
+      options_(options),
+      threshold_(threshold),
+      window_(window),
+      profile_(profile),
+      quantiser_(options.quantiser()) {}
 
 std::vector<std::size_t> JointRefiner::neighbours(const std::vector<Gaussian>& fns,
                                                   std::size_t first, const Gaussian& g,
@@ -144,6 +149,8 @@ bool JointRefiner::refit_group(std::vector<Gaussian>& fns, std::vector<std::size
     const JointFitResult res = joint_fit(points, fitted, bounds, h1, gradient_weight,
                                          options_.tuning.joint_iterations, cutoff);
     changed = res.cost_after < res.cost_before;
+    if (quantiser_)
+      for (Gaussian& g : fitted) g = quantiser_->snap(g);
   }
   if (!removed) {
     if (!changed) return false;

@@ -6,6 +6,7 @@
 // the functions of one run, fns[first, size); knows nothing of the loop that calls it.
 #pragma once
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "funcvol/core/gaussian.h"
@@ -46,6 +47,7 @@ class JointRefiner {
   double threshold_;
   std::vector<WindowPoint>& window_;
   FitProfile* profile_;
+  std::optional<Quantiser> quantiser_;  // options.quantiser(): refits are snapped before applied
 };
 
 }  // namespace funcvol

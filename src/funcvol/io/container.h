@@ -13,18 +13,21 @@
 #include <vector>
 
 #include "funcvol/codec/frame.h"
+#include "funcvol/codec/frame_bytes.h"
 #include "funcvol/codec/sequence.h"
 #include "funcvol/io/atomic_file.h"
+#include "funcvol/io/container_format.h"
 
 namespace funcvol {
 
 // The container layout's own version, independent of the program version (as in zfp): it
 // changes only when the bytes on disk change meaning. A reader refuses newer versions by name.
-inline constexpr std::uint32_t kContainerFormatVersion = 2;  // the newest this build reads
+inline constexpr std::uint32_t kContainerFormatVersion = 3;  // the newest this build reads
 // Version 1 holds axis-aligned functions only (7 floats each); version 2 adds each function's
-// orientation (11 floats). A file is written as version 2 exactly when its settings.basis is
-// oriented, so files of the default (axis-aligned) encoder stay version 1, readable by older
-// builds.
+// orientation (11 floats); version 3 (the default) holds quantised, range-coded functions of
+// either basis. A file is version 3 exactly when settings.quant_budget > 0; otherwise version 2
+// exactly when settings.basis is oriented, so `encode --format-version 1` files stay readable by
+// builds that know only version 1.
 
 class ContainerWriter {
  public:
@@ -53,7 +56,8 @@ class ContainerWriter {
   AtomicFile file_;
   std::vector<std::uint64_t> frame_offsets_;
   bool finished_ = false;
-  std::uint32_t version_ = 1;
+  FrameFormat format_;
+  container::SectionFraming framing_;
 };
 
 class ContainerReader {
@@ -67,9 +71,12 @@ class ContainerReader {
   std::size_t frame_count() const { return frames_.size(); }
   std::uint64_t file_size() const { return file_size_; }
   // From the section length, without reading the frame (for `funcvol info`).
-  std::uint64_t function_count(std::size_t i) const;
+  std::uint64_t function_count(std::size_t i);
   std::uint32_t format_version() const { return version_; }
-  std::uint64_t bytes_per_function() const;  // 28 (version 1) or 44 (version 2)
+  // 28 (version 1) or 44 (version 2); version 3 codes functions in varying lengths (0 here).
+  std::uint64_t bytes_per_function() const;
+  // Bytes of frame i's FRAM section (header, payload and checksum), without reading it.
+  std::uint64_t frame_bytes(std::size_t i) const;
   // Reads, checksums and validates frame i; throws Error naming the file and the frame.
   Frame read_frame(std::size_t i);
 
@@ -78,9 +85,12 @@ class ContainerReader {
  private:
   struct SectionHeader {
     std::uint32_t tag = 0;
-    std::uint64_t offset = 0;  // of the tag
-    std::uint64_t length = 0;  // of the payload
+    std::uint64_t offset = 0;        // of the tag
+    std::uint64_t header_bytes = 0;  // tag and length
+    std::uint64_t length = 0;        // of the payload
   };
+  // The byte after the section (its checksum's end).
+  std::uint64_t end_of(const SectionHeader& s) const;
   [[noreturn]] void fail(const std::string& problem) const;
   void require(std::uint64_t position, std::uint64_t needed, const std::string& what) const;
   std::vector<std::uint8_t> read_at(std::uint64_t offset, std::uint64_t size);
@@ -89,6 +99,8 @@ class ContainerReader {
   void read_header();
   void read_sections();
   void read_index(const SectionHeader& index);
+  void read_index_v1(const SectionHeader& index);
+  void read_footer(const SectionHeader& index);
 
   std::filesystem::path path_;
   std::string name_;  // path as the user gave it, for messages
@@ -97,6 +109,8 @@ class ContainerReader {
   SequenceInfo info_;
   std::vector<SectionHeader> frames_;
   std::uint32_t version_ = 0;
+  FrameFormat format_;
+  container::SectionFraming framing_;
 };
 
 // One-call forms for tools and tests; write_sequence is all-or-nothing like ContainerWriter.

@@ -12,6 +12,7 @@
 #include "funcvol/codec/frame.h"
 #include "funcvol/codec/frame_bytes.h"
 #include "funcvol/codec/sequence.h"
+#include "funcvol/core/byte_buffer.h"
 
 namespace funcvol::container {
 
@@ -27,14 +28,21 @@ inline constexpr std::uint64_t kFooterBytes = 16;         // u64 INDX offset + e
 // FRAM payloads: codec/frame_bytes.h (shared with the MPI frame messages).
 using funcvol::decode_frame;
 using funcvol::encode_frame;
+using funcvol::frame_function_count;
 using funcvol::frame_problem;
+using funcvol::FrameFormat;
 using funcvol::function_bytes;
 using funcvol::kFrameFixedBytes;
 using funcvol::kFunctionBytes;
 using funcvol::kOrientedFunctionBytes;
-// The format version a sequence with these settings is written in.
+// The format version a sequence with these settings is written in: 3 when its functions are
+// quantised, else 1 (axis-aligned) or 2 (oriented).
 constexpr std::uint32_t format_version_for(const EncoderSettings& s) {
+  if (s.quant_budget > 0) return 3;
   return s.basis == Basis::Oriented ? 2 : 1;
+}
+constexpr FrameFormat frame_format_for(const EncoderSettings& s) {
+  return {format_version_for(s), s.basis == Basis::Oriented};
 }
 
 // A tag is its four ASCII bytes in file order, read as a little-endian u32.
@@ -49,6 +57,23 @@ inline constexpr std::uint32_t kTagIndex = make_tag("INDX");
 // "FRAM", or "0x12345678" when the bytes are not printable (a corrupt tag).
 std::string tag_name(std::uint32_t tag);
 std::uint64_t checksum(std::span<const std::uint8_t> payload);
+
+// How a section is framed: versions 1–2 as tag, u64 length, payload, XXH64 (20 bytes around the
+// payload); version 3 as tag, LEB128 length, payload, XXH32 (9–18 bytes), since a file of a
+// hundred small frames would otherwise spend a tenth of its bytes on framing.
+struct SectionFraming {
+  bool compact = false;  // version 3
+  std::uint64_t checksum_bytes() const { return compact ? 4 : 8; }
+  // The tag and length, as written before a payload of `length` bytes.
+  void write_header(ByteWriter& w, std::uint32_t tag, std::uint64_t length) const;
+  void write_checksum(ByteWriter& w, std::span<const std::uint8_t> payload) const;
+  // The stored checksum (checksum_bytes() of `bytes`) matches `payload`.
+  bool checksum_matches(std::span<const std::uint8_t> payload,
+                        std::span<const std::uint8_t> stored) const;
+  // The most bytes a section header can take (tag and the longest length).
+  std::uint64_t max_header_bytes() const { return compact ? 14 : 12; }
+};
+inline SectionFraming section_framing(std::uint32_t version) { return {version >= 3}; }
 
 // META: UTF-8 JSON. Invalid UTF-8 in strings is replaced by U+FFFD rather than refused, since
 // file names on POSIX need not be UTF-8 and the metadata is descriptive only.

@@ -21,4 +21,26 @@ std::uint64_t checksum(std::span<const std::uint8_t> payload) {
   return XXH64(payload.data(), payload.size(), 0);
 }
 
+void SectionFraming::write_header(ByteWriter& w, std::uint32_t tag, std::uint64_t length) const {
+  w.u32(tag);
+  if (compact)
+    w.varint(length);
+  else
+    w.u64(length);
+}
+
+void SectionFraming::write_checksum(ByteWriter& w, std::span<const std::uint8_t> payload) const {
+  if (compact)
+    w.u32(XXH32(payload.data(), payload.size(), 0));
+  else
+    w.u64(checksum(payload));
+}
+
+bool SectionFraming::checksum_matches(std::span<const std::uint8_t> payload,
+                                      std::span<const std::uint8_t> stored) const {
+  ByteReader r(stored, "checksum");
+  if (compact) return r.u32() == XXH32(payload.data(), payload.size(), 0);
+  return r.u64() == checksum(payload);
+}
+
 }  // namespace funcvol::container

@@ -119,6 +119,7 @@ std::vector<std::uint8_t> encode_meta(const SequenceInfo& info) {
   };
   // Written only when used, so that files of the default encoder keep their bytes.
   if (s.coarse_levels != 0) j["settings"]["coarse_levels"] = s.coarse_levels;
+  if (s.quant_budget > 0) j["settings"]["quant_budget"] = s.quant_budget;
   if (s.basis == Basis::Oriented) j["settings"]["basis"] = to_string(s.basis);
   // Compact, and keys sorted (nlohmann's default object), so equal infos give equal bytes.
   std::string text = j.dump(-1, ' ', false, json::error_handler_t::replace);
@@ -158,6 +159,8 @@ SequenceInfo decode_meta(std::span<const std::uint8_t> payload, const std::strin
   e.cutoff = f.number(s, "cutoff", "settings");
   e.max_functions =
       static_cast<std::uint32_t>(f.integer(s, "max_functions", "settings", 0, kU32Max));
+  e.quant_budget = 0;  // optional: absent (versions 1 and 2) means unquantised
+  if (s.contains("quant_budget")) e.quant_budget = f.number(s, "quant_budget", "settings");
   if (s.contains("coarse_levels"))  // optional: absent means 0
     e.coarse_levels = static_cast<int>(f.integer(s, "coarse_levels", "settings", 0, 6));
   if (s.contains("basis")) e.basis = parse_enum<Basis>(f, s, "basis");  // absent: axis-aligned

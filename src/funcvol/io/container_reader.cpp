@@ -33,9 +33,9 @@ bool looks_line_converted(std::span<const std::uint8_t> head) {
 
 // A section's payload and checksum, saturating: a corrupt length near 2^64 must not wrap around
 // into a small number that passes the size check.
-std::uint64_t with_checksum(std::uint64_t length) {
+std::uint64_t with_checksum(std::uint64_t length, std::uint64_t checksum_bytes) {
   constexpr std::uint64_t kMax = std::numeric_limits<std::uint64_t>::max();
-  return length > kMax - kChecksumBytes ? kMax : length + kChecksumBytes;
+  return length > kMax - checksum_bytes ? kMax : length + checksum_bytes;
 }
 
 }  // namespace
@@ -96,28 +96,53 @@ void ContainerReader::read_header() {
                     version, kContainerFormatVersion));
   if (version < 1) fail(fmt::format("unsupported format version {}", version));
   version_ = version;
+  framing_ = section_framing(version);
+}
+
+std::uint64_t ContainerReader::end_of(const SectionHeader& s) const {
+  return s.offset + s.header_bytes + s.length + framing_.checksum_bytes();
 }
 
 ContainerReader::SectionHeader ContainerReader::read_section_header(std::uint64_t position,
                                                                     const std::string& what) {
-  require(position, kSectionHeaderBytes, what);
-  auto bytes = read_at(position, kSectionHeaderBytes);
-  ByteReader r(bytes, name_);
   SectionHeader s;
   s.offset = position;
+  if (!framing_.compact) {
+    require(position, kSectionHeaderBytes, what);
+    auto bytes = read_at(position, kSectionHeaderBytes);
+    ByteReader r(bytes, name_);
+    s.tag = r.u32();
+    s.length = r.u64();
+    s.header_bytes = kSectionHeaderBytes;
+    return s;
+  }
+  // Version 3: tag and a LEB128 length of 1 to 10 bytes.
+  require(position, 5, what);
+  const std::uint64_t left = file_size_ - position;
+  auto bytes = read_at(position, std::min(left, framing_.max_header_bytes()));
+  ByteReader r(bytes, name_ + ": " + what);
   s.tag = r.u32();
-  s.length = r.u64();
+  try {
+    s.length = r.varint();
+  } catch (const Error&) {
+    fail(fmt::format("{}: its length is not a valid variable-length integer (file corrupt or "
+                     "truncated)",
+                     what));
+  }
+  s.header_bytes = r.position();
   return s;
 }
 
 std::vector<std::uint8_t> ContainerReader::read_payload(const SectionHeader& s,
                                                         const std::string& what) {
-  const std::uint64_t needed = with_checksum(s.length);
-  require(s.offset + kSectionHeaderBytes, needed, what);
-  auto bytes = read_at(s.offset + kSectionHeaderBytes, needed);
-  const std::uint64_t stored = ByteReader({bytes.data() + s.length, kChecksumBytes}, name_).u64();
+  const std::uint64_t needed = with_checksum(s.length, framing_.checksum_bytes());
+  require(s.offset + s.header_bytes, needed, what);
+  auto bytes = read_at(s.offset + s.header_bytes, needed);
+  const std::span<const std::uint8_t> all(bytes);
+  if (!framing_.checksum_matches(all.first(s.length),
+                                 all.subspan(s.length, framing_.checksum_bytes())))
+    fail(fmt::format("checksum mismatch in {} (file corrupt)", what));
   bytes.resize(s.length);
-  if (checksum(bytes) != stored) fail(fmt::format("checksum mismatch in {} (file corrupt)", what));
   return bytes;
 }
 
@@ -126,13 +151,20 @@ void ContainerReader::read_sections() {
   if (meta.tag != kTagMeta)
     fail(fmt::format("first section is '{}', expected META (file corrupt)", tag_name(meta.tag)));
   info_ = decode_meta(read_payload(meta, "section META"), name_ + ": section META");
-  if (format_version_for(info_.settings) != version_)
+  if (format_version_for(info_.settings) != version_) {
+    if (version_ == 3 || info_.settings.quant_budget > 0)
+      fail(fmt::format(
+          "section META: settings.quant_budget is {} but the file is format version {} "
+          "(version 3 is exactly a quantised file; file corrupt)",
+          info_.settings.quant_budget, version_));
     fail(
         fmt::format("section META: settings.basis is {} but the file is format version {} "
                     "(version 2 is exactly the oriented basis; file corrupt)",
                     info_.settings.basis == Basis::Oriented ? "oriented" : "axis", version_));
+  }
+  format_ = frame_format_for(info_.settings);
 
-  std::uint64_t position = meta.offset + kSectionHeaderBytes + meta.length + kChecksumBytes;
+  std::uint64_t position = end_of(meta);
   for (;;) {
     const std::size_t k = frames_.size();
     if (position == file_size_)
@@ -151,17 +183,42 @@ void ContainerReader::read_sections() {
                        tag_name(s.tag), position, after));
     const std::string what = fmt::format("section FRAM {}", k);
     // Only the shape here; the payload is checksummed and decoded by read_frame.
-    if (s.length < kFrameFixedBytes ||
-        (s.length - kFrameFixedBytes) % function_bytes(version_) != 0)
+    if (version_ >= 3) {
+      if (s.length < kMinFrameBytesV3)
+        fail(fmt::format("{} is {} bytes; a frame is at least {} bytes (file corrupt)", what,
+                         s.length, kMinFrameBytesV3));
+    } else if (s.length < kFrameFixedBytes ||
+               (s.length - kFrameFixedBytes) % function_bytes(version_) != 0)
       fail(fmt::format("{} is {} bytes; a frame is {} + {}·n bytes (file corrupt)", what, s.length,
                        kFrameFixedBytes, function_bytes(version_)));
-    require(position + kSectionHeaderBytes, with_checksum(s.length), what);
+    require(position + s.header_bytes, with_checksum(s.length, framing_.checksum_bytes()), what);
     frames_.push_back(s);
-    position += kSectionHeaderBytes + s.length + kChecksumBytes;
+    position = end_of(s);
   }
 }
 
 void ContainerReader::read_index(const SectionHeader& index) {
+  if (framing_.compact) {
+    // Version 3: the count and each FRAM section's size, checked against the walk.
+    auto payload = read_payload(index, "section INDX");
+    ByteReader r(payload, name_ + ": section INDX");
+    const std::uint64_t count = r.varint();
+    if (count != frames_.size())
+      fail(fmt::format("section INDX lists {} frames, the file holds {} (file corrupt)", count,
+                       frames_.size()));
+    for (std::size_t k = 0; k < frames_.size(); ++k)
+      if (std::uint64_t size = r.varint(); size != end_of(frames_[k]) - frames_[k].offset)
+        fail(fmt::format("section INDX gives FRAM {} {} bytes, it has {} (file corrupt)", k, size,
+                         end_of(frames_[k]) - frames_[k].offset));
+    if (r.remaining() != 0)
+      fail(fmt::format("section INDX has {} bytes after its entries (file corrupt)", r.remaining()));
+  } else {
+    read_index_v1(index);
+  }
+  read_footer(index);
+}
+
+void ContainerReader::read_index_v1(const SectionHeader& index) {
   if (index.length < 8 || (index.length - 8) % 8 != 0)
     fail(fmt::format("section INDX is {} bytes; an index is 8 + 8·n bytes (file corrupt)",
                      index.length));
@@ -178,8 +235,10 @@ void ContainerReader::read_index(const SectionHeader& index) {
     if (std::uint64_t offset = r.u64(); offset != frames_[k].offset)
       fail(fmt::format("section INDX puts FRAM {} at offset {}, it is at {} (file corrupt)", k,
                        offset, frames_[k].offset));
+}
 
-  const std::uint64_t position = index.offset + kSectionHeaderBytes + index.length + kChecksumBytes;
+void ContainerReader::read_footer(const SectionHeader& index) {
+  const std::uint64_t position = end_of(index);
   require(position, kFooterBytes, "footer");
   auto footer = read_at(position, kFooterBytes);
   if (std::uint64_t offset = ByteReader(footer, name_).u64(); offset != index.offset)
@@ -191,19 +250,29 @@ void ContainerReader::read_index(const SectionHeader& index) {
     fail(fmt::format("{} bytes of unexpected data after the footer", extra));
 }
 
-std::uint64_t ContainerReader::bytes_per_function() const { return function_bytes(version_); }
+std::uint64_t ContainerReader::bytes_per_function() const {
+  return version_ >= 3 ? 0 : function_bytes(version_);
+}
 
-std::uint64_t ContainerReader::function_count(std::size_t i) const {
+std::uint64_t ContainerReader::frame_bytes(std::size_t i) const {
   if (i >= frames_.size())
     fail(fmt::format("frame {} out of range (the file has {} frames)", i, frames_.size()));
-  return (frames_[i].length - kFrameFixedBytes) / function_bytes(version_);
+  return end_of(frames_[i]) - frames_[i].offset;
+}
+
+std::uint64_t ContainerReader::function_count(std::size_t i) {
+  if (i >= frames_.size())
+    fail(fmt::format("frame {} out of range (the file has {} frames)", i, frames_.size()));
+  if (version_ < 3) return (frames_[i].length - kFrameFixedBytes) / function_bytes(version_);
+  const std::string what = fmt::format("section FRAM {}", i);
+  return frame_function_count(read_payload(frames_[i], what), format_, name_ + ": " + what);
 }
 
 Frame ContainerReader::read_frame(std::size_t i) {
   if (i >= frames_.size())
     fail(fmt::format("frame {} out of range (the file has {} frames)", i, frames_.size()));
   const std::string what = fmt::format("section FRAM {}", i);
-  return decode_frame(read_payload(frames_[i], what), i, version_, name_ + ": " + what);
+  return decode_frame(read_payload(frames_[i], what), i, format_, name_ + ": " + what);
 }
 
 Sequence read_sequence(const std::filesystem::path& file) {

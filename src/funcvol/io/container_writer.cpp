@@ -23,18 +23,18 @@ ContainerWriter::ContainerWriter(std::filesystem::path out, const SequenceInfo& 
     throw Error(file_.target().string() + ": cannot write metadata: " + problem);
   ByteWriter header;
   header.raw(kMagic);
-  version_ = format_version_for(info.settings);
-  header.u32(version_);
+  format_ = frame_format_for(info.settings);
+  framing_ = section_framing(format_.version);
+  header.u32(format_.version);
   file_.write(header.bytes());
   write_section(kTagMeta, encode_meta(stored));
 }
 
 void ContainerWriter::write_section(std::uint32_t tag, const std::vector<std::uint8_t>& payload) {
   ByteWriter head;
-  head.u32(tag);
-  head.u64(payload.size());
+  framing_.write_header(head, tag, payload.size());
   ByteWriter tail;
-  tail.u64(checksum(payload));
+  framing_.write_checksum(tail, payload);
   file_.write(head.bytes());
   file_.write(payload);
   file_.write(tail.bytes());
@@ -44,11 +44,11 @@ void ContainerWriter::write_frame(const Frame& frame) {
   if (finished_) throw std::logic_error("ContainerWriter::write_frame after finish()");
   const std::size_t index = frame_offsets_.size();
   // Refuse here what the reader would refuse, so that a file we write is always a file we read.
-  if (std::string problem = frame_problem(frame, index, version_); !problem.empty())
+  if (std::string problem = frame_problem(frame, index, format_); !problem.empty())
     throw Error(
         fmt::format("{}: cannot write frame {}: {}", file_.target().string(), index, problem));
   const std::uint64_t offset = file_.size();
-  write_section(kTagFrame, encode_frame(frame, static_cast<std::uint32_t>(index), version_));
+  write_section(kTagFrame, encode_frame(frame, static_cast<std::uint32_t>(index), format_));
   frame_offsets_.push_back(offset);
 }
 
@@ -56,9 +56,17 @@ void ContainerWriter::finish() {
   if (finished_) throw std::logic_error("ContainerWriter::finish called twice");
   const std::uint64_t index_offset = file_.size();
   ByteWriter index;
-  index.reserve(8 + 8 * frame_offsets_.size());
-  index.u64(frame_offsets_.size());
-  for (std::uint64_t offset : frame_offsets_) index.u64(offset);
+  if (framing_.compact) {
+    // Version 3: the count and each FRAM section's size; offsets follow from META's end.
+    index.varint(frame_offsets_.size());
+    for (std::size_t k = 0; k < frame_offsets_.size(); ++k)
+      index.varint((k + 1 < frame_offsets_.size() ? frame_offsets_[k + 1] : index_offset) -
+                   frame_offsets_[k]);
+  } else {
+    index.reserve(8 + 8 * frame_offsets_.size());
+    index.u64(frame_offsets_.size());
+    for (std::uint64_t offset : frame_offsets_) index.u64(offset);
+  }
   write_section(kTagIndex, index.bytes());
   ByteWriter footer;
   footer.u64(index_offset);

@@ -1,0 +1,158 @@
+#include "funcvol/codec/function_coding.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "funcvol/codec/range_coder.h"
+#include "funcvol/core/error.h"
+
+namespace funcvol {
+
+namespace {
+
+std::uint64_t spread_bits(std::uint32_t v) {  // 10 bits → every third bit of 30
+  std::uint64_t x = v & 0x3FF;
+  x = (x | (x << 16)) & 0x30000FF;
+  x = (x | (x << 8)) & 0x300F00F;
+  x = (x | (x << 4)) & 0x30C30C3;
+  x = (x | (x << 2)) & 0x9249249;
+  return x;
+}
+
+std::uint64_t morton_key(const Gaussian& g) {
+  std::uint64_t key = 0;
+  for (int a = 0; a < 3; ++a) {
+    const double u = std::clamp((double(g.center[a]) + 0.5) / 2.0, 0.0, 1.0);
+    key |= spread_bits(std::uint32_t(u * 1023.0)) << a;
+  }
+  return key;
+}
+
+// The models of one frame's stream and the state the predictions carry from function to function.
+struct StreamState {
+  IntModel lambda, sigma1, sigma2, sigma3;
+  IntModel rotation[3];
+  IntModel centre[3];
+  double prev_log_sigma1 = 0;               // ln σ₁ of the previous function (0 before the first)
+  double prev_centre[3] = {0.5, 0.5, 0.5};  // μ of the previous function
+};
+
+std::int64_t predict(double value, double step) { return std::int64_t(std::nearbyint(value / step)); }
+
+}  // namespace
+
+void sort_for_coding(std::vector<Gaussian>& functions) {
+  std::vector<std::pair<std::uint64_t, std::size_t>> keys(functions.size());
+  for (std::size_t i = 0; i < functions.size(); ++i) keys[i] = {morton_key(functions[i]), i};
+  std::stable_sort(keys.begin(), keys.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<Gaussian> sorted;
+  sorted.reserve(functions.size());
+  for (const auto& k : keys) sorted.push_back(functions[k.second]);
+  functions = std::move(sorted);
+}
+
+std::vector<SymbolRow> function_symbols(std::span<const Gaussian> functions, const Quantiser& q) {
+  std::vector<SymbolRow> rows;
+  rows.reserve(functions.size());
+  double prev_log_sigma1 = 0;
+  double prev_centre[3] = {0.5, 0.5, 0.5};
+  for (const Gaussian& g : functions) {
+    const QuantCodes c = q.quantise(g);
+    SymbolRow row{};
+    row[0] = c.lambda;
+    if (c.lambda != 0) {
+      const double abs_lambda = double(std::abs(c.lambda)) * q.lambda_step();
+      const double ds = q.log_sigma_step(abs_lambda);
+      row[1] = c.sigma[0] - predict(prev_log_sigma1, ds);
+      row[2] = c.sigma[1] - c.sigma[0];
+      row[3] = c.sigma[2] - c.sigma[1];
+      prev_log_sigma1 = double(c.sigma[0]) * ds;
+      for (int a = 0; a < 3; ++a) row[std::size_t(4 + a)] = c.rotation[std::size_t(a)];
+      const Gaussian d = q.dequantise(c);
+      for (int a = 0; a < 3; ++a) {
+        const double dm = q.centre_step(abs_lambda, d.sigma, a);
+        row[std::size_t(7 + a)] = c.centre[std::size_t(a)] - predict(prev_centre[a], dm);
+        prev_centre[a] = double(d.center[a]);
+      }
+    }
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+std::vector<std::uint8_t> encode_functions(std::span<const Gaussian> functions,
+                                           const Quantiser& q) {
+  return encode_symbols(function_symbols(functions, q), q.rotated());
+}
+
+std::vector<std::uint8_t> encode_symbols(std::span<const SymbolRow> rows, bool rotated) {
+  RangeEncoder enc;
+  StreamState s;
+  for (const SymbolRow& row : rows) {
+    enc.integer(s.lambda, row[0]);
+    if (row[0] == 0) continue;  // a vanished function: nothing else is coded
+    enc.integer(s.sigma1, row[1]);
+    enc.integer(s.sigma2, row[2]);
+    enc.integer(s.sigma3, row[3]);
+    if (rotated)
+      for (int a = 0; a < 3; ++a) enc.integer(s.rotation[a], row[std::size_t(4 + a)]);
+    for (int a = 0; a < 3; ++a) enc.integer(s.centre[a], row[std::size_t(7 + a)]);
+  }
+  return enc.finish();
+}
+
+std::vector<Gaussian> decode_functions(std::span<const std::uint8_t> bytes, std::uint64_t count,
+                                       const Quantiser& q, const std::string& context) {
+  if (count > kMaxFunctionsPerByte * (bytes.size() + 1))
+    throw Error(fmt::format("{}: {} functions cannot fit in a {}-byte function stream", context,
+                            count, bytes.size()));
+  RangeDecoder dec(bytes);
+  StreamState s;
+  std::vector<Gaussian> out;
+  out.reserve(std::size_t(count));
+  auto checked = [&](std::int64_t v, const char* what, std::uint64_t j) {
+    if (v > Quantiser::kMaxCode || v < -Quantiser::kMaxCode)
+      throw Error(fmt::format("{}: function {}: {} code {} is out of range", context, j, what, v));
+    return v;
+  };
+  for (std::uint64_t j = 0; j < count; ++j) {
+    // The decoder reads zeros past the end; a stream that needs more than it has is short.
+    if (dec.overrun() > 4)
+      throw Error(fmt::format("{}: function stream ends after {} of {} functions", context, j,
+                              count));
+    QuantCodes c;
+    c.lambda = checked(dec.integer(s.lambda), "λ", j);
+    if (c.lambda == 0) {
+      out.push_back(q.dequantise(c));
+      continue;
+    }
+    const double abs_lambda = double(std::abs(c.lambda)) * q.lambda_step();
+    const double ds = q.log_sigma_step(abs_lambda);
+    c.sigma[0] = checked(predict(s.prev_log_sigma1, ds) + checked(dec.integer(s.sigma1), "σ", j),
+                         "σ", j);
+    c.sigma[1] = checked(c.sigma[0] + checked(dec.integer(s.sigma2), "σ", j), "σ", j);
+    c.sigma[2] = checked(c.sigma[1] + checked(dec.integer(s.sigma3), "σ", j), "σ", j);
+    s.prev_log_sigma1 = double(c.sigma[0]) * ds;
+    if (q.rotated())
+      for (int a = 0; a < 3; ++a)
+        c.rotation[std::size_t(a)] = checked(dec.integer(s.rotation[a]), "rotation", j);
+    // μ's steps need the decoded σ (and rotation does not enter them).
+    Gaussian d = q.dequantise(c);
+    for (int a = 0; a < 3; ++a) {
+      const double dm = q.centre_step(abs_lambda, d.sigma, a);
+      c.centre[std::size_t(a)] =
+          checked(predict(s.prev_centre[a], dm) + checked(dec.integer(s.centre[a]), "μ", j), "μ", j);
+    }
+    d = q.dequantise(c);
+    for (int a = 0; a < 3; ++a) s.prev_centre[a] = double(d.center[a]);
+    out.push_back(d);
+  }
+  if (dec.overrun() > 4)
+    throw Error(fmt::format("{}: function stream is shorter than its {} functions", context, count));
+  return out;
+}
+
+}  // namespace funcvol

@@ -1,0 +1,46 @@
+// codec/function_coding: a frame's functions as a range-coded stream of quantisation codes
+// (format version 3, docs/FORMAT.md "Function stream"). Per function, in this order: λ; ln σ₁ as
+// a difference from the previous function's, ln σ₂ − ln σ₁, ln σ₃ − ln σ₂; the rotation vector
+// (oriented basis only); μ as differences from the previous function's centre. Every prediction
+// is taken at the current function's own step (core/quantiser.h), from values already decoded.
+// One adaptive model per column (codec/range_coder.h), reset per frame, so a frame decodes alone.
+// sort_for_coding puts functions in Morton order of μ, so that neighbours in the stream are
+// neighbours in space and the differences are small.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "funcvol/core/gaussian.h"
+#include "funcvol/core/quantiser.h"
+
+namespace funcvol {
+
+// Morton (Z-order) of μ on a 2¹⁰ grid over [−0.5, 1.5]³, ties kept in their order (stable).
+void sort_for_coding(std::vector<Gaussian>& functions);
+
+// The integers the stream codes for each function, in stream order: λ, the three ln σ differences,
+// the rotation (zeros unless q.rotated()), the three μ differences. kSymbolColumns per function;
+// a function whose λ code is 0 has only its first symbol coded (the rest are 0). For
+// bench/bench_frame_coding, which codes the same symbols with other coders.
+inline constexpr int kSymbolColumns = 10;
+using SymbolRow = std::array<std::int64_t, kSymbolColumns>;
+std::vector<SymbolRow> function_symbols(std::span<const Gaussian> functions, const Quantiser& q);
+// The range-coded stream of `rows` (what encode_functions writes for function_symbols' rows).
+std::vector<std::uint8_t> encode_symbols(std::span<const SymbolRow> rows, bool rotated);
+
+// Codes `functions` (each already snapped by q: q.snap(g) == g; the caller checks) in order.
+std::vector<std::uint8_t> encode_functions(std::span<const Gaussian> functions,
+                                           const Quantiser& q);
+// `count` functions from `bytes`; throws Error starting with `context` when the stream is short,
+// a code is out of range, or a decoded function is not finite. The caller bounds count by the
+// stream's length first (kMaxFunctionsPerByte).
+std::vector<Gaussian> decode_functions(std::span<const std::uint8_t> bytes, std::uint64_t count,
+                                       const Quantiser& q, const std::string& context);
+// A function costs at least 7 binary decisions of ≥ 0.02 bits each (11-bit probabilities), so a
+// stream of L bytes holds fewer than 64·(L + 1) functions: the bound a reader checks a count by.
+inline constexpr std::uint64_t kMaxFunctionsPerByte = 64;
+
+}  // namespace funcvol
