@@ -93,8 +93,9 @@ int main(int argc, char** argv) {
     line("range coder, one stream for the file", range_file);
     line("zstd -19 varint columns, per frame", zstd_frames);
     line("zstd -19 varint columns, whole file", zstd_file);
-    static const char* kNames[kSymbolColumns] = {"lambda", "lnsigma1", "lnsigma2", "lnsigma3", "rot1",
-                                                 "rot2",   "rot3",     "mu_x",     "mu_y",     "mu_z"};
+    static const char* kNames[kSymbolColumns] = {"lambda", "lnsigma1", "lnsigma2", "lnsigma3",
+                                                 "rot1",   "rot2",     "rot3",     "mu_x",
+                                                 "mu_y",   "mu_z"};
     std::printf("  order-0 entropy over the file, bits per function:");
     double total_bits = 0;
     for (int c = 0; c < kSymbolColumns; ++c) {
@@ -109,15 +110,18 @@ int main(int argc, char** argv) {
       total_bits += bits;
     }
     std::printf(" (sum %.2f B)\n", total_bits / 8 / n);
-    std::printf("  container around the streams: %llu bytes (%.1f per frame: FRAM headers, "
-                "framing, INDX, META)\n",
-                (unsigned long long)(reader.file_size() - range),
-                double(reader.file_size() - range) / double(std::max<std::size_t>(1, reader.frame_count())));
-    std::printf("frame_coding: functions=%llu range=%.2f zstd_frame=%.2f zstd_file=%.2f B/function "
-                "frames_bytes=%llu file=%llu\n",
-                (unsigned long long)functions, double(range) / n, double(zstd_frames) / n,
-                double(zstd_file) / n, (unsigned long long)frame_bytes,
-                (unsigned long long)reader.file_size());
+    std::printf(
+        "  container around the streams: %llu bytes (%.1f per frame: FRAM headers, "
+        "framing, INDX, META)\n",
+        (unsigned long long)(reader.file_size() - range),
+        double(reader.file_size() - range) /
+            double(std::max<std::size_t>(1, reader.frame_count())));
+    std::printf(
+        "frame_coding: functions=%llu range=%.2f zstd_frame=%.2f zstd_file=%.2f B/function "
+        "frames_bytes=%llu file=%llu\n",
+        (unsigned long long)functions, double(range) / n, double(zstd_frames) / n,
+        double(zstd_file) / n, (unsigned long long)frame_bytes,
+        (unsigned long long)reader.file_size());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_frame_coding: %s\n", e.what());
     return 1;

@@ -29,11 +29,11 @@ void add_info(CLI::App& app, const Globals& /*globals*/) {
     const bool rotated = info.settings.basis == Basis::Oriented;
     double e_max = 0;
     nlohmann::json frames = nlohmann::json::array();
-    std::string table =
-        fmt::format("{:>5} {:>10} {:>2} {:>4} {:>9} {:>9} {:>7} {:>6} {:>10} {:>10} {:>9} {:>9} "
-                    "{:>8}\n",
-                    "step", "time", "IP", "mode", "functions", "evaluated", "bytes", "B/fn",
-                    "e_max_prev", "e_rms_prev", "e_max", "e_rms", "seconds");
+    std::string table = fmt::format(
+        "{:>5} {:>10} {:>2} {:>4} {:>9} {:>9} {:>7} {:>6} {:>10} {:>10} {:>9} {:>9} "
+        "{:>8}\n",
+        "step", "time", "IP", "mode", "functions", "evaluated", "bytes", "B/fn", "e_max_prev",
+        "e_rms_prev", "e_max", "e_rms", "seconds");
     for (std::size_t t = 0; t < reader.frame_count(); ++t) {
       const Frame f = reader.read_frame(t);
       functions += f.functions.size();
@@ -50,7 +50,8 @@ void add_info(CLI::App& app, const Globals& /*globals*/) {
       frame_bytes += bytes_here;
       function_bytes += fbytes;
       const std::string per_function =
-          f.functions.empty() ? "-" : fmt::format("{:.2f}", double(fbytes) / double(f.functions.size()));
+          f.functions.empty() ? "-"
+                              : fmt::format("{:.2f}", double(fbytes) / double(f.functions.size()));
       // e^prev is −1 where the step was not measured against f(t−1) (forced I-frames).
       auto prev = [](double v) { return v < 0 ? std::string("-") : fmt::format("{:.5f}", v); };
       table += fmt::format(
@@ -58,8 +59,7 @@ void add_info(CLI::App& app, const Globals& /*globals*/) {
           "{:>8.3f}{}\n",
           t, f.time, f.type == FrameType::I ? "I" : "P", int(f.mode), f.functions.size(),
           f.stats.evaluated, bytes_here, per_function, prev(f.stats.e_max_prev),
-          prev(f.stats.e_rms_prev),
-          f.stats.e_max_curr, f.stats.e_rms_curr, f.stats.seconds,
+          prev(f.stats.e_rms_prev), f.stats.e_max_curr, f.stats.e_rms_curr, f.stats.seconds,
           f.stats.met_threshold ? "" : "  over e_th");
       frames.push_back({{"step", t},
                         {"time", f.time},
@@ -72,41 +72,42 @@ void add_info(CLI::App& app, const Globals& /*globals*/) {
                         {"bytes", bytes_here},
                         {"function_bytes", fbytes},
                         {"budget", f.budget},
-                        {"lambda_step",
-                         f.functions.empty() || f.budget <= 0
-                             ? 0.0
-                             : Quantiser(f.budget, rotated).lambda_step()},
+                        {"lambda_step", f.functions.empty() || f.budget <= 0
+                                            ? 0.0
+                                            : Quantiser(f.budget, rotated).lambda_step()},
                         {"e_max", f.stats.e_max_curr},
+                        {"offset", f.offset},
+                        {"scale", f.scale},
                         {"e_rms", f.stats.e_rms_curr},
                         {"seconds", f.stats.seconds},
                         {"met_threshold", f.stats.met_threshold}});
     }
     const char* basis = info.settings.basis == Basis::Oriented ? "oriented" : "axis";
     if (args->json) {
-      nlohmann::json j = {{"file", args->file},
-                          {"source", info.source},
-                          {"field", info.field},
-                          {"steps", reader.frame_count()},
-                          {"functions", functions},
-                          {"bytes", bytes},
-                          {"input_bytes", info.input_bytes},
-                          {"ratio", ratio},
-                          {"e_th", info.settings.e_th},
-                          {"normalize", to_string(info.settings.normalize)},
-                          {"norm", to_string(info.settings.norm)},
-                          {"basis", basis},
-                          {"format_version", reader.format_version()},
-                          {"quant_budget", info.settings.quant_budget},
-                          {"frame_bytes", frame_bytes},
-                          {"function_bytes", function_bytes},
-                          {"bytes_per_function",
-                           functions ? double(function_bytes) / double(functions) : 0.0},
-                          {"bytes_per_frame", reader.frame_count() ? double(frame_bytes - function_bytes) /
-                                                                         double(reader.frame_count())
-                                                                   : 0.0},
-                          {"e_max", e_max},
-                          {"points_per_step", info.points_per_step},
-                          {"frames", frames}};
+      nlohmann::json j = {
+          {"file", args->file},
+          {"source", info.source},
+          {"field", info.field},
+          {"steps", reader.frame_count()},
+          {"functions", functions},
+          {"bytes", bytes},
+          {"input_bytes", info.input_bytes},
+          {"ratio", ratio},
+          {"e_th", info.settings.e_th},
+          {"normalize", to_string(info.settings.normalize)},
+          {"norm", to_string(info.settings.norm)},
+          {"basis", basis},
+          {"format_version", reader.format_version()},
+          {"quant_budget", info.settings.quant_budget},
+          {"frame_bytes", frame_bytes},
+          {"function_bytes", function_bytes},
+          {"bytes_per_function", functions ? double(function_bytes) / double(functions) : 0.0},
+          {"bytes_per_frame", reader.frame_count() ? double(frame_bytes - function_bytes) /
+                                                         double(reader.frame_count())
+                                                   : 0.0},
+          {"e_max", e_max},
+          {"points_per_step", info.points_per_step},
+          {"frames", frames}};
       std::printf("%s\n", j.dump(1).c_str());
       return;
     }

@@ -384,3 +384,28 @@ TEST_F(Cli, OrientedBasisWritesVersion2AndVerifiesOnEveryPoint) {
   EXPECT_NE(run("encode " + p("t") + " -o " + p("b.fvol") + " --basis tilted").code, 0);
   EXPECT_FALSE(fs::exists(p("b.fvol")));
 }
+
+namespace {
+
+// Files of format versions 1 and 2 written by the previous release (fuzz/corpus/container: t4,
+// t4e, g4 axis-aligned, t4o oriented) evaluate to exactly the float32 values that release's own
+// `eval` wrote (tests/reference/previous_release/, made with funcvol 0.1.0 at commit 4a3a74d).
+TEST_F(Cli, FilesOfThePreviousReleaseEvaluateBitForBit) {
+  const fs::path source = FUNCVOL_SOURCE_DIR;
+  const fs::path ref = source / "tests/reference/previous_release";
+  for (const char* name : {"t4", "t4o", "t4e", "g4"})
+    for (int step : {0, 2}) {
+      const std::string stem = std::string(name) + "_step" + std::to_string(step);
+      const fs::path out = p(stem + ".f32");
+      const Result r = run(
+          "eval " + (source / "fuzz/corpus/container" / (std::string(name) + ".fvol")).string() +
+          " --step " + std::to_string(step) + " --points " + (ref / "points.csv").string() +
+          " -o " + out.string());
+      ASSERT_EQ(r.code, 0) << r.err;
+      const std::string expected = slurp(ref / (stem + ".f32"));
+      ASSERT_EQ(expected.size(), 200u * 4) << stem;
+      EXPECT_TRUE(slurp(out) == expected) << stem << ": values differ from the previous release's";
+    }
+}
+
+}  // namespace

@@ -267,3 +267,52 @@ TEST_F(ContainerCorruption, TrailingBytesAreRejected) {
 
 }  // namespace
 }  // namespace funcvol::test
+
+namespace funcvol::test {
+namespace {
+
+// The same on a format-3 file the encoder wrote (fuzz/corpus/container/t4q.fvol: 3 steps of a 4³
+// tornado, varint framing, XXH32, range-coded functions).
+class ContainerCorruptionV3 : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    good = read_bytes(fs::path(FUNCVOL_SOURCE_DIR) / "fuzz/corpus/container/t4q.fvol");
+    ASSERT_GT(good.size(), 100u);
+    ASSERT_EQ(load_u32(good, 8), 3u);
+  }
+  std::string message_for(const Bytes& bytes) {
+    write_bytes(bad, bytes);
+    return read_error(bad);
+  }
+  TempDir dir;
+  fs::path bad = dir / "bad.fvol";
+  Bytes good;
+};
+
+TEST_F(ContainerCorruptionV3, GoodFileIsAcceptedAndEveryTruncationIsRejected) {
+  EXPECT_EQ(message_for(good), "");
+  for (std::size_t cut = 0; cut < good.size(); ++cut) {
+    const std::string m = message_for(Bytes(good.begin(), good.begin() + std::ptrdiff_t(cut)));
+    EXPECT_EQ(m.rfind(bad.string() + ": ", 0), 0u) << "cut at " << cut << ": " << m;
+    EXPECT_TRUE(contains(m, cut == 0 ? "empty file" : "truncated"))
+        << "cut at " << cut << ": " << m;
+  }
+}
+
+TEST_F(ContainerCorruptionV3, EverySingleBitFlipIsRejected) {
+  std::size_t accepted = 0;
+  for (std::size_t byte = 0; byte < good.size(); ++byte)
+    for (int bit = 0; bit < 8; ++bit) {
+      Bytes b = good;
+      b[byte] ^= std::uint8_t(1u << bit);
+      const std::string m = message_for(b);
+      if (m.rfind(bad.string() + ": ", 0) != 0) {
+        ++accepted;
+        ADD_FAILURE() << "flip of bit " << bit << " in byte " << byte << " gave \"" << m << "\"";
+      }
+    }
+  EXPECT_EQ(accepted, 0u) << "of " << 8 * good.size() << " flips";
+}
+
+}  // namespace
+}  // namespace funcvol::test

@@ -183,7 +183,8 @@ Frame decode_frame(std::span<const std::uint8_t> payload, std::size_t index, Fra
 
 std::uint64_t frame_function_count(std::span<const std::uint8_t> payload, FrameFormat format,
                                    const std::string& context) {
-  if (format.version < 3) return (payload.size() - kFrameFixedBytes) / function_bytes(format.version);
+  if (format.version < 3)
+    return (payload.size() - kFrameFixedBytes) / function_bytes(format.version);
   ByteReader r(payload, context);
   const std::uint8_t flags = r.u8();
   r.varint();
@@ -265,7 +266,8 @@ std::string frame_problem(const Frame& f, std::size_t index, FrameFormat format)
                          q.w, q.x, q.y, q.z);
   }
   // Version 3 stores offset and scale as float32; the encoder evaluates with exactly those.
-  if (version >= 3 && (round_to_float32(f.offset) != f.offset || round_to_float32(f.scale) != f.scale))
+  if (version >= 3 &&
+      (round_to_float32(f.offset) != f.offset || round_to_float32(f.scale) != f.scale))
     return fmt::format("offset {} and scale {} must be float32 values in format version 3",
                        f.offset, f.scale);
   return {};

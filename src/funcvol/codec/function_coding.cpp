@@ -35,11 +35,13 @@ struct StreamState {
   IntModel lambda, sigma1, sigma2, sigma3;
   IntModel rotation[3];
   IntModel centre[3];
-  double prev_log_sigma1 = 0;               // ln σ₁ of the previous function (0 before the first)
+  double prev_log_sigma1 = 0;  // ln σ₁ of the previous function (0 before the first)
   double prev_centre[3] = {0.5, 0.5, 0.5};  // μ of the previous function
 };
 
-std::int64_t predict(double value, double step) { return std::int64_t(std::nearbyint(value / step)); }
+std::int64_t predict(double value, double step) {
+  return std::int64_t(std::nearbyint(value / step));
+}
 
 }  // namespace
 
@@ -121,8 +123,8 @@ std::vector<Gaussian> decode_functions(std::span<const std::uint8_t> bytes, std:
   for (std::uint64_t j = 0; j < count; ++j) {
     // The decoder reads zeros past the end; a stream that needs more than it has is short.
     if (dec.overrun() > 4)
-      throw Error(fmt::format("{}: function stream ends after {} of {} functions", context, j,
-                              count));
+      throw Error(
+          fmt::format("{}: function stream ends after {} of {} functions", context, j, count));
     QuantCodes c;
     c.lambda = checked(dec.integer(s.lambda), "λ", j);
     if (c.lambda == 0) {
@@ -131,8 +133,8 @@ std::vector<Gaussian> decode_functions(std::span<const std::uint8_t> bytes, std:
     }
     const double abs_lambda = double(std::abs(c.lambda)) * q.lambda_step();
     const double ds = q.log_sigma_step(abs_lambda);
-    c.sigma[0] = checked(predict(s.prev_log_sigma1, ds) + checked(dec.integer(s.sigma1), "σ", j),
-                         "σ", j);
+    c.sigma[0] =
+        checked(predict(s.prev_log_sigma1, ds) + checked(dec.integer(s.sigma1), "σ", j), "σ", j);
     c.sigma[1] = checked(c.sigma[0] + checked(dec.integer(s.sigma2), "σ", j), "σ", j);
     c.sigma[2] = checked(c.sigma[1] + checked(dec.integer(s.sigma3), "σ", j), "σ", j);
     s.prev_log_sigma1 = double(c.sigma[0]) * ds;
@@ -143,15 +145,16 @@ std::vector<Gaussian> decode_functions(std::span<const std::uint8_t> bytes, std:
     Gaussian d = q.dequantise(c);
     for (int a = 0; a < 3; ++a) {
       const double dm = q.centre_step(abs_lambda, d.sigma, a);
-      c.centre[std::size_t(a)] =
-          checked(predict(s.prev_centre[a], dm) + checked(dec.integer(s.centre[a]), "μ", j), "μ", j);
+      c.centre[std::size_t(a)] = checked(
+          predict(s.prev_centre[a], dm) + checked(dec.integer(s.centre[a]), "μ", j), "μ", j);
     }
     d = q.dequantise(c);
     for (int a = 0; a < 3; ++a) s.prev_centre[a] = double(d.center[a]);
     out.push_back(d);
   }
   if (dec.overrun() > 4)
-    throw Error(fmt::format("{}: function stream is shorter than its {} functions", context, count));
+    throw Error(
+        fmt::format("{}: function stream is shorter than its {} functions", context, count));
   return out;
 }
 

@@ -32,8 +32,7 @@ std::vector<SymbolRow> function_symbols(std::span<const Gaussian> functions, con
 std::vector<std::uint8_t> encode_symbols(std::span<const SymbolRow> rows, bool rotated);
 
 // Codes `functions` (each already snapped by q: q.snap(g) == g; the caller checks) in order.
-std::vector<std::uint8_t> encode_functions(std::span<const Gaussian> functions,
-                                           const Quantiser& q);
+std::vector<std::uint8_t> encode_functions(std::span<const Gaussian> functions, const Quantiser& q);
 // `count` functions from `bytes`; throws Error starting with `context` when the stream is short,
 // a code is out of range, or a decoded function is not finite. The caller bounds count by the
 // stream's length first (kMaxFunctionsPerByte).

@@ -15,7 +15,7 @@
 
 namespace funcvol {
 
-inline constexpr double kDefaultQuantBudget = 0.25;
+inline constexpr double kDefaultQuantBudget = 0.5;
 
 // What produced the file; stored in the container's metadata.
 struct EncoderSettings {

@@ -8,19 +8,19 @@ namespace funcvol {
 
 namespace {
 
-constexpr double kE = 2.718281828459045;         // e
-constexpr double kSqrtE = 1.6487212707001282;    // e^{1/2}
-constexpr double kSqrt3 = 1.7320508075688772;    // √3
+constexpr double kE = 2.718281828459045;       // e
+constexpr double kSqrtE = 1.6487212707001282;  // e^{1/2}
+constexpr double kSqrt3 = 1.7320508075688772;  // √3
 // Caps: no step coarser than a quarter of ln σ, a quarter radian, or σ itself.
 constexpr double kMaxLogSigmaStep = 0.25;
 constexpr double kMaxRotationStep = 0.25;
 constexpr double kMaxCentreRatio = 1.0;
 // Floors: a code round-trips through float32 (relative rounding 2⁻²⁴, far under half a step).
-constexpr double kMinRelativeStep = 1.0 / 65536;    // 2⁻¹⁶ for ln σ and the rotation
-constexpr double kMinCentreStep = 1.0 / 1048576;    // 2⁻²⁰ for μ (|μ| ≤ 4: float ulp ≤ 2⁻²¹)
-constexpr double kCentreLimit = 4;                  // μ is clamped to [−4, 4] (unit cube: [0, 1])
+constexpr double kMinRelativeStep = 1.0 / 65536;  // 2⁻¹⁶ for ln σ and the rotation
+constexpr double kMinCentreStep = 1.0 / 1048576;  // 2⁻²⁰ for μ (|μ| ≤ 4: float ulp ≤ 2⁻²¹)
+constexpr double kCentreLimit = 4;                // μ is clamped to [−4, 4] (unit cube: [0, 1])
 constexpr std::int64_t kMaxLambdaCode = std::int64_t(1) << 22;  // float(k·Δλ) is exact to k
-constexpr double kLogSigmaLimit = 40;               // σ ∈ [e⁻⁴⁰, e⁴⁰]
+constexpr double kLogSigmaLimit = 40;                           // σ ∈ [e⁻⁴⁰, e⁴⁰]
 
 std::int64_t code_of(double v, double step, double limit) {
   const double q = std::nearbyint(std::clamp(v / step, -limit, limit));
@@ -73,8 +73,8 @@ QuantCodes Quantiser::quantise(const Gaussian& g) const {
     // r = θ·v/|v| with θ = 2 atan2(|v|, w) ∈ [0, 2π]: no sign flip of q, so that decoding and
     // quantising again gives the same codes even where θ rounds past π.
     const Quatf& q = g.rotation;
-    const double n = std::sqrt(double(q.w) * q.w + double(q.x) * q.x + double(q.y) * q.y +
-                               double(q.z) * q.z);
+    const double n =
+        std::sqrt(double(q.w) * q.w + double(q.x) * q.x + double(q.y) * q.y + double(q.z) * q.z);
     const double v[3] = {q.x / n, q.y / n, q.z / n};
     const double vn = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
     if (vn > 0) {

@@ -11,7 +11,8 @@
 //             (max of t² e^{−t²/2} is 2/e, for the sum Σ t_a² as for one axis)
 //   rotation: |δφ| ≤ |λ|·ε·(ρ² − 1)/e, ε ≤ ‖δr‖ ≤ (√3/2)Δ_r  → Δ_r = 2e·s / (√3 |λ| (ρ² − 1))
 //             (r the rotation vector, ρ = σ_max/σ_min; an isotropic function has no orientation)
-//   μ:        |δφ| ≤ |λ|·e^{−1/2}·‖δμ/σ‖ ≤ |λ| e^{−1/2} (√3/2) c  → Δμ_a = c·σ_a, c = 2 e^{1/2} s/(√3|λ|)
+//   μ:        |δφ| ≤ |λ|·e^{−1/2}·‖δμ/σ‖ ≤ |λ| e^{−1/2} (√3/2) c  → Δμ_a = c·σ_a, c = 2 e^{1/2}
+//   s/(√3|λ|)
 //             (σ_a for axis-aligned functions, σ_min for rotated ones)
 // so quantising all of a function's parameters moves it by at most ≈ b (tests/core measure the
 // ratio). Each step uses only parameters decoded before it (λ, then σ, then the rotation, then μ),
@@ -36,8 +37,8 @@ inline double round_to_float32(double x) {
 }
 
 struct QuantCodes {
-  std::int64_t lambda = 0;              // λ / Δλ
-  std::array<std::int64_t, 3> sigma{};  // ln σ_a / Δ_lnσ
+  std::int64_t lambda = 0;                 // λ / Δλ
+  std::array<std::int64_t, 3> sigma{};     // ln σ_a / Δ_lnσ
   std::array<std::int64_t, 3> rotation{};  // rotation vector / Δ_r (0 when axis-aligned)
   std::array<std::int64_t, 3> centre{};    // μ_a / Δμ_a
   friend bool operator==(const QuantCodes&, const QuantCodes&) = default;

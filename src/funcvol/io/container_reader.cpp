@@ -125,9 +125,10 @@ ContainerReader::SectionHeader ContainerReader::read_section_header(std::uint64_
   try {
     s.length = r.varint();
   } catch (const Error&) {
-    fail(fmt::format("{}: its length is not a valid variable-length integer (file corrupt or "
-                     "truncated)",
-                     what));
+    fail(
+        fmt::format("{}: its length is not a valid variable-length integer (file corrupt or "
+                    "truncated)",
+                    what));
   }
   s.header_bytes = r.position();
   return s;
@@ -153,10 +154,10 @@ void ContainerReader::read_sections() {
   info_ = decode_meta(read_payload(meta, "section META"), name_ + ": section META");
   if (format_version_for(info_.settings) != version_) {
     if (version_ == 3 || info_.settings.quant_budget > 0)
-      fail(fmt::format(
-          "section META: settings.quant_budget is {} but the file is format version {} "
-          "(version 3 is exactly a quantised file; file corrupt)",
-          info_.settings.quant_budget, version_));
+      fail(
+          fmt::format("section META: settings.quant_budget is {} but the file is format version {} "
+                      "(version 3 is exactly a quantised file; file corrupt)",
+                      info_.settings.quant_budget, version_));
     fail(
         fmt::format("section META: settings.basis is {} but the file is format version {} "
                     "(version 2 is exactly the oriented basis; file corrupt)",
@@ -211,7 +212,8 @@ void ContainerReader::read_index(const SectionHeader& index) {
         fail(fmt::format("section INDX gives FRAM {} {} bytes, it has {} (file corrupt)", k, size,
                          end_of(frames_[k]) - frames_[k].offset));
     if (r.remaining() != 0)
-      fail(fmt::format("section INDX has {} bytes after its entries (file corrupt)", r.remaining()));
+      fail(
+          fmt::format("section INDX has {} bytes after its entries (file corrupt)", r.remaining()));
   } else {
     read_index_v1(index);
   }

@@ -1,0 +1,92 @@
+// Format version 3 end to end: a series encoded with quantisation, written, read back, and its
+// e_max measured on every input point by an independent brute-force decode of the file's functions
+// (the truncated sum of gaussian.h, in file order). Grid and scattered inputs, both bases, I- and
+// P-frames: the bound holds for what the decoder reads, and the file reports what it measured.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "funcvol/codec/encoder.h"
+#include "funcvol/codec/temporal_encoder.h"
+#include "funcvol/data/generators.h"
+#include "funcvol/io/container.h"
+#include "io/container_fixture.h"
+
+namespace funcvol::test {
+namespace {
+
+struct Case {
+  const char* name;
+  bool scattered;
+  Basis basis;
+};
+
+// Returns the number of P-frames, so the caller can see the residual frames were covered.
+int encode_and_check(const Case& c) {
+  SCOPED_TRACE(c.name);
+  auto points = std::make_shared<PointSet>();
+  if (c.scattered) {
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<float> u(0, 1);
+    for (int i = 0; i < 3000; ++i) points->positions.push_back({u(rng), u(rng), u(rng)});
+  } else {
+    *points = PointSet::from_grid(unit_grid(14));
+  }
+  EncodeOptions options;  // defaults: DE, range normalisation, format version 3
+  options.settings.basis = c.basis;
+  options.settings.norm = c.basis == Basis::Oriented ? Norm::L2 : Norm::H1;
+  options.settings.gof = 4;
+  EXPECT_GT(options.settings.quant_budget, 0);
+  Sequence seq;
+  seq.info.domain = Domain::fit(points->bounds());
+  seq.info.world_bounds = points->bounds();
+  seq.info.settings = options.settings;
+  TemporalEncoder encoder(seq.info.domain, options);
+  std::vector<std::vector<float>> values;
+  for (int t = 0; t < 6; ++t) {
+    Samples s;
+    s.points = points;
+    s.values = gaussians_field(*points, t);
+    s.time = t;
+    values.push_back(s.values);
+    seq.frames.push_back(encoder.encode(std::move(s)));
+  }
+  TempDir dir;
+  write_sequence(dir / "q.fvol", seq, false);
+  const Bytes bytes = read_bytes(dir / "q.fvol");
+  EXPECT_EQ(load_u32(bytes, 8), 3u);
+  const Sequence back = read_sequence(dir / "q.fvol");
+  EXPECT_EQ(back.frames.size(), seq.frames.size());
+  int p_frames = 0;
+  for (std::size_t t = 0; t < back.frames.size(); ++t) {
+    const Frame& f = back.frames[t];
+    p_frames += f.type == FrameType::P;
+    EXPECT_GT(f.budget, 0);
+    const std::vector<Gaussian> fns = back.functions_for(t);
+    const Frame& iframe = back.frames[back.iframe_of(t)];
+    const ValueScaling own = value_scaling_of(values[t], options.settings.normalize);
+    double worst = 0;
+    for (std::size_t i = 0; i < points->size(); ++i) {
+      const Vec3 u = back.info.domain.unit_from_world(to_double(points->positions[i]));
+      const double f_hat = iframe.offset + iframe.scale * evaluate_sum(fns, u, options.settings.cutoff);
+      worst = std::max(worst, std::abs(f_hat - values[t][i]) / own.scale);
+    }
+    EXPECT_LT(worst, options.settings.e_th) << "step " << t;
+    // The file's e_max is this, to the float32 it is stored in (and the sum's order).
+    EXPECT_NEAR(f.stats.e_max_curr, worst, 1e-6 + 1e-6 * worst) << "step " << t;
+  }
+  return p_frames;
+}
+
+TEST(QuantisedFile, BoundHoldsOnEveryPointFromTheFileAlone) {
+  int p_frames = 0;
+  for (const Case& c : {Case{"grid, axis", false, Basis::Axis},
+                        Case{"grid, oriented", false, Basis::Oriented},
+                        Case{"scattered, axis", true, Basis::Axis},
+                        Case{"scattered, oriented", true, Basis::Oriented}})
+    p_frames += encode_and_check(c);
+  EXPECT_GT(p_frames, 0) << "no P-frame: the test would not cover the residual frames";
+}
+
+}  // namespace
+}  // namespace funcvol::test
