@@ -35,6 +35,7 @@ struct Args {
   std::string basis = "axis";
   std::uint32_t format_version = 3;
   double quant_budget = kDefaultQuantBudget;
+  bool quant_budget_given = false;
   bool reproducible = false;
   std::string assignment = "round-robin";
 };
@@ -61,6 +62,9 @@ void encode_command(const Args& args, MpiJob* job) {
     throw OptionError("format_version", "1 holds the axis basis only; use 2 for --basis oriented");
   if (args.format_version == 2 && !oriented)
     throw OptionError("format_version", "2 holds the oriented basis only; use 1 for --basis axis");
+  if (args.format_version != 3 && args.quant_budget_given)
+    throw OptionError("quant_budget", "applies to format version 3 only (formats 1 and 2 store "
+                                      "float32 parameters)");
   options.settings.quant_budget = args.format_version == 3 ? args.quant_budget : 0;
   if (args.format_version == 3 && !(args.quant_budget > 0))
     throw OptionError("quant_budget", "must be > 0 in format version 3");
@@ -187,7 +191,8 @@ void add_encode(CLI::App& app, const Globals& globals) {
       ->capture_default_str()
       ->check(CLI::IsMember(choices<GroupAssignment>()));
   sub->add_flag("-f,--force", args->force, "overwrite existing outputs");
-  sub->callback([args, &globals] {
+  sub->callback([args, &globals, sub] {
+    args->quant_budget_given = sub->count("--quant-budget") > 0;
     // Join the MPI job first: every rank must reach the same collective steps. A failure on a
     // worker goes to rank 0, which prints it and ends the job (no rank writes anything but 0).
     std::unique_ptr<MpiJob> job = join_mpi_job();

@@ -381,6 +381,10 @@ TEST_F(Cli, OrientedBasisWritesVersion2AndVerifiesOnEveryPoint) {
   const Result wrong = run("encode " + p("t") + " -o " + p("b.fvol") + " --format-version 2");
   EXPECT_EQ(wrong.code, 1) << wrong.err;
   EXPECT_NE(wrong.err.find("--format-version"), std::string::npos) << wrong.err;
+  const Result budget =
+      run("encode " + p("t") + " -o " + p("b.fvol") + " --format-version 1 --quant-budget 0.3");
+  EXPECT_EQ(budget.code, 1) << budget.err;
+  EXPECT_NE(budget.err.find("--quant-budget"), std::string::npos) << budget.err;
   EXPECT_NE(run("encode " + p("t") + " -o " + p("b.fvol") + " --basis tilted").code, 0);
   EXPECT_FALSE(fs::exists(p("b.fvol")));
 }
