@@ -4,6 +4,7 @@
 // round-trips, a short or corrupt stream is one clear error, and the frame's rules are enforced.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstring>
@@ -52,20 +53,25 @@ class PageDecoder {
   explicit PageDecoder(const Bytes& s) : s_(s) {
     for (int i = 0; i < 4; ++i) code_ = (code_ << 8) | next();
   }
-  int bit(std::uint16_t& p) {
+  // "k is 1, 2, 3 for a model's first three decisions and 4 from then on": the count lives in
+  // the model beside p.
+  int bit(std::uint16_t& p, int& seen) {
     const std::uint32_t bound = (range_ >> 11) * p;
+    const int k = std::min(seen + 1, 4);
+    ++seen;
     int b;
     if (code_ < bound) {
-      range_ = bound, p = std::uint16_t(p + ((2048 - p) >> 4)), b = 0;
+      range_ = bound, p = std::uint16_t(p + ((2048 - p) >> k)), b = 0;
     } else {
-      code_ -= bound, range_ -= bound, p = std::uint16_t(p - (p >> 4)), b = 1;
+      code_ -= bound, range_ -= bound, p = std::uint16_t(p - (p >> k)), b = 1;
     }
     while (range_ < (1u << 24)) range_ <<= 8, code_ = (code_ << 8) | next();
     return b;
   }
   int half() {
     std::uint16_t p = 1024;
-    return bit(p);  // adapts only the copy
+    int seen = 0;
+    return bit(p, seen);  // adapts only the copy
   }
 
  private:
@@ -80,24 +86,25 @@ class PageDecoder {
 // one, the first with a probability per n, the second with one per n and the first bit, the rest
 // at ½."
 struct PageModel {
-  std::uint16_t zero = 1024, sign = 1024, length[64], top[64][3];
-  PageModel() {
-    for (auto& l : length) l = 1024;
-    for (auto& t : top) t[0] = t[1] = t[2] = 1024;
-  }
+  struct P {
+    std::uint16_t p = 1024;
+    int seen = 0;
+  };
+  P zero, sign, length[64], top[64][3];
+  static int bit(PageDecoder& d, P& m) { return d.bit(m.p, m.seen); }
   std::int64_t read(PageDecoder& d) {
-    if (d.bit(zero)) return 0;
-    const bool negative = d.bit(sign);
+    if (bit(d, zero)) return 0;
+    const bool negative = bit(d, sign);
     int n = 1;
-    while (n < 63 && d.bit(length[n])) ++n;
+    while (n < 63 && bit(d, length[n])) ++n;
     std::uint64_t mag = 1;
     int first = 0;
     for (int k = 0; k < n - 1; ++k) {
       int x;
       if (k == 0)
-        x = first = d.bit(top[n][0]);
+        x = first = bit(d, top[n][0]);
       else if (k == 1)
-        x = d.bit(top[n][1 + first]);
+        x = bit(d, top[n][1 + first]);
       else
         x = d.half();
       mag = (mag << 1) | std::uint64_t(x);

@@ -1,5 +1,6 @@
 #include "funcvol/codec/range_coder.h"
 
+#include <algorithm>
 #include <bit>
 
 namespace funcvol {
@@ -8,11 +9,20 @@ namespace {
 
 constexpr std::uint32_t kTop = 1u << 24;
 
-void adapt(std::uint16_t& prob, int b) {
+// A model is p (bits 0–11, the probability of a 0 in 2048ths) and n (bits 12–13, how many times
+// it has adapted, up to 3). The k-th update moves p by 1/2^k of the way (k = n + 1 ≤ kAdaptShift),
+// so a fresh model learns about as fast as a count would, then settles to 1/16.
+std::uint16_t probability(std::uint16_t model) { return std::uint16_t(model & 0x0FFF); }
+
+void adapt(std::uint16_t& model, int b) {
+  const unsigned n = model >> 12;
+  const unsigned shift = std::min<unsigned>(n + 1, kAdaptShift);
+  unsigned p = probability(model);
   if (b)
-    prob = std::uint16_t(prob - (prob >> kAdaptShift));
+    p -= p >> shift;
   else
-    prob = std::uint16_t(prob + (((1u << kProbBits) - prob) >> kAdaptShift));
+    p += ((1u << kProbBits) - p) >> shift;
+  model = std::uint16_t(p | (std::min(n + 1, 3u) << 12));
 }
 
 }  // namespace
@@ -45,7 +55,7 @@ void RangeEncoder::encode(std::uint32_t bound, int b) {
 }
 
 void RangeEncoder::bit(std::uint16_t& prob, int b) {
-  encode((range_ >> kProbBits) * prob, b);
+  encode((range_ >> kProbBits) * probability(prob), b);
   adapt(prob, b);
 }
 
@@ -103,7 +113,7 @@ std::uint8_t RangeDecoder::next() {
 }
 
 int RangeDecoder::bit(std::uint16_t& prob) {
-  const std::uint32_t bound = (range_ >> kProbBits) * prob;
+  const std::uint32_t bound = (range_ >> kProbBits) * probability(prob);
   int b;
   if (code_ < bound) {
     range_ = bound;

@@ -1,5 +1,6 @@
 // codec/range_coder: an adaptive binary range coder (the carry-less scheme of LZMA: 32-bit range,
-// 11-bit probabilities, adapted by 1/16 of the distance after each bit) and on top of it a coder
+// 11-bit probabilities, moved 1/2, 1/4, 1/8 and then 1/16 of the way after each bit, so that a
+// model fresh in every frame learns fast) and on top of it a coder
 // of signed integers with one adaptive model per stream (IntModel: zero flag, sign, bit length in
 // unary, the two bits under the leading one; lower bits are coded at probability ½). It codes
 // format version 3's functions (codec/function_coding, docs/FORMAT.md "Function stream"): a frame

@@ -160,7 +160,11 @@ SequenceInfo decode_meta(std::span<const std::uint8_t> payload, const std::strin
   e.max_functions =
       static_cast<std::uint32_t>(f.integer(s, "max_functions", "settings", 0, kU32Max));
   e.quant_budget = 0;  // optional: absent (versions 1 and 2) means unquantised
-  if (s.contains("quant_budget")) e.quant_budget = f.number(s, "quant_budget", "settings");
+  if (s.contains("quant_budget")) {
+    e.quant_budget = f.number(s, "quant_budget", "settings");
+    if (!(e.quant_budget > 0 && e.quant_budget <= 1))
+      f.fail("settings.quant_budget", "must be in (0, 1] when present");
+  }
   if (s.contains("coarse_levels"))  // optional: absent means 0
     e.coarse_levels = static_cast<int>(f.integer(s, "coarse_levels", "settings", 0, 6));
   if (s.contains("basis")) e.basis = parse_enum<Basis>(f, s, "basis");  // absent: axis-aligned
@@ -233,6 +237,8 @@ std::string info_problem(const SequenceInfo& info) {
                        enum_choices<Temporal>());
   if (unknown(s.basis))
     return fmt::format("settings.basis is {}, not {}", int(s.basis), enum_choices<Basis>());
+  if (!(s.quant_budget >= 0 && s.quant_budget <= 1))
+    return fmt::format("settings.quant_budget is {}, not in [0, 1]", s.quant_budget);
   return {};
 }
 
