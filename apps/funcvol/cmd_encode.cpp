@@ -63,8 +63,9 @@ void encode_command(const Args& args, MpiJob* job) {
   if (args.format_version == 2 && !oriented)
     throw OptionError("format_version", "2 holds the oriented basis only; use 1 for --basis axis");
   if (args.format_version != 3 && args.quant_budget_given)
-    throw OptionError("quant_budget", "applies to format version 3 only (formats 1 and 2 store "
-                                      "float32 parameters)");
+    throw OptionError("quant_budget",
+                      "applies to format version 3 only (formats 1 and 2 store "
+                      "float32 parameters)");
   options.settings.quant_budget = args.format_version == 3 ? args.quant_budget : 0;
   if (args.format_version == 3 && !(args.quant_budget > 0))
     throw OptionError("quant_budget", "must be > 0 in format version 3");

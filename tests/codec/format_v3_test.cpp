@@ -118,7 +118,9 @@ struct PageSteps {
   double s;
   explicit PageSteps(float b) : s(double(b) / 7) {}
   double lambda() const { return 2 * s; }
-  double sigma(double l) const { return std::clamp(3 * 2.718281828459045 * s / l, 1.0 / 65536, 0.25); }
+  double sigma(double l) const {
+    return std::clamp(3 * 2.718281828459045 * s / l, 1.0 / 65536, 0.25);
+  }
   double centre(double l, double sigma_a) const {
     const double c = std::min(1.0, 6 * 1.6487212707001282 * s / (1.7320508075688772 * l));
     return std::max(c * sigma_a, 1.0 / 1048576);
@@ -192,11 +194,11 @@ TEST(FormatV3, AFrameDecodedByHandFromTheFormatPage) {
   const Bytes payload = encode_frame(f, 7, FrameFormat{3, false});
   Cursor c{payload};
   const std::uint8_t flags = c.u8();
-  EXPECT_EQ(flags & 1, 1);              // P
-  EXPECT_EQ((flags >> 1) & 3, 1);       // mode 1
-  EXPECT_EQ(flags & 8, 8);              // met_threshold
-  EXPECT_EQ(flags & 16, 0);             // time = step index: not stored
-  EXPECT_EQ(flags & 32, 32);            // e^prev stored
+  EXPECT_EQ(flags & 1, 1);         // P
+  EXPECT_EQ((flags >> 1) & 3, 1);  // mode 1
+  EXPECT_EQ(flags & 8, 8);         // met_threshold
+  EXPECT_EQ(flags & 16, 0);        // time = step index: not stored
+  EXPECT_EQ(flags & 32, 32);       // e^prev stored
   EXPECT_EQ(flags & 0xC0, 0);
   EXPECT_EQ(c.varint(), 7u);
   EXPECT_EQ(c.f32(), 0.25f);

@@ -68,7 +68,8 @@ int encode_and_check(const Case& c) {
     double worst = 0;
     for (std::size_t i = 0; i < points->size(); ++i) {
       const Vec3 u = back.info.domain.unit_from_world(to_double(points->positions[i]));
-      const double f_hat = iframe.offset + iframe.scale * evaluate_sum(fns, u, options.settings.cutoff);
+      const double f_hat =
+          iframe.offset + iframe.scale * evaluate_sum(fns, u, options.settings.cutoff);
       worst = std::max(worst, std::abs(f_hat - values[t][i]) / own.scale);
     }
     EXPECT_LT(worst, options.settings.e_th) << "step " << t;
@@ -80,10 +81,10 @@ int encode_and_check(const Case& c) {
 
 TEST(QuantisedFile, BoundHoldsOnEveryPointFromTheFileAlone) {
   int p_frames = 0;
-  for (const Case& c : {Case{"grid, axis", false, Basis::Axis},
-                        Case{"grid, oriented", false, Basis::Oriented},
-                        Case{"scattered, axis", true, Basis::Axis},
-                        Case{"scattered, oriented", true, Basis::Oriented}})
+  for (const Case& c :
+       {Case{"grid, axis", false, Basis::Axis}, Case{"grid, oriented", false, Basis::Oriented},
+        Case{"scattered, axis", true, Basis::Axis},
+        Case{"scattered, oriented", true, Basis::Oriented}})
     p_frames += encode_and_check(c);
   EXPECT_GT(p_frames, 0) << "no P-frame: the test would not cover the residual frames";
 }
