@@ -178,7 +178,8 @@ Frame quantised_frame(std::uint32_t seed, std::size_t n, float budget) {
   f.stats = {0.04, 0.01, 0.049, 0.012, 1.5, 4096, 77, true};
   for (std::size_t i = 0; i < n; ++i) {
     Gaussian g;
-    g.weight = float((u(rng) - 0.5) * 2);
+    const double w = 0.05 + u(rng);  // none rounds to λ = 0, which is never stored
+    g.weight = float(u(rng) < 0.5 ? -w : w);
     for (int a = 0; a < 3; ++a) {
       g.center[a] = float(u(rng));
       g.sigma[a] = float(0.01 + 0.2 * u(rng));
@@ -269,6 +270,9 @@ TEST(FormatV3, TheWriterRefusesFunctionsOffTheGridAndOffsetsThatAreNotFloat32) {
   Frame scale = f;
   scale.scale = 0.1;  // not a float32 value
   EXPECT_NE(frame_problem(scale, 1, {3, false}).find("float32"), std::string::npos);
+  Frame vanished = f;
+  vanished.functions[1].weight = 0;
+  EXPECT_NE(frame_problem(vanished, 1, {3, false}).find("λ = 0"), std::string::npos);
   Frame budget = f;
   budget.budget = 0;
   EXPECT_NE(frame_problem(budget, 1, {3, false}).find("budget"), std::string::npos);

@@ -243,6 +243,8 @@ std::string frame_problem(const Frame& f, std::size_t index, FrameFormat format)
       return fmt::format("function {}: σ = ({}, {}, {}) must be finite and > 0", j, g.sigma.x,
                          g.sigma.y, g.sigma.z);
     if (version >= 3) {
+      if (g.weight == 0)
+        return fmt::format("function {} has λ = 0 (format version 3 stores none)", j);
       if (!format.rotated && !g.axis_aligned())
         return fmt::format("function {} is rotated, but the file's basis is axis", j);
       const Gaussian on_grid = Quantiser(f.budget, format.rotated).snap(g);

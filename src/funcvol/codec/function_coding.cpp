@@ -4,9 +4,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "funcvol/codec/range_coder.h"
 #include "funcvol/core/error.h"
+#include "funcvol/core/size_limits.h"
 
 namespace funcvol {
 
@@ -39,6 +41,9 @@ struct StreamState {
   double prev_centre[3] = {0.5, 0.5, 0.5};  // μ of the previous function
 };
 
+// The encoder clamps μ to [−4, 4] (core/quantiser); a decoded centre beyond twice that is corrupt.
+constexpr float kCentreBound = 8;
+
 std::int64_t predict(double value, double step) {
   return std::int64_t(std::nearbyint(value / step));
 }
@@ -63,9 +68,11 @@ std::vector<SymbolRow> function_symbols(std::span<const Gaussian> functions, con
   double prev_centre[3] = {0.5, 0.5, 0.5};
   for (const Gaussian& g : functions) {
     const QuantCodes c = q.quantise(g);
+    if (c.lambda == 0)
+      throw std::logic_error("function_symbols: a function with λ = 0 is not stored");
     SymbolRow row{};
     row[0] = c.lambda;
-    if (c.lambda != 0) {
+    {
       const double abs_lambda = double(std::abs(c.lambda)) * q.lambda_step();
       const double ds = q.log_sigma_step(abs_lambda);
       row[1] = c.sigma[0] - predict(prev_log_sigma1, ds);
@@ -95,7 +102,6 @@ std::vector<std::uint8_t> encode_symbols(std::span<const SymbolRow> rows, bool r
   StreamState s;
   for (const SymbolRow& row : rows) {
     enc.integer(s.lambda, row[0]);
-    if (row[0] == 0) continue;  // a vanished function: nothing else is coded
     enc.integer(s.sigma1, row[1]);
     enc.integer(s.sigma2, row[2]);
     enc.integer(s.sigma3, row[3]);
@@ -113,8 +119,12 @@ std::vector<Gaussian> decode_functions(std::span<const std::uint8_t> bytes, std:
                             count, bytes.size()));
   RangeDecoder dec(bytes);
   StreamState s;
+  // The stream's length bounds the count, but loosely (a crafted stream of skewed decisions can
+  // be dense): the functions must also fit the memory limit, and the vector grows as they decode.
+  MemoryBudget{}.require(checked_mul(count, sizeof(Gaussian)),
+                         fmt::format("{}: {} functions", context, count));
   std::vector<Gaussian> out;
-  out.reserve(std::size_t(count));
+  out.reserve(std::size_t(std::min<std::uint64_t>(count, 1 << 16)));
   auto checked = [&](std::int64_t v, const char* what, std::uint64_t j) {
     if (v > Quantiser::kMaxCode || v < -Quantiser::kMaxCode)
       throw Error(fmt::format("{}: function {}: {} code {} is out of range", context, j, what, v));
@@ -127,10 +137,9 @@ std::vector<Gaussian> decode_functions(std::span<const std::uint8_t> bytes, std:
           fmt::format("{}: function stream ends after {} of {} functions", context, j, count));
     QuantCodes c;
     c.lambda = checked(dec.integer(s.lambda), "λ", j);
-    if (c.lambda == 0) {
-      out.push_back(q.dequantise(c));
-      continue;
-    }
+    if (c.lambda == 0)
+      throw Error(fmt::format("{}: function {} has λ = 0 (a vanished function is never stored)",
+                              context, j));
     const double abs_lambda = double(std::abs(c.lambda)) * q.lambda_step();
     const double ds = q.log_sigma_step(abs_lambda);
     c.sigma[0] =
@@ -141,14 +150,23 @@ std::vector<Gaussian> decode_functions(std::span<const std::uint8_t> bytes, std:
     if (q.rotated())
       for (int a = 0; a < 3; ++a)
         c.rotation[std::size_t(a)] = checked(dec.integer(s.rotation[a]), "rotation", j);
-    // μ's steps need the decoded σ (and rotation does not enter them).
+    // μ's steps need the decoded σ (and rotation does not enter them). A corrupt code must not
+    // reach the next prediction as an infinity or a value whose quotient overflows an integer.
     Gaussian d = q.dequantise(c);
+    for (int a = 0; a < 3; ++a)
+      if (!(std::isfinite(d.sigma[a]) && d.sigma[a] > 0))
+        throw Error(fmt::format("{}: function {}: σ decodes to {}, not finite and > 0", context, j,
+                                d.sigma[a]));
     for (int a = 0; a < 3; ++a) {
       const double dm = q.centre_step(abs_lambda, d.sigma, a);
       c.centre[std::size_t(a)] = checked(
           predict(s.prev_centre[a], dm) + checked(dec.integer(s.centre[a]), "μ", j), "μ", j);
     }
     d = q.dequantise(c);
+    for (int a = 0; a < 3; ++a)
+      if (!(std::abs(d.center[a]) <= kCentreBound))
+        throw Error(fmt::format("{}: function {}: μ decodes to {}, outside [−{}, {}]", context, j,
+                                d.center[a], kCentreBound, kCentreBound));
     for (int a = 0; a < 3; ++a) s.prev_centre[a] = double(d.center[a]);
     out.push_back(d);
   }
