@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <string_view>
 
 #include "funcvol/codec/function_coding.h"
 #include "funcvol/core/error.h"
@@ -225,6 +226,11 @@ std::string frame_problem(const Frame& f, std::size_t index, FrameFormat format)
   };
   for (const auto& [name, v] : values)
     if (!std::isfinite(v)) return fmt::format("{} is {}, not a finite number", name, v);
+  // Version 3 stores them as float32 (the time excepted).
+  if (version >= 3)
+    for (const auto& [name, v] : values)
+      if (std::string_view(name) != "time" && !std::isfinite(float(v)))
+        return fmt::format("{} is {}, beyond float32", name, v);
 
   if (version >= 3 && !f.functions.empty() && !(std::isfinite(f.budget) && f.budget > 0))
     return fmt::format("quantisation budget {} must be finite and > 0 in format version 3",

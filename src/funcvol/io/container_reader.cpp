@@ -281,7 +281,8 @@ Sequence read_sequence(const std::filesystem::path& file) {
   ContainerReader reader(file);
   Sequence sequence;
   sequence.info = reader.info();
-  sequence.frames.reserve(reader.frame_count());  // bounded: each frame occupies ≥ 108 bytes
+  // Bounded by the file: each frame occupies ≥ 108 bytes (versions 1–2) or 34 (version 3).
+  sequence.frames.reserve(reader.frame_count());
   for (std::size_t i = 0; i < reader.frame_count(); ++i)
     sequence.frames.push_back(reader.read_frame(i));
   return sequence;
