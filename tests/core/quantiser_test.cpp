@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 namespace funcvol {
@@ -94,6 +95,26 @@ TEST(Quantiser, AFunctionUnderHalfALambdaStepVanishes) {
   EXPECT_EQ(q.quantise(tiny).lambda, 0);
   EXPECT_EQ(q.snap(tiny).weight, 0.f);
   EXPECT_TRUE(q.snap(tiny).support(1e-3).empty());
+}
+
+TEST(Quantiser, NonFiniteParametersCodeToBoundedValues) {
+  // A diverged LM fit may hand NaN or ∞ to snap before the fitter discards it: no undefined
+  // conversion, and the codes stay within what a decoder accepts.
+  const Quantiser q(0.025, true);
+  const float nan = std::numeric_limits<float>::quiet_NaN(),
+              inf = std::numeric_limits<float>::infinity();
+  for (const Gaussian& g :
+       {Gaussian{nan, {0.5f, 0.5f, 0.5f}, {0.1f, 0.1f, 0.1f}},
+        Gaussian{1, {nan, inf, -inf}, {0.1f, nan, inf}},
+        Gaussian{inf, {0.5f, 0.5f, 0.5f}, {0.1f, 0.1f, 0.1f}, {nan, 0, 0, 1}}}) {
+    const QuantCodes c = q.quantise(g);
+    EXPECT_LE(std::abs(c.lambda), Quantiser::kMaxCode);
+    for (int a = 0; a < 3; ++a) {
+      EXPECT_LE(std::abs(c.sigma[std::size_t(a)]), Quantiser::kMaxCode);
+      EXPECT_LE(std::abs(c.centre[std::size_t(a)]), Quantiser::kMaxCode);
+      EXPECT_LE(std::abs(c.rotation[std::size_t(a)]), Quantiser::kMaxCode);
+    }
+  }
 }
 
 TEST(Quantiser, TheBudgetIsFloat32SoEncoderAndDecoderAgree) {

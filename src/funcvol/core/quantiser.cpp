@@ -22,9 +22,12 @@ constexpr double kCentreLimit = 4;                // μ is clamped to [−4, 4] 
 constexpr std::int64_t kMaxLambdaCode = std::int64_t(1) << 22;  // float(k·Δλ) is exact to k
 constexpr double kLogSigmaLimit = 40;                           // σ ∈ [e⁻⁴⁰, e⁴⁰]
 
+// NaN (an LM fit that diverged, which the fitter then discards) codes 0 rather than reaching an
+// undefined conversion; ±∞ clamp to the limit.
 std::int64_t code_of(double v, double step, double limit) {
-  const double q = std::nearbyint(std::clamp(v / step, -limit, limit));
-  return std::int64_t(q);
+  const double ratio = v / step;
+  if (std::isnan(ratio)) return 0;
+  return std::int64_t(std::nearbyint(std::clamp(ratio, -limit, limit)));
 }
 
 double sigma_ratio_sq(Vec3f sigma) {
