@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <optional>
 #include <string_view>
 
 #include "funcvol/codec/function_coding.h"
@@ -235,6 +236,9 @@ std::string frame_problem(const Frame& f, std::size_t index, FrameFormat format)
   if (version >= 3 && !f.functions.empty() && !(std::isfinite(f.budget) && f.budget > 0))
     return fmt::format("quantisation budget {} must be finite and > 0 in format version 3",
                        f.budget);
+  // The budget was checked above; one quantiser for the frame's grid.
+  std::optional<Quantiser> quantiser;
+  if (version >= 3 && !f.functions.empty()) quantiser.emplace(f.budget, format.rotated);
   for (std::size_t j = 0; j < f.functions.size(); ++j) {
     const Gaussian& g = f.functions[j];
     bool finite = std::isfinite(g.weight);
@@ -253,7 +257,7 @@ std::string frame_problem(const Frame& f, std::size_t index, FrameFormat format)
         return fmt::format("function {} has λ = 0 (format version 3 stores none)", j);
       if (!format.rotated && !g.axis_aligned())
         return fmt::format("function {} is rotated, but the file's basis is axis", j);
-      const Gaussian on_grid = Quantiser(f.budget, format.rotated).snap(g);
+      const Gaussian on_grid = quantiser->snap(g);
       if (std::memcmp(&on_grid, &g, sizeof g) != 0)
         return fmt::format(
             "function {} is not on the quantisation grid of budget {} (format version 3 "

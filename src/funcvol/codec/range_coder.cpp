@@ -112,8 +112,7 @@ std::uint8_t RangeDecoder::next() {
   return 0;
 }
 
-int RangeDecoder::bit(std::uint16_t& prob) {
-  const std::uint32_t bound = (range_ >> kProbBits) * probability(prob);
+int RangeDecoder::decode(std::uint32_t bound) {
   int b;
   if (code_ < bound) {
     range_ = bound;
@@ -123,7 +122,6 @@ int RangeDecoder::bit(std::uint16_t& prob) {
     range_ -= bound;
     b = 1;
   }
-  adapt(prob, b);
   while (range_ < kTop) {
     range_ <<= 8;
     code_ = (code_ << 8) | next();
@@ -131,24 +129,13 @@ int RangeDecoder::bit(std::uint16_t& prob) {
   return b;
 }
 
-int RangeDecoder::direct_bit() {
-  std::uint16_t half = kProbHalf;  // not adapted: a fresh copy each time
-  const std::uint32_t bound = (range_ >> kProbBits) * half;
-  int b;
-  if (code_ < bound) {
-    range_ = bound;
-    b = 0;
-  } else {
-    code_ -= bound;
-    range_ -= bound;
-    b = 1;
-  }
-  while (range_ < kTop) {
-    range_ <<= 8;
-    code_ = (code_ << 8) | next();
-  }
+int RangeDecoder::bit(std::uint16_t& prob) {
+  const int b = decode((range_ >> kProbBits) * probability(prob));
+  adapt(prob, b);
   return b;
 }
+
+int RangeDecoder::direct_bit() { return decode((range_ >> kProbBits) * kProbHalf); }
 
 std::int64_t RangeDecoder::integer(IntModel& m) {
   if (bit(m.zero)) return 0;

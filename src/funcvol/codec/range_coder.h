@@ -62,6 +62,7 @@ class RangeDecoder {
 
  private:
   std::uint8_t next();
+  int decode(std::uint32_t bound);  // the mirror of RangeEncoder::encode
   std::span<const std::uint8_t> bytes_;
   std::size_t pos_ = 0;
   std::uint64_t overrun_ = 0;
