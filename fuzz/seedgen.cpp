@@ -1,5 +1,6 @@
 // fuzz_seedgen: writes the seed inputs in fuzz/corpus/ that the CLI cannot write directly.
-//   fuzz_seedgen frame_message OUT_DIR FILE.fvol…   one message per frame of each file (≤ 3 each)
+//   fuzz_seedgen frame_message OUT_DIR FILE.fvol…   one message per frame of each file: its first
+//                                                   three and its first update frame
 //   fuzz_seedgen vtk OUT_DIR                        small VTK XML files of every kind and encoding
 // The container, raw_series and csv seeds come from `funcvol gen` and `funcvol encode` (see
 // scripts/fuzz --help). Built with the fuzz targets (-DFUNCVOL_FUZZ=ON), not run by scripts/fuzz.
@@ -25,6 +26,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "funcvol/codec/frame_message.h"
 #include "funcvol/io/container.h"
@@ -36,7 +38,12 @@ namespace {
 int frame_messages(const fs::path& out, int argc, char** argv) {
   for (int a = 0; a < argc; ++a) {
     funcvol::ContainerReader reader(argv[a]);
-    for (std::size_t i = 0; i < std::min<std::size_t>(reader.frame_count(), 3); ++i) {
+    // The first three frames, and the first update frame (mode 4) after them.
+    std::vector<std::size_t> picks;
+    for (std::size_t i = 0; i < reader.frame_count(); ++i)
+      if (i < 3 || (picks.size() == 3 && reader.read_frame(i).mode == funcvol::Mode::Update))
+        picks.push_back(i);
+    for (std::size_t i : picks) {
       funcvol::StepReport report;
       report.step = i;
       report.fit.functions = static_cast<std::uint32_t>(reader.function_count(i));

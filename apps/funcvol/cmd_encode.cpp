@@ -27,15 +27,16 @@ namespace {
 struct Args {
   bool force = false;
   std::string input, out, stats, field, normalize = "range", norm = "h1", pframe_norm = "l2",
-                                        temporal = "de";
+                                        temporal = "de", modes = "rate";
   double error = 0.05, alpha = 0.6;
   int gof = 16;
   std::uint32_t max_functions = 0;
   int coarse_levels = 0;
   std::string basis = "axis";
-  std::uint32_t format_version = 3;
+  std::uint32_t format_version = 4;
   double quant_budget = kDefaultQuantBudget;
   bool quant_budget_given = false;
+  bool modes_given = false;
   bool reproducible = false;
   std::string assignment = "round-robin";
 };
@@ -50,25 +51,30 @@ void encode_command(const Args& args, MpiJob* job) {
   options.settings.norm = choice<Norm>(args.norm);
   options.settings.pframe_norm = choice<Norm>(args.pframe_norm);
   options.settings.temporal = choice<Temporal>(args.temporal);
+  // Older layouts keep the paper's rules unless asked (their files then match older funcvol's).
+  options.settings.modes =
+      args.modes_given || args.format_version >= 4 ? choice<Modes>(args.modes) : Modes::Paper;
   options.settings.alpha = args.alpha;
   options.settings.gof = args.gof;
   options.settings.max_functions = args.max_functions;
   options.settings.coarse_levels = args.coarse_levels;
   options.settings.basis = choice<Basis>(args.basis);
-  // Version 3 quantises (β = --quant-budget); 1 and 2 store float32 parameters, 2 exactly for
-  // the oriented basis (docs/FORMAT.md).
+  // Versions 3 and 4 quantise (β = --quant-budget; 4 adds update frames); 1 and 2 store float32
+  // parameters, 2 exactly for the oriented basis (docs/FORMAT.md).
   const bool oriented = options.settings.basis == Basis::Oriented;
   if (args.format_version == 1 && oriented)
     throw OptionError("format_version", "1 holds the axis basis only; use 2 for --basis oriented");
   if (args.format_version == 2 && !oriented)
     throw OptionError("format_version", "2 holds the oriented basis only; use 1 for --basis axis");
-  if (args.format_version != 3 && args.quant_budget_given)
+  const bool quantised = args.format_version >= 3;
+  if (!quantised && args.quant_budget_given)
     throw OptionError("quant_budget",
-                      "applies to format version 3 only (formats 1 and 2 store "
+                      "applies to format versions 3 and 4 only (formats 1 and 2 store "
                       "float32 parameters)");
-  options.settings.quant_budget = args.format_version == 3 ? args.quant_budget : 0;
-  if (args.format_version == 3 && !(args.quant_budget > 0))
-    throw OptionError("quant_budget", "must be > 0 in format version 3");
+  options.settings.quant_budget = quantised ? args.quant_budget : 0;
+  if (quantised && !(args.quant_budget > 0))
+    throw OptionError("quant_budget", "must be > 0 in format versions 3 and 4");
+  options.settings.format_version = args.format_version;
   options.validate();
   if (!args.stats.empty() && !stats_format_known(args.stats))
     throw Error(args.stats + ": --stats must end in .csv or .json");
@@ -155,6 +161,12 @@ void add_encode(CLI::App& app, const Globals& globals) {
                   "independently (mode 3)")
       ->capture_default_str()
       ->check(CLI::IsMember(choices<Temporal>()));
+  sub->add_option("--modes", args->modes,
+                  "DE's choice per step: rate (the frame of fewest bytes that meets e_th: skip, "
+                  "update, residual or independent) or paper (the paper's rules, modes 1–3); "
+                  "paper is the default with --format-version 1–3")
+      ->capture_default_str()
+      ->check(CLI::IsMember(choices<Modes>()));
   sub->add_option("--alpha", args->alpha, "α: P-frame when e_RMS^prev < α·e_th (mode 1)")
       ->capture_default_str();
   sub->add_option("--gof", args->gof, "group of frames: mode 3 (I-frame) at every GOF-th step")
@@ -173,12 +185,13 @@ void add_encode(CLI::App& app, const Globals& globals) {
       ->capture_default_str()
       ->check(CLI::IsMember(choices<Basis>()));
   sub->add_option("--format-version", args->format_version,
-                  "3: quantised, range-coded functions (small files); 1 (axis) or 2 (oriented): "
-                  "float32 parameters, readable by older funcvol")
+                  "4: quantised, range-coded functions with update and skip frames (smallest "
+                  "files); 3: the same without update frames; 1 (axis) or 2 (oriented): float32 "
+                  "parameters, readable by funcvol 0.1")
       ->capture_default_str()
-      ->check(CLI::Range(1, 3));
+      ->check(CLI::Range(1, 4));
   sub->add_option("--quant-budget", args->quant_budget,
-                  "β, format 3: quantising one function may cost at most β·e_th in e_max; later "
+                  "β, formats 3–4: quantising one function may cost at most β·e_th in e_max; later "
                   "functions correct it (larger: fewer bytes per function, more functions)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1.0));
@@ -194,6 +207,7 @@ void add_encode(CLI::App& app, const Globals& globals) {
   sub->add_flag("-f,--force", args->force, "overwrite existing outputs");
   sub->callback([args, &globals, sub] {
     args->quant_budget_given = sub->count("--quant-budget") > 0;
+    args->modes_given = sub->count("--modes") > 0;
     // Join the MPI job first: every rank must reach the same collective steps. A failure on a
     // worker goes to rank 0, which prints it and ends the job (no rank writes anything but 0).
     std::unique_ptr<MpiJob> job = join_mpi_job();

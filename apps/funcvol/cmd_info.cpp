@@ -7,6 +7,7 @@
 
 #include "commands.h"
 #include "funcvol/codec/function_coding.h"
+#include "funcvol/codec/function_list.h"
 #include "funcvol/io/container.h"
 
 namespace funcvol::cli {
@@ -30,10 +31,10 @@ void add_info(CLI::App& app, const Globals& /*globals*/) {
     double e_max = 0;
     nlohmann::json frames = nlohmann::json::array();
     std::string table = fmt::format(
-        "{:>5} {:>10} {:>2} {:>4} {:>9} {:>9} {:>7} {:>6} {:>10} {:>10} {:>9} {:>9} "
-        "{:>8}\n",
-        "step", "time", "IP", "mode", "functions", "evaluated", "bytes", "B/fn", "e_max_prev",
-        "e_rms_prev", "e_max", "e_rms", "seconds");
+        "{:>5} {:>10} {:>2} {:>4} {:>11} {:>9} {:>7} {:>7} {:>9} {:>7} {:>6} {:>10} {:>10} "
+        "{:>9} {:>9} {:>8}\n",
+        "step", "time", "IP", "mode", "kind", "functions", "updated", "removed", "evaluated",
+        "bytes", "B/fn", "e_max_prev", "e_rms_prev", "e_max", "e_rms", "seconds");
     for (std::size_t t = 0; t < reader.frame_count(); ++t) {
       const Frame f = reader.read_frame(t);
       functions += f.functions.size();
@@ -49,23 +50,32 @@ void add_info(CLI::App& app, const Globals& /*globals*/) {
               : reader.bytes_per_function() * f.functions.size();
       frame_bytes += bytes_here;
       function_bytes += fbytes;
+      // An update frame's change stream (re-coded as well): bytes of functions too.
+      const std::uint64_t cbytes =
+          f.mode == Mode::Update ? encode_changes(f.changes, f.base, rotated).size() : 0;
+      const ListChange change = list_change(f);
       const std::string per_function =
           f.functions.empty() ? "-"
                               : fmt::format("{:.2f}", double(fbytes) / double(f.functions.size()));
+      function_bytes += cbytes;
       // e^prev is −1 where the step was not measured against f(t−1) (forced I-frames).
       auto prev = [](double v) { return v < 0 ? std::string("-") : fmt::format("{:.5f}", v); };
       table += fmt::format(
-          "{:>5} {:>10.4g} {:>2} {:>4} {:>9} {:>9} {:>7} {:>6} {:>10} {:>10} {:>9.5f} {:>9.5f} "
-          "{:>8.3f}{}\n",
-          t, f.time, f.type == FrameType::I ? "I" : "P", int(f.mode), f.functions.size(),
-          f.stats.evaluated, bytes_here, per_function, prev(f.stats.e_max_prev),
-          prev(f.stats.e_rms_prev), f.stats.e_max_curr, f.stats.e_rms_curr, f.stats.seconds,
-          f.stats.met_threshold ? "" : "  over e_th");
+          "{:>5} {:>10.4g} {:>2} {:>4} {:>11} {:>9} {:>7} {:>7} {:>9} {:>7} {:>6} {:>10} {:>10} "
+          "{:>9.5f} {:>9.5f} {:>8.3f}{}\n",
+          t, f.time, f.type == FrameType::I ? "I" : "P", int(f.mode), frame_kind(f),
+          f.functions.size(), change.updated, change.removed, f.stats.evaluated, bytes_here,
+          per_function, prev(f.stats.e_max_prev), prev(f.stats.e_rms_prev), f.stats.e_max_curr,
+          f.stats.e_rms_curr, f.stats.seconds, f.stats.met_threshold ? "" : "  over e_th");
       frames.push_back({{"step", t},
                         {"time", f.time},
                         {"frame", f.type == FrameType::I ? "I" : "P"},
                         {"mode", int(f.mode)},
+                        {"kind", frame_kind(f)},
                         {"functions", f.functions.size()},
+                        {"updated", change.updated},
+                        {"removed", change.removed},
+                        {"change_bytes", cbytes},
                         {"evaluated_functions", f.stats.evaluated},
                         {"e_max_prev", f.stats.e_max_prev},
                         {"e_rms_prev", f.stats.e_rms_prev},
@@ -97,6 +107,8 @@ void add_info(CLI::App& app, const Globals& /*globals*/) {
           {"normalize", to_string(info.settings.normalize)},
           {"norm", to_string(info.settings.norm)},
           {"basis", basis},
+          {"temporal", to_string(info.settings.temporal)},
+          {"modes", to_string(info.settings.modes)},
           {"format_version", reader.format_version()},
           {"quant_budget", info.settings.quant_budget},
           {"frame_bytes", frame_bytes},
@@ -113,10 +125,11 @@ void add_info(CLI::App& app, const Globals& /*globals*/) {
     }
     std::printf("%s: %s\n", args->file.c_str(), info.source.c_str());
     std::printf(
-        "e_th %g (normalize %s), norm %s, basis %s (format version %u), cutoff %g, "
-        "%llu points per step\n",
+        "e_th %g (normalize %s), norm %s, basis %s (format version %u), temporal %s (modes %s, "
+        "GOF %d), cutoff %g, %llu points per step\n",
         info.settings.e_th, to_string(info.settings.normalize), to_string(info.settings.norm),
-        basis, unsigned(reader.format_version()), info.settings.cutoff,
+        basis, unsigned(reader.format_version()), to_string(info.settings.temporal),
+        to_string(info.settings.modes), info.settings.gof, info.settings.cutoff,
         static_cast<unsigned long long>(info.points_per_step));
     if (reader.format_version() >= 3)
       std::printf(

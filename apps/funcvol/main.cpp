@@ -68,6 +68,8 @@ std::string flag_of(const std::string& option) {
       {"coarse_levels", "--coarse-to-fine"},
       {"format_version", "--format-version"},
       {"quant_budget", "--quant-budget"},
+      {"modes", "--modes"},
+      {"time_scale", "--time-scale"},
       {"max_per_cell", "--max-per-cell"},
       {"max_level", "--max-level"},
       {"size", "--size"},

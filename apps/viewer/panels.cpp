@@ -5,26 +5,11 @@
 
 #include <algorithm>
 
+#include "funcvol/codec/function_list.h"
 #include "funcvol/core/error.h"
 #include "viewer_app.h"
 
 namespace funcvol::viewer {
-
-namespace {
-
-const char* mode_name(Mode m) {
-  switch (m) {
-    case Mode::Residual:
-      return "residual P-frame";
-    case Mode::Reoptimise:
-      return "re-optimised";
-    case Mode::Independent:
-      return "independent";
-  }
-  return "?";
-}
-
-}  // namespace
 
 void Viewer::panels() {
   // A fixed width, and a height that follows the open sections; see-through over the volume.
@@ -71,7 +56,7 @@ void Viewer::time_panel() {
   const StepField& s = step_.field();
   ImGui::Text("step %zu of %zu, time %g", step_.step(), step_.steps(), f.time);
   ImGui::Text("%s-frame, mode %d (%s)", s.type == FrameType::I ? "I" : "P", int(f.mode),
-              mode_name(f.mode));
+              frame_kind(f));
   ImGui::Text("functions evaluated %zu (this frame: %zu)", s.functions, f.functions.size());
   ImGui::Text("e_max %.4f  e_RMS %.4f%s", f.stats.e_max_curr, f.stats.e_rms_curr,
               f.stats.met_threshold ? "" : "  (above e_th)");

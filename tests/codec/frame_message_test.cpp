@@ -80,6 +80,40 @@ TEST(FrameMessage, CarriesTheContainersFramePayload) {
   }
 }
 
+// An update frame (mode 4, which the version-2 payload cannot hold) keeps its mode, base and
+// changes; the deltas span the full range of their integers.
+TEST(FrameMessage, UpdateFramesKeepTheirChanges) {
+  Frame f;
+  f.type = FrameType::P;
+  f.mode = Mode::Update;
+  f.budget = 0.025f;
+  f.base = 9;
+  FunctionChange a, b;
+  a.index = 2;
+  a.delta = {-3, 1, 0, 0, 0, 0, 0, std::int64_t(1) << 41, -(std::int64_t(1) << 41), 5};
+  b.index = 8;
+  b.removed = true;
+  f.changes = {a, b};
+  f.functions = {{0.5f, {0.1f, 0.2f, 0.3f}, {0.01f, 0.02f, 0.03f}}};
+  StepReport rep;
+  rep.step = 4;
+  const StepMessage m = decode_step_message(encode_step_message(f, rep), "test");
+  EXPECT_EQ(m.frame.mode, Mode::Update);
+  EXPECT_EQ(m.frame.base, 9u);
+  ASSERT_EQ(m.frame.changes.size(), 2u);
+  EXPECT_EQ(m.frame.changes[0].index, 2u);
+  EXPECT_EQ(m.frame.changes[0].delta, a.delta);
+  EXPECT_FALSE(m.frame.changes[0].removed);
+  EXPECT_TRUE(m.frame.changes[1].removed);
+  EXPECT_EQ(m.frame.functions.size(), 1u);
+  // Changes out of order, or past the base, are refused.
+  std::swap(f.changes[0], f.changes[1]);
+  EXPECT_THROW(decode_step_message(encode_step_message(f, rep), "x"), Error);
+  std::swap(f.changes[0], f.changes[1]);
+  f.base = 8;
+  EXPECT_THROW(decode_step_message(encode_step_message(f, rep), "x"), Error);
+}
+
 TEST(FrameMessage, ShortOrInconsistentMessagesAreErrors) {
   Frame f;
   f.functions.resize(3, Gaussian{1.f, {0, 0, 0}, {1, 1, 1}});

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "funcvol/codec/function_list.h"
 #include "funcvol/data/generators.h"
 
 namespace funcvol {
@@ -43,6 +44,7 @@ class TemporalModes : public ::testing::Test {
       worst = std::max(worst, std::abs(s.values[i] - values[i]) / ymax);
     return worst;
   }
+  void check_series_meets_threshold();
   std::shared_ptr<PointSet> points_;
   Domain domain_;
   EncodeOptions options_;
@@ -50,7 +52,9 @@ class TemporalModes : public ::testing::Test {
                                        {0.5f, {0.7f, 0.3f, 0.6f}, {0.08f, 0.1f, 0.07f}}};
 };
 
+// The paper's rules (--modes paper).
 TEST_F(TemporalModes, IdenticalStepsPickMode2) {
+  options_.settings.modes = Modes::Paper;
   const Sequence seq = encode({step(base_, 0), step(base_, 1)});
   EXPECT_EQ(seq.frames[0].mode, Mode::Independent);
   EXPECT_LT(seq.frames[1].stats.e_max_prev, options_.settings.e_th);
@@ -62,6 +66,7 @@ TEST_F(TemporalModes, IdenticalStepsPickMode2) {
 }
 
 TEST_F(TemporalModes, Mode2RefinesRotatedFunctionsFromTheirOrientation) {
+  options_.settings.modes = Modes::Paper;
   // The oriented basis on data made of tilted ellipsoids: the I-frame rotates its functions, and
   // mode 2 re-optimises them from where they are (rotation kept as the start, not reset).
   options_.settings.basis = Basis::Oriented;
@@ -79,6 +84,61 @@ TEST_F(TemporalModes, Mode2RefinesRotatedFunctionsFromTheirOrientation) {
   EXPECT_GT(kept, 0u);
   EXPECT_LT(decoded_error(seq, 0, step(tilted, 0)), options_.settings.e_th);
   EXPECT_LT(decoded_error(seq, 1, step(tilted, 1)), options_.settings.e_th);
+}
+
+// Rate modes (the default): a step that f(t−1) already meets costs a skip frame.
+TEST_F(TemporalModes, RateModesCodeUnchangedStepsAsSkipFrames) {
+  const Sequence seq = encode({step(base_, 0), step(base_, 1), step(base_, 2), step(base_, 3)});
+  EXPECT_EQ(seq.frames[0].mode, Mode::Independent);
+  for (std::size_t t = 1; t < 4; ++t) {
+    const Frame& f = seq.frames[t];
+    EXPECT_EQ(frame_kind(f), std::string("skip")) << "step " << t;
+    EXPECT_EQ(f.type, FrameType::P);
+    EXPECT_TRUE(f.functions.empty() && f.changes.empty());
+    EXPECT_LT(f.stats.e_max_prev, options_.settings.e_th);
+    EXPECT_NEAR(f.stats.e_max_curr, f.stats.e_max_prev, 1e-12);
+    EXPECT_EQ(seq.functions_for(t).size(), seq.frames[0].functions.size());
+    EXPECT_NEAR(decoded_error(seq, t, step(base_, double(t))), f.stats.e_max_curr, 1e-9);
+  }
+}
+
+TEST_F(TemporalModes, RateModesStillForceMode3EveryGofthStep) {
+  options_.settings.gof = 2;
+  const Sequence seq = encode({step(base_, 0), step(base_, 1), step(base_, 2), step(base_, 3)});
+  EXPECT_EQ(seq.frames[0].mode, Mode::Independent);
+  EXPECT_EQ(frame_kind(seq.frames[1]), std::string("skip"));
+  EXPECT_EQ(seq.frames[2].mode, Mode::Independent);
+  EXPECT_EQ(seq.frames[2].stats.e_max_prev, -1);
+  EXPECT_EQ(frame_kind(seq.frames[3]), std::string("skip"));
+}
+
+// One Gaussian that drifts a little each step: refitting it in place (an update frame, mode 4)
+// is what f(t) needs, not a new function per step; every step still meets e_th, and random
+// access through the update chain equals what the encoder measured sequentially.
+TEST_F(TemporalModes, RateModesCodeADriftingGaussianAsUpdatesOfItsFunction) {
+  std::vector<Samples> steps;
+  for (int t = 0; t < 6; ++t) {
+    const Gaussian g{1.0f, {0.4f + 0.01f * float(t), 0.5f, 0.5f}, {0.15f, 0.12f, 0.2f}};
+    steps.push_back(step({g}, t));
+  }
+  const Sequence seq = encode(steps);
+  std::size_t updates = 0;
+  for (std::size_t t = 0; t < steps.size(); ++t) {
+    const Frame& f = seq.frames[t];
+    updates += f.mode == Mode::Update;
+    if (f.mode == Mode::Update) {
+      EXPECT_EQ(f.base, seq.functions_for(t - 1).size()) << "step " << t;
+      EXPECT_FALSE(f.changes.empty()) << "step " << t;
+      // The drift is coded by changing the functions there are, with few or none added.
+      EXPECT_LE(f.functions.size(), f.changes.size()) << "step " << t;
+    }
+    EXPECT_LT(f.stats.e_max_curr, options_.settings.e_th) << "step " << t;
+    EXPECT_NEAR(decoded_error(seq, t, steps[t]), f.stats.e_max_curr, 1e-9) << "step " << t;
+    EXPECT_EQ(f.stats.evaluated, seq.functions_for(t).size()) << "step " << t;
+  }
+  EXPECT_GT(updates, 0u);
+  // The list stays the size of the first fit: updates replace, they do not pile up.
+  EXPECT_LE(seq.functions_for(steps.size() - 1).size(), 2 * seq.frames[0].functions.size());
 }
 
 TEST_F(TemporalModes, SmallLocalChangePicksMode1AndThePFrameEncodesTheResidual) {
@@ -111,6 +171,7 @@ TEST_F(TemporalModes, UnrelatedStepPicksMode3) {
 }
 
 TEST_F(TemporalModes, GofForcesMode3EveryGofthStep) {
+  options_.settings.modes = Modes::Paper;
   options_.settings.gof = 2;
   const Sequence seq = encode({step(base_, 0), step(base_, 1), step(base_, 2), step(base_, 3)});
   EXPECT_EQ(seq.frames[0].mode, Mode::Independent);
@@ -129,6 +190,14 @@ TEST_F(TemporalModes, IndependentEncodingIsAlwaysMode3) {
 // The moving Gaussians series: every step of the DE encoding decodes within e_th, and random
 // access (Sequence::evaluate through T_I(t)) equals what the encoder measured sequentially.
 TEST_F(TemporalModes, EveryDecodedStepOfADESeriesMeetsTheThreshold) {
+  for (Modes modes : {Modes::Paper, Modes::Rate}) {
+    SCOPED_TRACE(to_string(modes));
+    options_.settings.modes = modes;
+    check_series_meets_threshold();
+  }
+}
+
+void TemporalModes::check_series_meets_threshold() {
   auto series = generated_series(Generator::Gaussians, 16, 12);
   options_.settings.gof = 6;
   TemporalEncoder encoder(domain_, options_);

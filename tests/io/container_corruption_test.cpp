@@ -124,11 +124,13 @@ TEST_F(ContainerCorruption, TextModeCopyIsRecognised) {
 
 TEST_F(ContainerCorruption, NewerFormatVersionIsNamed) {
   Bytes b = good;
-  store_le(b, 8, 4, 4);
-  EXPECT_TRUE(contains(reject(b), "format version 4 is newer than this funcvol reads (up to 3)"));
-  // Version 3 frames its sections differently: the version-1 META does not read as one.
-  store_le(b, 8, 3, 4);
-  EXPECT_TRUE(contains(reject(b), "section META"));
+  store_le(b, 8, 5, 4);
+  EXPECT_TRUE(contains(reject(b), "format version 5 is newer than this funcvol reads (up to 4)"));
+  // Versions 3 and 4 frame their sections differently: the version-1 META does not read as one.
+  for (std::uint64_t v : {3, 4}) {
+    store_le(b, 8, v, 4);
+    EXPECT_TRUE(contains(reject(b), "section META")) << "version " << v;
+  }
   // Version 2 is the oriented basis; an axis-aligned file claiming it is corrupt.
   store_le(b, 8, 2, 4);
   EXPECT_TRUE(contains(reject(b), "settings.basis is axis but the file is format version 2"));
@@ -197,8 +199,8 @@ TEST_F(ContainerCorruption, OutOfRangeFieldsAreRejectedEvenWithValidChecksum) {
   const std::size_t sigma_y_of_1 = 88 + 28 + 20, lambda_of_0 = 88;
   const Patch patches[] = {
       {0, 0, 1, 2, "frame type 2 is neither"},
-      {0, 1, 1, 0, "mode 0 is not 1, 2 or 3"},
-      {0, 1, 1, 4, "mode 4 is not 1, 2 or 3"},
+      {0, 1, 1, 0, "mode 0 is not 1 to 3 (format version 1)"},
+      {0, 1, 1, 4, "mode 4 is not 1 to 3 (format version 1)"},
       {0, 0, 2, 0x0101, "the first frame is a P-frame"},
       {1, 1, 1, 3, "a P-frame cannot have mode 3"},
       {0, 2, 1, 2, "met_threshold is 2"},

@@ -1,7 +1,8 @@
-// Format version 3 end to end: a series encoded with quantisation, written, read back, and its
-// e_max measured on every input point by an independent brute-force decode of the file's functions
-// (the truncated sum of gaussian.h, in file order). Grid and scattered inputs, both bases, I- and
-// P-frames: the bound holds for what the decoder reads, and the file reports what it measured.
+// Format versions 3 and 4 end to end: a series encoded with quantisation, written, read back, and
+// its e_max measured on every input point by an independent brute-force decode of the file's
+// functions (the truncated sum of gaussian.h over the list each step's frames make). Grid and
+// scattered inputs, both bases, both mode rules, every kind of frame: the bound holds for what the
+// decoder reads, and the file reports what it measured.
 #include <gtest/gtest.h>
 
 #include <random>
@@ -19,6 +20,8 @@ struct Case {
   const char* name;
   bool scattered;
   Basis basis;
+  std::uint32_t format_version = 4;
+  Modes modes = Modes::Rate;
 };
 
 // Returns the number of P-frames, so the caller can see the residual frames were covered.
@@ -32,8 +35,10 @@ int encode_and_check(const Case& c) {
   } else {
     *points = PointSet::from_grid(unit_grid(14));
   }
-  EncodeOptions options;  // defaults: DE, range normalisation, format version 3
+  EncodeOptions options;  // defaults: DE, range normalisation, quantised
   options.settings.basis = c.basis;
+  options.settings.format_version = c.format_version;
+  options.settings.modes = c.modes;
   options.settings.norm = c.basis == Basis::Oriented ? Norm::L2 : Norm::H1;
   options.settings.gof = 4;
   EXPECT_GT(options.settings.quant_budget, 0);
@@ -54,14 +59,16 @@ int encode_and_check(const Case& c) {
   TempDir dir;
   write_sequence(dir / "q.fvol", seq, false);
   const Bytes bytes = read_bytes(dir / "q.fvol");
-  EXPECT_EQ(load_u32(bytes, 8), 3u);
+  EXPECT_EQ(load_u32(bytes, 8), c.format_version);
   const Sequence back = read_sequence(dir / "q.fvol");
   EXPECT_EQ(back.frames.size(), seq.frames.size());
   int p_frames = 0;
   for (std::size_t t = 0; t < back.frames.size(); ++t) {
     const Frame& f = back.frames[t];
     p_frames += f.type == FrameType::P;
-    EXPECT_GT(f.budget, 0);
+    // Version 4 stores a budget only where there is something quantised to decode.
+    if (c.format_version == 3 || !f.functions.empty() || f.mode == Mode::Update)
+      EXPECT_GT(f.budget, 0) << "step " << t;
     const std::vector<Gaussian> fns = back.functions_for(t);
     const Frame& iframe = back.frames[back.iframe_of(t)];
     const ValueScaling own = value_scaling_of(values[t], options.settings.normalize);
@@ -84,7 +91,10 @@ TEST(QuantisedFile, BoundHoldsOnEveryPointFromTheFileAlone) {
   for (const Case& c :
        {Case{"grid, axis", false, Basis::Axis}, Case{"grid, oriented", false, Basis::Oriented},
         Case{"scattered, axis", true, Basis::Axis},
-        Case{"scattered, oriented", true, Basis::Oriented}})
+        Case{"scattered, oriented", true, Basis::Oriented},
+        Case{"grid, axis, paper modes", false, Basis::Axis, 4, Modes::Paper},
+        Case{"grid, axis, version 3", false, Basis::Axis, 3, Modes::Paper},
+        Case{"scattered, oriented, version 3", true, Basis::Oriented, 3, Modes::Paper}})
     p_frames += encode_and_check(c);
   EXPECT_GT(p_frames, 0) << "no P-frame: the test would not cover the residual frames";
 }

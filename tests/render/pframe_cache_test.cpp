@@ -5,7 +5,10 @@
 
 #include <gtest/gtest.h>
 
+#include "funcvol/codec/function_coding.h"
+#include "funcvol/codec/function_list.h"
 #include "funcvol/core/error.h"
+#include "funcvol/core/quantiser.h"
 #include "funcvol/render/cpu/cpu_renderer.h"
 #include "funcvol/render/step_field.h"
 #include "render/render_test_support.h"
@@ -45,6 +48,53 @@ TEST(PFrameCache, SteppingForwardExtendsAndEqualsARebuild) {
   EXPECT_EQ(walking.prepare(s, 2).kind, CacheUpdate::Kind::Rebuilt);  // a jump back
   EXPECT_EQ(*walking.through(), 1u);
   EXPECT_THROW(walking.prepare(s, 5), Error);
+}
+
+// Update frames (format version 4, mode 4) change functions of f(t − 1) in place: the cache
+// subtracts the old and adds the new, and holds what a fresh evaluation of the list gives.
+TEST(PFrameCache, UpdateFramesLeaveTheGridAFreshEvaluationWouldMake) {
+  Sequence s = testing::synthetic_sequence(40, 0, 0, 8);
+  const float budget = 0.02f;
+  const Quantiser q(budget, false);
+  Frame& i = s.frames[0];
+  for (Gaussian& g : i.functions) g = q.snap(g);
+  i.budget = budget;
+  std::vector<Gaussian> list = i.functions;
+  for (int p = 0; p < 3; ++p) {
+    Frame f;
+    f.type = FrameType::P;
+    f.mode = Mode::Update;
+    f.budget = budget;
+    f.base = std::uint32_t(list.size());
+    for (std::uint32_t j = std::uint32_t(p); j < list.size(); j += 5) {
+      Gaussian moved = list[j];
+      moved.center.x += 0.05f;
+      moved.weight *= 1.2f;
+      f.changes.push_back(replacement(j, list[j], q.snap(moved), q));
+    }
+    FunctionChange removal;
+    removal.index = f.base - 1;  // above every replaced index
+    removal.removed = true;
+    if (f.changes.back().index == removal.index) f.changes.pop_back();
+    f.changes.push_back(removal);
+    f.functions = {q.snap(Gaussian{0.3f, {0.5f, 0.4f, 0.6f}, {0.1f, 0.1f, 0.1f}})};
+    s.frames.push_back(f);
+    list = next_list(list, f, false, "test");
+  }
+  PFrameCache walking;
+  for (std::size_t t = 1; t < s.frames.size(); ++t) {
+    walking.prepare(s, t);
+    const std::vector<double> expected = s.evaluate_grid(t - 1, walking.world_grid());
+    const ValueGrid& g = *walking.grid();
+    double worst = 0;
+    for (std::size_t n = 0; n < expected.size(); ++n)
+      worst = std::max(worst, std::abs(g.values[n] - expected[n]) / (1 + std::abs(expected[n])));
+    EXPECT_LT(worst, 1e-5) << "step " << t;
+  }
+  // A field built through the cache uses the difference: every change twice, plus the new one.
+  StepFieldBuilder builder{StepFieldOptions{}};
+  const StepField field = builder.build(s, 2);
+  EXPECT_EQ(field.functions, 2 * (s.frames[2].changes.size() - 1) + 1 + 1);
 }
 
 PFrameCacheOptions cache_options(int resolution, std::uint64_t memory_limit = 0) {

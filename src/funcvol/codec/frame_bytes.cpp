@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -98,10 +99,124 @@ Frame decode_frame_v3(std::span<const std::uint8_t> payload, std::size_t index, 
   return f;
 }
 
+// Version 4 flags: bit 0 P-frame, bits 1–3 mode, bit 4 met_threshold, bit 5 time stored, bit 6
+// e^prev stored, bit 7 points stored (else META's points_per_step).
+constexpr std::uint8_t kV4Met = 16, kV4Time = 32, kV4Prev = 64, kV4Points = 128;
+
+std::uint64_t milliseconds(double seconds) { return std::uint64_t(std::llround(seconds * 1000)); }
+
+void encode_frame_v4(ByteWriter& w, const Frame& frame, std::uint32_t index, FrameFormat format) {
+  const bool has_prev = frame.stats.e_max_prev >= 0;
+  const bool has_time = !time_is_index(frame.time, index);
+  const bool has_points = frame.stats.points != format.points_per_step;
+  const bool update = frame.mode == Mode::Update;
+  std::uint8_t flags = std::uint8_t(static_cast<std::uint8_t>(frame.mode) << 1);
+  if (frame.type == FrameType::P) flags |= kFlagP;
+  if (frame.stats.met_threshold) flags |= kV4Met;
+  if (has_time) flags |= kV4Time;
+  if (has_prev) flags |= kV4Prev;
+  if (has_points) flags |= kV4Points;
+  w.u8(flags);
+  w.varint(index);
+  if (has_time) w.f64(frame.time);
+  w.f32(float(frame.offset));
+  w.f32(float(frame.scale));
+  w.f32(float32_up(frame.stats.e_max_curr));
+  w.u16(bfloat16_up(frame.stats.e_rms_curr));
+  if (has_prev) {
+    w.u16(bfloat16_up(frame.stats.e_max_prev));
+    w.u16(bfloat16_up(frame.stats.e_rms_prev));
+  }
+  w.varint(milliseconds(frame.stats.seconds));
+  if (has_points) w.varint(frame.stats.points);
+  w.varint(frame.stats.evaluated);
+  w.varint(frame.functions.size());
+  if (update) w.varint(frame.base);
+  if (frame.functions.empty() && !update) return;
+  w.f32(frame.budget);
+  if (update) {
+    const std::vector<std::uint8_t> changes =
+        encode_changes(frame.changes, frame.base, format.rotated);
+    w.varint(changes.size());
+    w.raw(changes);
+  }
+  if (!frame.functions.empty())
+    w.raw(encode_functions(frame.functions, Quantiser(frame.budget, format.rotated)));
+}
+
+Frame decode_frame_v4(std::span<const std::uint8_t> payload, std::size_t index, FrameFormat format,
+                      const std::string& context) {
+  auto fail = [&](const std::string& problem) { throw Error(context + ": " + problem); };
+  ByteReader r(payload, context);
+  Frame f;
+  const std::uint8_t flags = r.u8();
+  f.type = (flags & kFlagP) ? FrameType::P : FrameType::I;
+  f.mode = static_cast<Mode>((flags >> 1) & 7);  // frame_problem checks the range
+  f.stats.met_threshold = (flags & kV4Met) != 0;
+  if (std::uint64_t step = r.varint(); step != index)
+    fail(fmt::format("says it is step {}, but it is frame {} of the file", step, index));
+  f.time = (flags & kV4Time) ? r.f64() : double(index);
+  if ((flags & kV4Time) && time_is_index(f.time, std::uint32_t(index)))
+    fail("stores a time equal to its step index (which the layout leaves out)");
+  f.offset = r.f32();
+  f.scale = r.f32();
+  auto stat = [&](const char* name) {
+    const std::uint16_t h = r.u16();
+    if (h >= 0x7F80)
+      fail(fmt::format("{} is stored as bfloat16 0x{:04x}, not finite and ≥ 0", name, h));
+    return from_bfloat16(h);
+  };
+  f.stats.e_max_curr = r.f32();
+  if (!(std::isfinite(f.stats.e_max_curr) && f.stats.e_max_curr >= 0))
+    fail(fmt::format("e_max_curr {} must be finite and ≥ 0", f.stats.e_max_curr));
+  f.stats.e_rms_curr = stat("e_rms_curr");
+  if (flags & kV4Prev) {
+    f.stats.e_max_prev = stat("e_max_prev");
+    f.stats.e_rms_prev = stat("e_rms_prev");
+  }
+  const std::uint64_t ms = r.varint();
+  if (ms > (std::uint64_t(1) << 53)) fail(fmt::format("encode time {} ms is absurd", ms));
+  f.stats.seconds = double(ms) / 1000;
+  f.stats.points = (flags & kV4Points) ? r.varint() : format.points_per_step;
+  if ((flags & kV4Points) && f.stats.points == format.points_per_step)
+    fail("stores a point count equal to META's points_per_step (which the layout leaves out)");
+  const std::uint64_t evaluated = r.varint();
+  if (evaluated > std::numeric_limits<std::uint32_t>::max())
+    fail(fmt::format("evaluated count {} does not fit 32 bits", evaluated));
+  f.stats.evaluated = std::uint32_t(evaluated);
+  const std::uint64_t count = r.varint();
+  const bool update = f.mode == Mode::Update;
+  if (update) {
+    const std::uint64_t base = r.varint();
+    if (base > std::numeric_limits<std::uint32_t>::max())
+      fail(fmt::format("base {} does not fit 32 bits", base));
+    f.base = std::uint32_t(base);
+  }
+  if (count > 0 || update) {
+    f.budget = r.f32();
+    if (!(std::isfinite(f.budget) && f.budget > 0))
+      fail(fmt::format("quantisation budget {} must be finite and > 0", f.budget));
+  }
+  if (update) {
+    const std::uint64_t length = r.varint();
+    if (length > r.remaining())
+      fail(fmt::format("change stream of {} bytes, but {} remain", length, r.remaining()));
+    f.changes = decode_changes(r.bytes(std::size_t(length)), f.base, format.rotated, context);
+  }
+  if (count > 0) {
+    f.functions = decode_functions(r.rest(), count, Quantiser(f.budget, format.rotated), context);
+  } else if (r.remaining() != 0) {
+    fail(fmt::format("{} bytes follow a frame of no new functions", r.remaining()));
+  }
+  if (std::string problem = frame_problem(f, index, format); !problem.empty()) fail(problem);
+  return f;
+}
+
 }  // namespace
 
 void encode_frame(ByteWriter& w, const Frame& frame, std::uint32_t index, FrameFormat format) {
-  if (format.version >= 3) return encode_frame_v3(w, frame, index, format.rotated);
+  if (format.version >= 4) return encode_frame_v4(w, frame, index, format);
+  if (format.version == 3) return encode_frame_v3(w, frame, index, format.rotated);
   const std::uint32_t version = format.version;
   w.reserve(w.bytes().size() + kFrameFixedBytes + function_bytes(version) * frame.functions.size());
   w.u8(static_cast<std::uint8_t>(frame.type));
@@ -138,7 +253,8 @@ std::vector<std::uint8_t> encode_frame(const Frame& frame, std::uint32_t index,
 
 Frame decode_frame(std::span<const std::uint8_t> payload, std::size_t index, FrameFormat format,
                    const std::string& context) {
-  if (format.version >= 3) return decode_frame_v3(payload, index, format.rotated, context);
+  if (format.version >= 4) return decode_frame_v4(payload, index, format, context);
+  if (format.version == 3) return decode_frame_v3(payload, index, format.rotated, context);
   const std::uint32_t version = format.version;
   auto fail = [&](const std::string& problem) { throw Error(context + ": " + problem); };
   ByteReader r(payload, context);
@@ -190,6 +306,15 @@ std::uint64_t frame_function_count(std::span<const std::uint8_t> payload, FrameF
   ByteReader r(payload, context);
   const std::uint8_t flags = r.u8();
   r.varint();
+  if (format.version >= 4) {
+    if (flags & kV4Time) r.f64();
+    r.f32(), r.f32(), r.u16(), r.u16();
+    if (flags & kV4Prev) r.u16(), r.u16();
+    r.varint();
+    if (flags & kV4Points) r.varint();
+    r.varint();
+    return r.varint();
+  }
   if (flags & kFlagTime) r.f64();
   r.f32(), r.f32(), r.f32(), r.f32();
   if (flags & kFlagPrev) r.f32(), r.f32();
@@ -203,11 +328,28 @@ std::string frame_problem(const Frame& f, std::size_t index, FrameFormat format)
   const auto type = static_cast<unsigned>(f.type);
   const auto mode = static_cast<unsigned>(f.mode);
   if (type > 1) return fmt::format("frame type {} is neither I (0) nor P (1)", type);
-  if (mode < 1 || mode > 3) return fmt::format("mode {} is not 1, 2 or 3", mode);
-  // frame.h: mode 1 is the residual P-frame, modes 2 and 3 make I-frames.
-  if ((f.type == FrameType::P) != (f.mode == Mode::Residual))
-    return fmt::format("a{}-frame cannot have mode {} (P-frames are mode 1, I-frames 2 or 3)",
+  const unsigned max_mode = version >= 4 ? 4 : 3;
+  if (mode < 1 || mode > max_mode)
+    return fmt::format("mode {} is not 1 to {} (format version {})", mode, max_mode, version);
+  // frame.h: modes 1 and 4 make P-frames, modes 2 and 3 I-frames.
+  const bool p_mode = f.mode == Mode::Residual || f.mode == Mode::Update;
+  if ((f.type == FrameType::P) != p_mode)
+    return fmt::format("a{}-frame cannot have mode {} (P-frames are mode 1 or 4, I-frames 2 or 3)",
                        f.type == FrameType::P ? " P" : "n I", mode);
+  if (f.mode == Mode::Update) {
+    if (f.changes.empty()) return "a mode-4 frame changes no function (it is a mode-1 frame)";
+    for (std::size_t k = 0; k < f.changes.size(); ++k)
+      if (f.changes[k].index >= f.base || (k > 0 && f.changes[k].index <= f.changes[k - 1].index))
+        return fmt::format(
+            "change {} names function {}: changes go by increasing index below "
+            "the base {}",
+            k, f.changes[k].index, f.base);
+    if (!(std::isfinite(f.budget) && f.budget > 0))
+      return fmt::format("quantisation budget {} of a mode-4 frame must be finite and > 0",
+                         f.budget);
+  } else if (!f.changes.empty() || f.base != 0) {
+    return fmt::format("a mode-{} frame holds changes (only mode 4 does)", mode);
+  }
   // Eq. 2 sums from the I-frame T_I(t); a leading P-frame has none.
   if (index == 0 && f.type == FrameType::P) return "the first frame is a P-frame";
   if (index > std::numeric_limits<std::uint32_t>::max())
@@ -233,6 +375,12 @@ std::string frame_problem(const Frame& f, std::size_t index, FrameFormat format)
       if (std::string_view(name) != "time" && !std::isfinite(float(v)))
         return fmt::format("{} is {}, beyond float32", name, v);
 
+  // Version 4 stores the errors as binary16 and the time in milliseconds: ≥ 0.
+  if (version >= 4)
+    for (const auto& [name, v] : values)
+      if (std::string_view(name).starts_with("e_") || std::string_view(name) == "seconds")
+        if (!(v >= 0) && !(std::string_view(name).ends_with("prev") && v == -1))
+          return fmt::format("{} is {}, not ≥ 0", name, v);
   if (version >= 3 && !f.functions.empty() && !(std::isfinite(f.budget) && f.budget > 0))
     return fmt::format("quantisation budget {} must be finite and > 0 in format version 3",
                        f.budget);
@@ -283,6 +431,32 @@ std::string frame_problem(const Frame& f, std::size_t index, FrameFormat format)
     return fmt::format("offset {} and scale {} must be float32 values in format version 3",
                        f.offset, f.scale);
   return {};
+}
+
+float float32_up(double v) {
+  float f = float(v);
+  if (double(f) < v) f = std::nextafter(f, std::numeric_limits<float>::infinity());
+  return f;
+}
+
+std::uint16_t bfloat16_up(double v) {
+  constexpr std::uint16_t kLargest = 0x7F7F;  // the largest finite bfloat16
+  if (!(v > 0)) return 0;
+  const float f = float32_up(v);
+  if (!std::isfinite(f)) return kLargest;
+  std::uint32_t bits;
+  std::memcpy(&bits, &f, 4);
+  // Positive float32 values increase with their bit patterns: round the lower half up.
+  std::uint32_t high = bits >> 16;
+  if ((bits & 0xFFFF) != 0) ++high;
+  return std::uint16_t(std::min<std::uint32_t>(high, kLargest));
+}
+
+double from_bfloat16(std::uint16_t h) {
+  const std::uint32_t bits = std::uint32_t(h) << 16;
+  float f;
+  std::memcpy(&f, &bits, 4);
+  return f;
 }
 
 }  // namespace funcvol

@@ -2,7 +2,8 @@
 // "FRAM") — and the rules a frame must satisfy to be stored. Format versions 1 and 2: 88 fixed
 // bytes, then 7 float32 per function (11 with the rotation in version 2). Version 3: a compact
 // header (flags, varints, float32 statistics), the frame's quantisation budget and its functions
-// as a range-coded stream of quantisation codes (codec/function_coding). The one serialisation of
+// as a range-coded stream of quantisation codes (codec/function_coding). Version 4: the same with
+// binary16 statistics and, for mode-4 frames, the change stream. The one serialisation of
 // a Frame: the container writes and reads it, and the frame messages between MPI ranks
 // (codec/frame_message) carry it, so the two cannot drift apart. No file I/O; decoders check
 // every count against the bytes present before sizing anything by it.
@@ -13,6 +14,7 @@
 #include <vector>
 
 #include "funcvol/codec/frame.h"
+#include "funcvol/codec/sequence.h"
 #include "funcvol/core/byte_buffer.h"
 
 namespace funcvol {
@@ -21,6 +23,7 @@ inline constexpr std::uint64_t kFrameFixedBytes = 88;        // versions 1–2: 
 inline constexpr std::uint64_t kFunctionBytes = 28;          // 7 × float32 (format version 1)
 inline constexpr std::uint64_t kOrientedFunctionBytes = 44;  // 11 × float32 (version 2)
 inline constexpr std::uint64_t kMinFrameBytesV3 = 25;        // a version-3 FRAM with no functions
+inline constexpr std::uint64_t kMinFrameBytesV4 = 19;        // a version-4 FRAM with no functions
 constexpr std::uint64_t function_bytes(std::uint32_t version) {
   return version >= 2 ? kOrientedFunctionBytes : kFunctionBytes;
 }
@@ -30,7 +33,21 @@ constexpr std::uint64_t function_bytes(std::uint32_t version) {
 struct FrameFormat {
   std::uint32_t version = 1;
   bool rotated = false;
+  // Version 4: META's points_per_step, which a frame of that many points does not repeat.
+  std::uint64_t points_per_step = 0;
 };
+
+// The format version a sequence with these settings is written in: settings.format_version when
+// set, else 4 when its functions are quantised, else 1 (axis-aligned) or 2 (oriented).
+constexpr std::uint32_t format_version_for(const EncoderSettings& s) {
+  if (s.format_version != 0) return s.format_version;
+  if (s.quant_budget > 0) return 4;
+  return s.basis == Basis::Oriented ? 2 : 1;
+}
+constexpr FrameFormat frame_format_for(const EncoderSettings& s,
+                                       std::uint64_t points_per_step = 0) {
+  return {format_version_for(s), s.basis == Basis::Oriented, points_per_step};
+}
 
 // Appends frame `index` as a FRAM payload (version 1: the rotation is not stored).
 void encode_frame(ByteWriter& out, const Frame& frame, std::uint32_t index, FrameFormat format);
@@ -43,7 +60,14 @@ Frame decode_frame(std::span<const std::uint8_t> payload, std::size_t index, Fra
 std::uint64_t frame_function_count(std::span<const std::uint8_t> payload, FrameFormat format,
                                    const std::string& context);
 // Empty when `frame` is a valid step `index` of a sequence stored in `format`; otherwise
-// the problem, for a message. Version 3 needs budget > 0 and every function on its grid.
+// the problem, for a message. Version 3 needs budget > 0 and every function on its grid;
+// mode 4 (version 4 only) changes at least one function, by increasing index below its base.
 std::string frame_problem(const Frame& frame, std::size_t index, FrameFormat format);
+// Version 4's statistics. e_max_curr: the smallest float32 ≥ v. The others: bfloat16 (the upper
+// half of a float32), the smallest ≥ v, and back; v ≥ 0 (values past the float32 range are
+// stored as the largest finite bfloat16).
+float float32_up(double v);
+std::uint16_t bfloat16_up(double v);
+double from_bfloat16(std::uint16_t h);
 
 }  // namespace funcvol

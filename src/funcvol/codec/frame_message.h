@@ -1,6 +1,7 @@
 // codec/frame_message: one encoded step — its Frame and StepReport — as bytes, for handing frames
 // between processes (codec/distributed_encode): the report's figures, then the frame as the
-// container stores it (codec/frame_bytes, format version 2, so rotations travel). Every float
+// container stores it (codec/frame_bytes, format version 2, so rotations travel; mode-4 changes
+// travel beside it, as integers). Every float
 // travels as its bit pattern, so a frame decoded on rank 0 is the frame its worker made, bit for
 // bit, and the .fvol written from it is the same file. Not a file format: both ends are the same
 // build of funcvol.

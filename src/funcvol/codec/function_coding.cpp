@@ -48,6 +48,68 @@ std::int64_t predict(double value, double step) {
   return std::int64_t(std::nearbyint(value / step));
 }
 
+// A prediction from a function of another frame, whose value may be far off this frame's grid:
+// the quotient must stay a code (a corrupt or extreme budget must not overflow the integer).
+std::int64_t predict_from(double value, double step, const std::string& context, const char* what) {
+  const double k = std::nearbyint(value / step);
+  if (!(std::abs(k) <= double(Quantiser::kMaxCode)))
+    throw Error(fmt::format("{}: {} of the changed function is {} steps away ({} / {})", context,
+                            what, k, value, step));
+  return std::int64_t(k);
+}
+
+// The codes of `old` changed by `d` (docs/FORMAT.md "Change stream"); the one derivation the
+// encoder and a decoder share.
+struct ChangeCodes {
+  QuantCodes codes;
+  Gaussian decoded;
+};
+ChangeCodes change_codes(const Gaussian& old, const std::array<std::int64_t, 10>& d,
+                         const Quantiser& q, const std::string& context) {
+  auto code = [&](std::int64_t base, std::int64_t delta, const char* what) {
+    const std::int64_t v = base + delta;  // both within ±2⁴⁰ (checked), so no overflow
+    if (v > Quantiser::kMaxCode || v < -Quantiser::kMaxCode)
+      throw Error(fmt::format("{}: {} code {} is out of range", context, what, v));
+    return v;
+  };
+  for (std::int64_t v : d)
+    if (v > 2 * Quantiser::kMaxCode || v < -2 * Quantiser::kMaxCode)
+      throw Error(fmt::format("{}: change delta {} is out of range", context, v));
+  QuantCodes c;
+  c.lambda = code(predict_from(double(old.weight), q.lambda_step(), context, "λ"), d[0], "λ");
+  if (c.lambda == 0) throw Error(context + ": a change to λ = 0 (removal is its own decision)");
+  const double abs_lambda = double(std::abs(c.lambda)) * q.lambda_step();
+  const double ds = q.log_sigma_step(abs_lambda);
+  for (int a = 0; a < 3; ++a)
+    c.sigma[std::size_t(a)] = code(predict_from(std::log(double(old.sigma[a])), ds, context, "σ"),
+                                   d[std::size_t(1 + a)], "σ");
+  if (q.rotated())
+    for (int a = 0; a < 3; ++a)
+      c.rotation[std::size_t(a)] = code(0, d[std::size_t(4 + a)], "rotation");
+  Gaussian g = q.dequantise(c);
+  for (int a = 0; a < 3; ++a)
+    if (!(std::isfinite(g.sigma[a]) && g.sigma[a] > 0))
+      throw Error(fmt::format("{}: σ of the changed function is {}, not finite and > 0", context,
+                              g.sigma[a]));
+  for (int a = 0; a < 3; ++a) {
+    const double dm = q.centre_step(abs_lambda, g.sigma, a);
+    c.centre[std::size_t(a)] =
+        code(predict_from(double(old.center[a]), dm, context, "μ"), d[std::size_t(7 + a)], "μ");
+  }
+  g = q.dequantise(c);
+  for (int a = 0; a < 3; ++a)
+    if (!(std::abs(g.center[a]) <= kCentreBound))
+      throw Error(fmt::format("{}: μ of the changed function is {}, outside [−{}, {}]", context,
+                              g.center[a], kCentreBound, kCentreBound));
+  return {c, g};
+}
+
+struct ChangeModels {
+  std::uint16_t changed[2] = {kProbHalf, kProbHalf};  // by whether the previous function changed
+  std::uint16_t removed = kProbHalf;
+  IntModel delta[kSymbolColumns];
+};
+
 }  // namespace
 
 void sort_for_coding(std::vector<Gaussian>& functions) {
@@ -90,6 +152,98 @@ std::vector<SymbolRow> function_symbols(std::span<const Gaussian> functions, con
     rows.push_back(row);
   }
   return rows;
+}
+
+FunctionChange replacement(std::uint32_t index, const Gaussian& old, const Gaussian& now,
+                           const Quantiser& q) {
+  const QuantCodes target = q.quantise(now);
+  if (target.lambda == 0) throw std::logic_error("replacement: the new function has λ = 0");
+  // The predictions come from old and the new λ, σ: solve for the deltas column by column.
+  FunctionChange ch;
+  ch.index = index;
+  const std::string context = "replacement";
+  std::array<std::int64_t, 10> d{};
+  d[0] = target.lambda - predict_from(double(old.weight), q.lambda_step(), context, "λ");
+  // With λ known, the σ predictions are fixed; with σ, μ's.
+  const double abs_lambda = double(std::abs(target.lambda)) * q.lambda_step();
+  const double ds = q.log_sigma_step(abs_lambda);
+  for (int a = 0; a < 3; ++a)
+    d[std::size_t(1 + a)] = target.sigma[std::size_t(a)] -
+                            predict_from(std::log(double(old.sigma[a])), ds, context, "σ");
+  if (q.rotated())
+    for (int a = 0; a < 3; ++a) d[std::size_t(4 + a)] = target.rotation[std::size_t(a)];
+  const Gaussian shape = q.dequantise(target);
+  for (int a = 0; a < 3; ++a)
+    d[std::size_t(7 + a)] = target.centre[std::size_t(a)] -
+                            predict_from(double(old.center[a]),
+                                         q.centre_step(abs_lambda, shape.sigma, a), context, "μ");
+  ch.delta = d;
+  if (change_codes(old, ch.delta, q, context).codes != target)
+    throw std::logic_error("replacement: the change does not reproduce the function's codes");
+  return ch;
+}
+
+Gaussian apply_change(const Gaussian& old, const FunctionChange& change, const Quantiser& q,
+                      const std::string& context) {
+  return change_codes(old, change.delta, q, context).decoded;
+}
+
+std::vector<std::uint8_t> encode_changes(std::span<const FunctionChange> changes,
+                                         std::uint32_t base, bool rotated) {
+  RangeEncoder enc;
+  ChangeModels m;
+  std::size_t k = 0;
+  int previous = 0;
+  for (std::uint32_t j = 0; j < base; ++j) {
+    const bool changed = k < changes.size() && changes[k].index == j;
+    enc.bit(m.changed[previous], changed ? 1 : 0);
+    previous = changed ? 1 : 0;
+    if (!changed) continue;
+    const FunctionChange& c = changes[k++];
+    enc.bit(m.removed, c.removed ? 1 : 0);
+    if (c.removed) continue;
+    for (int col = 0; col < kSymbolColumns; ++col) {
+      if (!rotated && col >= 4 && col < 7) continue;
+      enc.integer(m.delta[col], c.delta[std::size_t(col)]);
+    }
+  }
+  if (k != changes.size())
+    throw std::logic_error("encode_changes: changes not in increasing order below the base");
+  return enc.finish();
+}
+
+std::vector<FunctionChange> decode_changes(std::span<const std::uint8_t> bytes, std::uint32_t base,
+                                           bool rotated, const std::string& context) {
+  if (base > kMaxDecisionsPerByte * (bytes.size() + 1))
+    throw Error(fmt::format("{}: changes to {} functions cannot fit in a {}-byte change stream",
+                            context, base, bytes.size()));
+  RangeDecoder dec(bytes);
+  ChangeModels m;
+  std::vector<FunctionChange> out;
+  int previous = 0;
+  for (std::uint32_t j = 0; j < base; ++j) {
+    if (dec.overrun() > 4)
+      throw Error(fmt::format("{}: change stream ends at function {} of {}", context, j, base));
+    const bool changed = dec.bit(m.changed[previous]) != 0;
+    previous = changed ? 1 : 0;
+    if (!changed) continue;
+    FunctionChange c;
+    c.index = j;
+    c.removed = dec.bit(m.removed) != 0;
+    if (!c.removed)
+      for (int col = 0; col < kSymbolColumns; ++col) {
+        if (!rotated && col >= 4 && col < 7) continue;
+        const std::int64_t v = dec.integer(m.delta[col]);
+        if (v > 2 * Quantiser::kMaxCode || v < -2 * Quantiser::kMaxCode)
+          throw Error(
+              fmt::format("{}: function {}: change delta {} is out of range", context, j, v));
+        c.delta[std::size_t(col)] = v;
+      }
+    out.push_back(c);
+  }
+  if (dec.overrun() > 4)
+    throw Error(fmt::format("{}: change stream is shorter than its {} functions", context, base));
+  return out;
 }
 
 std::vector<std::uint8_t> encode_functions(std::span<const Gaussian> functions,

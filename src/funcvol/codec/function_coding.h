@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "funcvol/codec/frame.h"
 #include "funcvol/core/gaussian.h"
 #include "funcvol/core/quantiser.h"
 
@@ -41,5 +42,24 @@ std::vector<Gaussian> decode_functions(std::span<const std::uint8_t> bytes, std:
 // A function costs at least 7 binary decisions of ≥ 0.02 bits each (11-bit probabilities), so a
 // stream of L bytes holds fewer than 64·(L + 1) functions: the bound a reader checks a count by.
 inline constexpr std::uint64_t kMaxFunctionsPerByte = 64;
+
+// Mode-4 changes (format version 4, docs/FORMAT.md "Change stream"). The change that turns `old`
+// into `now` (on q's grid: q.snap(now) == now, λ ≠ 0) for function `index` of L(t−1).
+FunctionChange replacement(std::uint32_t index, const Gaussian& old, const Gaussian& now,
+                           const Quantiser& q);
+// The function a (not removed) change makes of `old`; throws Error starting with `context` when
+// a code leaves its range, λ codes 0, or the function is not finite with σ > 0 and |μ| ≤ 8.
+Gaussian apply_change(const Gaussian& old, const FunctionChange& change, const Quantiser& q,
+                      const std::string& context);
+// The change stream of `changes` (increasing indices < base) to a list of `base` functions.
+std::vector<std::uint8_t> encode_changes(std::span<const FunctionChange> changes,
+                                         std::uint32_t base, bool rotated);
+// The changes from `bytes`; throws Error starting with `context` when the stream runs short or a
+// delta is out of range. The caller bounds base by the stream's length (kMaxDecisionsPerByte).
+std::vector<FunctionChange> decode_changes(std::span<const std::uint8_t> bytes, std::uint32_t base,
+                                           bool rotated, const std::string& context);
+// A decision costs at least −log₂(2017/2048) ≈ 0.022 bits, so L bytes hold fewer than 512·(L + 1)
+// of them: the bound on base M a reader checks before decoding.
+inline constexpr std::uint64_t kMaxDecisionsPerByte = 512;
 
 }  // namespace funcvol

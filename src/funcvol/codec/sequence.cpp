@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "funcvol/codec/function_list.h"
 #include "funcvol/core/error.h"
 #include "funcvol/core/parallel.h"
 #include "funcvol/spatial/hierarchy.h"
@@ -21,8 +22,9 @@ std::size_t Sequence::iframe_of(std::size_t t) const {
 
 std::vector<Gaussian> Sequence::functions_for(std::size_t t) const {
   std::vector<Gaussian> all;
+  const bool rotated = info.settings.basis == Basis::Oriented;
   for (std::size_t i = iframe_of(t); i <= t; ++i)
-    all.insert(all.end(), frames[i].functions.begin(), frames[i].functions.end());
+    all = next_list(std::move(all), frames[i], rotated, "step " + std::to_string(i));
   return all;
 }
 

@@ -37,6 +37,11 @@ struct EncoderSettings {
   // > 0 writes format version 3 (quantised, range-coded functions), 0 the float32 layouts of
   // versions 1 (axis) and 2 (oriented). Measured in bench/rate_distortion.sh.
   double quant_budget = kDefaultQuantBudget;
+  Modes modes = Modes::Rate;  // DE's mode decision (stored in META when rate)
+  // The container layout: 0 the newest that holds these settings (4 when quantised, else 1 or
+  // 2 by the basis); 3 writes version 3 (no update frames). Not in META: the file's header says
+  // it, and the reader sets it from there.
+  std::uint32_t format_version = 0;
 };
 
 struct SequenceInfo {
@@ -66,7 +71,8 @@ class Sequence {
   std::size_t size() const { return frames.size(); }
   // Index of the I-frame T_I(t) that step t builds on.
   std::size_t iframe_of(std::size_t t) const;
-  // Functions needed to evaluate step t, in evaluation order (I-frame first).
+  // L(t): the functions step t is evaluated from, in evaluation order (codec/function_list.h;
+  // the I-frame's first). Throws Error when a frame's changes do not apply.
   std::vector<Gaussian> functions_for(std::size_t t) const;
   // f(t, x) in the data's units at a world point (paper Eq. 2). Throws Error on bad t.
   double evaluate(std::size_t t, Vec3 world) const;

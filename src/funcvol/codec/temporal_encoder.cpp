@@ -3,10 +3,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
+#include "funcvol/codec/frame_bytes.h"
 #include "funcvol/codec/function_coding.h"
+#include "funcvol/codec/function_list.h"
 #include "funcvol/codec/unit_step.h"
 #include "funcvol/core/error.h"
 
@@ -39,17 +42,34 @@ TemporalEncoder::TemporalEncoder(const Domain& domain, const EncodeOptions& opti
                            " is not a multiple of GOF " + std::to_string(options_.settings.gof));
 }
 
+namespace {
+
+// One way to code step t: the frame, the list L(t) it leaves, the fit that made it and its bytes.
+struct Candidate {
+  Frame frame;
+  std::vector<Gaussian> list;
+  FitReport fit;
+  std::uint64_t bytes = 0;
+  bool met = false;  // the fitter's residual reached e_th (a decoder's check comes after)
+  // Better: meets e_th where the other does not, else fewer bytes.
+  bool better_than(const Candidate& o) const { return met != o.met ? met : bytes < o.bytes; }
+};
+
+}  // namespace
+
 Frame TemporalEncoder::encode(Samples samples, StepReport* report, FitProfile* profile) {
   const auto t0 = std::chrono::steady_clock::now();
   samples.validate();
   const EncoderSettings& set = options_.settings;
+  const FrameFormat format = frame_format_for(set);
+  const bool rotated = set.basis == Basis::Oriented;
   FitOptions fit = options_.fit_options();
   const bool h1 = fit.norm == Norm::H1;
   const bool any_h1 = h1 || set.pframe_norm == Norm::H1;
   if (any_h1 && samples.gradients.empty()) estimate_gradients(samples, options_.gradients);
   ValueScaling own = value_scaling_of(samples.values, set.normalize);
   if (fit.quant_budget > 0) {
-    // Format version 3 stores a frame's offset and scale as float32: evaluate with those.
+    // Formats 3 and 4 store a frame's offset and scale as float32: evaluate with those.
     own.offset = round_to_float32(own.offset);
     own.scale = round_to_float32(own.scale);
   }
@@ -61,6 +81,9 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report, FitProfile* p
     rep.value_min = *lo;
     rep.value_max = *hi;
   }
+  auto bytes_of = [&](const Frame& f) {
+    return std::uint64_t(encode_frame(f, std::uint32_t(t_), format).size());
+  };
 
   // Forced mode 3: the first step, every GOF-th step (so each GOF block is independent of the
   // others and can be encoded apart), independent encoding, or a step whose
@@ -70,8 +93,10 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report, FitProfile* p
   const double q = own.scale / group_.scale;  // step t's unit in the group's units
   bool forced = t_ == 0 || set.temporal == Temporal::IE || t_ % std::size_t(set.gof) == 0 ||
                 !(q * set.e_th < 0.5) || !(q * set.e_th > 4 * set.cutoff);
+  const bool rate = set.modes == Modes::Rate;
   Frame frame;
   frame.time = samples.time;
+  std::optional<Candidate> best;  // rate: the best P-frame, against which mode 3 is tried
   if (!forced) {
     fit.e_th = q * set.e_th;
     // r(t) = Y(t) − f(t−1) in the group's units (Eq. 3), by adding f(t−1) into a fitter that
@@ -87,7 +112,66 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report, FitProfile* p
     for (const Gaussian& g : previous_) residual->add(g);
     frame.stats.e_max_prev = residual->residual_max() / q;  // Eq. 4, in step t's normalisation
     frame.stats.e_rms_prev = residual->residual_rms() / q;  // Eq. 5
-    if (frame.stats.e_max_prev < set.e_th) {
+    if (rate && frame.stats.e_max_prev < set.e_th) {
+      // Skip: f(t − 1) already meets e_th on every point; a frame of no functions is the
+      // fewest bytes any frame can take.
+      frame.type = FrameType::P;
+      frame.mode = Mode::Residual;
+    } else if (rate) {
+      // Residual (mode 1) and update (mode 4) P-frames, measured in bytes; mode 3 below when
+      // the better of them costs more than the group's last independent frame did.
+      Candidate a;
+      a.frame = frame;
+      a.frame.type = FrameType::P;
+      a.frame.mode = Mode::Residual;
+      a.fit = residual->run(a.frame.functions, profile);
+      a.met = residual->converged();
+      residual.reset();
+      order_for_coding(a.frame, pfit);
+      a.list = next_list(previous_, a.frame, rotated, "residual frame");
+      a.bytes = bytes_of(a.frame);
+      best = std::move(a);
+      if (format.version >= 4 && !previous_.empty()) {
+        // (samples keep their gradients: mode 3 may be tried below.)
+        Fitter fitter(std::move(unit.x), std::move(unit.y), std::move(unit.gradient), pfit,
+                      unit.grid_dims);
+        for (const Gaussian& g : previous_) fitter.add(g);
+        const Quantiser quantiser = *pfit.quantiser();
+        Candidate b;
+        b.frame = frame;
+        b.frame.type = FrameType::P;
+        b.frame.mode = Mode::Update;
+        b.frame.base = std::uint32_t(previous_.size());
+        for (std::size_t j = 0; j < previous_.size(); ++j) {
+          // Stop refitting once the changes alone cost what the residual frame does.
+          if (b.frame.changes.size() % 16 == 15 &&
+              encode_changes(b.frame.changes, std::uint32_t(j), rotated).size() >= best->bytes)
+            break;
+          const Fitter::Replacement r = fitter.try_replace(previous_[j]);
+          if (r.kind == Fitter::Replacement::Kind::Replace) {
+            b.frame.changes.push_back(replacement(std::uint32_t(j), previous_[j], r.g, quantiser));
+          } else if (r.kind == Fitter::Replacement::Kind::Remove) {
+            FunctionChange gone;
+            gone.index = std::uint32_t(j);
+            gone.removed = true;
+            b.frame.changes.push_back(gone);
+          }
+        }
+        b.fit = fitter.run(b.frame.functions, profile);
+        b.met = fitter.converged();
+        order_for_coding(b.frame, pfit);
+        if (b.frame.changes.empty()) {
+          b.frame.mode = Mode::Residual;  // nothing changed: a residual frame
+          b.frame.base = 0;
+        } else {
+          b.frame.budget = quantiser.budget();  // also when nothing is added
+        }
+        b.list = next_list(previous_, b.frame, rotated, "update frame");
+        b.bytes = bytes_of(b.frame);
+        if (!best->better_than(b)) best = std::move(b);
+      }
+      if (!(best->met && best->bytes <= last_independent_bytes_)) forced = true;  // try mode 3
+    } else if (frame.stats.e_max_prev < set.e_th) {
       // Mode 2 (I-frame in the group's units, so f(t−1)'s functions are valid warm starts).
       residual.reset();
       std::vector<Vec3f>().swap(samples.gradients);  // copied into unit
@@ -120,17 +204,30 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report, FitProfile* p
     }
   }
   if (forced) {
-    frame.type = FrameType::I;
-    frame.mode = Mode::Independent;
+    Candidate c;
+    c.frame = frame;
+    c.frame.type = FrameType::I;
+    c.frame.mode = Mode::Independent;
     fit.e_th = set.e_th;
     UnitStep unit = make_unit_step(samples, domain_, own, h1);
     std::vector<Vec3f>().swap(samples.gradients);  // copied into unit (memory of large steps)
     Fitter fitter(std::move(unit.x), std::move(unit.y), std::move(unit.gradient), fit,
                   unit.grid_dims);
-    rep.fit = fitter.run(frame.functions, profile);
-    order_for_coding(frame, fit);
-    previous_ = frame.functions;
-    group_ = own;
+    c.fit = fitter.run(c.frame.functions, profile);
+    c.met = fitter.converged();
+    order_for_coding(c.frame, fit);
+    c.bytes = bytes_of(c.frame);
+    c.list = c.frame.functions;
+    if (!best || !best->better_than(c)) {
+      best = std::move(c);
+      group_ = own;
+      last_independent_bytes_ = best->bytes;
+    }
+  }
+  if (best) {
+    frame = std::move(best->frame);
+    previous_ = std::move(best->list);
+    rep.fit = best->fit;
   }
   // P-frames are evaluated in their I-frame's units; the frame records the group's (offset,
   // scale) for I-frames (used for evaluation) and the step's own for P-frames (information).

@@ -5,6 +5,12 @@
 //   mode 2 → I-frame: e_max^prev < e_th; re-optimise f(t−1)'s functions one at a time, in order,
 //            stop as soon as e_max^curr < e_th, drop the rest;
 //   mode 3 → I-frame: otherwise, at t = 0 and every GOF-th step; encode Y(t) independently.
+// With settings.modes == Modes::Rate (the default) the rules give way to bytes: a step that f(t−1)
+// already meets is a skip frame (no functions); otherwise the residual frame (mode 1) and the
+// update frame (mode 4: refit the functions of f(t−1) that reach a point over e_th, remove those
+// that only hurt, then insert for what is left) are both encoded and the one of fewer bytes is
+// kept; mode 3 is tried when that costs more than the group's last independent frame. Mode 2 is
+// never chosen (a skip is always fewer bytes).
 // With settings.temporal == Temporal::IE every step is mode 3. Holds only f(t−1) between steps:
 // memory O(N + functions of the current group), never O(N·T). Knows nothing of files.
 #pragma once
@@ -30,6 +36,7 @@ class TemporalEncoder {
   std::size_t t_ = 0;
   std::vector<Gaussian> previous_;  // f(t−1): the current group's functions, I-frame first
   ValueScaling group_;              // the current I-frame's normalisation (P-frames add in it)
+  std::uint64_t last_independent_bytes_ = 0;  // bytes of the group's last mode-3 frame (rate)
 };
 
 }  // namespace funcvol

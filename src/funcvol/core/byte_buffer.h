@@ -18,6 +18,7 @@ namespace funcvol {
 class ByteWriter {
  public:
   void u8(std::uint8_t v) { bytes_.push_back(v); }
+  void u16(std::uint16_t v) { put(v, 2); }
   void u32(std::uint32_t v) { put(v, 4); }
   void u64(std::uint64_t v) { put(v, 8); }
   // Floats travel as their bit patterns, so NaN payloads, −0 and denormals survive exactly.
@@ -52,6 +53,7 @@ class ByteReader {
       : bytes_(bytes), context_(std::move(context)) {}
 
   std::uint8_t u8() { return take(1)[0]; }
+  std::uint16_t u16() { return static_cast<std::uint16_t>(get(2)); }
   std::uint32_t u32() { return static_cast<std::uint32_t>(get(4)); }
   std::uint64_t u64() { return get(8); }
   float f32() { return std::bit_cast<float>(u32()); }
@@ -77,6 +79,8 @@ class ByteReader {
   std::size_t remaining() const { return bytes_.size() - position_; }
   // The bytes not read yet, all of them (a nested payload that runs to the end).
   std::span<const std::uint8_t> rest() { return take(remaining()); }
+  // The next n bytes (a nested payload of stated length).
+  std::span<const std::uint8_t> bytes(std::size_t n) { return take(n); }
 
  private:
   std::span<const std::uint8_t> take(std::size_t n) {

@@ -23,6 +23,9 @@ enum class Norm : std::uint8_t { H1 = 0, L2 = 1 };
 enum class Basis : std::uint8_t { Axis = 0, Oriented = 1 };
 // Time-dependent encoding (paper §3.2: modes 1–3) or independent encoding (every step mode 3).
 enum class Temporal : std::uint8_t { DE = 0, IE = 1 };
+// How DE picks a step's frame: the paper's three rules (α, e_th), or the frame of fewest bytes
+// that meets e_th among skip, update, residual and independent (codec/temporal_encoder.h).
+enum class Modes : std::uint8_t { Paper = 0, Rate = 1 };
 
 template <class E>
 struct EnumNames;
@@ -46,6 +49,10 @@ struct EnumNames<Basis> {
 template <>
 struct EnumNames<Temporal> {
   static constexpr std::array<std::string_view, 2> names{"de", "ie"};
+};
+template <>
+struct EnumNames<Modes> {
+  static constexpr std::array<std::string_view, 2> names{"paper", "rate"};
 };
 
 // The name of a value ("?" for a number no enumerator has, e.g. a corrupt byte).

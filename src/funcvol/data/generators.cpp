@@ -1,6 +1,7 @@
 #include "funcvol/data/generators.h"
 
 #include <cmath>
+#include <sstream>
 #include <string>
 
 #include "funcvol/core/error.h"
@@ -19,7 +20,7 @@ Grid unit_grid(int n) {
   return g;
 }
 
-double tornado_magnitude_at(Vec3 p, int t) {
+double tornado_magnitude_at(Vec3 p, double t) {
   const double x = p.x, y = p.y, z = p.z;
   const double xc = 0.5 + 0.1 * std::sin(0.04 * t + 10.0 * z);
   const double yc = 0.5 + 0.1 * std::cos(0.03 * t + 3.0 * z);
@@ -37,7 +38,17 @@ double tornado_magnitude_at(Vec3 p, int t) {
   return std::sqrt(u * u + v * v + w * w);
 }
 
-std::vector<float> tornado_magnitude(int n, int t) {
+double heating_at(Vec3 p, double t) {
+  const double warm = 1 - std::exp(-t / 40.0);
+  const double dx = p.x - 0.25, dy = p.y - 0.5, dz = p.z - 0.1;
+  // The plume rises from the heater and widens upwards.
+  const double width = 0.12 + 0.25 * std::max(0.0, dz);
+  const double plume =
+      std::exp(-(dx * dx + dy * dy) / (2 * width * width)) * std::exp(-dz * dz / (2 * 0.6 * 0.6));
+  return 20.0 + warm * (8.0 * plume + 3.0 * p.z);
+}
+
+std::vector<float> tornado_magnitude(int n, double t) {
   const Grid g = unit_grid(n);
   std::vector<float> out(g.point_count());
   parallel_blocks(
@@ -77,10 +88,19 @@ std::vector<float> gaussians_field(const PointSet& points, int t) {
 
 namespace {
 
+// A double as text for messages and descriptions (6 significant digits).
+std::string number_text(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
 class GeneratedSeries final : public Series {
  public:
-  GeneratedSeries(Generator which, int size, int steps, std::uint64_t seed)
-      : which_(which), size_(size), steps_(steps) {
+  GeneratedSeries(Generator which, int size, int steps, std::uint64_t seed, double time_scale)
+      : which_(which), size_(size), steps_(steps), time_scale_(time_scale) {
+    if (!(std::isfinite(time_scale) && time_scale >= 0 && time_scale <= 1e6))
+      throw OptionError("time_scale", number_text(time_scale) + " is out of range (0..1e6)");
     if (size < 2 || size > 2048)
       throw OptionError("size", std::to_string(size) + " is out of range (2..2048)");
     if (steps < 1 || steps > 100000)
@@ -100,8 +120,15 @@ class GeneratedSeries final : public Series {
     s.points = points_;
     switch (which_) {
       case Generator::Tornado:
-        s.values = tornado_magnitude(size_, int(i));
+        s.values = tornado_magnitude(size_, double(i) * time_scale_);
         break;
+      case Generator::Heating: {
+        s.values.resize(points_->size());
+        const double t = double(i) * time_scale_;
+        for (std::size_t k = 0; k < points_->size(); ++k)
+          s.values[k] = float(heating_at(to_double(points_->positions[k]), t));
+        break;
+      }
       case Generator::Gaussians:
         s.values = gaussians_field(*points_, int(i));
         break;
@@ -119,6 +146,8 @@ class GeneratedSeries final : public Series {
         return "magnitude";
       case Generator::Turbulence:
         return "vorticity";
+      case Generator::Heating:
+        return "temperature";
       case Generator::Gaussians:
         break;
     }
@@ -127,9 +156,11 @@ class GeneratedSeries final : public Series {
   std::string description() const override {
     const char* name = which_ == Generator::Tornado      ? "tornado"
                        : which_ == Generator::Turbulence ? "turbulence"
+                       : which_ == Generator::Heating    ? "heating"
                                                          : "gaussians";
     std::string seed;
     if (turbulence_) seed = " seed " + std::to_string(turbulence_->options().seed);
+    if (time_scale_ != 1) seed += " time scale " + number_text(time_scale_);
     return std::string(name) + " " + std::to_string(size_) + "^3 x " + std::to_string(steps_) +
            seed + " (generated)";
   }
@@ -137,14 +168,16 @@ class GeneratedSeries final : public Series {
  private:
   Generator which_;
   int size_, steps_;
+  double time_scale_;
   std::shared_ptr<const PointSet> points_;
   std::unique_ptr<TurbulenceField> turbulence_;
 };
 
 }  // namespace
 
-std::unique_ptr<Series> generated_series(Generator which, int size, int steps, std::uint64_t seed) {
-  return std::make_unique<GeneratedSeries>(which, size, steps, seed);
+std::unique_ptr<Series> generated_series(Generator which, int size, int steps, std::uint64_t seed,
+                                         double time_scale) {
+  return std::make_unique<GeneratedSeries>(which, size, steps, seed, time_scale);
 }
 
 }  // namespace funcvol

@@ -4,6 +4,8 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstring>
+#include <limits>
 
 #include "funcvol/fit/initial_guess.h"
 #include "funcvol/fit/joint_refiner.h"
@@ -39,6 +41,41 @@ Fitter::Fitter(std::vector<Vec3>&& unit_positions, std::vector<double>&& targets
       field_(std::move(unit_positions), std::move(targets), std::move(target_gradients),
              options_.norm, options_.cutoff, grid_dims),
       threshold_(options_.e_th * (1 - 1e-6)) {}
+
+Fitter::Replacement Fitter::try_replace(const Gaussian& old) {
+  using Kind = Replacement::Kind;
+  const Box3 old_box = old.support(options_.cutoff);
+  if (old_box.empty()) return {Kind::Remove, {}};
+  {
+    const ResidualField::Saved here = field_.save(old_box);
+    if (field_.max_abs(here) < threshold_) return {};  // nothing to correct where old reaches
+    field_.apply(old, -1);  // the residual without old: what the refit sees
+    Replacement r{Kind::Replace, refine(old)};
+    field_.restore(here);  // exactly as before
+    if (std::memcmp(&r.g, &old, sizeof old) == 0) return {};
+    Box3 box = old_box;
+    const Box3 new_box = r.g.support(options_.cutoff);
+    if (!new_box.empty()) box.expand(new_box.lo), box.expand(new_box.hi);
+    const ResidualField::Saved before = field_.save(box);
+    const double with_old = field_.max_abs(before);
+    field_.apply(old, -1);
+    const double without = field_.max_abs(before);
+    double with_new = std::numeric_limits<double>::infinity();
+    if (!new_box.empty()) {
+      field_.add(r.g);
+      with_new = field_.max_abs(before);
+    }
+    // A change costs bytes: take one only where it meets e_th on every point both reach (else
+    // new functions inserted later correct what is left, as in a residual frame).
+    if (with_new < threshold_ && with_new <= without) return r;  // state: old out, new in
+    field_.restore(before);
+    if (without < threshold_) {
+      field_.apply(old, -1);
+      return {Kind::Remove, {}};
+    }
+  }
+  return {};
+}
 
 Gaussian Fitter::refine(const Gaussian& start) {
   return snap(fit_single(field_, warm_start(start, options_.cutoff, options_.tuning.window_scale),

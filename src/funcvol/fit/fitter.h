@@ -56,6 +56,17 @@ class Fitter {
   FitReport run(std::vector<Gaussian>& out, FitProfile* profile = nullptr);
   // LM-refine `start` against the current residual (does not add it); the result is snapped.
   Gaussian refine(const Gaussian& start);
+  // Prediction–correction of one function `old` that is already added (an update frame's step):
+  // where |residual| ≥ e_th within old's reach, refine old against the residual without it; take
+  // the refined function, or else nothing, if that meets e_th on every point both reach (the
+  // refined one when both do and it leaves the smaller max |residual|); else keep old. The
+  // residual is left as that choice makes it.
+  struct Replacement {
+    enum class Kind : std::uint8_t { Keep, Replace, Remove };
+    Kind kind = Kind::Keep;
+    Gaussian g;  // the replacement (Replace)
+  };
+  Replacement try_replace(const Gaussian& old);
   std::size_t size() const { return field_.size(); }
   // The residual, its points and their order (read-only).
   const ResidualField& field() const { return field_; }

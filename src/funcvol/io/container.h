@@ -22,12 +22,12 @@ namespace funcvol {
 
 // The container layout's own version, independent of the program version (as in zfp): it
 // changes only when the bytes on disk change meaning. A reader refuses newer versions by name.
-inline constexpr std::uint32_t kContainerFormatVersion = 3;  // the newest this build reads
+inline constexpr std::uint32_t kContainerFormatVersion = 4;  // the newest this build reads
 // Version 1 holds axis-aligned functions only (7 floats each); version 2 adds each function's
-// orientation (11 floats); version 3 (the default) holds quantised, range-coded functions of
-// either basis. A file is version 3 exactly when settings.quant_budget > 0; otherwise version 2
-// exactly when settings.basis is oriented, so `encode --format-version 1` files stay readable by
-// builds that know only version 1.
+// orientation (11 floats); version 3 holds quantised, range-coded functions of either basis;
+// version 4 (the default) adds update frames and compact statistics. A file is version 3 or 4
+// exactly when settings.quant_budget > 0; otherwise version 2 exactly when settings.basis is
+// oriented, so `encode --format-version 1` files stay readable by builds that know only version 1.
 
 class ContainerWriter {
  public:

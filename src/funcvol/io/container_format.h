@@ -28,6 +28,8 @@ inline constexpr std::uint64_t kFooterBytes = 16;         // u64 INDX offset + e
 // FRAM payloads: codec/frame_bytes.h (shared with the MPI frame messages).
 using funcvol::decode_frame;
 using funcvol::encode_frame;
+using funcvol::format_version_for;
+using funcvol::frame_format_for;
 using funcvol::frame_function_count;
 using funcvol::frame_problem;
 using funcvol::FrameFormat;
@@ -35,15 +37,6 @@ using funcvol::function_bytes;
 using funcvol::kFrameFixedBytes;
 using funcvol::kFunctionBytes;
 using funcvol::kOrientedFunctionBytes;
-// The format version a sequence with these settings is written in: 3 when its functions are
-// quantised, else 1 (axis-aligned) or 2 (oriented).
-constexpr std::uint32_t format_version_for(const EncoderSettings& s) {
-  if (s.quant_budget > 0) return 3;
-  return s.basis == Basis::Oriented ? 2 : 1;
-}
-constexpr FrameFormat frame_format_for(const EncoderSettings& s) {
-  return {format_version_for(s), s.basis == Basis::Oriented};
-}
 
 // A tag is its four ASCII bytes in file order, read as a little-endian u32.
 constexpr std::uint32_t make_tag(const char (&name)[5]) {

@@ -9,6 +9,7 @@
 
 #include "funcvol/core/error.h"
 #include "funcvol/core/size_limits.h"
+#include "funcvol/io/container.h"
 #include "funcvol/io/container_format.h"
 
 namespace funcvol::container {
@@ -120,6 +121,7 @@ std::vector<std::uint8_t> encode_meta(const SequenceInfo& info) {
   // Written only when used, so that files of the default encoder keep their bytes.
   if (s.coarse_levels != 0) j["settings"]["coarse_levels"] = s.coarse_levels;
   if (s.quant_budget > 0) j["settings"]["quant_budget"] = s.quant_budget;
+  if (s.modes != Modes::Paper) j["settings"]["modes"] = to_string(s.modes);
   if (s.basis == Basis::Oriented) j["settings"]["basis"] = to_string(s.basis);
   // Compact, and keys sorted (nlohmann's default object), so equal infos give equal bytes.
   std::string text = j.dump(-1, ' ', false, json::error_handler_t::replace);
@@ -168,6 +170,8 @@ SequenceInfo decode_meta(std::span<const std::uint8_t> payload, const std::strin
   if (s.contains("coarse_levels"))  // optional: absent means 0
     e.coarse_levels = static_cast<int>(f.integer(s, "coarse_levels", "settings", 0, 6));
   if (s.contains("basis")) e.basis = parse_enum<Basis>(f, s, "basis");  // absent: axis-aligned
+  e.modes = Modes::Paper;  // absent: the paper's rules (files before version 4)
+  if (s.contains("modes")) e.modes = parse_enum<Modes>(f, s, "modes");
 
   info.source = f.string(j, "source", "");
   info.field = f.string(j, "field", "");
@@ -239,6 +243,20 @@ std::string info_problem(const SequenceInfo& info) {
     return fmt::format("settings.basis is {}, not {}", int(s.basis), enum_choices<Basis>());
   if (!(s.quant_budget >= 0 && s.quant_budget <= 1))
     return fmt::format("settings.quant_budget is {}, not in [0, 1]", s.quant_budget);
+  if (unknown(s.modes))
+    return fmt::format("settings.modes is {}, not {}", int(s.modes), enum_choices<Modes>());
+  if (s.format_version > kContainerFormatVersion)
+    return fmt::format("format version {} is not one this build writes (1 to {})", s.format_version,
+                       kContainerFormatVersion);
+  if (s.format_version != 0) {
+    if ((s.format_version >= 3) != (s.quant_budget > 0))
+      return fmt::format("format version {} {} quantised functions (settings.quant_budget {})",
+                         s.format_version, s.format_version >= 3 ? "needs" : "holds no",
+                         s.quant_budget);
+    if (s.format_version < 3 && (s.format_version == 2) != (s.basis == Basis::Oriented))
+      return fmt::format("format version {} holds the {} basis only", s.format_version,
+                         s.format_version == 2 ? "oriented" : "axis");
+  }
   return {};
 }
 

@@ -152,18 +152,21 @@ void ContainerReader::read_sections() {
   if (meta.tag != kTagMeta)
     fail(fmt::format("first section is '{}', expected META (file corrupt)", tag_name(meta.tag)));
   info_ = decode_meta(read_payload(meta, "section META"), name_ + ": section META");
-  if (format_version_for(info_.settings) != version_) {
-    if (version_ == 3 || info_.settings.quant_budget > 0)
-      fail(
-          fmt::format("section META: settings.quant_budget is {} but the file is format version {} "
-                      "(version 3 is exactly a quantised file; file corrupt)",
-                      info_.settings.quant_budget, version_));
+  info_.settings.format_version = version_;
+  const bool quantised = info_.settings.quant_budget > 0;
+  if (quantised != (version_ >= 3))
+    fail(
+        fmt::format("section META: settings.quant_budget is {} but the file is format version {} "
+                    "(versions 3 and 4 are exactly the quantised files; file corrupt)",
+                    info_.settings.quant_budget, version_));
+  if (version_ < 3 && (version_ == 2) != (info_.settings.basis == Basis::Oriented)) {
     fail(
         fmt::format("section META: settings.basis is {} but the file is format version {} "
                     "(version 2 is exactly the oriented basis; file corrupt)",
                     info_.settings.basis == Basis::Oriented ? "oriented" : "axis", version_));
   }
   format_ = frame_format_for(info_.settings);
+  format_.points_per_step = info_.points_per_step;
 
   std::uint64_t position = end_of(meta);
   for (;;) {
@@ -185,9 +188,10 @@ void ContainerReader::read_sections() {
     const std::string what = fmt::format("section FRAM {}", k);
     // Only the shape here; the payload is checksummed and decoded by read_frame.
     if (version_ >= 3) {
-      if (s.length < kMinFrameBytesV3)
+      const std::uint64_t least = version_ >= 4 ? kMinFrameBytesV4 : kMinFrameBytesV3;
+      if (s.length < least)
         fail(fmt::format("{} is {} bytes; a frame is at least {} bytes (file corrupt)", what,
-                         s.length, kMinFrameBytesV3));
+                         s.length, least));
     } else if (s.length < kFrameFixedBytes ||
                (s.length - kFrameFixedBytes) % function_bytes(version_) != 0)
       fail(fmt::format("{} is {} bytes; a frame is {} + {}·n bytes (file corrupt)", what, s.length,

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "funcvol/codec/function_list.h"
 #include "funcvol/core/error.h"
 #include "funcvol/core/parallel.h"
 
@@ -59,7 +60,13 @@ void PFrameCache::lay_out(const SequenceInfo& info) {
 }
 
 void PFrameCache::add_frame(const Sequence& sequence, std::size_t frame) {
-  const auto& functions = sequence.frames[frame].functions;
+  const Frame& f = sequence.frames[frame];
+  // An update frame changes f(t − 1)'s functions: subtract the old ones, add the new.
+  const std::vector<Gaussian> functions =
+      f.mode == Mode::Update ? list_difference(sequence.functions_for(frame - 1), f,
+                                               sequence.info.settings.basis == Basis::Oriented,
+                                               "step " + std::to_string(frame))
+                             : f.functions;
   const double cutoff = sequence.info.settings.cutoff;
   const ValueGrid& g = *grid_;
   struct Range {

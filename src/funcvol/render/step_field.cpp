@@ -2,6 +2,7 @@
 
 #include <chrono>
 
+#include "funcvol/codec/function_list.h"
 #include "funcvol/core/error.h"
 
 namespace funcvol {
@@ -48,7 +49,12 @@ StepField StepFieldBuilder::build(const Sequence& sequence, std::size_t t) {
     // Fig. 3: f(t) = f(t − 1) from the cache + this P-frame's functions.
     out.cache = cache_.prepare(sequence, t);
     setup.base.grid = cache_.grid();
-    functions = sequence.frames[t].functions;
+    const Frame& frame = sequence.frames[t];
+    functions = frame.mode == Mode::Update
+                    ? list_difference(sequence.functions_for(t - 1), frame,
+                                      sequence.info.settings.basis == Basis::Oriented,
+                                      "step " + std::to_string(t))
+                    : frame.functions;
   } else {
     functions = sequence.functions_for(t);  // I-frame: its own; P-frame without cache: Eq. 2
   }
