@@ -100,6 +100,7 @@ void encode_command(const Args& args, MpiJob* job) {
   };
   std::size_t done = 0;
   callbacks.frame = [&](const Frame& frame, const StepReport& report) {
+    const std::uint64_t before = writer->bytes_written();
     if (args.reproducible) {
       Frame untimed = frame;
       untimed.stats.seconds = 0;
@@ -107,7 +108,7 @@ void encode_command(const Args& args, MpiJob* job) {
     } else {
       writer->write_frame(frame);
     }
-    rows.push_back(StatsRow{report.step, frame, report.fit});
+    rows.push_back(StatsRow{report.step, frame, report.fit, writer->bytes_written() - before});
     if (!frame.stats.met_threshold)
       std::fprintf(stderr, "\rfuncvol: warning: step %zu: e_max %.4g ≥ e_th %.4g (%s)\n",
                    report.step, frame.stats.e_max_curr, args.error, report.fit.brief().c_str());

@@ -1,7 +1,10 @@
 // funcvol verify FILE INPUT: re-reads the original data and recomputes e_max and e_RMS of every
-// step from the file alone; exits non-zero if any step exceeds e_th.
+// step from the file alone; exits non-zero if any step exceeds e_th. Also the temporal-difference
+// error D(t) = max |(f̂(t) − f̂(t−1)) − (f(t) − f(t−1))| / scale(t) (where steps t−1 and t share
+// their points), and its mean over I- and P-frames: an I-frame that jumps ("pops") shows there.
 #include <fmt/format.h>
 
+#include <cmath>
 #include <cstdio>
 #include <memory>
 
@@ -36,8 +39,14 @@ void add_verify(CLI::App& app, const Globals& /*globals*/) {
     const double e_th = info.settings.e_th;
     std::size_t failed = 0;
     double worst = 0;
+    // D(t) by frame type (I, P): sum and count.
+    double d_sum[2] = {0, 0};
+    std::size_t d_count[2] = {0, 0};
+    Samples previous;
+    std::vector<double> previous_decoded;
     Progress progress("verify", series->step_count());
-    std::printf("%5s %9s %10s %10s %s\n", "step", "functions", "e_max", "e_rms", "");
+    std::printf("%5s %2s %9s %10s %10s %10s %s\n", "step", "IP", "functions", "e_max", "e_rms",
+                "D(t)", "");
     for (std::size_t t = 0; t < series->step_count(); ++t) {
       const Sequence& sequence = cursor.advance(t);
       Samples s = series->read_step(t);
@@ -48,11 +57,31 @@ void add_verify(CLI::App& app, const Globals& /*globals*/) {
       worst = std::max(worst, m.e_max);
       const bool ok = m.e_max < e_th;
       failed += !ok;
+      const bool p_frame = sequence.frames[t].type == FrameType::P;
+      std::string d_text = "-";
+      if (t > 0 && previous.points->positions == s.points->positions) {
+        double d = 0;
+        for (std::size_t i = 0; i < s.size(); ++i)
+          d = std::max(d, std::abs((decoded[i] - previous_decoded[i]) -
+                                   (double(s.values[i]) - double(previous.values[i]))));
+        d /= norm.scale;
+        d_sum[p_frame] += d;
+        ++d_count[p_frame];
+        d_text = fmt::format("{:.6f}", d);
+      }
       progress.update(t + 1);
-      std::printf("%5zu %9zu %10.6f %10.6f %s\n", t, sequence.functions_for(t).size(), m.e_max,
-                  m.e_rms, ok ? "ok" : "OVER e_th");
+      std::printf("%5zu %2s %9zu %10.6f %10.6f %10s %s\n", t, p_frame ? "P" : "I",
+                  sequence.functions_for(t).size(), m.e_max, m.e_rms, d_text.c_str(),
+                  ok ? "ok" : "OVER e_th");
+      previous = std::move(s);
+      previous_decoded = decoded;
     }
     progress.done();
+    auto mean = [&](int k) {
+      return d_count[k] ? fmt::format("{:.6f} over {}", d_sum[k] / double(d_count[k]), d_count[k])
+                        : std::string("-");
+    };
+    std::printf("D(t) mean: I-frames %s, P-frames %s\n", mean(0).c_str(), mean(1).c_str());
     std::printf("verify: %zu steps, worst e_max %.6f, e_th %g: %s\n", series->step_count(), worst,
                 e_th, failed ? "FAILED" : "ok");
     if (failed)

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
+#include "funcvol/codec/function_list.h"
 #include "funcvol/core/error.h"
 #include "funcvol/io/point_files.h"
 
@@ -29,6 +30,7 @@ void write_stats(const std::string& path, const std::vector<StatsRow>& rows,
     j["summary"] = summary;
     for (const StatsRow& r : rows) {
       const FrameStats& s = r.frame.stats;
+      const ListChange c = list_change(r.frame);
       j["steps"].push_back({{"step", r.step},
                             {"time", r.frame.time},
                             {"frame", r.frame.type == FrameType::I ? "I" : "P"},
@@ -42,20 +44,27 @@ void write_stats(const std::string& path, const std::vector<StatsRow>& rows,
                             {"e_rms_curr", s.e_rms_curr},
                             {"points", s.points},
                             {"met_threshold", s.met_threshold},
-                            {"seconds", s.seconds}});
+                            {"seconds", s.seconds},
+                            {"kind", frame_kind(r.frame)},
+                            {"updated", c.updated},
+                            {"removed", c.removed},
+                            {"bytes", r.bytes}});
     }
     text = j.dump(1) + "\n";
   } else {
     text =
         "step,time,frame,mode,new_functions,evaluated_functions,one_point_functions,"
-        "e_max_prev,e_rms_prev,e_max_curr,e_rms_curr,points,met_threshold,seconds\n";
+        "e_max_prev,e_rms_prev,e_max_curr,e_rms_curr,points,met_threshold,seconds,kind,updated,"
+        "removed,bytes\n";
     for (const StatsRow& r : rows) {
       const FrameStats& s = r.frame.stats;
-      text += fmt::format("{},{},{},{},{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{},{},{:.4f}\n", r.step,
-                          r.frame.time, r.frame.type == FrameType::I ? "I" : "P", int(r.frame.mode),
-                          r.frame.functions.size(), s.evaluated, r.fit.spikes, s.e_max_prev,
-                          s.e_rms_prev, s.e_max_curr, s.e_rms_curr, s.points,
-                          s.met_threshold ? 1 : 0, s.seconds);
+      const ListChange c = list_change(r.frame);
+      text += fmt::format(
+          "{},{},{},{},{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{},{},{:.4f},{},{},{},{}\n", r.step,
+          r.frame.time, r.frame.type == FrameType::I ? "I" : "P", int(r.frame.mode),
+          r.frame.functions.size(), s.evaluated, r.fit.spikes, s.e_max_prev, s.e_rms_prev,
+          s.e_max_curr, s.e_rms_curr, s.points, s.met_threshold ? 1 : 0, s.seconds,
+          frame_kind(r.frame), c.updated, c.removed, r.bytes);
     }
   }
   write_text_file(path, text, overwrite);

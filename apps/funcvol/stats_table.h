@@ -1,5 +1,6 @@
 // Per-step statistics of an encode, as CSV or JSON (written atomically).
 #pragma once
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,7 @@ struct StatsRow {
   std::size_t step;
   Frame frame;  // functions are not written, only counts
   FitReport fit;
+  std::uint64_t bytes = 0;  // the frame's section in the file (header and checksum included)
 };
 
 bool stats_format_known(const std::string& path);

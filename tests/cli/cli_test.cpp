@@ -8,6 +8,7 @@
 #include <vtkSmartPointer.h>
 #include <vtkXMLImageDataReader.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -410,6 +411,50 @@ TEST_F(Cli, FilesOfThePreviousReleaseEvaluateBitForBit) {
       ASSERT_EQ(expected.size(), 200u * 4) << stem;
       EXPECT_TRUE(slurp(out) == expected) << stem << ": values differ from the previous release's";
     }
+}
+
+// verify's temporal-difference error D(t) = max |(f̂(t) − f̂(t−1)) − (y(t) − y(t−1))| / scale(t):
+// at a skip frame f̂(t) = f̂(t−1), so D(t) is max |y(t) − y(t−1)| / max |y(t)| (--normalize max),
+// computed here from the generator's own values of a slow tornado.
+TEST_F(Cli, VerifyMeasuresTheTemporalDifferenceError) {
+  ASSERT_EQ(run("gen tornado --size 8 --steps 6 --time-scale 0.05 -o " + p("h")).code, 0);
+  ASSERT_EQ(run("encode " + p("h") + " -o " + p("h.fvol") + " --normalize max").code, 0);
+  const Result info = run("info " + p("h.fvol") + " --json");
+  ASSERT_EQ(info.code, 0) << info.err;
+  const auto j = nlohmann::json::parse(info.out);
+  const Result ver = run("verify " + p("h.fvol") + " " + p("h"));
+  ASSERT_EQ(ver.code, 0) << ver.err;
+  auto series = funcvol::generated_series(funcvol::Generator::Tornado, 8, 6, 1, 0.05);
+  std::vector<std::vector<float>> y;
+  for (std::size_t t = 0; t < 6; ++t) y.push_back(series->read_step(t).values);
+  std::stringstream lines(ver.out);
+  std::string line;
+  std::getline(lines, line);  // the header
+  int skips = 0;
+  for (std::size_t t = 0; t < 6; ++t) {
+    ASSERT_TRUE(std::getline(lines, line));
+    std::stringstream cells(line);
+    std::size_t step, functions;
+    std::string ip, d;
+    double e_max, e_rms;
+    cells >> step >> ip >> functions >> e_max >> e_rms >> d;
+    ASSERT_EQ(step, t) << line;
+    if (t == 0) {
+      EXPECT_EQ(d, "-");
+      continue;
+    }
+    if (j["frames"][t]["kind"] != "skip") continue;
+    ++skips;
+    double expected = 0, y_max = 0;
+    for (std::size_t i = 0; i < y[t].size(); ++i) {
+      expected = std::max(expected, std::abs(double(y[t][i]) - double(y[t - 1][i])));
+      y_max = std::max(y_max, std::abs(double(y[t][i])));
+    }
+    expected /= y_max;
+    EXPECT_NEAR(std::stod(d), expected, 2e-6) << line;
+  }
+  EXPECT_GT(skips, 0) << "no skip frame: the case would test nothing";
+  EXPECT_NE(ver.out.find("D(t) mean: I-frames -, P-frames "), std::string::npos) << ver.out;
 }
 
 }  // namespace

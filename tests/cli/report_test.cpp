@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -73,6 +74,30 @@ TEST_F(Report, DrawsPngFiguresFromStatsFiles) {
     EXPECT_TRUE(has_png_signature(dir_ / "figures" / name)) << name;
     EXPECT_GT(fs::file_size(dir_ / "figures" / name), 10000u) << name << " is suspiciously small";
   }
+}
+
+// Stats with the frame kind and bytes (format version 4 encodes) also draw bytes per step by
+// kind; an unknown kind is an error naming the file, line and column.
+TEST_F(Report, StatsWithKindsDrawBytesPerStepByKind) {
+  const std::string header =
+      std::string(kHeader).substr(0, std::strlen(kHeader) - 1) + ",kind,updated,removed,bytes\n";
+  const std::string rows =
+      "0,0,I,3,120,120,1,-1,-1,0.0498,0.0181,4096,1,0.41,independent,0,0,640\n"
+      "1,1,P,4,2,120,0,0.31,0.021,0.0495,0.0180,4096,1,0.015,update,5,1,61\n"
+      "2,2,P,1,0,120,0,0.04,0.017,0.0490,0.0170,4096,1,0.002,skip,0,0,35\n";
+  const std::string stats = write("rate.csv", header + rows);
+  const Result r = report(stats + " -o " + p("figures"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(has_png_signature(dir_ / "figures" / "bytes.png")) << r.out;
+  // Older stats files, without the columns, draw the other figures only.
+  const std::string old = write("old.csv", std::string(kHeader) + kDeRows);
+  ASSERT_EQ(report(old + " -o " + p("old")).code, 0);
+  EXPECT_FALSE(fs::exists(dir_ / "old" / "bytes.png"));
+  std::string wrong = rows;
+  wrong.replace(wrong.find("skip"), 4, "jump");
+  const Result bad = report(write("bad.csv", header + wrong) + " -o " + p("bad"));
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_NE(bad.err.find("bad.csv: line 4: column 'kind': 'jump'"), std::string::npos) << bad.err;
 }
 
 TEST_F(Report, ReadsJsonStatsLikeCsv) {

@@ -87,7 +87,8 @@ Gaussian page_change(const Gaussian& old, const std::int64_t d[7], float budget)
   const double l = double(std::abs(kl)) * steps.lambda();
   const double ds = steps.sigma(l);
   for (int a = 0; a < 3; ++a)
-    g.sigma[a] = float(std::exp(double(round(std::log(double(old.sigma[a])) / ds) + d[1 + a]) * ds));
+    g.sigma[a] =
+        float(std::exp(double(round(std::log(double(old.sigma[a])) / ds) + d[1 + a]) * ds));
   for (int a = 0; a < 3; ++a) {
     const double dm = steps.centre(l, g.sigma[a]);
     g.center[a] = float(double(round(double(old.center[a]) / dm) + d[4 + a]) * dm);
@@ -100,12 +101,12 @@ TEST(FormatV4, AnUpdateFrameDecodedByHandFromTheFormatPage) {
   const Bytes payload = encode_frame(c.frame, 7, kAxis);
   Cursor r{payload};
   const std::uint8_t flags = r.u8();
-  EXPECT_EQ(flags & 1, 1);           // P
-  EXPECT_EQ((flags >> 1) & 7, 4);    // mode 4
-  EXPECT_EQ(flags & 16, 16);         // met_threshold
-  EXPECT_EQ(flags & 32, 0);          // time = step index: not stored
-  EXPECT_EQ(flags & 64, 64);         // e^prev stored
-  EXPECT_EQ(flags & 128, 0);         // points = META's points_per_step: not stored
+  EXPECT_EQ(flags & 1, 1);         // P
+  EXPECT_EQ((flags >> 1) & 7, 4);  // mode 4
+  EXPECT_EQ(flags & 16, 16);       // met_threshold
+  EXPECT_EQ(flags & 32, 0);        // time = step index: not stored
+  EXPECT_EQ(flags & 64, 64);       // e^prev stored
+  EXPECT_EQ(flags & 128, 0);       // points = META's points_per_step: not stored
   EXPECT_EQ(r.varint(), 7u);
   EXPECT_EQ(r.f32(), 0.25f);
   EXPECT_EQ(r.f32(), 3.5f);
@@ -119,10 +120,10 @@ TEST(FormatV4, AnUpdateFrameDecodedByHandFromTheFormatPage) {
     EXPECT_GE(v, measured);
     EXPECT_LT(v, measured * (1 + 1.0 / 128));
   };
-  bf16(0.012);  // e_rms_curr
-  bf16(0.07);   // e_max_prev
-  bf16(0.02);   // e_rms_prev
-  EXPECT_EQ(r.varint(), 1500u);  // milliseconds
+  bf16(0.012);                          // e_rms_curr
+  bf16(0.07);                           // e_max_prev
+  bf16(0.02);                           // e_rms_prev
+  EXPECT_EQ(r.varint(), 1500u);         // milliseconds
   EXPECT_EQ(r.varint(), c.now.size());  // evaluated = |L(t)|
   EXPECT_EQ(r.varint(), 3u);            // n
   EXPECT_EQ(r.varint(), 12u);           // base M
@@ -206,7 +207,7 @@ TEST(FormatV4, StatisticsAreRoundedUpToTheNearestStoredValue) {
   }
   EXPECT_EQ(bfloat16_up(0), 0);
   EXPECT_EQ(bfloat16_up(1e39), 0x7F7F);  // past float32: the largest finite, as the page says
-  EXPECT_EQ(from_bfloat16(bfloat16_up(1.0)), 1.0);  // exact values stay
+  EXPECT_EQ(from_bfloat16(bfloat16_up(1.0)), 1.0);            // exact values stay
   EXPECT_EQ(from_bfloat16(bfloat16_up(101325.0)), 101376.0);  // a pressure in Pa: no clamp
 }
 
@@ -247,8 +248,8 @@ TEST(FormatV4, TheFrameRulesOfMode4) {
   };
   EXPECT_TRUE(has(problem([](Frame& f) { f.type = FrameType::I; }), "cannot have mode 4"));
   EXPECT_TRUE(has(problem([](Frame& f) { f.changes.clear(); }), "changes no function"));
-  EXPECT_TRUE(has(problem([](Frame& f) { std::swap(f.changes[0], f.changes[1]); }),
-                  "increasing index"));
+  EXPECT_TRUE(
+      has(problem([](Frame& f) { std::swap(f.changes[0], f.changes[1]); }), "increasing index"));
   EXPECT_TRUE(has(problem([](Frame& f) { f.changes.back().index = 12; }), "below the base 12"));
   EXPECT_TRUE(has(problem([](Frame& f) { f.budget = 0; }), "budget"));
   EXPECT_TRUE(has(problem([](Frame& f) { f.mode = Mode::Residual; }), "holds changes"));

@@ -18,8 +18,8 @@ std::vector<Gaussian> next_list(std::vector<Gaussian> previous, const Frame& fra
     std::vector<bool> gone(previous.size(), false);
     for (const FunctionChange& c : frame.changes) {
       if (c.index >= previous.size())
-        throw Error(fmt::format("{}: changes function {} of {}", context, c.index,
-                                previous.size()));
+        throw Error(
+            fmt::format("{}: changes function {} of {}", context, c.index, previous.size()));
       if (c.removed)
         gone[c.index] = true;
       else
@@ -45,14 +45,14 @@ std::vector<Gaussian> list_difference(const std::vector<Gaussian>& previous, con
     const Quantiser q(frame.budget, rotated);
     for (const FunctionChange& c : frame.changes) {
       if (c.index >= previous.size())
-        throw Error(fmt::format("{}: changes function {} of {}", context, c.index,
-                                previous.size()));
+        throw Error(
+            fmt::format("{}: changes function {} of {}", context, c.index, previous.size()));
       Gaussian gone = previous[c.index];
       gone.weight = -gone.weight;
       terms.push_back(gone);
       if (!c.removed)
-        terms.push_back(
-            apply_change(previous[c.index], c, q, fmt::format("{}: function {}", context, c.index)));
+        terms.push_back(apply_change(previous[c.index], c, q,
+                                     fmt::format("{}: function {}", context, c.index)));
     }
   }
   terms.insert(terms.end(), frame.functions.begin(), frame.functions.end());
