@@ -1,10 +1,12 @@
-// funcvol eval FILE --step T --points P.f32|P.csv -o OUT.f32|OUT.csv: values of f(t, x) in the
-// data's own units at arbitrary points (world coordinates).
+// funcvol eval FILE --step T | --time T --points P.f32|P.csv -o OUT.f32|OUT.csv: values of
+// f(t, x) in the data's own units at arbitrary points (world coordinates), at a step or at any
+// time between the first step's and the last's (codec/continuous_time.h).
 #include <fmt/format.h>
 
 #include <memory>
 
 #include "commands.h"
+#include "funcvol/codec/continuous_time.h"
 #include "funcvol/core/error.h"
 #include "funcvol/io/container.h"
 #include "funcvol/io/point_files.h"
@@ -16,22 +18,41 @@ void add_eval(CLI::App& app, const Globals& /*globals*/) {
     bool force = false;
     std::string file, points, out;
     std::size_t step = 0;
+    double time = 0;
   };
   auto args = std::make_shared<Args>();
   CLI::App* sub = app.add_subcommand("eval", "evaluate an encoding at arbitrary points");
   sub->add_option("file", args->file, ".fvol file")->required();
-  sub->add_option("--step", args->step, "time step index")->required();
+  CLI::Option* step = sub->add_option("--step", args->step, "time step index");
+  CLI::Option* time =
+      sub->add_option("--time", args->time,
+                      "a time in the series' units (the steps' time values), between steps too: "
+                      "moving functions move, new ones fade in, removed ones out; across an "
+                      "I-frame the two steps blend");
+  step->excludes(time);
+  time->excludes(step);
   sub->add_option("--points", args->points,
                   "points: N×3 float32 (.f32) or CSV with header x,y,z (.csv)")
       ->required();
   sub->add_option("-o,--output", args->out, "values: N float32 (.f32) or CSV x,y,z,value (.csv)")
       ->required();
   sub->add_flag("-f,--force", args->force, "overwrite an existing output");
-  sub->callback([args] {
+  sub->callback([args, step, time] {
+    if (step->count() + time->count() != 1) throw Error("eval: give --step or --time");
     check_outputs({args->out}, {args->file, args->points}, args->force);
-    const Sequence sequence = read_sequence_through(args->file, args->step);
     const std::vector<Vec3f> points = read_points(args->points);
-    const std::vector<double> values = sequence.evaluate(args->step, points);
+    std::vector<double> values;
+    if (time->count()) {
+      const Sequence sequence = read_sequence(args->file);
+      try {
+        values = evaluate_at_time(sequence, args->time, points);
+      } catch (const Error& e) {
+        throw Error(args->file + ": " + e.what());
+      }
+    } else {
+      const Sequence sequence = read_sequence_through(args->file, args->step);
+      values = sequence.evaluate(args->step, points);
+    }
     write_point_values(args->out, points, values, args->force);
   });
 }

@@ -2,7 +2,8 @@
 // with the CPU reference renderer — ray casting or view-aligned slicing, global or through the
 // BSP tree / octree, P-frames through the cache of f(t − 1) (§4.3). --steps A:B renders a run
 // with one camera and one colour scale, stepping forward so the cache is extended, not rebuilt;
-// -o is then a printf pattern (frames/t_%04d.png) or a directory (DIR/NAME_0016.png).
+// -o is then a printf pattern (frames/t_%04d.png) or a directory (DIR/NAME_0016.png). --time T
+// renders the field at any time between steps (codec/continuous_time.h).
 #include <fmt/format.h>
 
 #include <charconv>
@@ -13,6 +14,7 @@
 #include <regex>
 
 #include "commands.h"
+#include "funcvol/codec/continuous_time.h"
 #include "funcvol/core/error.h"
 #include "funcvol/io/container.h"
 #include "funcvol/io/interrupt_cleanup.h"
@@ -73,6 +75,7 @@ void add_render(CLI::App& app, const Globals& globals) {
     bool force = false;
     std::string file, out, steps;
     std::optional<std::size_t> step;
+    std::optional<double> time;
     bool quiet = false;
     RenderArgs render;
   };
@@ -81,8 +84,14 @@ void add_render(CLI::App& app, const Globals& globals) {
       "render", "volume rendering of a step to PNG: ray casting or slicing, global or BSP/octree");
   sub->add_option("file", args->file, ".fvol file")->required();
   auto* step = sub->add_option("--step", args->step, "time step index");
-  sub->add_option("--steps", args->steps, "A:B — steps A to B inclusive, numbered PNGs")
-      ->excludes(step);
+  auto* steps =
+      sub->add_option("--steps", args->steps, "A:B — steps A to B inclusive, numbered PNGs");
+  steps->excludes(step);
+  sub->add_option("--time", args->time,
+                  "a time in the series' units, between steps too (as eval --time: moving "
+                  "functions move; across an I-frame the steps blend); no P-frame cache")
+      ->excludes(step)
+      ->excludes(steps);
   sub->add_option("-o,--output", args->out,
                   "output .png; with --steps a pattern (out_%04d.png) or a directory")
       ->required();
@@ -92,13 +101,43 @@ void add_render(CLI::App& app, const Globals& globals) {
   sub->callback([args, &globals] {
     args->render.memory = globals.memory();
     check_render_args(args->render);
+    if (args->time) {
+      // One image at a time between steps: the whole file (times and lists), one sum, no cache.
+      const Sequence sequence = read_sequence(args->file);
+      check_outputs({args->out}, {args->file}, args->force);
+      StepFieldBuilder builder(step_field_options(args->render));
+      StepField field;
+      TimeSpan span;
+      try {
+        span = locate_time(sequence, *args->time);
+        field = builder.build_at_time(sequence, *args->time);
+      } catch (const Error& e) {
+        throw Error(args->file + ": " + e.what());
+      }
+      // The colour scale of the steps it lies between (at a step's time, as --step draws it).
+      const std::size_t next = span.s == 0 ? span.step : span.step + 1;
+      const Scene scene =
+          make_scene(args->render, sequence.info, value_range(sequence, span.step, next));
+      const RenderOptions options = render_options(args->render);
+      const auto backend = make_render_backend(args->render.backend);
+      RenderStats stats;
+      backend->set_field(field.field);
+      const Image image = backend->render(scene, options, &stats);
+      write_png(args->out, image.width, image.height, image.to_rgb8(), args->force);
+      if (!args->quiet)
+        std::printf("%s: time %g (step %zu + %.3g), %zu functions, %s %s %dx%d x %d, %.3f s\n",
+                    args->out.c_str(), *args->time, span.step, span.s, field.functions,
+                    to_string(options.method), args->render.hierarchy.c_str(), options.width,
+                    options.height, options.samples, stats.seconds);
+      return;
+    }
     StepRange range;
     if (!args->steps.empty()) {
       range = parse_steps(args->steps);
     } else if (args->step) {
       range = {*args->step, *args->step};
     } else {
-      throw Error("render: give --step T or --steps A:B");
+      throw Error("render: give --step T, --steps A:B or --time T");
     }
     // Everything that can fail on the user's input fails here, before any file is written; the
     // step range first (it bounds the loop below), from the file.

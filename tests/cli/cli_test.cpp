@@ -207,6 +207,26 @@ TEST_F(Cli, GenEncodeInfoVerifyEvalExportOnTheTornado) {
     ++checked;
   }
   EXPECT_EQ(checked, 12);
+  // --time at a step's time is that step, byte for byte; between steps it is defined; outside
+  // the series' times, or with --step too, one line and exit 1.
+  ASSERT_EQ(
+      run("eval " + p("t.fvol") + " --time 2 --points " + p("pts.csv") + " -o " + p("vt.csv")).code,
+      0);
+  EXPECT_EQ(slurp(p("vt.csv")), slurp(p("v.csv")));
+  EXPECT_EQ(
+      run("eval " + p("t.fvol") + " --time 1.5 --points " + p("pts.csv") + " -o " + p("vh.csv"))
+          .code,
+      0);
+  const Result late =
+      run("eval " + p("t.fvol") + " --time 7 --points " + p("pts.csv") + " -o " + p("x.csv"));
+  EXPECT_EQ(late.code, 1);
+  EXPECT_NE(late.err.find("t.fvol: time 7 is outside the series' times [0, 2]"), std::string::npos)
+      << late.err;
+  EXPECT_FALSE(fs::exists(p("x.csv")));
+  EXPECT_NE(run("eval " + p("t.fvol") + " --time 1 --step 1 --points " + p("pts.csv") + " -o " +
+                p("x.csv"))
+                .code,
+            0);
 
   // export on the input grid, read back by VTK's own reader.
   Result ex = run("export " + p("t.fvol") + " -o " + p("e.pvd"));

@@ -102,6 +102,29 @@ TEST_F(RenderCli, StepOutOfRangeFailsNamingTheFileAndWritesNothing) {
   EXPECT_EQ(entries(), 0u);
 }
 
+// --time at an I-frame's time draws what --step draws there, byte for byte; between steps 3 (P)
+// and 4 (I) it draws a blend unlike either; outside the series' times it fails like --step.
+TEST_F(RenderCli, TimeBetweenStepsDrawsTheContinuousField) {
+  const std::string common = " --size 32 --samples 48 --hierarchy none -o ";
+  ASSERT_EQ(run("render " + file() + " --step 4" + common + p("s4.png")).code, 0);
+  const Result at = run("render " + file() + " --time 4" + common + p("t4.png"));
+  ASSERT_EQ(at.code, 0) << at.err;
+  EXPECT_EQ(funcvol::testing::slurp(p("t4.png")), funcvol::testing::slurp(p("s4.png")));
+  ASSERT_EQ(run("render " + file() + " --step 3 --no-cache" + common + p("s3.png")).code, 0);
+  const Result half = run("render " + file() + " --time 3.5" + common + p("t35.png"));
+  ASSERT_EQ(half.code, 0) << half.err;
+  EXPECT_NE(half.out.find("time 3.5 (step 3 + 0.5)"), std::string::npos) << half.out;
+  const std::string mid = funcvol::testing::slurp(p("t35.png"));
+  EXPECT_NE(mid, funcvol::testing::slurp(p("s3.png")));
+  EXPECT_NE(mid, funcvol::testing::slurp(p("s4.png")));
+  const Result late = run("render " + file() + " --time 4.5 -o " + p("x.png"));
+  EXPECT_EQ(late.code, 1);
+  EXPECT_NE(late.err.find("time 4.5 is outside the series' times [0, 4]"), std::string::npos)
+      << late.err;
+  EXPECT_FALSE(fs::exists(p("x.png")));
+  EXPECT_NE(run("render " + file() + " --time 1 --step 1 -o " + p("x.png")).code, 0);
+}
+
 TEST_F(RenderCli, BadTransferFunctionFileFailsNamingItAndWritesNothing) {
   std::ofstream(p("bad.json")) << "[{\"Name\": \"broken\", \"RGBPoints\": [0, 1, 0]}]";
   const Result r =

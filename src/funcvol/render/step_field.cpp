@@ -2,6 +2,7 @@
 
 #include <chrono>
 
+#include "funcvol/codec/continuous_time.h"
 #include "funcvol/codec/function_list.h"
 #include "funcvol/core/error.h"
 
@@ -59,17 +60,36 @@ StepField StepFieldBuilder::build(const Sequence& sequence, std::size_t t) {
     functions = sequence.functions_for(t);  // I-frame: its own; P-frame without cache: Eq. 2
   }
   out.functions = functions.size();
-  if (options_.hierarchy) {
-    HierarchyOptions h;
-    h.type = *options_.hierarchy;
-    h.max_per_cell = options_.max_per_cell;
-    h.max_level = options_.max_level;
-    h.cutoff = sequence.info.settings.cutoff;
-    const Hierarchy hierarchy(functions, setup.box, h);
-    out.field = RenderField::hierarchical(hierarchy, std::move(setup));
-  } else {
-    out.field = RenderField::global(functions, std::move(setup));
-  }
+  out.field = make_field(functions, std::move(setup), sequence.info.settings.cutoff);
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+RenderField StepFieldBuilder::make_field(std::span<const Gaussian> functions, FieldSetup setup,
+                                         double cutoff) const {
+  if (!options_.hierarchy) return RenderField::global(functions, std::move(setup));
+  HierarchyOptions h;
+  h.type = *options_.hierarchy;
+  h.max_per_cell = options_.max_per_cell;
+  h.max_level = options_.max_level;
+  h.cutoff = cutoff;
+  const Hierarchy hierarchy(functions, setup.box, h);
+  return RenderField::hierarchical(hierarchy, std::move(setup));
+}
+
+StepField StepFieldBuilder::build_at_time(const Sequence& sequence, double time) {
+  const auto start = std::chrono::steady_clock::now();
+  const TimeField at = field_at_time(sequence, time);
+  StepField out;
+  out.type = sequence.frames[at.span.step].type;
+  FieldSetup setup;
+  setup.frame = sequence.info.domain;
+  setup.box = unit_box(sequence.info);
+  setup.scale = at.scale;
+  setup.cutoff = sequence.info.settings.cutoff;
+  setup.base.offset = at.offset;
+  out.functions = at.functions.size();
+  out.field = make_field(at.functions, std::move(setup), sequence.info.settings.cutoff);
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
 }

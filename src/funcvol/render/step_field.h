@@ -7,6 +7,7 @@
 #pragma once
 #include <array>
 #include <optional>
+#include <span>
 
 #include "funcvol/codec/sequence.h"
 #include "funcvol/render/pframe_cache.h"
@@ -38,10 +39,16 @@ class StepFieldBuilder {
   explicit StepFieldBuilder(StepFieldOptions options = {});
   // Throws Error when t is out of range. One builder serves one Sequence.
   StepField build(const Sequence& sequence, std::size_t t);
+  // The field at any `time` between the first step's and the last's (codec/continuous_time.h):
+  // one sum of functions, without the cache (type: the frame at or before `time`). Throws Error
+  // when time is outside the series or its frames' times do not increase.
+  StepField build_at_time(const Sequence& sequence, double time);
   const StepFieldOptions& options() const { return options_; }
   const PFrameCache& cache() const { return cache_; }
 
  private:
+  RenderField make_field(std::span<const Gaussian> functions, FieldSetup setup,
+                         double cutoff) const;
   StepFieldOptions options_;
   PFrameCache cache_;
 };
