@@ -9,7 +9,9 @@ slowly heating room (gen heating, --normalize range as a real simulation would b
 each three ways at e_th 0.05, GOF 16: --temporal ie, --modes paper, --modes rate (the default).
 Then the tornado and the slow tornado again with --gof 100 (rate). Every file is checked by
 `funcvol verify` (errors recomputed from the file), which also prints the temporal-difference
-error D(t) = max |(f̂(t) − f̂(t−1)) − (f(t) − f(t−1))| at I- and P-frames.
+error D(t) = max |(f̂(t) − f̂(t−1)) − (f(t) − f(t−1))| at I- and P-frames. Last, the tornado at
+every t + ½ (build/bench/bench_half_steps): the file at time t + ½ (eval --time) against linear
+interpolation of the decoded steps and of the raw data.
 
 Prints one row per data set: file bytes of each encoding, the rate encoding's frames by kind,
 functions stored, whether every step met e_th, and D(t) at I- and P-frames; then issue 14's
@@ -164,24 +166,47 @@ def main():
         f"{name} {r['ie']['seconds']:.0f}/{r['paper']['seconds']:.0f}/{r['rate']['seconds']:.0f}"
         for name, r in rows.items()) + " (IE/paper/rate)")
     say("")
-    say("Issue 14 targets:")
+    target_lines = ["", "Issue 14 targets" + ("" if (args.size, args.steps) == (32, 100) else
+                                             " (set for 32^3 x 100; this run is smaller)") + ":"]
+    target = target_lines.append
     worse = [n for n, r in rows.items() if r["rate"]["bytes"] > r["ie"]["bytes"]]
-    say(f"  DE (rate) never more bytes than IE: "
+    target(f"  DE (rate) never more bytes than IE: "
         f"{'met' if not worse else 'NOT met on ' + ', '.join(worse)}"
         f" (paper rules more than IE on: "
         f"{', '.join(n for n, r in rows.items() if r['paper']['bytes'] > r['ie']['bytes']) or 'none'})")
     b = rows["tornado"]["rate"]["bytes"]
-    say(f"  tornado DE <= 32 KB: {b / 1000:.1f} KB: {'met' if b <= 32000 else 'NOT met'}")
+    target(f"  tornado DE <= 32 KB: {b / 1000:.1f} KB: {'met' if b <= 32000 else 'NOT met'}")
     ratio = rows["slow"]["rate_gof100"]["bytes"] / rows["tornado"]["rate_gof100"]["bytes"]
-    say(f"  slow tornado <= 20 % of normal speed, both --gof 100: {100 * ratio:.1f} %: "
+    target(f"  slow tornado <= 20 % of normal speed, both --gof 100: {100 * ratio:.1f} %: "
         f"{'met' if ratio <= 0.2 else 'NOT met'}")
     t = rows["tornado"]["rate"]
     if t["d_i"] is not None and t["d_p"]:
         pop = t["d_i"] / t["d_p"]
-        say(f"  tornado mean D(t) at I-frames <= 1.1 x P-frames: {t['d_i']:.4f} / {t['d_p']:.4f}"
+        target(f"  tornado mean D(t) at I-frames <= 1.1 x P-frames: {t['d_i']:.4f} / {t['d_p']:.4f}"
             f" = {pop:.2f}x: {'met' if pop <= 1.1 else 'NOT met'}"
             f" (paper rules: {rows['tornado']['paper']['d_i']:.4f} / "
             f"{rows['tornado']['paper']['d_p']:.4f})")
+    half = os.path.join(ROOT, "build", "bench", "bench_half_steps")
+    if os.access(half, os.X_OK):
+        for c in ("rate", "paper"):
+            code, half_text, err = run([half, os.path.join(out, f"tornado_{c}.fvol")])
+            if code != 0:
+                fail(f"bench_half_steps: {err.strip()}")
+            say("")
+            say(f"tornado, {c} modes: " + half_text.strip())
+            if c == "rate":
+                rows_ = {l.split("  ")[0].strip(): l.split()[-2:] for l in half_text.splitlines()
+                         if l.startswith(("continuous", "linear"))}
+                cont = [float(v) for v in rows_["continuous (eval --time)"]]
+                dec = [float(v) for v in rows_["linear, decoded steps"]]
+                raw = [float(v) for v in rows_["linear, raw data"]]
+                target_lines.append(
+                    f"  tornado at t + 1/2: max {cont[0]:.4f} vs raw linear {raw[0]:.4f}: "
+                    f"{'met' if cont[0] < raw[0] else 'NOT met'}; RMS {cont[1]:.4f} vs decoded "
+                    f"linear {dec[1]:.4f}: {'met' if cont[1] < dec[1] else 'NOT met'}")
+    else:
+        say(f"(no {half}: build it with 'ninja -C build' for the half-step figures)")
+    lines.extend(target_lines)
     text = "\n".join(lines)
     print(text)
     with open(os.path.join(out, "temporal.txt"), "w") as f:

@@ -11,7 +11,9 @@
 #include <cmath>
 #include <cstring>
 
+#include "funcvol/codec/function_coding.h"
 #include "funcvol/codec/temporal_encoder.h"
+#include "funcvol/core/quantiser.h"
 #include "funcvol/core/error.h"
 #include "funcvol/data/generators.h"
 
@@ -129,6 +131,32 @@ TEST(ContinuousTime, AppendedFunctionsFadeInAndIFramesBlend) {
     EXPECT_NEAR(summed[i], at2[i], 4 * s.info.settings.cutoff * 3) << i;
   EXPECT_EQ(locate_time(s, 3).step, 2u);
   EXPECT_EQ(locate_time(s, 3).s, 0);
+}
+
+// A replacement that jumps (here by 4σ) is not a motion: the old function fades out where it was
+// and the new one fades in where it is, after the list.
+TEST(ContinuousTime, AReplacementThatJumpsIsCrossFaded) {
+  const float budget = 0.02f;
+  const Quantiser q(budget, false);
+  const std::vector<Gaussian> list = {q.snap({0.8f, {0.3f, 0.5f, 0.5f}, {0.05f, 0.05f, 0.05f}}),
+                                      q.snap({0.4f, {0.6f, 0.5f, 0.5f}, {0.05f, 0.05f, 0.05f}})};
+  const Gaussian near = q.snap({0.8f, {0.31f, 0.5f, 0.5f}, {0.05f, 0.05f, 0.05f}});
+  const Gaussian far = q.snap({0.4f, {0.8f, 0.5f, 0.5f}, {0.05f, 0.05f, 0.05f}});
+  EXPECT_TRUE(moves_smoothly(list[0], near));
+  EXPECT_FALSE(moves_smoothly(list[1], far));
+  Frame next;
+  next.type = FrameType::P;
+  next.mode = Mode::Update;
+  next.budget = budget;
+  next.base = 2;
+  next.changes = {replacement(0, list[0], near, q), replacement(1, list[1], far, q)};
+  const std::vector<Gaussian> mid = interpolated_list(list, next, 0.25, false, "test");
+  ASSERT_EQ(mid.size(), 3u);
+  EXPECT_NEAR(mid[0].center.x, 0.25 * near.center.x + 0.75 * list[0].center.x, 1e-6);
+  EXPECT_EQ(mid[1].center.x, list[1].center.x);
+  EXPECT_NEAR(mid[1].weight, 0.75 * list[1].weight, 1e-6);
+  EXPECT_EQ(mid[2].center.x, far.center.x);
+  EXPECT_NEAR(mid[2].weight, 0.25 * far.weight, 1e-6);
 }
 
 TEST(ContinuousTime, TimesOutsideTheSeriesOrNotIncreasingAreErrors) {

@@ -61,11 +61,33 @@ Gaussian blend(const Gaussian& a, const Gaussian& b, double s) {
   return g;
 }
 
+bool moves_smoothly(const Gaussian& a, const Gaussian& b) {
+  if ((a.weight < 0) != (b.weight < 0)) return false;
+  if (!(a.rotation == b.rotation) && !(a.axis_aligned() && b.axis_aligned())) {
+    // Rotated: the rotation between them must be small (under about 30°).
+    const double dot = std::abs(double(a.rotation.w) * b.rotation.w +
+                                double(a.rotation.x) * b.rotation.x +
+                                double(a.rotation.y) * b.rotation.y +
+                                double(a.rotation.z) * b.rotation.z);
+    if (dot < 0.966) return false;
+  }
+  const double w = std::abs(double(b.weight) / double(a.weight));
+  if (!(w >= 0.5 && w <= 2)) return false;
+  const double reach = 0.5 * std::min({a.sigma.x, a.sigma.y, a.sigma.z, b.sigma.x, b.sigma.y, b.sigma.z});
+  for (int i = 0; i < 3; ++i) {
+    const double r = double(b.sigma[i]) / double(a.sigma[i]);
+    if (!(r >= 0.5 && r <= 2)) return false;
+    if (std::abs(double(b.center[i]) - double(a.center[i])) > reach) return false;
+  }
+  return true;
+}
+
 std::vector<Gaussian> interpolated_list(const std::vector<Gaussian>& list, const Frame& next,
                                         double s, bool rotated, const std::string& context) {
   if (next.type != FrameType::P)
     throw std::logic_error("interpolated_list: step t + 1 is an I-frame (blend the steps)");
   std::vector<Gaussian> out = list;
+  std::vector<Gaussian> faded_in;  // replacements that do not move smoothly (appended below)
   if (next.mode == Mode::Update) {
     if (next.base != list.size())
       throw Error(fmt::format("{}: changes a list of {} functions, but the step before has {}",
@@ -75,12 +97,23 @@ std::vector<Gaussian> interpolated_list(const std::vector<Gaussian>& list, const
       if (c.index >= list.size())
         throw Error(fmt::format("{}: changes function {} of {}", context, c.index, list.size()));
       Gaussian& g = out[c.index];
-      if (c.removed)
+      if (c.removed) {
         g.weight = float(double(g.weight) * (1 - s));
-      else
-        g = blend(g, apply_change(g, c, q, fmt::format("{}: function {}", context, c.index)), s);
+        continue;
+      }
+      const Gaussian now = apply_change(g, c, q, fmt::format("{}: function {}", context, c.index));
+      if (moves_smoothly(g, now)) {
+        g = blend(g, now, s);
+      } else {
+        // Not one feature moving: the old fades out where it is, the new fades in.
+        g.weight = float(double(g.weight) * (1 - s));
+        Gaussian in = now;
+        in.weight = float(double(in.weight) * s);
+        faded_in.push_back(in);
+      }
     }
   }
+  out.insert(out.end(), faded_in.begin(), faded_in.end());
   for (Gaussian g : next.functions) {
     g.weight = float(double(g.weight) * s);
     out.push_back(g);

@@ -24,10 +24,18 @@ TimeSpan locate_time(const Sequence& sequence, double time);
 
 // A function between its state a (s = 0) and b (s = 1).
 Gaussian blend(const Gaussian& a, const Gaussian& b, double s);
+// Whether b reads as a moved a: same sign of λ, |λ| and each σ within a factor 2, the centre
+// within half the smallest σ, the rotation within about 30°. A replacement that does not is no
+// motion (the refit took the function elsewhere): it is cross-faded instead of blended. (On the
+// tornado, blending the centres of replacements that moved up to one σ raised the max error at
+// t + ½ from 0.278 to 0.353 of the maximum: the refits there correct errors, they do not follow
+// features.)
+bool moves_smoothly(const Gaussian& a, const Gaussian& b);
 
 // The functions whose sum is the field at fraction s from L(t) = `list` to the P-frame `next`
-// of step t + 1: L(t) in order (updated ones blended, removed ones with λ·(1 − s)), then the
-// appended ones with λ·s. Throws Error (starting with `context`) when next's changes do not apply.
+// of step t + 1: L(t) in order (updated ones blended, or with λ·(1 − s) when they do not move
+// smoothly; removed ones with λ·(1 − s)), then the replacements that do not move smoothly and
+// the appended ones, with λ·s. Throws Error (starting with `context`) when next's changes do not apply.
 std::vector<Gaussian> interpolated_list(const std::vector<Gaussian>& list, const Frame& next,
                                         double s, bool rotated, const std::string& context);
 
