@@ -55,10 +55,9 @@ int main(int argc, char** argv) {
     const std::vector<double> f_next = seq.evaluate(t + 1, points.positions);
     const std::vector<float> y_next = tornado_magnitude(n, double(t + 1) * time_scale);
     const std::vector<float> truth = tornado_magnitude(n, half * time_scale);
-    const std::vector<double> at = evaluate_at_time(seq, seq.frames[t].time + 0.5 *
-                                                             (seq.frames[t + 1].time -
-                                                              seq.frames[t].time),
-                                                    points.positions);
+    const std::vector<double> at = evaluate_at_time(
+        seq, seq.frames[t].time + 0.5 * (seq.frames[t + 1].time - seq.frames[t].time),
+        points.positions);
     const double ymax = *std::max_element(truth.begin(), truth.end());
     for (std::size_t i = 0; i < truth.size(); ++i) {
       const double y = truth[i];

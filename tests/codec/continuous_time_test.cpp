@@ -13,8 +13,8 @@
 
 #include "funcvol/codec/function_coding.h"
 #include "funcvol/codec/temporal_encoder.h"
-#include "funcvol/core/quantiser.h"
 #include "funcvol/core/error.h"
+#include "funcvol/core/quantiser.h"
 #include "funcvol/data/generators.h"
 
 namespace funcvol {
@@ -169,8 +169,7 @@ TEST(ContinuousTime, TimesOutsideTheSeriesOrNotIncreasingAreErrors) {
     }
     return std::string();
   };
-  EXPECT_NE(message(-0.5).find("time -0.5 is outside the series' times [0, 3]"),
-            std::string::npos);
+  EXPECT_NE(message(-0.5).find("time -0.5 is outside the series' times [0, 3]"), std::string::npos);
   EXPECT_NE(message(3.5).find("outside"), std::string::npos);
   EXPECT_NE(message(std::nan("")).find("not a finite number"), std::string::npos);
   s.frames[1].time = 3;  // times 0, 3, 3

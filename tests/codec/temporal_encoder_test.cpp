@@ -65,6 +65,19 @@ TEST_F(TemporalModes, IdenticalStepsPickMode2) {
   EXPECT_LT(decoded_error(seq, 1, step(base_, 1)), options_.settings.e_th);
 }
 
+// The paper's mode 2 on a still series (as a real simulation that stops changing): each step
+// re-stores f(t−1), never more functions than the first fit made.
+TEST_F(TemporalModes, Mode2OnAStillSeriesDoesNotGrow) {
+  options_.settings.modes = Modes::Paper;
+  const Sequence seq =
+      encode({step(base_, 0), step(base_, 1), step(base_, 2), step(base_, 3), step(base_, 4)});
+  for (std::size_t t = 1; t < seq.size(); ++t) {
+    EXPECT_EQ(seq.frames[t].mode, Mode::Reoptimise) << "step " << t;
+    EXPECT_LE(seq.frames[t].functions.size(), seq.frames[0].functions.size()) << "step " << t;
+    EXPECT_LT(decoded_error(seq, t, step(base_, double(t))), options_.settings.e_th);
+  }
+}
+
 TEST_F(TemporalModes, Mode2RefinesRotatedFunctionsFromTheirOrientation) {
   options_.settings.modes = Modes::Paper;
   // The oriented basis on data made of tilted ellipsoids: the I-frame rotates its functions, and

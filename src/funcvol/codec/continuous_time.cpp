@@ -21,9 +21,10 @@ TimeSpan locate_time(const Sequence& sequence, double time) {
     throw Error(fmt::format("time {} is outside the series' times [{}, {}]", time, first, last));
   for (std::size_t k = 0; k + 1 < f.size(); ++k)
     if (!(f[k + 1].time > f[k].time))
-      throw Error(fmt::format("step {} has time {}, not after step {}'s {}: the times do not "
-                              "increase, so no time between steps is defined",
-                              k + 1, f[k + 1].time, k, f[k].time));
+      throw Error(
+          fmt::format("step {} has time {}, not after step {}'s {}: the times do not "
+                      "increase, so no time between steps is defined",
+                      k + 1, f[k + 1].time, k, f[k].time));
   // The last step whose time is ≤ `time` (times increase: bisect).
   std::size_t lo = 0, hi = f.size() - 1;
   while (lo < hi) {
@@ -51,7 +52,8 @@ Gaussian blend(const Gaussian& a, const Gaussian& b, double s) {
   } else {
     // q and −q are one rotation: blend along the shorter arc, then renormalise (nlerp).
     const Quatf p = a.rotation, q = b.rotation;
-    const double dot = double(p.w) * q.w + double(p.x) * q.x + double(p.y) * q.y + double(p.z) * q.z;
+    const double dot =
+        double(p.w) * q.w + double(p.x) * q.x + double(p.y) * q.y + double(p.z) * q.z;
     const double sign = dot < 0 ? -1 : 1;
     const double w = p.w + s * (sign * q.w - p.w), x = p.x + s * (sign * q.x - p.x),
                  y = p.y + s * (sign * q.y - p.y), z = p.z + s * (sign * q.z - p.z);
@@ -65,15 +67,15 @@ bool moves_smoothly(const Gaussian& a, const Gaussian& b) {
   if ((a.weight < 0) != (b.weight < 0)) return false;
   if (!(a.rotation == b.rotation) && !(a.axis_aligned() && b.axis_aligned())) {
     // Rotated: the rotation between them must be small (under about 30°).
-    const double dot = std::abs(double(a.rotation.w) * b.rotation.w +
-                                double(a.rotation.x) * b.rotation.x +
-                                double(a.rotation.y) * b.rotation.y +
-                                double(a.rotation.z) * b.rotation.z);
+    const double dot =
+        std::abs(double(a.rotation.w) * b.rotation.w + double(a.rotation.x) * b.rotation.x +
+                 double(a.rotation.y) * b.rotation.y + double(a.rotation.z) * b.rotation.z);
     if (dot < 0.966) return false;
   }
   const double w = std::abs(double(b.weight) / double(a.weight));
   if (!(w >= 0.5 && w <= 2)) return false;
-  const double reach = 0.5 * std::min({a.sigma.x, a.sigma.y, a.sigma.z, b.sigma.x, b.sigma.y, b.sigma.z});
+  const double reach =
+      0.5 * std::min({a.sigma.x, a.sigma.y, a.sigma.z, b.sigma.x, b.sigma.y, b.sigma.z});
   for (int i = 0; i < 3; ++i) {
     const double r = double(b.sigma[i]) / double(a.sigma[i]);
     if (!(r >= 0.5 && r <= 2)) return false;

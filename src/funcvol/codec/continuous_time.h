@@ -35,7 +35,8 @@ bool moves_smoothly(const Gaussian& a, const Gaussian& b);
 // The functions whose sum is the field at fraction s from L(t) = `list` to the P-frame `next`
 // of step t + 1: L(t) in order (updated ones blended, or with λ·(1 − s) when they do not move
 // smoothly; removed ones with λ·(1 − s)), then the replacements that do not move smoothly and
-// the appended ones, with λ·s. Throws Error (starting with `context`) when next's changes do not apply.
+// the appended ones, with λ·s. Throws Error (starting with `context`) when next's changes do not
+// apply.
 std::vector<Gaussian> interpolated_list(const std::vector<Gaussian>& list, const Frame& next,
                                         double s, bool rotated, const std::string& context);
 

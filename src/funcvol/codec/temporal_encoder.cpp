@@ -179,13 +179,28 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report, FitProfile* p
                     unit.grid_dims);
       frame.type = FrameType::I;
       frame.mode = Mode::Reoptimise;
+      // f(t−1) on this frame's quantisation grid, all of it in the residual; then its functions
+      // re-optimised one at a time, in order, until e_max^curr < e_th: each refitted against the
+      // residual without it where a point it reaches is over e_th (Fitter::try_replace), dropped
+      // where it only hurts. (Refitting each against Y minus only the ones before it, as a
+      // fresh build would, let an early small function absorb its neighbours' features: on a
+      // still tornado every step then doubled the functions.)
+      const std::optional<Quantiser> grid = fit.quantiser();
+      std::vector<Gaussian> current;
       for (const Gaussian& g : previous_) {
-        const Gaussian refined = fitter.refine(g);
-        if (refined.support(fit.cutoff).empty()) continue;  // quantised to nothing
-        fitter.add(refined);
-        frame.functions.push_back(refined);
-        if (fitter.converged()) break;  // drop the rest
+        const Gaussian snapped = grid ? grid->snap(g) : g;
+        if (snapped.support(fit.cutoff).empty()) continue;  // quantised to nothing
+        fitter.add(snapped);
+        current.push_back(snapped);
       }
+      std::vector<bool> dropped(current.size(), false);
+      for (std::size_t j = 0; j < current.size() && !fitter.converged(); ++j) {
+        const Fitter::Replacement r = fitter.try_replace(current[j]);
+        if (r.kind == Fitter::Replacement::Kind::Replace) current[j] = r.g;
+        dropped[j] = r.kind == Fitter::Replacement::Kind::Remove;
+      }
+      for (std::size_t j = 0; j < current.size(); ++j)
+        if (!dropped[j]) frame.functions.push_back(current[j]);
       // Re-optimising every function may still leave points over e_th: insert as usual.
       rep.fit = fitter.run(frame.functions, profile);
       order_for_coding(frame, fit);

@@ -3,7 +3,7 @@
 //   mode 1 → P-frame: e_RMS^prev < α·e_th and e_max^prev > e_th; encode only r(t), store only the
 //            new functions (f(t) = f(t−1) + new, Eq. 2);
 //   mode 2 → I-frame: e_max^prev < e_th; re-optimise f(t−1)'s functions one at a time, in order,
-//            stop as soon as e_max^curr < e_th, drop the rest;
+//            each against the residual of all the others, stop as soon as e_max^curr < e_th;
 //   mode 3 → I-frame: otherwise, at t = 0 and every GOF-th step; encode Y(t) independently.
 // With settings.modes == Modes::Rate (the default) the rules give way to bytes: a step that f(t−1)
 // already meets is a skip frame (no functions); otherwise the residual frame (mode 1) and the
