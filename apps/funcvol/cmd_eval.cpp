@@ -40,19 +40,20 @@ void add_eval(CLI::App& app, const Globals& /*globals*/) {
   sub->callback([args, step, time] {
     if (step->count() + time->count() != 1) throw Error("eval: give --step or --time");
     check_outputs({args->out}, {args->file, args->points}, args->force);
-    const std::vector<Vec3f> points = read_points(args->points);
-    std::vector<double> values;
+    // The file first (a bad step or time is named before the points are read).
+    const Sequence sequence =
+        time->count() ? read_sequence(args->file) : read_sequence_through(args->file, args->step);
     if (time->count()) {
-      const Sequence sequence = read_sequence(args->file);
       try {
-        values = evaluate_at_time(sequence, args->time, points);
+        (void)locate_time(sequence, args->time);
       } catch (const Error& e) {
         throw Error(args->file + ": " + e.what());
       }
-    } else {
-      const Sequence sequence = read_sequence_through(args->file, args->step);
-      values = sequence.evaluate(args->step, points);
     }
+    const std::vector<Vec3f> points = read_points(args->points);
+    const std::vector<double> values = time->count()
+                                           ? evaluate_at_time(sequence, args->time, points)
+                                           : sequence.evaluate(args->step, points);
     write_point_values(args->out, points, values, args->force);
   });
 }

@@ -42,11 +42,21 @@ class MpiEncode : public funcvol::testing::TempDirTest {
   static std::string untimed(const std::string& summary) {
     return summary.substr(0, summary.find(" s="));
   }
-  // The stats CSV without its last column (seconds).
+  // The stats CSV without its seconds column (found by its header).
   static std::string without_seconds(const std::string& csv) {
     std::istringstream in(csv);
     std::string line, out;
-    while (std::getline(in, line)) out += line.substr(0, line.rfind(',')) + "\n";
+    std::size_t column = std::string::npos;
+    while (std::getline(in, line)) {
+      std::vector<std::string> cells;
+      std::istringstream fields(line);
+      for (std::string cell; std::getline(fields, cell, ',');) cells.push_back(cell);
+      if (column == std::string::npos)
+        column = std::size_t(std::find(cells.begin(), cells.end(), "seconds") - cells.begin());
+      for (std::size_t c = 0; c < cells.size(); ++c)
+        if (c != column) out += cells[c] + ",";
+      out += "\n";
+    }
     return out;
   }
   void expect_same_encode(const std::string& input, const std::string& options) {
