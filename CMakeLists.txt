@@ -1,9 +1,11 @@
 cmake_minimum_required(VERSION 3.25)
-project(funcvol VERSION 0.1.0 LANGUAGES CXX)
+project(funcvol VERSION 0.3.0 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
+# The Python module (python/) links the static module libraries into a shared object.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
@@ -82,6 +84,26 @@ foreach(module ${FUNCVOL_MODULES})
     target_link_libraries(funcvol INTERFACE funcvol_${module})
   endif()
 endforeach()
+
+# The Python module `funcvol` (python/funcvol_module.cpp; Debian: pybind11-dev, python3-dev) for
+# Debian's /usr/bin/python3, into build/python/ (PYTHONPATH=build/python). Without pybind11 the
+# rest builds and says so.
+option(FUNCVOL_PYTHON "Build the Python module (pybind11)" ON)
+if(FUNCVOL_PYTHON)
+  set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "the Python the module is built for")
+  find_package(Python COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 CONFIG QUIET)
+  if(NOT Python_FOUND OR NOT pybind11_FOUND)
+    message(WARNING "pybind11 or the Python headers not found: building without the Python module")
+    set(FUNCVOL_PYTHON OFF)
+  else()
+    pybind11_add_module(funcvol_python MODULE python/funcvol_module.cpp)
+    set_target_properties(funcvol_python PROPERTIES OUTPUT_NAME funcvol
+                          LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
+    target_link_libraries(funcvol_python PRIVATE funcvol)
+    configure_file(python/funcvol.pyi ${CMAKE_BINARY_DIR}/python/funcvol.pyi COPYONLY)
+  endif()
+endif()
 
 # The interactive viewer (apps/viewer): GLFW and Dear ImGui (Debian: libglfw3-dev, libimgui-dev)
 # over the GL renderer. Without them the CLI builds and `funcvol view` says it has no viewer.

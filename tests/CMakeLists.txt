@@ -60,3 +60,13 @@ add_test(NAME Layers.EveryIncludeFollowsTheDesign
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check-layers ${PROJECT_SOURCE_DIR})
 add_test(NAME Layers.CheckerCatchesAWrongIncludeAndACycle
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check-layers --self-test)
+
+# The Python module's tests (python/tests, pytest), against the module built into build/python.
+if(FUNCVOL_PYTHON)
+  add_test(NAME Python.ModuleTests
+           COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider
+                   ${PROJECT_SOURCE_DIR}/python/tests)
+  set_tests_properties(Python.ModuleTests PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;FUNCVOL_CLI=$<TARGET_FILE:funcvol_cli>"
+    TIMEOUT 600)
+endif()

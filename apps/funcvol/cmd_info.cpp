@@ -67,30 +67,29 @@ void add_info(CLI::App& app, const Globals& /*globals*/) {
           f.functions.size(), change.updated, change.removed, f.stats.evaluated, bytes_here,
           per_function, prev(f.stats.e_max_prev), prev(f.stats.e_rms_prev), f.stats.e_max_curr,
           f.stats.e_rms_curr, f.stats.seconds, f.stats.met_threshold ? "" : "  over e_th");
-      frames.push_back({{"step", t},
-                        {"time", f.time},
-                        {"frame", f.type == FrameType::I ? "I" : "P"},
-                        {"mode", int(f.mode)},
-                        {"kind", frame_kind(f)},
-                        {"functions", f.functions.size()},
-                        {"updated", change.updated},
-                        {"removed", change.removed},
-                        {"change_bytes", cbytes},
-                        {"evaluated_functions", f.stats.evaluated},
-                        {"e_max_prev", f.stats.e_max_prev},
-                        {"e_rms_prev", f.stats.e_rms_prev},
-                        {"bytes", bytes_here},
-                        {"function_bytes", fbytes},
-                        {"budget", f.budget},
-                        {"lambda_step", f.functions.empty() || f.budget <= 0
-                                            ? 0.0
-                                            : Quantiser(f.budget, rotated).lambda_step()},
-                        {"e_max", f.stats.e_max_curr},
-                        {"offset", f.offset},
-                        {"scale", f.scale},
-                        {"e_rms", f.stats.e_rms_curr},
-                        {"seconds", f.stats.seconds},
-                        {"met_threshold", f.stats.met_threshold}});
+      frames.push_back(
+          {{"step", t},
+           {"time", f.time},
+           {"frame", f.type == FrameType::I ? "I" : "P"},
+           {"mode", int(f.mode)},
+           {"kind", frame_kind(f)},
+           {"functions", f.functions.size()},
+           {"updated", change.updated},
+           {"removed", change.removed},
+           {"change_bytes", cbytes},
+           {"evaluated_functions", f.stats.evaluated},
+           {"e_max_prev", f.stats.e_max_prev},
+           {"e_rms_prev", f.stats.e_rms_prev},
+           {"bytes", bytes_here},
+           {"function_bytes", fbytes},
+           {"budget", f.budget},
+           {"lambda_step", f.budget <= 0 ? 0.0 : Quantiser(f.budget, rotated).lambda_step()},
+           {"e_max", f.stats.e_max_curr},
+           {"offset", f.offset},
+           {"scale", f.scale},
+           {"e_rms", f.stats.e_rms_curr},
+           {"seconds", f.stats.seconds},
+           {"met_threshold", f.stats.met_threshold}});
     }
     const char* basis = info.settings.basis == Basis::Oriented ? "oriented" : "axis";
     if (args->json) {

@@ -57,7 +57,6 @@ Fitter::Replacement Fitter::try_replace(const Gaussian& old) {
     const Box3 new_box = r.g.support(options_.cutoff);
     if (!new_box.empty()) box.expand(new_box.lo), box.expand(new_box.hi);
     const ResidualField::Saved before = field_.save(box);
-    const double with_old = field_.max_abs(before);
     field_.apply(old, -1);
     const double without = field_.max_abs(before);
     double with_new = std::numeric_limits<double>::infinity();

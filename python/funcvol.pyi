@@ -1,0 +1,33 @@
+"""funcvol: time-varying scattered volume data as sums of ellipsoidal Gaussians."""
+from typing import Any, Iterable, Optional, Sequence as Seq, Tuple
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+
+class Sequence:
+    """An encoded series, read from an .fvol file."""
+
+    def __len__(self) -> int: ...
+    @property
+    def times(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def info(self) -> dict[str, Any]: ...
+    @property
+    def frames(self) -> list[dict[str, Any]]: ...
+    def eval(self, points: npt.ArrayLike, *, step: Optional[int] = None,
+             time: Optional[float] = None) -> npt.NDArray[np.float64]: ...
+    def eval_grid(self, step: int, dims: Optional[Tuple[int, int, int]] = None,
+                  origin: Optional[Tuple[float, float, float]] = None,
+                  spacing: Optional[Tuple[float, float, float]] = None
+                  ) -> npt.NDArray[np.float64]: ...
+    def functions(self, step: int) -> np.ndarray: ...
+
+def open(path: str) -> Sequence: ...
+def encode(points: npt.ArrayLike, values: Iterable[npt.ArrayLike], path: str, *,
+           error: float = 0.05, normalize: str = "range", temporal: str = "de",
+           modes: str = "rate", gof: int = 16, times: Optional[Seq[float]] = None,
+           overwrite: bool = False) -> Sequence: ...
+def verify(sequence: Sequence, points: npt.ArrayLike,
+           values: Iterable[npt.ArrayLike]) -> list[Tuple[float, float]]: ...

@@ -1,0 +1,371 @@
+// python/funcvol_module.cpp: the `funcvol` Python module (pybind11, numpy in and out). Opens
+// .fvol files and evaluates them at points, on grids, at steps or at any time between; encodes
+// numpy series into .fvol files with the CLI's options and messages; verifies a file against
+// data. Long work runs without the GIL. Errors: bad arguments raise ValueError, files OSError,
+// with the CLI's one-line messages. Knows no more than the apps do: it calls the library.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <array>
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "funcvol/codec/continuous_time.h"
+#include "funcvol/codec/encoder.h"
+#include "funcvol/codec/function_list.h"
+#include "funcvol/core/error.h"
+#include "funcvol/io/container.h"
+
+namespace py = pybind11;
+using namespace funcvol;
+
+namespace {
+
+using Points = py::array_t<double, py::array::c_style | py::array::forcecast>;
+using Values = py::array_t<float, py::array::c_style | py::array::forcecast>;
+
+// An (N, 3) array as float32 world points (the library's positions).
+std::vector<Vec3f> points_of(const Points& points, const char* what) {
+  if (points.ndim() != 2 || points.shape(1) != 3) {
+    std::string shape;
+    for (py::ssize_t d = 0; d < points.ndim(); ++d) {
+      if (d > 0) shape += ", ";
+      shape += std::to_string(points.shape(d));
+    }
+    throw py::value_error(std::string(what) + " must be an (N, 3) array, not shape (" + shape +
+                          ")");
+  }
+  const auto p = points.unchecked<2>();
+  std::vector<Vec3f> out(std::size_t(p.shape(0)));
+  for (py::ssize_t i = 0; i < p.shape(0); ++i) {
+    for (int a = 0; a < 3; ++a)
+      if (!std::isfinite(p(i, a)))
+        throw py::value_error(std::string(what) + ": point " + std::to_string(i) +
+                              " is not finite");
+    out[std::size_t(i)] = {float(p(i, 0)), float(p(i, 1)), float(p(i, 2))};
+  }
+  return out;
+}
+
+py::array_t<double> to_numpy(std::vector<double> v) {
+  auto* owned = new std::vector<double>(std::move(v));
+  py::capsule free_when_done(owned, [](void* p) { delete static_cast<std::vector<double>*>(p); });
+  return py::array_t<double>({py::ssize_t(owned->size())}, {py::ssize_t(sizeof(double))},
+                             owned->data(), free_when_done);
+}
+
+class PySequence {
+ public:
+  explicit PySequence(Sequence s, std::string path) : seq_(std::move(s)), path_(std::move(path)) {}
+  std::size_t size() const { return seq_.size(); }
+  const Sequence& sequence() const { return seq_; }
+
+  py::array_t<double> times() const {
+    std::vector<double> t;
+    for (const Frame& f : seq_.frames) t.push_back(f.time);
+    return to_numpy(std::move(t));
+  }
+
+  py::dict info() const {
+    const SequenceInfo& i = seq_.info;
+    const EncoderSettings& s = i.settings;
+    py::dict d;
+    d["file"] = path_;
+    d["steps"] = seq_.size();
+    d["field"] = i.field;
+    d["source"] = i.source;
+    d["points_per_step"] = i.points_per_step;
+    d["input_bytes"] = i.input_bytes;
+    d["functions"] = seq_.total_functions();
+    d["e_th"] = s.e_th;
+    d["normalize"] = to_string(s.normalize);
+    d["norm"] = to_string(s.norm);
+    d["basis"] = to_string(s.basis);
+    d["temporal"] = to_string(s.temporal);
+    d["modes"] = to_string(s.modes);
+    d["gof"] = s.gof;
+    d["cutoff"] = s.cutoff;
+    d["quant_budget"] = s.quant_budget;
+    d["format_version"] = format_version_for(s);
+    d["world_bounds"] = py::make_tuple(
+        py::make_tuple(i.world_bounds.lo.x, i.world_bounds.lo.y, i.world_bounds.lo.z),
+        py::make_tuple(i.world_bounds.hi.x, i.world_bounds.hi.y, i.world_bounds.hi.z));
+    d["program_version"] = i.program_version;
+    return d;
+  }
+
+  py::list frames() const {
+    py::list out;
+    for (std::size_t t = 0; t < seq_.size(); ++t) {
+      const Frame& f = seq_.frames[t];
+      const ListChange c = list_change(f);
+      py::dict d;
+      d["step"] = t;
+      d["time"] = f.time;
+      d["frame"] = f.type == FrameType::I ? "I" : "P";
+      d["mode"] = int(f.mode);
+      d["kind"] = frame_kind(f);
+      d["functions"] = f.functions.size();
+      d["updated"] = c.updated;
+      d["removed"] = c.removed;
+      d["evaluated"] = f.stats.evaluated;
+      d["e_max"] = f.stats.e_max_curr;
+      d["e_rms"] = f.stats.e_rms_curr;
+      d["e_max_prev"] = f.stats.e_max_prev;
+      d["e_rms_prev"] = f.stats.e_rms_prev;
+      d["met_threshold"] = f.stats.met_threshold;
+      d["seconds"] = f.stats.seconds;
+      out.append(d);
+    }
+    return out;
+  }
+
+  std::vector<double> eval(const std::vector<Vec3f>& points, std::optional<std::size_t> step,
+                           std::optional<double> time) const {
+    if (step.has_value() == time.has_value())
+      throw py::value_error("eval: give step= or time= (one of them)");
+    if (step && *step >= seq_.size())
+      throw py::value_error(path_ + ": step " + std::to_string(*step) + " out of range (" +
+                            std::to_string(seq_.size()) + " steps)");
+    if (time) {
+      try {
+        (void)locate_time(seq_, *time);
+      } catch (const Error& e) {
+        throw py::value_error(path_ + ": " + e.what());
+      }
+    }
+    py::gil_scoped_release release;
+    return step ? seq_.evaluate(*step, points) : evaluate_at_time(seq_, *time, points);
+  }
+
+  // (nz, ny, nx) values on a grid; default: the input's grid, else 64³ over the data's bounds.
+  py::array_t<double> eval_grid(std::size_t step, std::optional<std::array<int, 3>> dims,
+                                std::optional<std::array<double, 3>> origin,
+                                std::optional<std::array<double, 3>> spacing) const {
+    if (step >= seq_.size())
+      throw py::value_error(path_ + ": step " + std::to_string(step) + " out of range (" +
+                            std::to_string(seq_.size()) + " steps)");
+    Grid g;
+    if (!seq_.info.grids.empty()) g = seq_.info.grids.front();
+    if (dims || seq_.info.grids.empty()) {
+      const std::array<int, 3> n = dims.value_or(std::array<int, 3>{64, 64, 64});
+      for (int a = 0; a < 3; ++a) {
+        if (n[a] < 1 || n[a] > 4096)
+          throw py::value_error("eval_grid: dims must be 1..4096 per axis");
+        const double lo = seq_.info.world_bounds.lo[a], hi = seq_.info.world_bounds.hi[a];
+        g.dims[a] = n[a];
+        g.origin[a] = lo;
+        g.spacing[a] = n[a] > 1 ? (hi - lo) / (n[a] - 1) : 1;
+      }
+    }
+    if (origin) g.origin = Vec3{(*origin)[0], (*origin)[1], (*origin)[2]};
+    if (spacing) {
+      for (int a = 0; a < 3; ++a)
+        if (!((*spacing)[a] > 0)) throw py::value_error("eval_grid: spacing must be > 0");
+      g.spacing = Vec3{(*spacing)[0], (*spacing)[1], (*spacing)[2]};
+    }
+    std::vector<double> v;
+    {
+      py::gil_scoped_release release;
+      v = seq_.evaluate_grid(step, g);
+    }
+    auto flat = to_numpy(std::move(v));
+    return flat.reshape({py::ssize_t(g.dims[2]), py::ssize_t(g.dims[1]), py::ssize_t(g.dims[0])});
+  }
+
+  // The functions of L(step) as a structured array (unit coordinates, the step's I-frame's
+  // normalisation: f = offset + scale · Σ λ φ).
+  py::array functions(std::size_t step) const {
+    if (step >= seq_.size())
+      throw py::value_error(path_ + ": step " + std::to_string(step) + " out of range");
+    const std::vector<Gaussian> list = seq_.functions_for(step);
+    py::list fields;
+    fields.append(py::make_tuple("weight", "f4"));
+    fields.append(py::make_tuple("center", "f4", py::make_tuple(3)));
+    fields.append(py::make_tuple("sigma", "f4", py::make_tuple(3)));
+    fields.append(py::make_tuple("rotation", "f4", py::make_tuple(4)));
+    const py::dtype dt = py::dtype::from_args(fields);
+    py::array out(dt, std::vector<py::ssize_t>{py::ssize_t(list.size())});
+    auto* p = static_cast<float*>(out.mutable_data());
+    for (const Gaussian& g : list) {
+      *p++ = g.weight;
+      for (int a = 0; a < 3; ++a) *p++ = g.center[a];
+      for (int a = 0; a < 3; ++a) *p++ = g.sigma[a];
+      *p++ = g.rotation.w, *p++ = g.rotation.x, *p++ = g.rotation.y, *p++ = g.rotation.z;
+    }
+    return out;
+  }
+
+ private:
+  Sequence seq_;
+  std::string path_;
+};
+
+// A series held by Python: shared points and one value array per step (copied in read_step).
+class ArraySeries final : public Series {
+ public:
+  ArraySeries(std::vector<Vec3f> points, std::vector<std::vector<float>> values,
+              std::vector<double> times)
+      : points_(std::make_shared<PointSet>()),
+        values_(std::move(values)),
+        times_(std::move(times)) {
+    points_->positions = std::move(points);
+  }
+  std::size_t step_count() const override { return values_.size(); }
+  Samples read_step(std::size_t i) override {
+    Samples s;
+    s.points = points_;
+    s.values = values_[i];
+    s.time = times_.empty() ? double(i) : times_[i];
+    s.source = "numpy step " + std::to_string(i);
+    return s;
+  }
+  std::string description() const override {
+    return "numpy series (" + std::to_string(values_.size()) + " steps of " +
+           std::to_string(points_->size()) + " points)";
+  }
+
+ private:
+  std::shared_ptr<PointSet> points_;
+  std::vector<std::vector<float>> values_;
+  std::vector<double> times_;
+};
+
+std::vector<std::vector<float>> steps_of(const py::object& values, std::size_t n) {
+  std::vector<std::vector<float>> out;
+  for (const py::handle& step : values) {
+    const Values a = py::cast<Values>(step);
+    if (a.ndim() != 1 || std::size_t(a.shape(0)) != n)
+      throw py::value_error("values: step " + std::to_string(out.size()) + " has " +
+                            std::to_string(a.size()) + " values for " + std::to_string(n) +
+                            " points");
+    out.emplace_back(a.data(), a.data() + a.size());
+  }
+  if (out.empty()) throw py::value_error("values: no steps");
+  return out;
+}
+
+// funcvol::Error (a file's problem) reaches Python as OSError through the module's translator.
+PySequence open_file(const std::string& path) { return PySequence(read_sequence(path), path); }
+
+}  // namespace
+
+PYBIND11_MODULE(funcvol, m) {
+  m.doc() =
+      "funcvol: time-varying scattered volume data as sums of ellipsoidal Gaussians.\n\n"
+      "open(path) reads an .fvol file; encode(points, values, path) writes one from numpy.";
+  m.attr("__version__") = FUNCVOL_VERSION;
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const OptionError& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    } catch (const Error& e) {
+      PyErr_SetString(PyExc_OSError, e.what());
+    }
+  });
+
+  py::class_<PySequence>(m, "Sequence", "An encoded series, read from an .fvol file.")
+      .def("__len__", &PySequence::size, "The number of steps.")
+      .def_property_readonly("times", &PySequence::times, "Each step's time (float64 array).")
+      .def_property_readonly("info", &PySequence::info,
+                             "The file's metadata: settings, field, source, bounds, sizes.")
+      .def_property_readonly("frames", &PySequence::frames,
+                             "Per-frame statistics: kind, functions, e_max, e_rms, … (dicts).")
+      .def(
+          "eval",
+          [](const PySequence& s, const Points& points, std::optional<std::size_t> step,
+             std::optional<double> time) {
+            return to_numpy(s.eval(points_of(points, "points"), step, time));
+          },
+          py::arg("points"), py::kw_only(), py::arg("step") = py::none(),
+          py::arg("time") = py::none(),
+          "Values (float64, data units) at an (N, 3) array of world points, at a step index or "
+          "at a time between the first step's and the last's.")
+      .def("eval_grid", &PySequence::eval_grid, py::arg("step"), py::arg("dims") = py::none(),
+           py::arg("origin") = py::none(), py::arg("spacing") = py::none(),
+           "Values of a step on a grid as an (nz, ny, nx) array; dims (nx, ny, nz) default to "
+           "the input's grid, else 64³ over the data's bounds.")
+      .def("functions", &PySequence::functions, py::arg("step"),
+           "The functions step `step` is evaluated from, as a structured array (weight, center, "
+           "sigma, rotation) in unit coordinates.");
+
+  m.def("open", &open_file, py::arg("path"),
+        "Reads an .fvol file. Raises OSError naming the file and the problem.");
+
+  m.def(
+      "encode",
+      [](const Points& points, const py::object& values, const std::string& path, double error,
+         const std::string& normalize, const std::string& temporal, const std::string& modes,
+         int gof, std::optional<std::vector<double>> times, bool overwrite) {
+        std::vector<Vec3f> p = points_of(points, "points");
+        std::vector<std::vector<float>> v = steps_of(values, p.size());
+        for (std::size_t t = 0; t < v.size(); ++t)
+          for (std::size_t i = 0; i < v[t].size(); ++i)
+            if (!std::isfinite(v[t][i]))
+              throw py::value_error("values: step " + std::to_string(t) + ", point " +
+                                    std::to_string(i) + " is not finite");
+        if (times && times->size() != v.size())
+          throw py::value_error("times: " + std::to_string(times->size()) + " times for " +
+                                std::to_string(v.size()) + " steps");
+        EncodeOptions options;
+        options.settings.e_th = error;
+        try {
+          options.settings.normalize = parse_choice<Normalize>(normalize, "normalize");
+          options.settings.temporal = parse_choice<Temporal>(temporal, "temporal");
+          options.settings.modes = parse_choice<Modes>(modes, "modes");
+        } catch (const Error& e) {
+          throw py::value_error(e.what());
+        }
+        options.settings.gof = gof;
+        options.validate();
+        ArraySeries series(std::move(p), std::move(v), times.value_or(std::vector<double>{}));
+        {
+          py::gil_scoped_release release;
+          std::unique_ptr<ContainerWriter> writer;
+          EncodeCallbacks callbacks;
+          callbacks.begin = [&](const SequenceInfo& info) {
+            writer = std::make_unique<ContainerWriter>(path, info, overwrite);
+          };
+          callbacks.frame = [&](const Frame& f, const StepReport&) { writer->write_frame(f); };
+          (void)encode_series(series, options, callbacks);
+          writer->finish();
+        }
+        return open_file(path);
+      },
+      py::arg("points"), py::arg("values"), py::arg("path"), py::kw_only(), py::arg("error") = 0.05,
+      py::arg("normalize") = "range", py::arg("temporal") = "de", py::arg("modes") = "rate",
+      py::arg("gof") = 16, py::arg("times") = py::none(), py::arg("overwrite") = false,
+      "Encodes a series: points (N, 3), values a (T, N) array or a sequence of (N,) arrays, "
+      "into the .fvol file `path` (written whole or not at all; an existing file only with "
+      "overwrite=True). Returns the Sequence read back. Options as `funcvol encode`.");
+
+  m.def(
+      "verify",
+      [](const PySequence& s, const Points& points, const py::object& values) {
+        const std::vector<Vec3f> p = points_of(points, "points");
+        const std::vector<std::vector<float>> v = steps_of(values, p.size());
+        if (v.size() != s.size())
+          throw py::value_error("values: " + std::to_string(v.size()) + " steps, the file has " +
+                                std::to_string(s.size()));
+        py::list out;
+        for (std::size_t t = 0; t < v.size(); ++t) {
+          const ValueScaling norm = value_scaling_of(v[t], s.sequence().info.settings.normalize);
+          std::vector<double> decoded;
+          {
+            py::gil_scoped_release release;
+            decoded = s.sequence().evaluate(t, p);
+          }
+          const ErrorMeasure e = measure_errors(v[t], decoded, norm.scale);
+          out.append(py::make_tuple(e.e_max, e.e_rms));
+        }
+        return out;
+      },
+      py::arg("sequence"), py::arg("points"), py::arg("values"),
+      "Per step (e_max, e_rms) of the file against the data, normalised as the file was.");
+}

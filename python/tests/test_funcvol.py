@@ -1,0 +1,112 @@
+"""The Python module against numpy and the CLI: encode numpy data and check e_max in numpy,
+eval equal to `funcvol eval` bit for bit (float32), eval_grid equal to eval at the grid's points,
+continuous time at a step's time equal to the step, and bad arguments and files raising
+ValueError / OSError with the CLI's messages. Run by CTest (tests/CMakeLists.txt) with
+PYTHONPATH=build/python and FUNCVOL_CLI=build/funcvol."""
+import os
+import subprocess
+
+import numpy as np
+import pytest
+
+import funcvol
+
+CLI = os.environ.get("FUNCVOL_CLI", "funcvol")
+
+
+def moving_bump(n=10, steps=4):
+    """A Gaussian bump drifting along x on an n³ grid of [0, 1]³, plus a small offset."""
+    axis = np.linspace(0.0, 1.0, n)
+    z, y, x = np.meshgrid(axis, axis, axis, indexing="ij")
+    points = np.stack([x.ravel(), y.ravel(), z.ravel()], axis=1)
+    values = []
+    for t in range(steps):
+        cx = 0.35 + 0.05 * t
+        r2 = (points[:, 0] - cx) ** 2 + (points[:, 1] - 0.5) ** 2 + (points[:, 2] - 0.5) ** 2
+        values.append((2.0 + 3.0 * np.exp(-r2 / (2 * 0.15 ** 2))).astype(np.float32))
+    return points, np.stack(values)
+
+
+@pytest.fixture(scope="module")
+def encoded(tmp_path_factory):
+    points, values = moving_bump()
+    path = str(tmp_path_factory.mktemp("fv") / "bump.fvol")
+    seq = funcvol.encode(points, values, path, error=0.05, normalize="range")
+    return seq, path, points, values
+
+
+def test_every_step_meets_e_th_measured_in_numpy(encoded):
+    seq, _, points, values = encoded
+    assert len(seq) == 4
+    assert np.array_equal(seq.times, np.arange(4.0))
+    for t in range(4):
+        decoded = seq.eval(points, step=t)
+        y = values[t].astype(np.float64)
+        e_max = np.max(np.abs(decoded - y)) / (y.max() - y.min())
+        assert e_max < 0.05, f"step {t}: {e_max}"
+        assert e_max == pytest.approx(seq.frames[t]["e_max"], rel=1e-5, abs=1e-7)
+    # verify() measures the same.
+    for (e_max, _), frame in zip(funcvol.verify(seq, points, values), seq.frames):
+        assert e_max == pytest.approx(frame["e_max"], rel=1e-5, abs=1e-7)
+
+
+def test_eval_equals_the_cli_bit_for_bit(encoded, tmp_path):
+    seq, path, _, _ = encoded
+    rng = np.random.default_rng(1)
+    pts = rng.uniform(0, 1, size=(50, 3)).astype(np.float32)
+    pts.tofile(tmp_path / "p.f32")
+    subprocess.run([CLI, "eval", path, "--step", "2", "--points", str(tmp_path / "p.f32"),
+                    "-o", str(tmp_path / "v.f32")], check=True, capture_output=True)
+    cli = np.fromfile(tmp_path / "v.f32", dtype=np.float32)
+    ours = seq.eval(pts.astype(np.float64), step=2).astype(np.float32)
+    assert np.array_equal(cli, ours)
+
+
+def test_eval_grid_and_time_agree_with_eval(encoded):
+    seq, _, points, _ = encoded
+    grid = seq.eval_grid(1)  # the input was scattered points: 64³ over the bounds
+    assert grid.shape == (64, 64, 64)
+    small = seq.eval_grid(1, dims=(10, 10, 10))
+    # The lattice in double against float32 points: equal to the rounding of the positions.
+    assert np.allclose(small.ravel(), seq.eval(points, step=1), rtol=0, atol=1e-5)
+    assert np.array_equal(seq.eval(points, time=2.0), seq.eval(points, step=2))
+    half = seq.eval(points, time=1.5)
+    assert half.shape == (len(points),)
+    fns = seq.functions(1)
+    assert len(fns) == seq.frames[1]["evaluated"]
+    assert fns.dtype.names == ("weight", "center", "sigma", "rotation")
+    assert seq.info["e_th"] == 0.05 and seq.info["steps"] == 4
+
+
+def test_bad_arguments_raise_value_error(encoded, tmp_path):
+    seq, _, points, values = encoded
+    with pytest.raises(ValueError, match=r"must be an \(N, 3\) array"):
+        seq.eval(np.zeros((4, 2)), step=0)
+    with pytest.raises(ValueError, match="step= or time="):
+        seq.eval(points)
+    with pytest.raises(ValueError, match="out of range"):
+        seq.eval(points, step=9)
+    with pytest.raises(ValueError, match="time 9 is outside the series' times"):
+        seq.eval(points, time=9.0)
+    with pytest.raises(ValueError, match="unknown normalize 'median'"):
+        funcvol.encode(points, values, str(tmp_path / "x.fvol"), normalize="median")
+    with pytest.raises(ValueError, match="has 3 values for 1000 points"):
+        funcvol.encode(points, [np.zeros(3, np.float32)], str(tmp_path / "x.fvol"))
+    nan = values.copy()
+    nan[1, 7] = np.nan
+    with pytest.raises(ValueError, match="step 1, point 7 is not finite"):
+        funcvol.encode(points, nan, str(tmp_path / "x.fvol"))
+    assert not (tmp_path / "x.fvol").exists()
+
+
+def test_files_raise_os_error_and_are_not_overwritten(encoded, tmp_path):
+    seq, path, points, values = encoded
+    with pytest.raises(OSError, match="missing.fvol"):
+        funcvol.open(str(tmp_path / "missing.fvol"))
+    (tmp_path / "junk.fvol").write_bytes(b"not a container at all")
+    with pytest.raises(OSError, match="junk.fvol"):
+        funcvol.open(str(tmp_path / "junk.fvol"))
+    before = open(path, "rb").read()
+    with pytest.raises(OSError, match="exists"):
+        funcvol.encode(points, values, path)
+    assert open(path, "rb").read() == before
