@@ -97,7 +97,8 @@ if(FUNCVOL_PYTHON)
     message(WARNING "pybind11 or the Python headers not found: building without the Python module")
     set(FUNCVOL_PYTHON OFF)
   else()
-    pybind11_add_module(funcvol_python MODULE python/funcvol_module.cpp)
+    # NO_EXTRAS: no link-time optimisation (minutes of serial LTRANS on CI for nothing measurable).
+    pybind11_add_module(funcvol_python MODULE NO_EXTRAS python/funcvol_module.cpp)
     set_target_properties(funcvol_python PROPERTIES OUTPUT_NAME funcvol
                           LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
     target_link_libraries(funcvol_python PRIVATE funcvol)

@@ -206,33 +206,50 @@ class PySequence {
   std::string path_;
 };
 
-// A series held by Python: shared points and one value array per step (copied in read_step).
-class ArraySeries final : public Series {
+// A series Python hands over one step at a time: shared points, the values of step t taken from
+// an iterator when the encoder reads step t (with the GIL held for that), so a generator streams.
+class IteratorSeries final : public Series {
  public:
-  ArraySeries(std::vector<Vec3f> points, std::vector<std::vector<float>> values,
-              std::vector<double> times)
+  IteratorSeries(std::vector<Vec3f> points, py::iterator steps, std::size_t count,
+                 std::vector<double> times)
       : points_(std::make_shared<PointSet>()),
-        values_(std::move(values)),
+        steps_(std::move(steps)),
+        count_(count),
         times_(std::move(times)) {
     points_->positions = std::move(points);
   }
-  std::size_t step_count() const override { return values_.size(); }
+  std::size_t step_count() const override { return count_; }
   Samples read_step(std::size_t i) override {
+    py::gil_scoped_acquire gil;
+    if (steps_ == py::iterator::sentinel())
+      throw py::value_error("values: ended after " + std::to_string(i) + " steps, not " +
+                            std::to_string(count_));
+    const Values a = py::cast<Values>(*steps_);
+    ++steps_;
+    if (a.ndim() != 1 || std::size_t(a.shape(0)) != points_->size())
+      throw py::value_error("values: step " + std::to_string(i) + " has " +
+                            std::to_string(a.size()) + " values for " +
+                            std::to_string(points_->size()) + " points");
     Samples s;
     s.points = points_;
-    s.values = values_[i];
+    s.values.assign(a.data(), a.data() + a.size());
+    for (std::size_t k = 0; k < s.values.size(); ++k)
+      if (!std::isfinite(s.values[k]))
+        throw py::value_error("values: step " + std::to_string(i) + ", point " + std::to_string(k) +
+                              " is not finite");
     s.time = times_.empty() ? double(i) : times_[i];
     s.source = "numpy step " + std::to_string(i);
     return s;
   }
   std::string description() const override {
-    return "numpy series (" + std::to_string(values_.size()) + " steps of " +
+    return "numpy series (" + std::to_string(count_) + " steps of " +
            std::to_string(points_->size()) + " points)";
   }
 
  private:
   std::shared_ptr<PointSet> points_;
-  std::vector<std::vector<float>> values_;
+  py::iterator steps_;
+  std::size_t count_;
   std::vector<double> times_;
 };
 
@@ -302,17 +319,20 @@ PYBIND11_MODULE(funcvol, m) {
       "encode",
       [](const Points& points, const py::object& values, const std::string& path, double error,
          const std::string& normalize, const std::string& temporal, const std::string& modes,
-         int gof, std::optional<std::vector<double>> times, bool overwrite) {
+         int gof, std::optional<std::vector<double>> times, std::optional<std::size_t> steps,
+         bool overwrite) {
         std::vector<Vec3f> p = points_of(points, "points");
-        std::vector<std::vector<float>> v = steps_of(values, p.size());
-        for (std::size_t t = 0; t < v.size(); ++t)
-          for (std::size_t i = 0; i < v[t].size(); ++i)
-            if (!std::isfinite(v[t][i]))
-              throw py::value_error("values: step " + std::to_string(t) + ", point " +
-                                    std::to_string(i) + " is not finite");
-        if (times && times->size() != v.size())
+        std::size_t count = 0;
+        if (steps)
+          count = *steps;
+        else if (py::hasattr(values, "__len__"))
+          count = py::len(values);
+        else
+          throw py::value_error("values has no len() (a generator?): give steps=");
+        if (count == 0) throw py::value_error("values: no steps");
+        if (times && times->size() != count)
           throw py::value_error("times: " + std::to_string(times->size()) + " times for " +
-                                std::to_string(v.size()) + " steps");
+                                std::to_string(count) + " steps");
         EncodeOptions options;
         options.settings.e_th = error;
         try {
@@ -324,7 +344,8 @@ PYBIND11_MODULE(funcvol, m) {
         }
         options.settings.gof = gof;
         options.validate();
-        ArraySeries series(std::move(p), std::move(v), times.value_or(std::vector<double>{}));
+        IteratorSeries series(std::move(p), py::iter(values), count,
+                              times.value_or(std::vector<double>{}));
         {
           py::gil_scoped_release release;
           std::unique_ptr<ContainerWriter> writer;
@@ -340,10 +361,13 @@ PYBIND11_MODULE(funcvol, m) {
       },
       py::arg("points"), py::arg("values"), py::arg("path"), py::kw_only(), py::arg("error") = 0.05,
       py::arg("normalize") = "range", py::arg("temporal") = "de", py::arg("modes") = "rate",
-      py::arg("gof") = 16, py::arg("times") = py::none(), py::arg("overwrite") = false,
-      "Encodes a series: points (N, 3), values a (T, N) array or a sequence of (N,) arrays, "
-      "into the .fvol file `path` (written whole or not at all; an existing file only with "
-      "overwrite=True). Returns the Sequence read back. Options as `funcvol encode`.");
+      py::arg("gof") = 16, py::arg("times") = py::none(), py::arg("steps") = py::none(),
+      py::arg("overwrite") = false,
+      "Encodes a series: points (N, 3); values a (T, N) array, a sequence of (N,) arrays, or "
+      "any iterable of them (a generator with steps=T: each step is taken when the encoder "
+      "reaches it, so the series need not fit in memory) into the .fvol file `path` (written "
+      "whole or not at all; an existing file only with overwrite=True). Returns the Sequence "
+      "read back. Options as `funcvol encode`.");
 
   m.def(
       "verify",

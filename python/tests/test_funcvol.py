@@ -1,7 +1,7 @@
 """The Python module against numpy and the CLI: encode numpy data and check e_max in numpy,
 eval equal to `funcvol eval` bit for bit (float32), eval_grid equal to eval at the grid's points,
-continuous time at a step's time equal to the step, and bad arguments and files raising
-ValueError / OSError with the CLI's messages. Run by CTest (tests/CMakeLists.txt) with
+continuous time at a step's time equal to the step, a generator streamed, bad arguments and files
+raising ValueError / OSError with the CLI's messages, and examples/python_quickstart.py running. Run by CTest (tests/CMakeLists.txt) with
 PYTHONPATH=build/python and FUNCVOL_CLI=build/funcvol."""
 import os
 import subprocess
@@ -78,6 +78,27 @@ def test_eval_grid_and_time_agree_with_eval(encoded):
     assert seq.info["e_th"] == 0.05 and seq.info["steps"] == 4
 
 
+def test_a_generator_of_steps_is_streamed(encoded, tmp_path):
+    seq, _, points, values = encoded
+    taken = []
+
+    def steps():
+        for t in range(len(values)):
+            taken.append(t)  # taken when the encoder reaches the step, not before
+            yield values[t]
+
+    streamed = funcvol.encode(points, steps(), str(tmp_path / "g.fvol"), steps=len(values))
+    assert taken == [0, 1, 2, 3]
+    for t in range(len(values)):
+        assert np.array_equal(streamed.eval(points, step=t), seq.eval(points, step=t))
+    with pytest.raises(ValueError, match="give steps="):
+        funcvol.encode(points, steps(), str(tmp_path / "h.fvol"))
+    with pytest.raises(ValueError, match="ended after 4 steps, not 6"):
+        funcvol.encode(points, steps(), str(tmp_path / "h.fvol"), steps=6)
+    assert not (tmp_path / "h.fvol").exists()
+    assert [p.name for p in tmp_path.iterdir()] == ["g.fvol"]  # no temporary left behind
+
+
 def test_bad_arguments_raise_value_error(encoded, tmp_path):
     seq, _, points, values = encoded
     with pytest.raises(ValueError, match=r"must be an \(N, 3\) array"):
@@ -110,3 +131,13 @@ def test_files_raise_os_error_and_are_not_overwritten(encoded, tmp_path):
     with pytest.raises(OSError, match="exists"):
         funcvol.encode(points, values, path)
     assert open(path, "rb").read() == before
+
+
+def test_the_quickstart_example_runs(tmp_path):
+    example = os.path.join(os.path.dirname(__file__), "..", "..", "examples", "python_quickstart.py")
+    done = subprocess.run(["/usr/bin/python3", example, str(tmp_path)], capture_output=True,
+                          text=True, env=dict(os.environ, MPLBACKEND="Agg"))
+    assert done.returncode == 0, done.stderr
+    assert "e_max" in done.stdout
+    png = tmp_path / "quickstart_slice.png"
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
