@@ -344,6 +344,11 @@ PYBIND11_MODULE(funcvol, m) {
         }
         options.settings.gof = gof;
         options.validate();
+        if (!overwrite && std::filesystem::exists(path)) {
+          PyErr_SetString(PyExc_FileExistsError,
+                          (path + ": exists; pass overwrite=True to replace it").c_str());
+          throw py::error_already_set();
+        }
         IteratorSeries series(std::move(p), py::iter(values), count,
                               times.value_or(std::vector<double>{}));
         {

@@ -128,7 +128,7 @@ def test_files_raise_os_error_and_are_not_overwritten(encoded, tmp_path):
     with pytest.raises(OSError, match="junk.fvol"):
         funcvol.open(str(tmp_path / "junk.fvol"))
     before = open(path, "rb").read()
-    with pytest.raises(OSError, match="exists"):
+    with pytest.raises(FileExistsError, match="exists; pass overwrite=True"):
         funcvol.encode(points, values, path)
     assert open(path, "rb").read() == before
 
