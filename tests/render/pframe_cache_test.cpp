@@ -83,7 +83,12 @@ TEST(PFrameCache, UpdateFramesLeaveTheGridAFreshEvaluationWouldMake) {
   }
   PFrameCache walking;
   for (std::size_t t = 1; t < s.frames.size(); ++t) {
-    walking.prepare(s, t);
+    const CacheUpdate u = walking.prepare(s, t);
+    if (t >= 2) {  // extended by frame t − 1: its old functions out, the new in
+      EXPECT_EQ(u.kind, CacheUpdate::Kind::Extended);
+      EXPECT_EQ(u.functions_added,
+                list_difference(s.functions_for(t - 2), s.frames[t - 1], false, "test").size());
+    }
     const std::vector<double> expected = s.evaluate_grid(t - 1, walking.world_grid());
     const ValueGrid& g = *walking.grid();
     double worst = 0;

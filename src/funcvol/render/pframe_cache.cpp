@@ -59,7 +59,7 @@ void PFrameCache::lay_out(const SequenceInfo& info) {
   sum_.assign(grid_->size(), 0.0);
 }
 
-void PFrameCache::add_frame(const Sequence& sequence, std::size_t frame) {
+std::size_t PFrameCache::add_frame(const Sequence& sequence, std::size_t frame) {
   const Frame& f = sequence.frames[frame];
   // An update frame changes f(t − 1)'s functions: subtract the old ones, add the new.
   const std::vector<Gaussian> functions =
@@ -105,6 +105,7 @@ void PFrameCache::add_frame(const Sequence& sequence, std::size_t frame) {
         }
       },
       1);
+  return functions.size();
 }
 
 CacheUpdate PFrameCache::prepare(const Sequence& sequence, std::size_t t) {
@@ -130,9 +131,8 @@ CacheUpdate PFrameCache::prepare(const Sequence& sequence, std::size_t t) {
   }
   const Frame& base = sequence.frames[i];
   for (std::size_t f = first; f <= need; ++f) {
-    add_frame(sequence, f);
+    update.functions_added += add_frame(sequence, f);
     ++update.frames_added;
-    update.functions_added += sequence.frames[f].functions.size();
   }
   // decode_points' form: offset + scale · Σ φ, in the I-frame's normalisation (codec/frame.h).
   for (std::size_t n = 0; n < sum_.size(); ++n)

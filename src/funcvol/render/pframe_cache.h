@@ -31,7 +31,7 @@ struct CacheUpdate {
   enum class Kind : std::uint8_t { NotNeeded, Reused, Extended, Rebuilt };
   Kind kind = Kind::NotNeeded;
   std::size_t frames_added = 0;       // frames splatted into the grid by this call
-  std::uint64_t functions_added = 0;  // their functions
+  std::uint64_t functions_added = 0;  // functions splatted (an update's old ones count, negated)
   double seconds = 0;
   std::string brief() const;  // "rebuilt: 3 frames, 512 functions, 0.02 s"
 };
@@ -56,7 +56,8 @@ class PFrameCache {
 
  private:
   void lay_out(const SequenceInfo& info);
-  void add_frame(const Sequence& sequence, std::size_t frame);
+  // Splats frame `frame`'s change of f into the grid; returns the functions splatted.
+  std::size_t add_frame(const Sequence& sequence, std::size_t frame);
 
   PFrameCacheOptions options_;
   Grid world_;
