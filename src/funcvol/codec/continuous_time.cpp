@@ -6,7 +6,6 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "funcvol/codec/function_coding.h"
 #include "funcvol/codec/function_list.h"
 #include "funcvol/core/error.h"
 
@@ -91,25 +90,18 @@ std::vector<Gaussian> interpolated_list(const std::vector<Gaussian>& list, const
   std::vector<Gaussian> out = list;
   std::vector<Gaussian> faded_in;  // replacements that do not move smoothly (appended below)
   if (next.mode == Mode::Update) {
-    if (next.base != list.size())
-      throw Error(fmt::format("{}: changes a list of {} functions, but the step before has {}",
-                              context, next.base, list.size()));
-    const Quantiser q(next.budget, rotated);
-    for (const FunctionChange& c : next.changes) {
-      if (c.index >= list.size())
-        throw Error(fmt::format("{}: changes function {} of {}", context, c.index, list.size()));
+    for (const AppliedChange& c : applied_changes(list, next, rotated, context)) {
       Gaussian& g = out[c.index];
       if (c.removed) {
         g.weight = float(double(g.weight) * (1 - s));
         continue;
       }
-      const Gaussian now = apply_change(g, c, q, fmt::format("{}: function {}", context, c.index));
-      if (moves_smoothly(g, now)) {
-        g = blend(g, now, s);
+      if (moves_smoothly(g, c.now)) {
+        g = blend(g, c.now, s);
       } else {
         // Not one feature moving: the old fades out where it is, the new fades in.
         g.weight = float(double(g.weight) * (1 - s));
-        Gaussian in = now;
+        Gaussian in = c.now;
         in.weight = float(double(in.weight) * s);
         faded_in.push_back(in);
       }

@@ -7,24 +7,39 @@
 
 namespace funcvol {
 
+std::vector<AppliedChange> applied_changes(const std::vector<Gaussian>& previous,
+                                           const Frame& frame, bool rotated,
+                                           const std::string& context) {
+  if (frame.base != previous.size())
+    throw Error(fmt::format("{}: changes a list of {} functions, but the step before has {}",
+                            context, frame.base, previous.size()));
+  const Quantiser q(frame.budget, rotated);
+  std::vector<AppliedChange> out;
+  out.reserve(frame.changes.size());
+  for (const FunctionChange& c : frame.changes) {
+    if (c.index >= previous.size())
+      throw Error(fmt::format("{}: changes function {} of {}", context, c.index, previous.size()));
+    AppliedChange a;
+    a.index = c.index;
+    a.removed = c.removed;
+    if (!c.removed)
+      a.now =
+          apply_change(previous[c.index], c, q, fmt::format("{}: function {}", context, c.index));
+    out.push_back(a);
+  }
+  return out;
+}
+
 std::vector<Gaussian> next_list(std::vector<Gaussian> previous, const Frame& frame, bool rotated,
                                 const std::string& context) {
   if (frame.type == FrameType::I) return frame.functions;
   if (frame.mode == Mode::Update) {
-    if (frame.base != previous.size())
-      throw Error(fmt::format("{}: changes a list of {} functions, but the step before has {}",
-                              context, frame.base, previous.size()));
-    const Quantiser q(frame.budget, rotated);
     std::vector<bool> gone(previous.size(), false);
-    for (const FunctionChange& c : frame.changes) {
-      if (c.index >= previous.size())
-        throw Error(
-            fmt::format("{}: changes function {} of {}", context, c.index, previous.size()));
+    for (const AppliedChange& c : applied_changes(previous, frame, rotated, context)) {
       if (c.removed)
         gone[c.index] = true;
       else
-        previous[c.index] =
-            apply_change(previous[c.index], c, q, fmt::format("{}: function {}", context, c.index));
+        previous[c.index] = c.now;
     }
     std::size_t kept = 0;
     for (std::size_t j = 0; j < previous.size(); ++j)
@@ -39,20 +54,11 @@ std::vector<Gaussian> list_difference(const std::vector<Gaussian>& previous, con
                                       bool rotated, const std::string& context) {
   std::vector<Gaussian> terms;
   if (frame.mode == Mode::Update) {
-    if (frame.base != previous.size())
-      throw Error(fmt::format("{}: changes a list of {} functions, but the step before has {}",
-                              context, frame.base, previous.size()));
-    const Quantiser q(frame.budget, rotated);
-    for (const FunctionChange& c : frame.changes) {
-      if (c.index >= previous.size())
-        throw Error(
-            fmt::format("{}: changes function {} of {}", context, c.index, previous.size()));
+    for (const AppliedChange& c : applied_changes(previous, frame, rotated, context)) {
       Gaussian gone = previous[c.index];
       gone.weight = -gone.weight;
       terms.push_back(gone);
-      if (!c.removed)
-        terms.push_back(apply_change(previous[c.index], c, q,
-                                     fmt::format("{}: function {}", context, c.index)));
+      if (!c.removed) terms.push_back(c.now);
     }
   }
   terms.insert(terms.end(), frame.functions.begin(), frame.functions.end());

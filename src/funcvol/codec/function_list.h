@@ -23,6 +23,20 @@ std::vector<Gaussian> next_list(std::vector<Gaussian> previous, const Frame& fra
 std::vector<Gaussian> list_difference(const std::vector<Gaussian>& previous, const Frame& frame,
                                       bool rotated, const std::string& context);
 
+// A mode-4 frame's changes applied to L(t − 1) = `previous`, one per change in order: the index,
+// whether it is removed, else the function it becomes. Checks the base and the indices; throws
+// Error starting with `context` when they do not fit `previous` or a change decodes to an
+// invalid function. The one reading of a change stream (next_list, list_difference and
+// codec/continuous_time use it).
+struct AppliedChange {
+  std::uint32_t index = 0;
+  bool removed = false;
+  Gaussian now;  // when not removed
+};
+std::vector<AppliedChange> applied_changes(const std::vector<Gaussian>& previous,
+                                           const Frame& frame, bool rotated,
+                                           const std::string& context);
+
 // What a frame did to the list, for reports: functions added, replaced and removed.
 struct ListChange {
   std::size_t added = 0, updated = 0, removed = 0;

@@ -33,18 +33,26 @@ std::array<double, 2> encoded_value_range(const Sequence& sequence, std::size_t 
   return {base.offset, base.offset + base.scale};
 }
 
+namespace {
+// f = offset + scale · Σ φ over the data's box, with the file's cutoff.
+FieldSetup field_setup(const Sequence& sequence, double offset, double scale) {
+  FieldSetup setup;
+  setup.frame = sequence.info.domain;
+  setup.box = unit_box(sequence.info);
+  setup.scale = scale;
+  setup.cutoff = sequence.info.settings.cutoff;
+  setup.base.offset = offset;
+  return setup;
+}
+}  // namespace
+
 StepField StepFieldBuilder::build(const Sequence& sequence, std::size_t t) {
   const auto start = std::chrono::steady_clock::now();
   const std::size_t i = sequence.iframe_of(t);  // throws on a bad t
   const Frame& base_frame = sequence.frames[i];
   StepField out;
   out.type = sequence.frames[t].type;
-  FieldSetup setup;
-  setup.frame = sequence.info.domain;
-  setup.box = unit_box(sequence.info);
-  setup.scale = base_frame.scale;
-  setup.cutoff = sequence.info.settings.cutoff;
-  setup.base.offset = base_frame.offset;
+  FieldSetup setup = field_setup(sequence, base_frame.offset, base_frame.scale);
   std::vector<Gaussian> functions;
   if (out.type == FrameType::P && options_.use_cache) {
     // Fig. 3: f(t) = f(t − 1) from the cache + this P-frame's functions.
@@ -82,14 +90,9 @@ StepField StepFieldBuilder::build_at_time(const Sequence& sequence, double time)
   const TimeField at = field_at_time(sequence, time);
   StepField out;
   out.type = sequence.frames[at.span.step].type;
-  FieldSetup setup;
-  setup.frame = sequence.info.domain;
-  setup.box = unit_box(sequence.info);
-  setup.scale = at.scale;
-  setup.cutoff = sequence.info.settings.cutoff;
-  setup.base.offset = at.offset;
   out.functions = at.functions.size();
-  out.field = make_field(at.functions, std::move(setup), sequence.info.settings.cutoff);
+  out.field = make_field(at.functions, field_setup(sequence, at.offset, at.scale),
+                         sequence.info.settings.cutoff);
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
 }
