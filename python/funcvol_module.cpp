@@ -19,7 +19,9 @@
 #include "funcvol/codec/encoder.h"
 #include "funcvol/codec/function_list.h"
 #include "funcvol/core/error.h"
+#include "funcvol/core/size_limits.h"
 #include "funcvol/io/container.h"
+#include "funcvol/io/file_report.h"
 
 namespace py = pybind11;
 using namespace funcvol;
@@ -71,85 +73,30 @@ class PySequence {
     return to_numpy(std::move(t));
   }
 
+  // `funcvol info --json` of the file, read on first use (io/file_report.h).
   py::dict info() const {
-    const SequenceInfo& i = seq_.info;
-    const EncoderSettings& s = i.settings;
-    py::dict d;
-    d["file"] = path_;
-    d["steps"] = seq_.size();
-    d["field"] = i.field;
-    d["source"] = i.source;
-    d["points_per_step"] = i.points_per_step;
-    d["input_bytes"] = i.input_bytes;
-    d["functions"] = seq_.total_functions();
-    d["e_th"] = s.e_th;
-    d["normalize"] = to_string(s.normalize);
-    d["norm"] = to_string(s.norm);
-    d["basis"] = to_string(s.basis);
-    d["temporal"] = to_string(s.temporal);
-    d["modes"] = to_string(s.modes);
-    d["gof"] = s.gof;
-    d["cutoff"] = s.cutoff;
-    d["quant_budget"] = s.quant_budget;
-    d["format_version"] = format_version_for(s);
-    d["world_bounds"] = py::make_tuple(
-        py::make_tuple(i.world_bounds.lo.x, i.world_bounds.lo.y, i.world_bounds.lo.z),
-        py::make_tuple(i.world_bounds.hi.x, i.world_bounds.hi.y, i.world_bounds.hi.z));
-    d["program_version"] = i.program_version;
-    return d;
+    if (!info_) {
+      const std::string json = to_json(report_file(path_)).dump();
+      info_ = py::module_::import("json").attr("loads")(json);
+    }
+    return py::dict(*info_);
   }
 
-  py::list frames() const {
-    py::list out;
-    for (std::size_t t = 0; t < seq_.size(); ++t) {
-      const Frame& f = seq_.frames[t];
-      const ListChange c = list_change(f);
-      py::dict d;
-      d["step"] = t;
-      d["time"] = f.time;
-      d["frame"] = f.type == FrameType::I ? "I" : "P";
-      d["mode"] = int(f.mode);
-      d["kind"] = frame_kind(f);
-      d["functions"] = f.functions.size();
-      d["updated"] = c.updated;
-      d["removed"] = c.removed;
-      d["evaluated"] = f.stats.evaluated;
-      d["e_max"] = f.stats.e_max_curr;
-      d["e_rms"] = f.stats.e_rms_curr;
-      d["e_max_prev"] = f.stats.e_max_prev;
-      d["e_rms_prev"] = f.stats.e_rms_prev;
-      d["met_threshold"] = f.stats.met_threshold;
-      d["seconds"] = f.stats.seconds;
-      out.append(d);
-    }
-    return out;
-  }
+  py::list frames() const { return py::list(info()["frames"]); }
 
   std::vector<double> eval(const std::vector<Vec3f>& points, std::optional<std::size_t> step,
                            std::optional<double> time) const {
     if (step.has_value() == time.has_value())
       throw py::value_error("eval: give step= or time= (one of them)");
-    if (step && *step >= seq_.size())
-      throw py::value_error(path_ + ": step " + std::to_string(*step) + " out of range (" +
-                            std::to_string(seq_.size()) + " steps)");
-    if (time) {
-      try {
-        (void)locate_time(seq_, *time);
-      } catch (const Error& e) {
-        throw py::value_error(path_ + ": " + e.what());
-      }
-    }
+    check_step_or_time(step, time);
     py::gil_scoped_release release;
     return step ? seq_.evaluate(*step, points) : evaluate_at_time(seq_, *time, points);
   }
 
-  // (nz, ny, nx) values on a grid; default: the input's grid, else 64³ over the data's bounds.
-  py::array_t<double> eval_grid(std::size_t step, std::optional<std::array<int, 3>> dims,
-                                std::optional<std::array<double, 3>> origin,
-                                std::optional<std::array<double, 3>> spacing) const {
-    if (step >= seq_.size())
-      throw py::value_error(path_ + ": step " + std::to_string(step) + " out of range (" +
-                            std::to_string(seq_.size()) + " steps)");
+  // The grid eval_grid evaluates on: the input's grid, or dims (default 64³) over the data's
+  // bounds; origin and spacing replace the ones derived. One source for eval_grid and grid().
+  Grid grid_for(std::optional<std::array<int, 3>> dims, std::optional<std::array<double, 3>> origin,
+                std::optional<std::array<double, 3>> spacing) const {
     Grid g;
     if (!seq_.info.grids.empty()) g = seq_.info.grids.front();
     if (dims || seq_.info.grids.empty()) {
@@ -163,16 +110,56 @@ class PySequence {
         g.spacing[a] = n[a] > 1 ? (hi - lo) / (n[a] - 1) : 1;
       }
     }
-    if (origin) g.origin = Vec3{(*origin)[0], (*origin)[1], (*origin)[2]};
+    if (origin) {
+      for (int a = 0; a < 3; ++a)
+        if (!std::isfinite((*origin)[a])) throw py::value_error("eval_grid: origin must be finite");
+      g.origin = Vec3{(*origin)[0], (*origin)[1], (*origin)[2]};
+    }
     if (spacing) {
       for (int a = 0; a < 3; ++a)
-        if (!((*spacing)[a] > 0)) throw py::value_error("eval_grid: spacing must be > 0");
+        if (!((*spacing)[a] > 0) || !std::isfinite((*spacing)[a]))
+          throw py::value_error("eval_grid: spacing must be finite and > 0");
       g.spacing = Vec3{(*spacing)[0], (*spacing)[1], (*spacing)[2]};
     }
+    return g;
+  }
+
+  py::dict grid(std::optional<std::array<int, 3>> dims) const {
+    const Grid g = grid_for(dims, std::nullopt, std::nullopt);
+    py::dict d;
+    d["dims"] = py::make_tuple(g.dims[0], g.dims[1], g.dims[2]);
+    d["origin"] = py::make_tuple(g.origin.x, g.origin.y, g.origin.z);
+    d["spacing"] = py::make_tuple(g.spacing.x, g.spacing.y, g.spacing.z);
+    return d;
+  }
+
+  // (nz, ny, nx) values on a grid at a step, or at a time between steps (continuous time).
+  py::array_t<double> eval_grid(std::optional<std::size_t> step,
+                                std::optional<std::array<int, 3>> dims,
+                                std::optional<std::array<double, 3>> origin,
+                                std::optional<std::array<double, 3>> spacing,
+                                std::optional<double> time) const {
+    if (step.has_value() == time.has_value())
+      throw py::value_error("eval_grid: give step or time= (one of them)");
+    check_step_or_time(step, time);
+    const Grid g = grid_for(dims, origin, spacing);
     std::vector<double> v;
     {
       py::gil_scoped_release release;
-      v = seq_.evaluate_grid(step, g);
+      if (step) {
+        v = seq_.evaluate_grid(*step, g);
+      } else {
+        MemoryBudget{}.require(g.point_count() * (sizeof(Vec3f) + sizeof(double)),
+                               "eval_grid at a time");
+        std::vector<Vec3f> points(g.point_count());
+        for (int k = 0; k < g.dims[2]; ++k)
+          for (int j = 0; j < g.dims[1]; ++j)
+            for (int i = 0; i < g.dims[0]; ++i) {
+              const Vec3 p = g.position(i, j, k);
+              points[g.index(i, j, k)] = {float(p.x), float(p.y), float(p.z)};
+            }
+        v = evaluate_at_time(seq_, *time, points);
+      }
     }
     auto flat = to_numpy(std::move(v));
     return flat.reshape({py::ssize_t(g.dims[2]), py::ssize_t(g.dims[1]), py::ssize_t(g.dims[0])});
@@ -202,8 +189,23 @@ class PySequence {
   }
 
  private:
+  // ValueError naming the file for a step out of range or a time outside the steps' times.
+  void check_step_or_time(std::optional<std::size_t> step, std::optional<double> time) const {
+    if (step && *step >= seq_.size())
+      throw py::value_error(path_ + ": step " + std::to_string(*step) + " out of range (" +
+                            std::to_string(seq_.size()) + " steps)");
+    if (time) {
+      try {
+        (void)locate_time(seq_, *time);
+      } catch (const Error& e) {
+        throw py::value_error(path_ + ": " + e.what());
+      }
+    }
+  }
+
   Sequence seq_;
   std::string path_;
+  mutable std::optional<py::object> info_;
 };
 
 // A series Python hands over one step at a time: shared points, the values of step t taken from
@@ -291,9 +293,11 @@ PYBIND11_MODULE(funcvol, m) {
       .def("__len__", &PySequence::size, "The number of steps.")
       .def_property_readonly("times", &PySequence::times, "Each step's time (float64 array).")
       .def_property_readonly("info", &PySequence::info,
-                             "The file's metadata: settings, field, source, bounds, sizes.")
+                             "What `funcvol info --json` says of the file: settings, field, "
+                             "source, bounds, bytes and per-frame statistics (a dict).")
       .def_property_readonly("frames", &PySequence::frames,
-                             "Per-frame statistics: kind, functions, e_max, e_rms, … (dicts).")
+                             "info['frames']: per frame kind, functions, bytes, e_max, e_rms, "
+                             "… (dicts; e_max_prev None where not measured).")
       .def(
           "eval",
           [](const PySequence& s, const Points& points, std::optional<std::size_t> step,
@@ -304,10 +308,15 @@ PYBIND11_MODULE(funcvol, m) {
           py::arg("time") = py::none(),
           "Values (float64, data units) at an (N, 3) array of world points, at a step index or "
           "at a time between the first step's and the last's.")
-      .def("eval_grid", &PySequence::eval_grid, py::arg("step"), py::arg("dims") = py::none(),
-           py::arg("origin") = py::none(), py::arg("spacing") = py::none(),
-           "Values of a step on a grid as an (nz, ny, nx) array; dims (nx, ny, nz) default to "
-           "the input's grid, else 64³ over the data's bounds.")
+      .def("eval_grid", &PySequence::eval_grid, py::arg("step") = py::none(),
+           py::arg("dims") = py::none(), py::arg("origin") = py::none(),
+           py::arg("spacing") = py::none(), py::kw_only(), py::arg("time") = py::none(),
+           "Values (float64) on a grid as an (nz, ny, nx) array, at a step or at a time between "
+           "steps (time=); dims (nx, ny, nz) default to the input's grid, else 64³ over the "
+           "data's bounds (see grid()).")
+      .def("grid", &PySequence::grid, py::arg("dims") = py::none(),
+           "The grid eval_grid(dims=dims) evaluates on, as a dict of dims (nx, ny, nz), origin "
+           "and spacing (world units).")
       .def("functions", &PySequence::functions, py::arg("step"),
            "The functions step `step` is evaluated from, as a structured array (weight, center, "
            "sigma, rotation) in unit coordinates.");
@@ -320,7 +329,7 @@ PYBIND11_MODULE(funcvol, m) {
       [](const Points& points, const py::object& values, const std::string& path, double error,
          const std::string& normalize, const std::string& temporal, const std::string& modes,
          int gof, std::optional<std::vector<double>> times, std::optional<std::size_t> steps,
-         bool overwrite) {
+         bool overwrite, const std::string& field) {
         std::vector<Vec3f> p = points_of(points, "points");
         std::size_t count = 0;
         if (steps)
@@ -356,7 +365,9 @@ PYBIND11_MODULE(funcvol, m) {
           std::unique_ptr<ContainerWriter> writer;
           EncodeCallbacks callbacks;
           callbacks.begin = [&](const SequenceInfo& info) {
-            writer = std::make_unique<ContainerWriter>(path, info, overwrite);
+            SequenceInfo named = info;
+            named.field = field;
+            writer = std::make_unique<ContainerWriter>(path, named, overwrite);
           };
           callbacks.frame = [&](const Frame& f, const StepReport&) { writer->write_frame(f); };
           (void)encode_series(series, options, callbacks);
@@ -367,12 +378,13 @@ PYBIND11_MODULE(funcvol, m) {
       py::arg("points"), py::arg("values"), py::arg("path"), py::kw_only(), py::arg("error") = 0.05,
       py::arg("normalize") = "range", py::arg("temporal") = "de", py::arg("modes") = "rate",
       py::arg("gof") = 16, py::arg("times") = py::none(), py::arg("steps") = py::none(),
-      py::arg("overwrite") = false,
+      py::arg("overwrite") = false, py::arg("field") = "",
       "Encodes a series: points (N, 3); values a (T, N) array, a sequence of (N,) arrays, or "
       "any iterable of them (a generator with steps=T: each step is taken when the encoder "
       "reaches it, so the series need not fit in memory) into the .fvol file `path` (written "
-      "whole or not at all; an existing file only with overwrite=True). Returns the Sequence "
-      "read back. Options as `funcvol encode`.");
+      "whole or not at all; an existing file only with overwrite=True); `field` names the "
+      "values (decoders name their arrays after it). Returns the Sequence read back. Options as "
+      "`funcvol encode`.");
 
   m.def(
       "verify",

@@ -69,4 +69,13 @@ if(FUNCVOL_PYTHON)
   set_tests_properties(Python.ModuleTests PROPERTIES
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;FUNCVOL_CLI=$<TARGET_FILE:funcvol_cli>"
     TIMEOUT 600)
+  # The ParaView reader plugin in pvpython, offscreen (tests/paraview/reader_test.py). Skipped
+  # (exit 69 from scripts/pvpython) only where ParaView is not installed; scripts/check-tests
+  # counts a skip as a failure.
+  add_test(NAME ParaView.ReaderMatchesTheCli
+           COMMAND ${PROJECT_SOURCE_DIR}/scripts/pvpython --force-offscreen-rendering
+                   ${PROJECT_SOURCE_DIR}/tests/paraview/reader_test.py)
+  set_tests_properties(ParaView.ReaderMatchesTheCli PROPERTIES
+    ENVIRONMENT "FUNCVOL_BUILD=${CMAKE_BINARY_DIR};FUNCVOL_CLI=$<TARGET_FILE:funcvol_cli>"
+    SKIP_RETURN_CODE 69 TIMEOUT 600)
 endif()

@@ -3,6 +3,7 @@ eval equal to `funcvol eval` bit for bit (float32), eval_grid equal to eval at t
 continuous time at a step's time equal to the step, a generator streamed, bad arguments and files
 raising ValueError / OSError with the CLI's messages, and examples/python_quickstart.py running. Run by CTest (tests/CMakeLists.txt) with
 PYTHONPATH=build/python and FUNCVOL_CLI=build/funcvol."""
+import json
 import os
 import subprocess
 
@@ -62,6 +63,16 @@ def test_eval_equals_the_cli_bit_for_bit(encoded, tmp_path):
     assert np.array_equal(cli, ours)
 
 
+def test_info_is_the_clis_info_json(encoded):
+    seq, path, _, _ = encoded
+    cli = json.loads(subprocess.run([CLI, "info", path, "--json"], check=True,
+                                    capture_output=True, text=True).stdout)
+    assert seq.info == cli
+    assert seq.frames == cli["frames"]
+    assert seq.frames[0]["e_max_prev"] is None  # the first step has no previous one
+    assert seq.info["field"] == ""  # numpy arrays carry no name unless given one
+
+
 def test_eval_grid_and_time_agree_with_eval(encoded):
     seq, _, points, _ = encoded
     grid = seq.eval_grid(1)  # the input was scattered points: 64³ over the bounds
@@ -72,8 +83,22 @@ def test_eval_grid_and_time_agree_with_eval(encoded):
     assert np.array_equal(seq.eval(points, time=2.0), seq.eval(points, step=2))
     half = seq.eval(points, time=1.5)
     assert half.shape == (len(points),)
+    g = seq.grid((10, 10, 10))
+    assert g["dims"] == (10, 10, 10) and g["origin"] == pytest.approx((0, 0, 0))
+    assert g["spacing"] == pytest.approx((1 / 9, 1 / 9, 1 / 9))
+    assert seq.grid()["dims"] == (64, 64, 64)
+    # At a time between steps, the grid is the points' evaluation at that time, on the lattice.
+    lattice = seq.eval_grid(dims=(10, 10, 10), time=1.5)
+    assert np.allclose(lattice.ravel(), half, rtol=0, atol=1e-5)
+    # At a step's time, the step's own evaluation at the same (float32) lattice points.
+    i = np.arange(10)
+    kk, jj, ii = np.meshgrid(i, i, i, indexing="ij")
+    lat = np.stack([g["origin"][a] + idx.ravel() * g["spacing"][a]
+                    for a, idx in enumerate((ii, jj, kk))], axis=1).astype(np.float32)
+    assert np.array_equal(seq.eval_grid(dims=(10, 10, 10), time=1.0).ravel(),
+                          seq.eval(lat, step=1))
     fns = seq.functions(1)
-    assert len(fns) == seq.frames[1]["evaluated"]
+    assert len(fns) == seq.frames[1]["evaluated_functions"]
     assert fns.dtype.names == ("weight", "center", "sigma", "rotation")
     assert seq.info["e_th"] == 0.05 and seq.info["steps"] == 4
 
@@ -87,8 +112,10 @@ def test_a_generator_of_steps_is_streamed(encoded, tmp_path):
             taken.append(t)  # taken when the encoder reaches the step, not before
             yield values[t]
 
-    streamed = funcvol.encode(points, steps(), str(tmp_path / "g.fvol"), steps=len(values))
+    streamed = funcvol.encode(points, steps(), str(tmp_path / "g.fvol"), steps=len(values),
+                              field="density")
     assert taken == [0, 1, 2, 3]
+    assert streamed.info["field"] == "density"
     for t in range(len(values)):
         assert np.array_equal(streamed.eval(points, step=t), seq.eval(points, step=t))
     with pytest.raises(ValueError, match="give steps="):
@@ -109,6 +136,12 @@ def test_bad_arguments_raise_value_error(encoded, tmp_path):
         seq.eval(points, step=9)
     with pytest.raises(ValueError, match="time 9 is outside the series' times"):
         seq.eval(points, time=9.0)
+    with pytest.raises(ValueError, match="time 9 is outside the series' times"):
+        seq.eval_grid(dims=(4, 4, 4), time=9.0)
+    with pytest.raises(ValueError, match="step or time="):
+        seq.eval_grid(1, time=1.0)
+    with pytest.raises(ValueError, match="spacing must be finite and > 0"):
+        seq.eval_grid(1, dims=(4, 4, 4), spacing=(0.1, 0.0, 0.1))
     with pytest.raises(ValueError, match="unknown normalize 'median'"):
         funcvol.encode(points, values, str(tmp_path / "x.fvol"), normalize="median")
     with pytest.raises(ValueError, match="has 3 values for 1000 points"):

@@ -46,7 +46,7 @@ TEST(CsvReader, UpperCaseTIsAValueNotTime) {
   auto series = open_series(dir.path().string());
   ASSERT_EQ(series->step_count(), 2u);
   expect_field(series->read_step(1), positions, 1.0);
-  EXPECT_EQ(series->field_name(), "");
+  EXPECT_EQ(series->field_name(), "T");  // the column read names the field
   auto named = open_series(dir.path().string(), ReadOptions{"T"});
   expect_field(named->read_step(0), positions, 0.0);
 }

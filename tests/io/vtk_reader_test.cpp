@@ -101,7 +101,10 @@ TEST(VtkReader, DefaultFieldIsTheFirstPointDataArray) {
   TempDir dir;
   const auto positions = scattered_points(8);
   write_vtu_with_vtk(dir / "m.vtu", analytic_mesh(positions));
-  expect_field(open_series(dir.str("m.vtu"))->read_step(0), positions);
+  auto series = open_series(dir.str("m.vtu"));
+  expect_field(series->read_step(0), positions);
+  // The array read names the field (the file stores it; decoders name their arrays after it).
+  EXPECT_EQ(series->field_name(), "T");
 }
 
 TEST(VtkReader, VectorFieldWithMagnitudeGivesItsLength) {

@@ -51,6 +51,7 @@ struct Layout {
   std::vector<std::string> columns;
   int x = -1, y = -1, z = -1, t = -1;
   std::vector<int> value;  // one column, or the components of a vector
+  std::string value_name;  // the field's name (the first value column when none was asked)
 };
 
 // Where the data rows start: the byte offset and the 1-based number of the first line after the
@@ -175,6 +176,7 @@ void CsvFile::read_header(const FieldSpec& field) {
     const std::size_t colon = name.rfind(':');
     if (colon != std::string::npos && name.substr(colon + 1) == "0") name.resize(colon);  // NAME:0
   }
+  layout_.value_name = name;
   for (std::size_t c = 0; c < cols.size(); ++c)
     if (cols[c] == name) layout_.value = {static_cast<int>(c)};
   if (layout_.value.empty())
@@ -222,6 +224,8 @@ class CsvSeries final : public Series {
     const CsvStep& step = steps_[i];
     CsvFile csv(step.file, field_);
     const Layout& layout = csv.layout();
+    // The first step read names the field for the rest (and for the file: field_name()).
+    if (field_.name.empty()) field_.name = layout.value_name;
     csv.seek(step.t ? step.begin : csv.data_start());
     PointSet points;
     Samples samples;

@@ -227,6 +227,7 @@ struct Part {
   PointSet points;
   std::vector<float> values;
   std::optional<double> time_value;  // a "TimeValue" field-data array, as ParaView writes
+  std::string array_name;            // the array read (the first named one when none was asked)
 };
 
 Part read_part(const fs::path& file, const FieldSpec& field) {
@@ -234,6 +235,7 @@ Part read_part(const fs::path& file, const FieldSpec& field) {
   const ChosenArray chosen = choose_array(data, field, file);
   Part part;
   part.values = array_values(chosen.array, field.magnitude, file);
+  part.array_name = chosen.array->GetName();
   if (std::optional<Grid> grid = image_grid(data, chosen.cell_data))
     part.points = PointSet::from_grid(*grid);
   else
@@ -268,6 +270,9 @@ class VtkSeries final : public Series {
                   std::to_string(steps_.size()) + " steps)");
     const VtkStep& step = steps_[i];
     Part all = read_part(step.files.front(), field_);
+    // The first step read names the field for the rest: every step reads the same array, and
+    // the file stores its name (field_name()).
+    if (field_.name.empty()) field_.name = all.array_name;
     for (std::size_t f = 1; f < step.files.size(); ++f) {  // parts of one step: concatenate
       Part more = read_part(step.files[f], field_);
       all.points.grid.reset();
