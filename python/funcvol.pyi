@@ -1,5 +1,5 @@
 """funcvol: time-varying scattered volume data as sums of ellipsoidal Gaussians."""
-from typing import Any, Iterable, Optional, Sequence as Seq, Tuple
+from typing import Any, Callable, Iterable, Optional, Sequence as Seq, Tuple
 
 import numpy as np
 import numpy.typing as npt
@@ -28,8 +28,12 @@ class Sequence:
 def open(path: str) -> Sequence: ...
 def encode(points: npt.ArrayLike, values: Iterable[npt.ArrayLike], path: str, *,
            error: float = 0.05, normalize: str = "range", temporal: str = "de",
-           modes: str = "rate", gof: int = 16, times: Optional[Seq[float]] = None,
-           steps: Optional[int] = None, overwrite: bool = False,
-           field: str = "") -> Sequence: ...
+           modes: Optional[str] = None, gof: int = 16, times: Optional[Seq[float]] = None,
+           steps: Optional[int] = None, overwrite: bool = False, field: str = "",
+           threads: Optional[int] = None,
+           progress: Optional[Callable[[int, int], Any]] = None,
+           alpha: float = ..., norm: str = ..., pframe_norm: str = ..., basis: str = ...,
+           max_functions: int = ..., coarse_to_fine: int = ..., format_version: int = ...,
+           quant_budget: float = ...) -> Sequence: ...
 def verify(sequence: Sequence, points: npt.ArrayLike,
            values: Iterable[npt.ArrayLike]) -> list[Tuple[float, float]]: ...

@@ -16,9 +16,11 @@
 #include <vector>
 
 #include "funcvol/codec/continuous_time.h"
+#include "funcvol/codec/encode_request.h"
 #include "funcvol/codec/encoder.h"
 #include "funcvol/codec/function_list.h"
 #include "funcvol/core/error.h"
+#include "funcvol/core/parallel.h"
 #include "funcvol/core/size_limits.h"
 #include "funcvol/io/container.h"
 #include "funcvol/io/file_report.h"
@@ -272,6 +274,103 @@ std::vector<std::vector<float>> steps_of(const py::object& values, std::size_t n
 // funcvol::Error (a file's problem) reaches Python as OSError through the module's translator.
 PySequence open_file(const std::string& path) { return PySequence(read_sequence(path), path); }
 
+// funcvol.encode: the CLI's options by keyword (codec/encode_request.h checks them), a series
+// streamed from a Python iterable, the file written atomically.
+PySequence encode_numpy(const Points& points, const py::object& values, const std::string& path,
+                        double error, const std::string& normalize, const std::string& temporal,
+                        std::optional<std::string> modes, int gof,
+                        std::optional<std::vector<double>> times, std::optional<std::size_t> steps,
+                        bool overwrite, const std::string& field, std::optional<int> threads,
+                        const py::object& progress, const py::kwargs& options) {
+  std::vector<Vec3f> p = points_of(points, "points");
+  std::size_t count = 0;
+  if (steps)
+    count = *steps;
+  else if (py::hasattr(values, "__len__"))
+    count = py::len(values);
+  else
+    throw py::value_error("values has no len() (a generator?): give steps=");
+  if (count == 0) throw py::value_error("values: no steps");
+  if (times && times->size() != count)
+    throw py::value_error("times: " + std::to_string(times->size()) + " times for " +
+                          std::to_string(count) + " steps");
+  if (threads && (*threads < 0 || *threads > 4096))
+    throw py::value_error("threads must be in 0..4096 (0: all cores)");
+  if (!progress.is_none() && !PyCallable_Check(progress.ptr()))
+    throw py::value_error("progress must be callable as progress(done, total)");
+  EncodeRequest request;
+  request.error = error;
+  request.normalize = normalize;
+  request.temporal = temporal;
+  request.modes = std::move(modes);
+  request.gof = gof;
+  for (const auto& [key, value] : options) {
+    const std::string k = py::cast<std::string>(key);
+    if (k == "alpha")
+      request.alpha = py::cast<double>(value);
+    else if (k == "norm")
+      request.norm = py::cast<std::string>(value);
+    else if (k == "pframe_norm")
+      request.pframe_norm = py::cast<std::string>(value);
+    else if (k == "basis")
+      request.basis = py::cast<std::string>(value);
+    else if (k == "max_functions")
+      request.max_functions = py::cast<std::uint32_t>(value);
+    else if (k == "coarse_to_fine")
+      request.coarse_levels = py::cast<int>(value);
+    else if (k == "format_version")
+      request.format_version = py::cast<std::uint32_t>(value);
+    else if (k == "quant_budget")
+      request.quant_budget = py::cast<double>(value);
+    else
+      throw py::value_error("encode: unknown option '" + k +
+                            "' (alpha, norm, pframe_norm, basis, max_functions, coarse_to_fine, "
+                            "format_version, quant_budget)");
+  }
+  EncodeOptions encode_options;
+  try {
+    encode_options = request.options();
+  } catch (const Error& e) {
+    throw py::value_error(e.what());
+  }
+  if (!overwrite && std::filesystem::exists(path)) {
+    PyErr_SetString(PyExc_FileExistsError,
+                    (path + ": exists; pass overwrite=True to replace it").c_str());
+    throw py::error_already_set();
+  }
+  IteratorSeries series(std::move(p), py::iter(values), count,
+                        times.value_or(std::vector<double>{}));
+  {
+    // OpenMP's team size is the calling thread's setting: set for this call, then restored.
+    struct ThreadsFor {
+      int saved = default_threads();
+      explicit ThreadsFor(std::optional<int> n) {
+        if (n) set_default_threads(*n);
+      }
+      ~ThreadsFor() { set_default_threads(saved); }
+    } threads_for(threads);
+    py::gil_scoped_release release;
+    std::unique_ptr<ContainerWriter> writer;
+    EncodeCallbacks callbacks;
+    callbacks.begin = [&](const SequenceInfo& info) {
+      SequenceInfo named = info;
+      named.field = field;
+      writer = std::make_unique<ContainerWriter>(path, named, overwrite);
+    };
+    std::size_t done = 0;
+    callbacks.frame = [&](const Frame& f, const StepReport&) {
+      writer->write_frame(f);
+      ++done;
+      py::gil_scoped_acquire gil;
+      if (PyErr_CheckSignals() != 0) throw py::error_already_set();  // Ctrl-C stops the work
+      if (!progress.is_none()) progress(done, count);
+    };
+    (void)encode_series(series, encode_options, callbacks);
+    writer->finish();
+  }
+  return open_file(path);
+}
+
 }  // namespace
 
 PYBIND11_MODULE(funcvol, m) {
@@ -324,67 +423,21 @@ PYBIND11_MODULE(funcvol, m) {
   m.def("open", &open_file, py::arg("path"),
         "Reads an .fvol file. Raises OSError naming the file and the problem.");
 
-  m.def(
-      "encode",
-      [](const Points& points, const py::object& values, const std::string& path, double error,
-         const std::string& normalize, const std::string& temporal, const std::string& modes,
-         int gof, std::optional<std::vector<double>> times, std::optional<std::size_t> steps,
-         bool overwrite, const std::string& field) {
-        std::vector<Vec3f> p = points_of(points, "points");
-        std::size_t count = 0;
-        if (steps)
-          count = *steps;
-        else if (py::hasattr(values, "__len__"))
-          count = py::len(values);
-        else
-          throw py::value_error("values has no len() (a generator?): give steps=");
-        if (count == 0) throw py::value_error("values: no steps");
-        if (times && times->size() != count)
-          throw py::value_error("times: " + std::to_string(times->size()) + " times for " +
-                                std::to_string(count) + " steps");
-        EncodeOptions options;
-        options.settings.e_th = error;
-        try {
-          options.settings.normalize = parse_choice<Normalize>(normalize, "normalize");
-          options.settings.temporal = parse_choice<Temporal>(temporal, "temporal");
-          options.settings.modes = parse_choice<Modes>(modes, "modes");
-        } catch (const Error& e) {
-          throw py::value_error(e.what());
-        }
-        options.settings.gof = gof;
-        options.validate();
-        if (!overwrite && std::filesystem::exists(path)) {
-          PyErr_SetString(PyExc_FileExistsError,
-                          (path + ": exists; pass overwrite=True to replace it").c_str());
-          throw py::error_already_set();
-        }
-        IteratorSeries series(std::move(p), py::iter(values), count,
-                              times.value_or(std::vector<double>{}));
-        {
-          py::gil_scoped_release release;
-          std::unique_ptr<ContainerWriter> writer;
-          EncodeCallbacks callbacks;
-          callbacks.begin = [&](const SequenceInfo& info) {
-            SequenceInfo named = info;
-            named.field = field;
-            writer = std::make_unique<ContainerWriter>(path, named, overwrite);
-          };
-          callbacks.frame = [&](const Frame& f, const StepReport&) { writer->write_frame(f); };
-          (void)encode_series(series, options, callbacks);
-          writer->finish();
-        }
-        return open_file(path);
-      },
-      py::arg("points"), py::arg("values"), py::arg("path"), py::kw_only(), py::arg("error") = 0.05,
-      py::arg("normalize") = "range", py::arg("temporal") = "de", py::arg("modes") = "rate",
-      py::arg("gof") = 16, py::arg("times") = py::none(), py::arg("steps") = py::none(),
-      py::arg("overwrite") = false, py::arg("field") = "",
-      "Encodes a series: points (N, 3); values a (T, N) array, a sequence of (N,) arrays, or "
-      "any iterable of them (a generator with steps=T: each step is taken when the encoder "
-      "reaches it, so the series need not fit in memory) into the .fvol file `path` (written "
-      "whole or not at all; an existing file only with overwrite=True); `field` names the "
-      "values (decoders name their arrays after it). Returns the Sequence read back. Options as "
-      "`funcvol encode`.");
+  m.def("encode", &encode_numpy, py::arg("points"), py::arg("values"), py::arg("path"),
+        py::kw_only(), py::arg("error") = 0.05, py::arg("normalize") = "range",
+        py::arg("temporal") = "de", py::arg("modes") = py::none(), py::arg("gof") = 16,
+        py::arg("times") = py::none(), py::arg("steps") = py::none(), py::arg("overwrite") = false,
+        py::arg("field") = "", py::arg("threads") = py::none(), py::arg("progress") = py::none(),
+        "Encodes a series: points (N, 3); values a (T, N) array, a sequence of (N,) arrays, or "
+        "any iterable of them (a generator with steps=T: each step is taken when the encoder "
+        "reaches it, so the series need not fit in memory) into the .fvol file `path` (written "
+        "whole or not at all; an existing file only with overwrite=True); `field` names the "
+        "values (decoders name their arrays after it). Options as `funcvol encode`: error, "
+        "normalize, temporal, modes, gof, and as keywords alpha, norm, pframe_norm, basis, "
+        "max_functions, coarse_to_fine, format_version, quant_budget. threads: as --threads "
+        "(default: OMP_NUM_THREADS, else all cores); progress: called as progress(done, total) "
+        "after each step (an exception it raises stops the encoding). Returns the Sequence "
+        "read back.");
 
   m.def(
       "verify",

@@ -11,6 +11,7 @@
 
 #include "commands.h"
 #include "funcvol/codec/distributed_encode.h"
+#include "funcvol/codec/encode_request.h"
 #include "funcvol/codec/encoder.h"
 #include "funcvol/core/error.h"
 #include "funcvol/io/container.h"
@@ -26,17 +27,10 @@ namespace {
 
 struct Args {
   bool force = false;
-  std::string input, out, stats, field, normalize = "range", norm = "h1", pframe_norm = "l2",
-                                        temporal = "de", modes = "rate";
-  double error = 0.05, alpha = 0.6;
-  int gof = 16;
-  std::uint32_t max_functions = 0;
-  int coarse_levels = 0;
-  std::string basis = "axis";
-  std::uint32_t format_version = 4;
+  std::string input, out, stats, field;
+  EncodeRequest request;  // the encoder's options, checked in one place (codec/encode_request.h)
+  std::string modes = "rate";
   double quant_budget = kDefaultQuantBudget;
-  bool quant_budget_given = false;
-  bool modes_given = false;
   bool reproducible = false;
   std::string assignment = "round-robin";
 };
@@ -45,37 +39,7 @@ struct Args {
 // its groups; only rank 0 checks and writes the outputs and prints.
 void encode_command(const Args& args, MpiJob* job) {
   const bool root = !job || job->rank() == 0;
-  EncodeOptions options;
-  options.settings.e_th = args.error;
-  options.settings.normalize = choice<Normalize>(args.normalize);
-  options.settings.norm = choice<Norm>(args.norm);
-  options.settings.pframe_norm = choice<Norm>(args.pframe_norm);
-  options.settings.temporal = choice<Temporal>(args.temporal);
-  // Older layouts keep the paper's rules unless asked (their files then match older funcvol's).
-  options.settings.modes =
-      args.modes_given || args.format_version >= 4 ? choice<Modes>(args.modes) : Modes::Paper;
-  options.settings.alpha = args.alpha;
-  options.settings.gof = args.gof;
-  options.settings.max_functions = args.max_functions;
-  options.settings.coarse_levels = args.coarse_levels;
-  options.settings.basis = choice<Basis>(args.basis);
-  // Versions 3 and 4 quantise (β = --quant-budget; 4 adds update frames); 1 and 2 store float32
-  // parameters, 2 exactly for the oriented basis (docs/FORMAT.md).
-  const bool oriented = options.settings.basis == Basis::Oriented;
-  if (args.format_version == 1 && oriented)
-    throw OptionError("format_version", "1 holds the axis basis only; use 2 for --basis oriented");
-  if (args.format_version == 2 && !oriented)
-    throw OptionError("format_version", "2 holds the oriented basis only; use 1 for --basis axis");
-  const bool quantised = args.format_version >= 3;
-  if (!quantised && args.quant_budget_given)
-    throw OptionError("quant_budget",
-                      "applies to format versions 3 and 4 only (formats 1 and 2 store "
-                      "float32 parameters)");
-  options.settings.quant_budget = quantised ? args.quant_budget : 0;
-  if (quantised && !(args.quant_budget > 0))
-    throw OptionError("quant_budget", "must be > 0 in format versions 3 and 4");
-  options.settings.format_version = args.format_version;
-  options.validate();
+  const EncodeOptions options = args.request.options();
   if (!args.stats.empty() && !stats_format_known(args.stats))
     throw Error(args.stats + ": --stats must end in .csv or .json");
   // Refuse before any work if an output exists (rank 0 writes them).
@@ -111,7 +75,8 @@ void encode_command(const Args& args, MpiJob* job) {
     rows.push_back(StatsRow{report.step, frame, report.fit, writer->bytes_written() - before});
     if (!frame.stats.met_threshold)
       std::fprintf(stderr, "\rfuncvol: warning: step %zu: e_max %.4g ≥ e_th %.4g (%s)\n",
-                   report.step, frame.stats.e_max_curr, args.error, report.fit.brief().c_str());
+                   report.step, frame.stats.e_max_curr, args.request.error,
+                   report.fit.brief().c_str());
     progress.update(++done, fmt::format("{} functions", frame.functions.size()));
   };
   DistributedOptions distributed;
@@ -126,10 +91,11 @@ void encode_command(const Args& args, MpiJob* job) {
   if (!args.stats.empty()) write_stats(args.stats, rows, line, args.force);
   std::printf("%s\n", line.c_str());
   if (summary.steps_over_threshold > 0)
-    throw Error(fmt::format(
-        "{}: {} of {} steps did not meet e_th = {} (function cap {}); the "
-        "file is written, see the warnings above",
-        args.out, summary.steps_over_threshold, summary.steps, args.error, args.max_functions));
+    throw Error(
+        fmt::format("{}: {} of {} steps did not meet e_th = {} (function cap {}); the "
+                    "file is written, see the warnings above",
+                    args.out, summary.steps_over_threshold, summary.steps, args.request.error,
+                    args.request.max_functions));
 }
 
 }  // namespace
@@ -142,22 +108,23 @@ void add_encode(CLI::App& app, const Globals& globals) {
       ->required();
   sub->add_option("-o,--output", args->out, "output .fvol file")->required();
   sub->add_option("--field", args->field, "array to encode; NAME:magnitude for a vector field");
-  sub->add_option("-e,--error", args->error, "e_th: max error allowed on every point, relative")
+  sub->add_option("-e,--error", args->request.error,
+                  "e_th: max error allowed on every point, relative")
       ->capture_default_str();
-  sub->add_option("--normalize", args->normalize,
+  sub->add_option("--normalize", args->request.normalize,
                   "errors relative to: max (paper: the step's max value) or range (max − min, "
                   "with a per-frame offset)")
       ->capture_default_str()
       ->check(CLI::IsMember(choices<Normalize>()));
-  sub->add_option("--norm", args->norm, "LM cost: h1 (paper Eq. 8) or l2")
+  sub->add_option("--norm", args->request.norm, "LM cost: h1 (paper Eq. 8) or l2")
       ->capture_default_str()
       ->check(CLI::IsMember(choices<Norm>()));
-  sub->add_option("--pframe-norm", args->pframe_norm,
+  sub->add_option("--pframe-norm", args->request.pframe_norm,
                   "LM cost of P-frame (mode 1) residual fits: l2 (fewer functions on data with "
                   "jumps) or h1")
       ->capture_default_str()
       ->check(CLI::IsMember(choices<Norm>()));
-  sub->add_option("--temporal", args->temporal,
+  sub->add_option("--temporal", args->request.temporal,
                   "de: time-dependent encoding, I- and P-frames (paper §3.2); ie: every step "
                   "independently (mode 3)")
       ->capture_default_str()
@@ -168,24 +135,25 @@ void add_encode(CLI::App& app, const Globals& globals) {
                   "paper is the default with --format-version 1–3")
       ->capture_default_str()
       ->check(CLI::IsMember(choices<Modes>()));
-  sub->add_option("--alpha", args->alpha, "α: P-frame when e_RMS^prev < α·e_th (mode 1)")
+  sub->add_option("--alpha", args->request.alpha, "α: P-frame when e_RMS^prev < α·e_th (mode 1)")
       ->capture_default_str();
-  sub->add_option("--gof", args->gof, "group of frames: mode 3 (I-frame) at every GOF-th step")
+  sub->add_option("--gof", args->request.gof,
+                  "group of frames: mode 3 (I-frame) at every GOF-th step")
       ->capture_default_str();
-  sub->add_option("--max-functions", args->max_functions,
+  sub->add_option("--max-functions", args->request.max_functions,
                   "cap per step (0 = number of points); hitting it fails the step loudly");
-  sub->add_option("--coarse-to-fine", args->coarse_levels,
+  sub->add_option("--coarse-to-fine", args->request.coarse_levels,
                   "I-frames: fit every 2^L-th grid point per axis first, then each finer level "
                   "(smooth fields: faster and fewer functions; fields with jumps: faster, more)")
       ->capture_default_str()
       ->check(CLI::Range(0, 6));
-  sub->add_option("--basis", args->basis,
+  sub->add_option("--basis", args->request.basis,
                   "axis: axis-aligned ellipsoids (paper §3.3); oriented: ellipsoids of any "
                   "orientation, 10 parameters fitted (fewer functions where features are not "
                   "axis-aligned)")
       ->capture_default_str()
       ->check(CLI::IsMember(choices<Basis>()));
-  sub->add_option("--format-version", args->format_version,
+  sub->add_option("--format-version", args->request.format_version,
                   "4: quantised, range-coded functions with update and skip frames (smallest "
                   "files); 3: the same without update frames; 1 (axis) or 2 (oriented): float32 "
                   "parameters, readable by funcvol 0.1")
@@ -207,8 +175,8 @@ void add_encode(CLI::App& app, const Globals& globals) {
       ->check(CLI::IsMember(choices<GroupAssignment>()));
   sub->add_flag("-f,--force", args->force, "overwrite existing outputs");
   sub->callback([args, &globals, sub] {
-    args->quant_budget_given = sub->count("--quant-budget") > 0;
-    args->modes_given = sub->count("--modes") > 0;
+    if (sub->count("--quant-budget") > 0) args->request.quant_budget = args->quant_budget;
+    if (sub->count("--modes") > 0) args->request.modes = args->modes;
     // Join the MPI job first: every rank must reach the same collective steps. A failure on a
     // worker goes to rank 0, which prints it and ends the job (no rank writes anything but 0).
     std::unique_ptr<MpiJob> job = join_mpi_job();

@@ -126,6 +126,30 @@ def test_a_generator_of_steps_is_streamed(encoded, tmp_path):
     assert [p.name for p in tmp_path.iterdir()] == ["g.fvol"]  # no temporary left behind
 
 
+def test_cli_options_threads_and_progress(encoded, tmp_path):
+    seq, _, points, values = encoded
+    calls = []
+    one = funcvol.encode(points, values, str(tmp_path / "o.fvol"), basis="oriented",
+                         quant_budget=0.25, coarse_to_fine=1, threads=1,
+                         progress=lambda done, total: calls.append((done, total)))
+    assert calls == [(1, 4), (2, 4), (3, 4), (4, 4)]
+    assert (one.info["basis"], one.info["quant_budget"]) == ("oriented", 0.25)
+    two = funcvol.encode(points, values, str(tmp_path / "t.fvol"), basis="oriented",
+                         quant_budget=0.25, coarse_to_fine=1, threads=2)
+    for t in range(4):  # every result is the same for any thread count
+        assert np.array_equal(one.eval(points, step=t), two.eval(points, step=t))
+    v1 = funcvol.encode(points, values, str(tmp_path / "v1.fvol"), format_version=1)
+    assert (v1.info["format_version"], v1.info["modes"]) == (1, "paper")
+
+    def stop(done, total):
+        if done == 2:
+            raise KeyboardInterrupt
+    with pytest.raises(KeyboardInterrupt):
+        funcvol.encode(points, values, str(tmp_path / "s.fvol"), progress=stop)
+    assert not (tmp_path / "s.fvol").exists()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["o.fvol", "t.fvol", "v1.fvol"]
+
+
 def test_bad_arguments_raise_value_error(encoded, tmp_path):
     seq, _, points, values = encoded
     with pytest.raises(ValueError, match=r"must be an \(N, 3\) array"):
@@ -142,7 +166,16 @@ def test_bad_arguments_raise_value_error(encoded, tmp_path):
         seq.eval_grid(1, time=1.0)
     with pytest.raises(ValueError, match="spacing must be finite and > 0"):
         seq.eval_grid(1, dims=(4, 4, 4), spacing=(0.1, 0.0, 0.1))
-    with pytest.raises(ValueError, match="unknown normalize 'median'"):
+    with pytest.raises(ValueError, match="unknown option 'colour'"):
+        funcvol.encode(points, values, str(tmp_path / "x.fvol"), colour="red")
+    with pytest.raises(ValueError, match="format_version 2 holds the oriented basis only"):
+        funcvol.encode(points, values, str(tmp_path / "x.fvol"), format_version=2)
+    with pytest.raises(ValueError, match="quant_budget applies to format versions 3 and 4"):
+        funcvol.encode(points, values, str(tmp_path / "x.fvol"), format_version=1,
+                       quant_budget=0.2)
+    with pytest.raises(ValueError, match="progress must be callable"):
+        funcvol.encode(points, values, str(tmp_path / "x.fvol"), progress=3)
+    with pytest.raises(ValueError, match="normalize 'median' is not max or range"):
         funcvol.encode(points, values, str(tmp_path / "x.fvol"), normalize="median")
     with pytest.raises(ValueError, match="has 3 values for 1000 points"):
         funcvol.encode(points, [np.zeros(3, np.float32)], str(tmp_path / "x.fvol"))

@@ -1,0 +1,59 @@
+#include "funcvol/codec/encode_request.h"
+
+#include "funcvol/core/error.h"
+
+namespace funcvol {
+
+namespace {
+
+template <NamedEnum E>
+E choice(const std::string& name, const char* option) {
+  if (const auto e = enum_from_string<E>(name)) return *e;
+  throw OptionError(option, "'" + excerpt(name) + "' is not " + enum_choices<E>());
+}
+
+}  // namespace
+
+EncodeOptions EncodeRequest::options() const {
+  EncodeOptions o;
+  EncoderSettings& s = o.settings;
+  s.e_th = error;
+  s.normalize = choice<Normalize>(normalize, "normalize");
+  s.norm = choice<Norm>(norm, "norm");
+  s.pframe_norm = choice<Norm>(pframe_norm, "pframe_norm");
+  s.temporal = choice<Temporal>(temporal, "temporal");
+  if (format_version < 1 || format_version > 4)
+    throw OptionError("format_version",
+                      "must be 1, 2, 3 or 4, got " + std::to_string(format_version));
+  // Older layouts keep the paper's rules unless asked (their files then match older funcvol's).
+  s.modes = modes                 ? choice<Modes>(*modes, "modes")
+            : format_version >= 4 ? Modes::Rate
+                                  : Modes::Paper;
+  s.alpha = alpha;
+  s.gof = gof;
+  s.max_functions = max_functions;
+  s.coarse_levels = coarse_levels;
+  s.basis = choice<Basis>(basis, "basis");
+  // Versions 3 and 4 quantise (β); 1 and 2 store float32 parameters, 2 exactly for the oriented
+  // basis (docs/FORMAT.md).
+  const bool oriented = s.basis == Basis::Oriented;
+  if (format_version == 1 && oriented)
+    throw OptionError("format_version",
+                      "1 holds the axis basis only; use 2 for the oriented basis");
+  if (format_version == 2 && !oriented)
+    throw OptionError("format_version",
+                      "2 holds the oriented basis only; use 1 for the axis basis");
+  const bool quantised = format_version >= 3;
+  if (!quantised && quant_budget)
+    throw OptionError("quant_budget",
+                      "applies to format versions 3 and 4 only (formats 1 and 2 store "
+                      "float32 parameters)");
+  s.quant_budget = quantised ? quant_budget.value_or(kDefaultQuantBudget) : 0;
+  if (quantised && !(s.quant_budget > 0))
+    throw OptionError("quant_budget", "must be > 0 in format versions 3 and 4");
+  s.format_version = format_version;
+  o.validate();
+  return o;
+}
+
+}  // namespace funcvol

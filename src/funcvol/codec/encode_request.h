@@ -1,0 +1,32 @@
+// codec/encode_request: the encoder's options as a user names them — the CLI's flags and the
+// Python module's keywords — and the one translation into EncodeOptions with every check: the
+// choices by name, the layouts' rules (format 1 holds the axis basis, 2 the oriented, 3 and 4
+// quantise with β), the paper's modes by default before version 4, and EncodeOptions::validate.
+// Problems are OptionError naming the option ("quant_budget must be > 0 …"), which the CLI shows
+// as its flag and Python raises as ValueError.
+#pragma once
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "funcvol/codec/encoder.h"
+
+namespace funcvol {
+
+struct EncodeRequest {
+  double error = 0.05;  // e_th, relative (paper §3.1)
+  std::string normalize = "range", norm = "h1", pframe_norm = "l2", temporal = "de";
+  std::optional<std::string> modes;  // none: rate, or paper with format versions 1–3
+  double alpha = 0.6;
+  int gof = 16;
+  std::uint32_t max_functions = 0;
+  int coarse_levels = 0;
+  std::string basis = "axis";
+  std::uint32_t format_version = 4;
+  std::optional<double> quant_budget;  // β; none: kDefaultQuantBudget in versions 3–4
+
+  // Throws OptionError (or Error for a name that is not a choice) on the first problem.
+  EncodeOptions options() const;
+};
+
+}  // namespace funcvol
