@@ -16,6 +16,7 @@
 #include "commands.h"
 #include "funcvol/codec/continuous_time.h"
 #include "funcvol/core/error.h"
+#include "funcvol/core/step_selection.h"
 #include "funcvol/io/container.h"
 #include "funcvol/io/interrupt_cleanup.h"
 #include "funcvol/io/png_writer.h"
@@ -25,27 +26,6 @@
 namespace funcvol::cli {
 
 namespace {
-
-struct StepRange {
-  std::size_t first = 0, last = 0;
-};
-
-StepRange parse_steps(const std::string& text) {
-  static const std::regex form(R"((\d+):(\d+))");
-  std::smatch m;
-  if (!std::regex_match(text, m, form))
-    throw Error("--steps " + excerpt(text) + ": expected A:B (first and last step, inclusive)");
-  auto number = [&](const std::string& digits) {
-    std::size_t v = 0;
-    const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), v);
-    if (ec != std::errc() || end != digits.data() + digits.size())
-      throw Error("--steps " + excerpt(text) + ": " + excerpt(digits) + " is too large");
-    return v;
-  };
-  StepRange r{number(m[1]), number(m[2])};
-  if (r.last < r.first) throw Error("--steps " + text + ": B must not be below A");
-  return r;
-}
 
 // Output path of step t: `pattern` with one %d / %0Nd, or DIR/STEM_%04d.png for a directory.
 std::string output_for(const std::string& out, const std::string& input, std::size_t t) {
@@ -85,7 +65,9 @@ void add_render(CLI::App& app, const Globals& globals) {
   sub->add_option("file", args->file, ".fvol file")->required();
   auto* step = sub->add_option("--step", args->step, "time step index");
   auto* steps =
-      sub->add_option("--steps", args->steps, "A:B — steps A to B inclusive, numbered PNGs");
+      sub->add_option("--steps", args->steps,
+                      "steps A, A:B, A:B:S or comma lists of them, numbered PNGs on one colour "
+                      "scale");
   steps->excludes(step);
   sub->add_option("--time", args->time,
                   "a time in the series' units, between steps too (as eval --time: moving "
@@ -131,35 +113,36 @@ void add_render(CLI::App& app, const Globals& globals) {
                     options.height, options.samples, stats.seconds);
       return;
     }
-    StepRange range;
+    std::vector<std::size_t> steps;
     if (!args->steps.empty()) {
-      range = parse_steps(args->steps);
+      steps = parse_steps(args->steps, ContainerReader(args->file).frame_count());
     } else if (args->step) {
-      range = {*args->step, *args->step};
+      steps = {*args->step};
     } else {
       throw Error("render: give --step T, --steps A:B or --time T");
     }
     // Everything that can fail on the user's input fails here, before any file is written; the
-    // step range first (it bounds the loop below), from the file.
-    const Sequence sequence = read_steps(args->file, range.first, range.last);
+    // steps first (they bound the loop below), from the file.
+    const Sequence sequence = read_steps(args->file, steps.front(), steps.back());
     std::vector<std::string> outputs;
-    for (std::size_t t = range.first; t <= range.last; ++t)
+    for (std::size_t t : steps)
       outputs.push_back(args->steps.empty() ? args->out : output_for(args->out, args->file, t));
     check_outputs(outputs, {args->file}, args->force);
     const Scene scene =
-        make_scene(args->render, sequence.info, value_range(sequence, range.first, range.last));
+        make_scene(args->render, sequence.info, value_range(sequence, steps.front(), steps.back()));
     const RenderOptions options = render_options(args->render);
     StepFieldBuilder builder(step_field_options(args->render));
     const auto backend = make_render_backend(args->render.backend);
     std::vector<std::string> written;
     std::vector<RemoveOnInterrupt> run_so_far;  // a run stopped by a signal leaves no images
     try {
-      for (std::size_t t = range.first; t <= range.last; ++t) {
+      for (std::size_t k = 0; k < steps.size(); ++k) {
+        const std::size_t t = steps[k];
         const StepField step_field = builder.build(sequence, t);
         RenderStats stats;
         backend->set_field(step_field.field);
         const Image image = backend->render(scene, options, &stats);
-        const std::string& out = outputs[t - range.first];
+        const std::string& out = outputs[k];
         write_png(out, image.width, image.height, image.to_rgb8(), args->force);
         written.push_back(out);
         run_so_far.emplace_back(out);

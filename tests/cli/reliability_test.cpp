@@ -62,7 +62,7 @@ TEST_F(Reliability, StepRangeIsCheckedAgainstTheFileFirst) {
   make_tornado();
   const Result r = run("render " + p("t.fvol") + " --steps 0:4000000000 -o " + p("f_%04d.png"));
   EXPECT_EQ(r.code, 1);
-  EXPECT_NE(r.err.find("step 4000000000 out of range (the file has steps 0..2)"), std::string::npos)
+  EXPECT_NE(r.err.find("step 4000000000 is past the last step, 2 (--steps)"), std::string::npos)
       << r.err;
   EXPECT_EQ(names(), (std::vector<std::string>{"t", "t.fvol"}));
 }

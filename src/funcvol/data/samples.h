@@ -52,6 +52,11 @@ struct Samples {
   std::vector<Vec3f> gradients;  // ∇Y per point (data units per world unit); may be empty
   double time = 0;               // the step's time value (from the series), not its index
   std::string source;            // file (or generator) it came from, for messages
+  // The one VTK file whose points (or, with cell_data, cell centres) these positions are, in the
+  // file's order: what `export --mesh` writes the decoded field back onto. Empty when the step
+  // is not one VTK file (a raw series, CSV, several parts).
+  std::string mesh_file;
+  bool cell_data = false;
 
   std::size_t size() const { return values.size(); }
   // Throws Error naming `source` on count mismatch, empty input or a NaN/Inf value or position.

@@ -18,6 +18,9 @@ struct ReadOptions {
   //   "NAME:magnitude" the Euclidean norm of a vector array; a vector array without ":magnitude"
   //                    is an error that says so
   std::string field;
+  // VTK inputs: the positions of the files' points only, every value 0, no array needed (a mesh
+  // to evaluate on, as export --mesh reads it). Other inputs read their values as usual.
+  bool points_only = false;
 
   // Throws Error on a malformed field (":magnitude" with no name).
   void validate() const;

@@ -28,6 +28,7 @@
 
 #include "funcvol/core/error.h"
 #include "funcvol/io/series_sources.h"
+#include "funcvol/io/vtk_dataset.h"
 #include "funcvol/io/vtk_errors.h"
 #include "funcvol/io/vtk_precheck.h"
 
@@ -228,14 +229,25 @@ struct Part {
   std::vector<float> values;
   std::optional<double> time_value;  // a "TimeValue" field-data array, as ParaView writes
   std::string array_name;            // the array read (the first named one when none was asked)
+  bool cell_data = false;            // the array is cell data (positions: cell centres)
 };
 
-Part read_part(const fs::path& file, const FieldSpec& field) {
+Part read_part(const fs::path& file, const FieldSpec& field, bool points_only) {
   vtkSmartPointer<vtkDataSet> data = read_dataset(file);
+  if (points_only) {
+    Part part;
+    if (std::optional<Grid> grid = image_grid(data, false))
+      part.points = PointSet::from_grid(*grid);
+    else
+      part.points = explicit_positions(data, false);
+    part.values.assign(part.points.size(), 0.f);
+    return part;
+  }
   const ChosenArray chosen = choose_array(data, field, file);
   Part part;
   part.values = array_values(chosen.array, field.magnitude, file);
   part.array_name = chosen.array->GetName();
+  part.cell_data = chosen.cell_data;
   if (std::optional<Grid> grid = image_grid(data, chosen.cell_data))
     part.points = PointSet::from_grid(*grid);
   else
@@ -248,8 +260,11 @@ Part read_part(const fs::path& file, const FieldSpec& field) {
 
 class VtkSeries final : public Series {
  public:
-  VtkSeries(std::vector<VtkStep> steps, FieldSpec field, std::string description)
-      : steps_(std::move(steps)), field_(std::move(field)), description_(std::move(description)) {}
+  VtkSeries(std::vector<VtkStep> steps, FieldSpec field, bool points_only, std::string description)
+      : steps_(std::move(steps)),
+        field_(std::move(field)),
+        points_only_(points_only),
+        description_(std::move(description)) {}
 
   std::size_t step_count() const override { return steps_.size(); }
   std::vector<std::string> input_files() const override {
@@ -269,12 +284,12 @@ class VtkSeries final : public Series {
       throw Error(description_ + ": step " + std::to_string(i) + " out of range (" +
                   std::to_string(steps_.size()) + " steps)");
     const VtkStep& step = steps_[i];
-    Part all = read_part(step.files.front(), field_);
+    Part all = read_part(step.files.front(), field_, points_only_);
     // The first step read names the field for the rest: every step reads the same array, and
     // the file stores its name (field_name()).
-    if (field_.name.empty()) field_.name = all.array_name;
+    if (field_.name.empty() && !points_only_) field_.name = all.array_name;
     for (std::size_t f = 1; f < step.files.size(); ++f) {  // parts of one step: concatenate
-      Part more = read_part(step.files[f], field_);
+      Part more = read_part(step.files[f], field_, points_only_);
       all.points.grid.reset();
       all.points.positions.insert(all.points.positions.end(), more.points.positions.begin(),
                                   more.points.positions.end());
@@ -286,6 +301,10 @@ class VtkSeries final : public Series {
     samples.values = std::move(all.values);
     samples.time = step.has_time ? step.time : all.time_value.value_or(double(i));
     samples.source = step.files.front().string();
+    if (step.files.size() == 1) {
+      samples.mesh_file = samples.source;
+      samples.cell_data = all.cell_data;
+    }
     samples.validate();
     return samples;
   }
@@ -293,11 +312,14 @@ class VtkSeries final : public Series {
  private:
   std::vector<VtkStep> steps_;
   FieldSpec field_;
+  bool points_only_ = false;
   std::string description_;
   std::shared_ptr<const PointSet> last_points_;
 };
 
 }  // namespace
+
+vtkSmartPointer<vtkDataSet> read_vtk_dataset(const fs::path& file) { return read_dataset(file); }
 
 bool is_vtk_data_file(const fs::path& path) {
   const std::string ext = lower_extension(path);
@@ -309,7 +331,7 @@ std::unique_ptr<Series> open_vtk_series(std::vector<VtkStep> steps, const ReadOp
                                         std::string description) {
   if (steps.empty()) throw Error(description + ": no steps");
   return std::make_unique<VtkSeries>(std::move(steps), FieldSpec::parse(options.field),
-                                     std::move(description));
+                                     options.points_only, std::move(description));
 }
 
 }  // namespace funcvol

@@ -1,16 +1,24 @@
 #include "funcvol/io/vtk_writer.h"
 
 #include <fmt/format.h>
+#include <vtkCellArray.h>
+#include <vtkCellData.h>
+#include <vtkDataSetAttributes.h>
+#include <vtkFieldData.h>
 #include <vtkFloatArray.h>
 #include <vtkImageData.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkXMLDataSetWriter.h>
 #include <vtkXMLImageDataWriter.h>
 
 #include <algorithm>
 #include <fstream>
 
 #include "funcvol/core/error.h"
+#include "funcvol/io/vtk_dataset.h"
 #include "funcvol/io/vtk_errors.h"
 
 namespace funcvol {
@@ -49,6 +57,59 @@ void write_vti_file(const fs::path& file, const fs::path& shown_as, const Grid& 
   const int ok = writer->Write();
   capture.throw_if_failed(where, "VTK cannot write it");
   if (!ok) throw Error(where + ": VTK cannot write it");
+}
+
+vtkSmartPointer<vtkFloatArray> float_array(std::span<const float> values, const std::string& name) {
+  auto array = vtkSmartPointer<vtkFloatArray>::New();
+  array->SetName(name.c_str());
+  array->SetNumberOfComponents(1);
+  array->SetNumberOfTuples(static_cast<vtkIdType>(values.size()));
+  std::copy(values.begin(), values.end(), array->GetPointer(0));
+  return array;
+}
+
+// The step's geometry: the mesh file's points and cells without its arrays, or a point cloud.
+vtkSmartPointer<vtkDataSet> mesh_geometry(const MeshValues& step) {
+  if (step.mesh_file.empty()) {
+    auto cloud = vtkSmartPointer<vtkPolyData>::New();
+    vtkNew<vtkPoints> points;
+    points->SetDataTypeToFloat();
+    points->SetNumberOfPoints(static_cast<vtkIdType>(step.positions.size()));
+    vtkNew<vtkCellArray> vertices;
+    for (std::size_t i = 0; i < step.positions.size(); ++i) {
+      const Vec3f& p = step.positions[i];
+      points->SetPoint(static_cast<vtkIdType>(i), p.x, p.y, p.z);
+      const vtkIdType id = static_cast<vtkIdType>(i);
+      vertices->InsertNextCell(1, &id);
+    }
+    cloud->SetPoints(points);
+    cloud->SetVerts(vertices);
+    return cloud;
+  }
+  vtkSmartPointer<vtkDataSet> data = read_vtk_dataset(step.mesh_file);
+  data->GetPointData()->Initialize();
+  data->GetCellData()->Initialize();
+  data->GetFieldData()->Initialize();
+  return data;
+}
+
+const char* xml_extension(vtkDataSet* data) {
+  switch (data->GetDataObjectType()) {
+    case VTK_UNSTRUCTURED_GRID:
+      return ".vtu";
+    case VTK_POLY_DATA:
+      return ".vtp";
+    case VTK_STRUCTURED_GRID:
+      return ".vts";
+    case VTK_RECTILINEAR_GRID:
+      return ".vtr";
+    case VTK_IMAGE_DATA:
+    case VTK_STRUCTURED_POINTS:
+    case VTK_UNIFORM_GRID:
+      return ".vti";
+    default:
+      return nullptr;
+  }
 }
 
 std::string xml_attribute(const std::string& text) {
@@ -123,6 +184,41 @@ void PvdExport::add_step(double time, const Grid& grid, std::span<const float> v
   const std::string file = fmt::format("{}_{:04d}.vti", stem_, entries_.size());
   write_vti_file(folder_.temp_path() / file, folder_.target() / file, grid, values, name);
   entries_.emplace_back(time, stem_ + "/" + file);
+}
+
+std::string PvdExport::add_mesh_step(double time, const MeshValues& step) {
+  if (finished_) throw Error(pvd_.target().string() + ": add_mesh_step after finish");
+  const std::string source = step.mesh_file.empty() ? "the points" : step.mesh_file;
+  if (step.name.empty()) throw Error(pvd_.target().string() + ": the array needs a name");
+  if (!step.error.empty() && step.error.size() != step.decoded.size())
+    throw Error(pvd_.target().string() + ": " + std::to_string(step.error.size()) + " errors for " +
+                std::to_string(step.decoded.size()) + " values");
+  vtkSmartPointer<vtkDataSet> data = mesh_geometry(step);
+  const vtkIdType count = step.cell_data ? data->GetNumberOfCells() : data->GetNumberOfPoints();
+  if (std::size_t(count) != step.decoded.size())
+    throw Error(source + ": " + std::to_string(count) + (step.cell_data ? " cells" : " points") +
+                " for " + std::to_string(step.decoded.size()) + " decoded values");
+  const char* extension = xml_extension(data);
+  if (!extension) throw Error(source + ": a dataset type VTK's XML writers do not take");
+  vtkDataSetAttributes* attributes = step.cell_data
+                                         ? static_cast<vtkDataSetAttributes*>(data->GetCellData())
+                                         : static_cast<vtkDataSetAttributes*>(data->GetPointData());
+  attributes->SetScalars(float_array(step.decoded, step.name));
+  if (!step.error.empty()) attributes->AddArray(float_array(step.error, step.name + "_error"));
+
+  const std::string file = fmt::format("{}_{:04d}{}", stem_, entries_.size(), extension);
+  const fs::path shown = folder_.target() / file;
+  VtkErrorCapture capture;
+  vtkNew<vtkXMLDataSetWriter> writer;
+  writer->SetInputData(data);
+  writer->SetFileName((folder_.temp_path() / file).c_str());
+  writer->SetDataModeToAppended();
+  writer->EncodeAppendedDataOff();
+  const int ok = writer->Write();
+  capture.throw_if_failed(shown.string(), "VTK cannot write it");
+  if (!ok) throw Error(shown.string() + ": VTK cannot write it");
+  entries_.emplace_back(time, stem_ + "/" + file);
+  return stem_ + "/" + file;
 }
 
 void PvdExport::finish() {
