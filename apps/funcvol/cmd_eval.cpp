@@ -1,4 +1,4 @@
-// funcvol eval FILE --step T | --time T --points P.f32|P.csv -o OUT.f32|OUT.csv: values of
+// funcvol eval FILE --step T | --time T --points P -o OUT (.f32, .npy, .csv): values of
 // f(t, x) in the data's own units at arbitrary points (world coordinates), at a step or at any
 // time between the first step's and the last's (codec/continuous_time.h).
 #include <fmt/format.h>
@@ -32,9 +32,13 @@ void add_eval(CLI::App& app, const Globals& /*globals*/) {
   step->excludes(time);
   time->excludes(step);
   sub->add_option("--points", args->points,
-                  "points: N×3 float32 (.f32) or CSV with header x,y,z (.csv)")
+                  "points (world coordinates): N×3 float32 (.f32), an (N, 3) float32/float64 "
+                  ".npy, CSV with columns x, y, z in any order (as encode reads it), or a VTK "
+                  "file's points")
       ->required();
-  sub->add_option("-o,--output", args->out, "values: N float32 (.f32) or CSV x,y,z,value (.csv)")
+  sub->add_option("-o,--output", args->out,
+                  "values: N float32 (.f32), N float64 (.npy) or CSV x,y,z,value (.csv, "
+                  "full precision)")
       ->required();
   sub->add_flag("-f,--force", args->force, "overwrite an existing output");
   sub->callback([args, step, time] {

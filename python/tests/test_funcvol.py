@@ -73,6 +73,34 @@ def test_info_is_the_clis_info_json(encoded):
     assert seq.info["field"] == ""  # numpy arrays carry no name unless given one
 
 
+def test_cli_eval_reads_npy_and_csv_by_header_names(encoded, tmp_path):
+    seq, path, _, _ = encoded
+    rng = np.random.default_rng(5)
+    pts = rng.uniform(0, 1, size=(40, 3))
+    ours = seq.eval(pts.astype(np.float32), step=1)
+    np.save(tmp_path / "p.npy", pts)  # float64 (N, 3), as numpy writes it
+    subprocess.run([CLI, "eval", path, "--step", "1", "--points", str(tmp_path / "p.npy"),
+                    "-o", str(tmp_path / "v.npy")], check=True, capture_output=True)
+    got = np.load(tmp_path / "v.npy")
+    assert got.dtype == np.float64 and np.array_equal(got, ours)
+    # Columns in the order z, y, x, quoted, after a comment: read by name, not by position.
+    with open(tmp_path / "p.csv", "w") as f:
+        f.write('# points for eval\n"z","y","x"\n')
+        for x, y, z in pts.astype(np.float32):
+            f.write(f"{z!r},{y!r},{x!r}\n")
+    subprocess.run([CLI, "eval", path, "--step", "1", "--points", str(tmp_path / "p.csv"),
+                    "-o", str(tmp_path / "v.csv")], check=True, capture_output=True)
+    table = np.loadtxt(tmp_path / "v.csv", delimiter=",", skiprows=1)
+    assert table.shape == (40, 4)
+    assert np.array_equal(table[:, :3].astype(np.float32), pts.astype(np.float32))
+    assert np.array_equal(table[:, 3], ours)  # full float64 precision in the CSV
+    np.save(tmp_path / "bad.npy", pts[:, :2])
+    r = subprocess.run([CLI, "eval", path, "--step", "1", "--points", str(tmp_path / "bad.npy"),
+                        "-o", str(tmp_path / "w.npy")], capture_output=True, text=True)
+    assert r.returncode == 1 and "must be an (N, 3) array" in r.stderr
+    assert not (tmp_path / "w.npy").exists()
+
+
 def test_eval_grid_and_time_agree_with_eval(encoded):
     seq, _, points, _ = encoded
     grid = seq.eval_grid(1)  # the input was scattered points: 64³ over the bounds

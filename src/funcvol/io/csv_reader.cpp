@@ -63,7 +63,9 @@ struct Position {
 
 class CsvFile {
  public:
-  CsvFile(fs::path file, const FieldSpec& field) : path_(std::move(file)) {
+  // points_only: no value column is needed (x, y, z and t only are read).
+  CsvFile(fs::path file, const FieldSpec& field, bool points_only = false)
+      : path_(std::move(file)) {
     // Before opening: opening a FIFO blocks until someone writes to it.
     std::error_code ec;
     const fs::file_status st = fs::status(path_, ec);
@@ -72,7 +74,7 @@ class CsvFile {
       throw Error(path_.string() + ": not a regular file (a FIFO, device or directory)");
     in_.open(path_, std::ios::binary);
     if (!in_) throw Error(path_.string() + ": cannot open it");
-    read_header(field);
+    read_header(field, points_only);
   }
   const Layout& layout() const { return layout_; }
   const Position& data_start() const { return data_start_; }
@@ -115,7 +117,7 @@ class CsvFile {
   }
 
  private:
-  void read_header(const FieldSpec& field);
+  void read_header(const FieldSpec& field, bool points_only);
 
   fs::path path_;
   std::ifstream in_;
@@ -124,7 +126,7 @@ class CsvFile {
   Position data_start_, next_;
 };
 
-void CsvFile::read_header(const FieldSpec& field) {
+void CsvFile::read_header(const FieldSpec& field, bool points_only) {
   std::vector<std::string_view> names;
   Position header;
   do {
@@ -167,6 +169,7 @@ void CsvFile::read_header(const FieldSpec& field) {
   if (layout_.t >= 0 && cols[std::size_t(layout_.t)] == field.name) layout_.t = -1;
   if (layout_.x < 0 || layout_.y < 0 || layout_.z < 0)
     fail(header, "needs columns x, y, z (columns: " + listing + ")");
+  if (points_only) return;
   std::string name = field.name;
   if (name.empty()) {
     for (std::size_t c = 0; c < cols.size() && name.empty(); ++c)
@@ -203,8 +206,11 @@ struct CsvStep {
 
 class CsvSeries final : public Series {
  public:
-  CsvSeries(std::vector<CsvStep> steps, FieldSpec field, std::string description)
-      : steps_(std::move(steps)), field_(std::move(field)), description_(std::move(description)) {}
+  CsvSeries(std::vector<CsvStep> steps, FieldSpec field, bool points_only, std::string description)
+      : steps_(std::move(steps)),
+        field_(std::move(field)),
+        points_only_(points_only),
+        description_(std::move(description)) {}
   std::size_t step_count() const override { return steps_.size(); }
   std::string field_name() const override { return field_.to_string(); }
   std::vector<std::string> input_files() const override {
@@ -222,10 +228,10 @@ class CsvSeries final : public Series {
       throw Error(description_ + ": step " + std::to_string(i) + " out of range (" +
                   std::to_string(steps_.size()) + " steps)");
     const CsvStep& step = steps_[i];
-    CsvFile csv(step.file, field_);
+    CsvFile csv(step.file, field_, points_only_);
     const Layout& layout = csv.layout();
     // The first step read names the field for the rest (and for the file: field_name()).
-    if (field_.name.empty()) field_.name = layout.value_name;
+    if (field_.name.empty() && !points_only_) field_.name = layout.value_name;
     csv.seek(step.t ? step.begin : csv.data_start());
     PointSet points;
     Samples samples;
@@ -268,13 +274,14 @@ class CsvSeries final : public Series {
  private:
   std::vector<CsvStep> steps_;
   FieldSpec field_;
+  bool points_only_ = false;
   std::string description_;
   std::shared_ptr<const PointSet> last_points_;
 };
 
 // Scans the t column once: each distinct t becomes a step spanning its first to last row.
-std::vector<CsvStep> steps_by_t(const fs::path& file, const FieldSpec& field) {
-  CsvFile csv(file, field);
+std::vector<CsvStep> steps_by_t(const fs::path& file, const FieldSpec& field, bool points_only) {
+  CsvFile csv(file, field, points_only);
   std::map<double, CsvStep> by_t;
   std::vector<std::string_view> fields;
   Position row;
@@ -296,13 +303,14 @@ std::unique_ptr<Series> open_csv_series(std::vector<fs::path> files, const ReadO
   const FieldSpec field = FieldSpec::parse(options.field);
   if (files.empty()) throw Error(description + ": no CSV files");
   std::vector<CsvStep> steps;
-  if (files.size() == 1 && CsvFile(files.front(), field).layout().t >= 0) {
-    steps = steps_by_t(files.front(), field);
+  if (files.size() == 1 && CsvFile(files.front(), field, options.points_only).layout().t >= 0) {
+    steps = steps_by_t(files.front(), field, options.points_only);
     if (steps.empty()) throw Error(files.front().string() + ": no data rows");
   } else {
     for (fs::path& f : files) steps.push_back(CsvStep{std::move(f), std::nullopt, {}, UINT64_MAX});
   }
-  return std::make_unique<CsvSeries>(std::move(steps), field, std::move(description));
+  return std::make_unique<CsvSeries>(std::move(steps), field, options.points_only,
+                                     std::move(description));
 }
 
 }  // namespace funcvol

@@ -9,6 +9,9 @@
 
 #include "funcvol/core/error.h"
 #include "funcvol/io/atomic_file.h"
+#include "funcvol/io/npy_file.h"
+#include "funcvol/io/series_reader.h"
+#include "funcvol/io/series_sources.h"
 
 namespace funcvol {
 
@@ -35,46 +38,30 @@ std::vector<Vec3f> read_points_f32(const std::filesystem::path& file) {
   return points;
 }
 
-std::vector<Vec3f> read_points_csv(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) throw Error(file.string() + ": cannot open");
-  std::string line;
-  if (!std::getline(in, line)) throw Error(file.string() + ": empty file (expected header x,y,z)");
-  std::vector<Vec3f> points;
-  std::size_t number = 1;
-  while (std::getline(in, line)) {
-    ++number;
-    if (line.empty() || line == "\r") continue;
-    std::stringstream ss(line);
-    std::string cell;
-    float xyz[3];
-    int n = 0;
-    while (std::getline(ss, cell, ',') && n < 4) {
-      const char* b = cell.data();
-      while (*b == ' ') ++b;
-      auto [ptr, err] = std::from_chars(b, cell.data() + cell.size(), xyz[std::min(n, 2)]);
-      if (err != std::errc() || !std::isfinite(xyz[std::min(n, 2)]))
-        throw Error(fmt::format("{}:{}: '{}' is not a finite number", file.string(), number, cell));
-      ++n;
-    }
-    if (n != 3)
-      throw Error(fmt::format("{}:{}: expected 3 columns x,y,z, got {}", file.string(), number, n));
-    points.push_back({xyz[0], xyz[1], xyz[2]});
-  }
-  return points;
-}
-
 }  // namespace
 
 std::vector<Vec3f> read_points(const std::filesystem::path& file) {
   if (!std::filesystem::exists(file)) throw Error(file.string() + ": no such file");
   std::vector<Vec3f> points;
-  if (has_extension(file, ".f32"))
+  if (has_extension(file, ".f32")) {
     points = read_points_f32(file);
-  else if (has_extension(file, ".csv"))
-    points = read_points_csv(file);
-  else
-    throw Error(file.string() + ": points must be .f32 (N×3 float32) or .csv (x,y,z)");
+  } else if (has_extension(file, ".npy")) {
+    points = read_npy_points(file);
+  } else if (has_extension(file, ".csv") || is_vtk_data_file(file)) {
+    // The reader `encode` uses: columns by their header names (any order, quoted, with # comment
+    // lines), or a VTK file's points.
+    ReadOptions options;
+    options.points_only = true;
+    const auto series = open_series(file.string(), options);
+    if (series->step_count() != 1)
+      throw Error(fmt::format("{}: {} steps (a t column?); give one set of points", file.string(),
+                              series->step_count()));
+    points = series->read_step(0).points->positions;
+  } else {
+    throw Error(file.string() +
+                ": points must be .f32 (N×3 float32), .npy ((N, 3) float32 or float64), .csv "
+                "(columns x, y, z) or a VTK file");
+  }
   if (points.empty()) throw Error(file.string() + ": no points");
   return points;
 }
@@ -86,13 +73,16 @@ void write_point_values(const std::filesystem::path& file, std::span<const Vec3f
     AtomicFile f(file, overwrite);
     f.write({reinterpret_cast<const std::uint8_t*>(out.data()), out.size() * 4});
     f.commit();
+  } else if (has_extension(file, ".npy")) {
+    write_npy_values(file, values, overwrite);
   } else if (has_extension(file, ".csv")) {
+    // Each number as the shortest text that reads back to the same float64 (or float32 point).
     std::string text = "x,y,z,value\n";
     for (std::size_t i = 0; i < points.size(); ++i)
       text += fmt::format("{},{},{},{}\n", points[i].x, points[i].y, points[i].z, values[i]);
     write_text_file(file, text, overwrite);
   } else {
-    throw Error(file.string() + ": output must be .f32 or .csv");
+    throw Error(file.string() + ": output must be .f32 (float32), .npy (float64) or .csv");
   }
 }
 

@@ -1,6 +1,7 @@
-// io/point_files: the small point and value files of `funcvol eval` — N×3 float32 (.f32) or CSV
-// with a header x,y,z (.csv) in; N float32 (.f32) or CSV x,y,z,value (.csv) out — and a text
-// file writer. Writes are atomic; errors name the file and the line.
+// io/point_files: the point and value files of `funcvol eval` — N×3 float32 (.f32), an (N, 3)
+// .npy, CSV with columns x, y, z (read by the series reader `encode` uses: header names in any
+// order, quotes, # comments) or a VTK file's points in; N float32 (.f32), N float64 (.npy) or CSV
+// x,y,z,value out — and a text file writer. Writes are atomic; errors name the file and the line.
 #pragma once
 #include <filesystem>
 #include <span>

@@ -18,8 +18,9 @@ struct ReadOptions {
   //   "NAME:magnitude" the Euclidean norm of a vector array; a vector array without ":magnitude"
   //                    is an error that says so
   std::string field;
-  // VTK inputs: the positions of the files' points only, every value 0, no array needed (a mesh
-  // to evaluate on, as export --mesh reads it). Other inputs read their values as usual.
+  // VTK and CSV inputs: the positions of the points only, every value 0, no array or value
+  // column needed (points to evaluate at: export --mesh, eval --points). Raw series read their
+  // values as usual.
   bool points_only = false;
 
   // Throws Error on a malformed field (":magnitude" with no name).
