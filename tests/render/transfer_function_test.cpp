@@ -60,9 +60,9 @@ TEST(TransferFunction, PresetsSpanTheirColourMapsAndUnknownNamesAreRefused) {
     EXPECT_GT(tf.table().back().a, 0);
   }
   const TransferFunction viridis = TransferFunction::preset("viridis", 0, 1);
-  const auto end = colour(Colormap::Viridis, 1.0);
-  EXPECT_NEAR(viridis.lookup(1).r, end[0] / 255.0, 1e-6);
-  EXPECT_NEAR(viridis.lookup(1).g, end[1] / 255.0, 1e-6);
+  const auto end = table_entry(Colormap::Viridis, 255);  // matplotlib's last entry, unrounded
+  EXPECT_NEAR(viridis.lookup(1).r, end[0], 1e-6);
+  EXPECT_NEAR(viridis.lookup(1).g, end[1], 1e-6);
   const TransferFunction gray = TransferFunction::preset("grayscale", 0, 1);
   EXPECT_NEAR(gray.lookup(0.5).r, 0.5, 1e-6);
   EXPECT_NEAR(gray.lookup(0.5).g, 0.5, 1e-6);

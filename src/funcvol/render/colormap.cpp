@@ -3,19 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
-namespace funcvol {
+#include "funcvol/render/colormap_tables.h"
 
-namespace {
-// Samples of matplotlib's viridis and magma at t = 0, 1/8, …, 1 (interpolated linearly between).
-constexpr double kViridis[9][3] = {
-    {0.267, 0.005, 0.329}, {0.283, 0.141, 0.458}, {0.254, 0.265, 0.530},
-    {0.207, 0.372, 0.553}, {0.164, 0.471, 0.558}, {0.128, 0.567, 0.551},
-    {0.135, 0.659, 0.518}, {0.478, 0.821, 0.318}, {0.993, 0.906, 0.144}};
-constexpr double kMagma[9][3] = {
-    {0.001, 0.000, 0.014}, {0.113, 0.065, 0.277}, {0.317, 0.072, 0.485},
-    {0.513, 0.148, 0.508}, {0.716, 0.215, 0.475}, {0.904, 0.310, 0.388},
-    {0.986, 0.536, 0.382}, {0.996, 0.772, 0.531}, {0.987, 0.991, 0.750}};
-}  // namespace
+namespace funcvol {
 
 std::array<std::uint8_t, 3> colour(Colormap map, double t) {
   t = std::isfinite(t) ? std::clamp(t, 0.0, 1.0) : 0.0;
@@ -23,14 +13,19 @@ std::array<std::uint8_t, 3> colour(Colormap map, double t) {
     auto g = std::uint8_t(std::lround(255 * t));
     return {g, g, g};
   }
-  const auto& table = map == Colormap::Viridis ? kViridis : kMagma;
-  const double x = t * 8;
-  const int i = std::min(7, int(x));
-  const double f = x - i;
+  // matplotlib's lookup: bin floor(256·t), t = 1 in the last (Colormap.__call__).
+  const auto& table = map == Colormap::Viridis ? kViridisTable : kMagmaTable;
+  const int i = std::min(255, int(t * 256));
   std::array<std::uint8_t, 3> rgb;
-  for (int c = 0; c < 3; ++c)
-    rgb[c] = std::uint8_t(std::lround(255 * ((1 - f) * table[i][c] + f * table[i + 1][c])));
+  for (int c = 0; c < 3; ++c) rgb[c] = std::uint8_t(std::lround(255 * double(table[i][c])));
   return rgb;
+}
+
+std::array<float, 3> table_entry(Colormap map, int i) {
+  i = std::clamp(i, 0, 255);
+  if (map == Colormap::Grayscale) return {i / 255.f, i / 255.f, i / 255.f};
+  const auto& table = map == Colormap::Viridis ? kViridisTable : kMagmaTable;
+  return {table[i][0], table[i][1], table[i][2]};
 }
 
 std::vector<std::uint8_t> compose_panels(std::span<const ScalarImage> panels, int gap, int* width,

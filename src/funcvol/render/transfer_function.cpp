@@ -20,12 +20,15 @@ constexpr double kCoolWarm[9][3] = {{59, 76, 192},   {98, 130, 234},  {141, 176,
                                     {184, 208, 249}, {221, 221, 221}, {245, 196, 173},
                                     {244, 154, 123}, {222, 96, 77},   {180, 4, 38}};
 
-std::vector<ColourPoint> from_colormap(Colormap map, int n = 17) {
+// matplotlib's 256 entries, each at the centre of its bin (the ends held to 0 and 1): linear
+// interpolation between them stays within 1/255 of matplotlib's own lookup.
+std::vector<ColourPoint> from_colormap(Colormap map) {
   std::vector<ColourPoint> points;
-  for (int i = 0; i < n; ++i) {
-    const double x = double(i) / (n - 1);
-    const auto c = colour(map, x);
-    points.push_back({x, {c[0] / 255.f, c[1] / 255.f, c[2] / 255.f}});
+  for (int i = 0; i < 256; ++i) {
+    const auto c = table_entry(map, i);
+    if (i == 0) points.push_back({0.0, {c[0], c[1], c[2]}});
+    points.push_back({(i + 0.5) / 256, {c[0], c[1], c[2]}});
+    if (i == 255) points.push_back({1.0, {c[0], c[1], c[2]}});
   }
   return points;
 }
