@@ -2,6 +2,8 @@
 // [--seed S] [--time-scale S]
 #include <fmt/format.h>
 
+#include <cstdio>
+
 #include <memory>
 
 #include "commands.h"
@@ -80,6 +82,13 @@ void add_gen(CLI::App& app, const Globals& globals) {
       }
       writer.finish();
     }
+    progress.done();
+    const std::uint64_t points = n * n * n;
+    std::printf("%s: %s, %zu steps of %llu points (%d³ on [0,1]³), field %s, %s\n",
+                args->out.c_str(), args->which.c_str(), series->step_count(),
+                static_cast<unsigned long long>(points), args->size, field.c_str(),
+                args->format == "raw" ? "raw series (series.json + float32)"
+                                      : (args->which + ".pvd + .vti").c_str());
   });
 }
 

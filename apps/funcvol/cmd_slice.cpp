@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <cstdio>
 #include <memory>
 
 #include "commands.h"
@@ -118,6 +119,10 @@ void add_slice(CLI::App& app, const Globals& globals) {
     int w = 0, h = 0;
     const auto rgb = compose_panels(panels, 4, &w, &h);
     write_png(args->out, w, h, rgb);
+    std::printf("%s: step %zu, %c = %g, %s (%d×%d), values %g..%g\n", args->out.c_str(), args->step,
+                args->axis[0], plane.origin[axis],
+                args->input.empty() ? "decoded" : "original | decoded | |error| (0..e_th)", w, h,
+                lo, hi);
   });
 }
 

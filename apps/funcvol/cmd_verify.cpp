@@ -69,10 +69,12 @@ void add_verify(CLI::App& app, const Globals& /*globals*/) {
         ++d_count[p_frame];
         d_text = fmt::format("{:.6f}", d);
       }
-      progress.update(t + 1);
+      progress.clear();
       std::printf("%5zu %2s %9zu %10.6f %10.6f %10s %s\n", t, p_frame ? "P" : "I",
                   sequence.functions_for(t).size(), m.e_max, m.e_rms, d_text.c_str(),
                   ok ? "ok" : "OVER e_th");
+      std::fflush(stdout);
+      progress.update(t + 1);
       previous = std::move(s);
       previous_decoded = decoded;
     }

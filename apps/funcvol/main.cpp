@@ -1,10 +1,12 @@
 // funcvol: encode time-varying scattered volume data as Gaussian basis functions (Jang, Ebert,
 // Gaither), inspect, evaluate, export and verify the encodings.
+#include <algorithm>
 #include <cstdio>
 #include <exception>
 #include <string>
 #include <string_view>
 #include <utility>
+#include <vector>
 
 #include "commands.h"
 #include "funcvol/core/error.h"
@@ -78,9 +80,57 @@ std::string flag_of(const std::string& option) {
       {"samples", "--samples"},
       {"termination_opacity", "--termination"},
       {"resolution", "--cache-size"},
+      {"normalize", "--normalize"},
+      {"norm", "--norm"},
+      {"pframe_norm", "--pframe-norm"},
+      {"temporal", "--temporal"},
+      {"basis", "--basis"},
   };
   for (const auto& [name, flag] : kFlags)
     if (name == option) return std::string(flag);
+  return {};
+}
+
+// Levenshtein distance, for "did you mean".
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] != b[j - 1])});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+// The first word that is not a global option, when it names no subcommand: one line naming the
+// nearest subcommand (within 3 edits) and the list; nothing when the command line is fine.
+std::string unknown_command(const CLI::App& app, int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string_view word = argv[i];
+    if (word == "--threads" || word == "--max-memory") {
+      ++i;
+      continue;
+    }
+    if (word.starts_with("-")) continue;
+    std::string names, nearest;
+    std::size_t best = 4;
+    for (const CLI::App* sub : app.get_subcommands({})) {
+      if (sub->get_name() == word) return {};
+      names += (names.empty() ? "" : ", ") + sub->get_name();
+      if (const std::size_t d = edit_distance(word, sub->get_name()); d < best) {
+        best = d;
+        nearest = sub->get_name();
+      }
+    }
+    return "unknown command '" + excerpt(word) + "'" +
+           (nearest.empty() ? "" : "; did you mean '" + nearest + "'?") + " (commands: " + names +
+           ")";
+  }
   return {};
 }
 
@@ -118,6 +168,10 @@ int main(int argc, char** argv) {
     if (globals.threads > 0) set_default_threads(globals.threads);  // else OMP_NUM_THREADS or all
     (void)globals.memory();  // a malformed --max-memory fails before any subcommand runs
   });
+  if (const std::string unknown = cli::unknown_command(app, argc, argv); !unknown.empty()) {
+    std::fprintf(stderr, "funcvol: %s\n", unknown.c_str());
+    return 2;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -27,6 +27,13 @@ class Progress {
                  completed, total_, s, note.c_str());
     std::fflush(stderr);
   }
+  // Erases the progress line so that a line printed next (a table row on stdout, when both go
+  // to the terminal) starts at the margin; the next update() draws it again below.
+  void clear() {
+    if (!active_) return;
+    std::fprintf(stderr, "\r\033[K");
+    std::fflush(stderr);
+  }
   void done() {
     if (active_) std::fprintf(stderr, "\r\033[K");
     active_ = false;

@@ -130,6 +130,18 @@ TEST_F(Cli, HelpAndVersionExitZero) {
   EXPECT_EQ(run("encode").code, 2);
 }
 
+TEST_F(Cli, AMistypedCommandNamesTheNearestOne) {
+  Result r = run("--threads 2 encdoe x -o y.fvol");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err,
+            "funcvol: unknown command 'encdoe'; did you mean 'encode'? (commands: gen, encode, "
+            "info, eval, export, verify, slice, hierarchy, render, view)\n");
+  r = run("plot x");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err.find("did you mean"), std::string::npos) << r.err;  // nothing near enough
+  EXPECT_NE(r.err.find("unknown command 'plot'"), std::string::npos) << r.err;
+}
+
 // gen turbulence: the same --seed writes the same bytes, another seed other data, and the values
 // are the generator's |ω| (data/turbulence.h) at the grid points.
 TEST_F(Cli, GenTurbulenceIsDeterministicPerSeed) {
