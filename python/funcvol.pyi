@@ -27,7 +27,8 @@ class Sequence:
 
 def open(path: str) -> Sequence: ...
 def encode(points: npt.ArrayLike, values: Iterable[npt.ArrayLike], path: str, *,
-           error: float = 0.05, normalize: str = "range", temporal: str = "de",
+           error: Optional[float] = None, abs: Optional[float] = None,
+           normalize: str = "range", temporal: str = "de",
            modes: Optional[str] = None, gof: int = 16, times: Optional[Seq[float]] = None,
            steps: Optional[int] = None, overwrite: bool = False, field: str = "",
            threads: Optional[int] = None,

@@ -277,7 +277,8 @@ PySequence open_file(const std::string& path) { return PySequence(read_sequence(
 // funcvol.encode: the CLI's options by keyword (codec/encode_request.h checks them), a series
 // streamed from a Python iterable, the file written atomically.
 PySequence encode_numpy(const Points& points, const py::object& values, const std::string& path,
-                        double error, const std::string& normalize, const std::string& temporal,
+                        std::optional<double> error, std::optional<double> abs_error,
+                        const std::string& normalize, const std::string& temporal,
                         std::optional<std::string> modes, int gof,
                         std::optional<std::vector<double>> times, std::optional<std::size_t> steps,
                         bool overwrite, const std::string& field, std::optional<int> threads,
@@ -300,6 +301,7 @@ PySequence encode_numpy(const Points& points, const py::object& values, const st
     throw py::value_error("progress must be callable as progress(done, total)");
   EncodeRequest request;
   request.error = error;
+  request.abs_error = abs_error;
   request.normalize = normalize;
   request.temporal = temporal;
   request.modes = std::move(modes);
@@ -424,15 +426,18 @@ PYBIND11_MODULE(funcvol, m) {
         "Reads an .fvol file. Raises OSError naming the file and the problem.");
 
   m.def("encode", &encode_numpy, py::arg("points"), py::arg("values"), py::arg("path"),
-        py::kw_only(), py::arg("error") = 0.05, py::arg("normalize") = "range",
-        py::arg("temporal") = "de", py::arg("modes") = py::none(), py::arg("gof") = 16,
-        py::arg("times") = py::none(), py::arg("steps") = py::none(), py::arg("overwrite") = false,
-        py::arg("field") = "", py::arg("threads") = py::none(), py::arg("progress") = py::none(),
+        py::kw_only(), py::arg("error") = py::none(), py::arg("abs") = py::none(),
+        py::arg("normalize") = "range", py::arg("temporal") = "de", py::arg("modes") = py::none(),
+        py::arg("gof") = 16, py::arg("times") = py::none(), py::arg("steps") = py::none(),
+        py::arg("overwrite") = false, py::arg("field") = "", py::arg("threads") = py::none(),
+        py::arg("progress") = py::none(),
         "Encodes a series: points (N, 3); values a (T, N) array, a sequence of (N,) arrays, or "
         "any iterable of them (a generator with steps=T: each step is taken when the encoder "
         "reaches it, so the series need not fit in memory) into the .fvol file `path` (written "
         "whole or not at all; an existing file only with overwrite=True); `field` names the "
-        "values (decoders name their arrays after it). Options as `funcvol encode`: error, "
+        "values (decoders name their arrays after it). error: e_th, relative (default 0.05, or "
+        "none when abs is given); abs: max |decoded − input| in the data's units (both hold "
+        "when both are given). Options as `funcvol encode`: error, abs, "
         "normalize, temporal, modes, gof, and as keywords alpha, norm, pframe_norm, basis, "
         "max_functions, coarse_to_fine, format_version, quant_budget. threads: as --threads "
         "(default: OMP_NUM_THREADS, else all cores); progress: called as progress(done, total) "

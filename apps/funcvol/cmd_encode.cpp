@@ -30,6 +30,7 @@ struct Args {
   std::string input, out, stats, field;
   EncodeRequest request;  // the encoder's options, checked in one place (codec/encode_request.h)
   std::string modes = "rate";
+  double error = 0.05, abs_error = 0;
   double quant_budget = kDefaultQuantBudget;
   bool reproducible = false;
   std::string assignment = "round-robin";
@@ -75,7 +76,7 @@ void encode_command(const Args& args, MpiJob* job) {
     rows.push_back(StatsRow{report.step, frame, report.fit, writer->bytes_written() - before});
     if (!frame.stats.met_threshold)
       std::fprintf(stderr, "\rfuncvol: warning: step %zu: e_max %.4g ≥ e_th %.4g (%s)\n",
-                   report.step, frame.stats.e_max_curr, args.request.error,
+                   report.step, frame.stats.e_max_curr, options.settings.e_th_for(frame.scale),
                    report.fit.brief().c_str());
     progress.update(++done, fmt::format("{} functions", frame.functions.size()));
   };
@@ -92,10 +93,10 @@ void encode_command(const Args& args, MpiJob* job) {
   std::printf("%s\n", line.c_str());
   if (summary.steps_over_threshold > 0)
     throw Error(
-        fmt::format("{}: {} of {} steps did not meet e_th = {} (function cap {}); the "
+        fmt::format("{}: {} of {} steps did not meet {} (function cap {}); the "
                     "file is written, see the warnings above",
-                    args.out, summary.steps_over_threshold, summary.steps, args.request.error,
-                    args.request.max_functions));
+                    args.out, summary.steps_over_threshold, summary.steps,
+                    options.settings.bound_text(), args.request.max_functions));
 }
 
 }  // namespace
@@ -108,9 +109,13 @@ void add_encode(CLI::App& app, const Globals& globals) {
       ->required();
   sub->add_option("-o,--output", args->out, "output .fvol file")->required();
   sub->add_option("--field", args->field, "array to encode; NAME:magnitude for a vector field");
-  sub->add_option("-e,--error", args->request.error,
-                  "e_th: max error allowed on every point, relative")
+  sub->add_option("-e,--error", args->error,
+                  "e_th: max error allowed on every point, relative to the step's value scale "
+                  "(--normalize); with --abs only when given")
       ->capture_default_str();
+  sub->add_option("--abs", args->abs_error,
+                  "max |decoded − input| allowed on every point, in the data's units (as zfp's "
+                  "and SZ's absolute bound); with --error, both hold");
   sub->add_option("--normalize", args->request.normalize,
                   "errors relative to: max (paper: the step's max value) or range (max − min, "
                   "with a per-frame offset)")
@@ -176,6 +181,8 @@ void add_encode(CLI::App& app, const Globals& globals) {
   sub->add_flag("-f,--force", args->force, "overwrite existing outputs");
   sub->callback([args, &globals, sub] {
     if (sub->count("--quant-budget") > 0) args->request.quant_budget = args->quant_budget;
+    if (sub->count("--error") > 0) args->request.error = args->error;
+    if (sub->count("--abs") > 0) args->request.abs_error = args->abs_error;
     if (sub->count("--modes") > 0) args->request.modes = args->modes;
     // Join the MPI job first: every rank must reach the same collective steps. A failure on a
     // worker goes to rank 0, which prints it and ends the job (no rank writes anything but 0).

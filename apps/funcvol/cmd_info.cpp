@@ -29,12 +29,12 @@ void add_info(CLI::App& app, const Globals& /*globals*/) {
     const bool rotated = info.settings.basis == Basis::Oriented;
     std::printf("%s: %s\n", args->file.c_str(), info.source.c_str());
     std::printf(
-        "e_th %g (normalize %s), norm %s, basis %s (format version %u), temporal %s (modes %s, "
+        "%s (normalize %s), norm %s, basis %s (format version %u), temporal %s (modes %s, "
         "GOF %d), cutoff %g, %llu points per step\n",
-        info.settings.e_th, to_string(info.settings.normalize), to_string(info.settings.norm),
-        to_string(info.settings.basis), r.format_version, to_string(info.settings.temporal),
-        to_string(info.settings.modes), info.settings.gof, info.settings.cutoff,
-        static_cast<unsigned long long>(info.points_per_step));
+        info.settings.bound_text().c_str(), to_string(info.settings.normalize),
+        to_string(info.settings.norm), to_string(info.settings.basis), r.format_version,
+        to_string(info.settings.temporal), to_string(info.settings.modes), info.settings.gof,
+        info.settings.cutoff, static_cast<unsigned long long>(info.points_per_step));
     if (r.format_version >= 3)
       std::printf(
           "quantised: budget b = %g·e_th per function (Δλ = 2b/%d; Δ ln σ, Δμ and the rotation's "
@@ -68,10 +68,12 @@ void add_info(CLI::App& app, const Globals& /*globals*/) {
         "functions; header, META and index: %llu bytes\n",
         static_cast<unsigned long long>(r.function_bytes), r.bytes_per_function(),
         r.bytes_per_frame(), static_cast<unsigned long long>(r.bytes - r.frame_bytes));
-    std::printf("steps=%zu functions=%llu bytes=%llu input_bytes=%llu ratio=%.4g emax=%.5g\n",
-                r.frames.size(), static_cast<unsigned long long>(r.functions),
-                static_cast<unsigned long long>(r.bytes),
-                static_cast<unsigned long long>(info.input_bytes), r.ratio(), r.e_max);
+    std::printf(
+        "steps=%zu functions=%llu bytes=%llu input_bytes=%llu ratio=%.4g emax=%.6g "
+        "emax_abs=%.6g\n",
+        r.frames.size(), static_cast<unsigned long long>(r.functions),
+        static_cast<unsigned long long>(r.bytes), static_cast<unsigned long long>(info.input_bytes),
+        r.ratio(), r.e_max, r.e_max_abs);
   });
 }
 

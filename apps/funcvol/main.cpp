@@ -64,6 +64,7 @@ void refuse_negative_unsigned(CLI::App& app) {
 std::string flag_of(const std::string& option) {
   static constexpr std::pair<std::string_view, std::string_view> kFlags[] = {
       {"e_th", "--error"},
+      {"abs_error", "--abs"},
       {"alpha", "--alpha"},
       {"gof", "--gof"},
       {"max_functions", "--max-functions"},

@@ -154,6 +154,30 @@ def test_a_generator_of_steps_is_streamed(encoded, tmp_path):
     assert [p.name for p in tmp_path.iterdir()] == ["g.fvol"]  # no temporary left behind
 
 
+def test_an_absolute_bound_holds_on_every_point_in_data_units(tmp_path):
+    """A field in kelvin (300–313 K): abs=0.05 bounds |decoded − input| by 0.05 K, measured here
+    in numpy on every point of every step; with error= too, both bounds hold."""
+    points, values = moving_bump()
+    kelvin = (300.0 + 4.0 * values).astype(np.float32)
+    seq = funcvol.encode(points, kelvin, str(tmp_path / "k.fvol"), abs=0.05)
+    assert (seq.info["abs_error"], seq.info["e_th"]) == (0.05, 0.0)
+    for t in range(len(kelvin)):
+        err = np.abs(seq.eval(points, step=t) - kelvin[t].astype(np.float64))
+        assert err.max() <= 0.05, f"step {t}: {err.max()} K"
+        assert err.max() == pytest.approx(seq.frames[t]["e_max_abs"], rel=1e-5)
+    assert seq.info["e_max_abs"] == pytest.approx(max(f["e_max_abs"] for f in seq.frames))
+    both = funcvol.encode(points, kelvin, str(tmp_path / "b.fvol"), abs=0.5, error=0.01)
+    for t in range(len(kelvin)):
+        y = kelvin[t].astype(np.float64)
+        err = np.abs(both.eval(points, step=t) - y)
+        assert err.max() <= 0.5 and err.max() / (y.max() - y.min()) < 0.01
+    with pytest.raises(ValueError, match="abs_error 1e-06 is .* of the value scale"):
+        funcvol.encode(points, kelvin, str(tmp_path / "x.fvol"), abs=1e-6)
+    assert not (tmp_path / "x.fvol").exists()
+    with pytest.raises(ValueError, match="abs_error must be a finite number > 0"):
+        funcvol.encode(points, kelvin, str(tmp_path / "x.fvol"), abs=-1.0)
+
+
 def test_cli_options_threads_and_progress(encoded, tmp_path):
     seq, _, points, values = encoded
     calls = []

@@ -130,6 +130,30 @@ TEST_F(Cli, HelpAndVersionExitZero) {
   EXPECT_EQ(run("encode").code, 2);
 }
 
+// --abs: the bound in data units, stored in the file, checked by verify from the file alone and
+// reported in both vocabularies (relative and absolute) by encode, info and verify.
+TEST_F(Cli, AnAbsoluteBoundIsStoredVerifiedAndReported) {
+  ASSERT_EQ(run("gen heating --size 12 --steps 4 -o " + p("h")).code, 0);
+  Result enc = run("encode " + p("h") + " --abs 0.05 -o " + p("h.fvol"));
+  ASSERT_EQ(enc.code, 0) << enc.err;
+  const auto at = enc.out.find("emax_abs=");
+  ASSERT_NE(at, std::string::npos) << enc.out;
+  EXPECT_LE(std::stod(enc.out.substr(at + 9)), 0.05);
+  Result ver = run("verify " + p("h.fvol") + " " + p("h"));
+  EXPECT_EQ(ver.code, 0) << ver.out << ver.err;
+  EXPECT_NE(ver.out.find("|error| ≤ 0.05: ok"), std::string::npos) << ver.out;
+  const auto j = nlohmann::json::parse(run("info --json " + p("h.fvol")).out);
+  EXPECT_EQ(j["abs_error"], 0.05);
+  EXPECT_EQ(j["e_th"], 0.0);
+  EXPECT_LE(j["e_max_abs"].get<double>(), 0.05);
+  for (const auto& f : j["frames"])
+    EXPECT_DOUBLE_EQ(f["e_max_abs"].get<double>(),
+                     f["e_max"].get<double>() * f["scale"].get<double>());
+  // Without --abs, no absolute bound is stored: null.
+  ASSERT_EQ(run("encode " + p("h") + " -o " + p("r.fvol")).code, 0);
+  EXPECT_TRUE(nlohmann::json::parse(run("info --json " + p("r.fvol")).out)["abs_error"].is_null());
+}
+
 TEST_F(Cli, AMistypedCommandNamesTheNearestOne) {
   Result r = run("--threads 2 encdoe x -o y.fvol");
   EXPECT_EQ(r.code, 2);
@@ -467,9 +491,9 @@ TEST_F(Cli, VerifyMeasuresTheTemporalDifferenceError) {
     ASSERT_TRUE(std::getline(lines, line));
     std::stringstream cells(line);
     std::size_t step, functions;
-    std::string ip, d;
-    double e_max, e_rms;
-    cells >> step >> ip >> functions >> e_max >> e_rms >> d;
+    std::string ip, d, psnr;
+    double e_max, e_rms, e_max_abs;
+    cells >> step >> ip >> functions >> e_max >> e_rms >> e_max_abs >> psnr >> d;
     ASSERT_EQ(step, t) << line;
     if (t == 0) {
       EXPECT_EQ(d, "-");

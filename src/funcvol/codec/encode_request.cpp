@@ -1,5 +1,7 @@
 #include "funcvol/codec/encode_request.h"
 
+#include <cmath>
+
 #include "funcvol/core/error.h"
 
 namespace funcvol {
@@ -17,7 +19,11 @@ E choice(const std::string& name, const char* option) {
 EncodeOptions EncodeRequest::options() const {
   EncodeOptions o;
   EncoderSettings& s = o.settings;
-  s.e_th = error;
+  if (abs_error && !(*abs_error > 0 && std::isfinite(*abs_error)))
+    throw OptionError("abs_error",
+                      "must be a finite number > 0, got " + std::to_string(*abs_error));
+  s.abs_error = abs_error.value_or(0);
+  s.e_th = error ? *error : abs_error ? 0.0 : 0.05;
   s.normalize = choice<Normalize>(normalize, "normalize");
   s.norm = choice<Norm>(norm, "norm");
   s.pframe_norm = choice<Norm>(pframe_norm, "pframe_norm");

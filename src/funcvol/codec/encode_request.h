@@ -14,7 +14,9 @@
 namespace funcvol {
 
 struct EncodeRequest {
-  double error = 0.05;  // e_th, relative (paper §3.1)
+  // e_th, relative (paper §3.1); none: 0.05, or no relative bound where abs_error is given.
+  std::optional<double> error;
+  std::optional<double> abs_error;  // |f̂ − f| ≤ abs_error in data units (zfp's and SZ's bound)
   std::string normalize = "range", norm = "h1", pframe_norm = "l2", temporal = "de";
   std::optional<std::string> modes;  // none: rate, or paper with format versions 1–3
   double alpha = 0.6;

@@ -12,7 +12,17 @@
 namespace funcvol {
 
 void EncodeOptions::validate() const {
-  fit_options().validate();
+  if (!(settings.abs_error >= 0) || !std::isfinite(settings.abs_error))
+    throw OptionError("abs_error",
+                      "must be a finite number > 0, got " + std::to_string(settings.abs_error));
+  if (settings.abs_error > 0 && settings.e_th == 0) {
+    // No relative bound: the fit options are checked with the loosest one a step can get.
+    FitOptions f = fit_options();
+    f.e_th = 0.5;
+    f.validate();
+  } else {
+    fit_options().validate();
+  }
   if (settings.max_functions > 100'000'000u)
     throw OptionError("max_functions",
                       std::to_string(settings.max_functions) + " is absurd (> 10^8)");
@@ -97,10 +107,10 @@ Frame encode_independent(Samples samples, const Domain& domain, const EncodeOpti
 std::string EncodeSummary::brief(std::uint64_t file_bytes) const {
   // e_max is printed to 6 digits: it sits just under e_th and must not round up to it.
   return fmt::format(
-      "steps={} functions={} bytes={} ratio={:.4g} emax={:.6g} rms={:.4g} "
+      "steps={} functions={} bytes={} ratio={:.4g} emax={:.6g} emax_abs={:.6g} rms={:.4g} "
       "psnr={:.4g} s={:.4g} peak_mb={:.1f}",
       steps, functions, file_bytes, file_bytes ? double(input_bytes) / double(file_bytes) : 0.0,
-      e_max, e_rms, psnr, seconds, double(peak_memory) / (1 << 20));
+      e_max, e_max_abs, e_rms, psnr, seconds, double(peak_memory) / (1 << 20));
 }
 
 void SummaryTally::add(const Frame& frame, const StepReport& report) {
@@ -109,6 +119,8 @@ void SummaryTally::add(const Frame& frame, const StepReport& report) {
   s_.points += n;
   s_.input_bytes += n * 4;
   s_.e_max = std::max(s_.e_max, frame.stats.e_max_curr);
+  // The frame's scale is the step's own (I-frames: the group's, which is the step's).
+  s_.e_max_abs = std::max(s_.e_max_abs, frame.stats.e_max_curr * frame.scale);
   sum_sq_unit_ += frame.stats.e_rms_curr * frame.stats.e_rms_curr * double(n);
   sum_sq_data_ += report.sum_sq_data;
   lo_ = std::min(lo_, report.value_min);
@@ -164,6 +176,8 @@ EncodeSummary encode_series(Series& series, const EncodeOptions& options,
     Frame frame;
     try {
       frame = encoder->encode(std::move(samples), &report);
+    } catch (const OptionError&) {
+      throw;  // an option the data cannot meet: its message names the step itself
     } catch (const Error& e) {
       // A problem of this step's data: say which step and file it came from.
       throw Error((source.empty() ? series.description() : source) + ": step " + std::to_string(t) +

@@ -62,12 +62,13 @@ struct EncodeSummary {
   std::uint64_t points = 0;       // Σ_t N_t
   std::uint64_t input_bytes = 0;  // Σ_t N_t · 4
   double e_max = 0;               // max over steps (normalised)
+  double e_max_abs = 0;           // max over steps of |f̂ − f|, in the data's units
   double e_rms = 0;               // RMS over all points of all steps (normalised)
   double psnr = 0;                // 20 log10(data range / RMS error in data units)
   double seconds = 0;
   std::size_t steps_over_threshold = 0;
   std::uint64_t peak_memory = 0;  // peak resident bytes of the process at the end
-  // zfp-style one line: steps= functions= bytes= ratio= emax= rms= psnr= s= peak_mb=
+  // zfp-style one line: steps= functions= bytes= ratio= emax= emax_abs= rms= psnr= s= peak_mb=
   std::string brief(std::uint64_t file_bytes) const;
 };
 

@@ -1,5 +1,7 @@
 #include "funcvol/codec/sequence.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -26,6 +28,19 @@ std::vector<Gaussian> Sequence::functions_for(std::size_t t) const {
   for (std::size_t i = iframe_of(t); i <= t; ++i)
     all = next_list(std::move(all), frames[i], rotated, "step " + std::to_string(i));
   return all;
+}
+
+double EncoderSettings::e_th_for(double scale) const {
+  if (!(abs_error > 0)) return e_th;
+  const double absolute = scale > 0 ? abs_error / scale : 0.5;
+  return std::min(0.5, e_th > 0 ? std::min(e_th, absolute) : absolute);
+}
+
+std::string EncoderSettings::bound_text() const {
+  const std::string relative = fmt::format("e_th {:g}", e_th);
+  const std::string absolute = fmt::format("|error| ≤ {:g}", abs_error);
+  if (!(abs_error > 0)) return relative;
+  return e_th > 0 ? relative + " and " + absolute : absolute;
 }
 
 std::uint64_t Sequence::total_functions() const {

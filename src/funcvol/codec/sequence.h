@@ -19,7 +19,11 @@ inline constexpr double kDefaultQuantBudget = 0.5;
 
 // What produced the file; stored in the container's metadata.
 struct EncoderSettings {
+  // e_th: the bound on every point relative to the step's value scale (paper §3.1); 0: none,
+  // where abs_error alone bounds the error.
   double e_th = 0.05;
+  // > 0: also |f̂ − f| ≤ abs_error in the data's units on every point (zfp's and SZ's bound).
+  double abs_error = 0;
   Normalize normalize = Normalize::Range;
   Norm norm = Norm::H1;  // LM cost of I-frame fits (modes 2, 3)
   // LM cost of mode-1 residual fits. L2 by default: r(t) is dominated by the moved jumps of the
@@ -42,6 +46,12 @@ struct EncoderSettings {
   // 2 by the basis); 3 writes version 3 (no update frames). Not in META: the file's header says
   // it, and the reader sets it from there.
   std::uint32_t format_version = 0;
+
+  // The relative bound a step whose value scale is `scale` must meet: e_th, tightened to
+  // abs_error / scale where an absolute bound is given (e_th = 0: that alone); at most 0.5.
+  double e_th_for(double scale) const;
+  // The bound in words, for messages: "e_th 0.05", "|error| ≤ 0.5", "e_th 0.05 and |error| ≤ 0.5".
+  std::string bound_text() const;
 };
 
 struct SequenceInfo {

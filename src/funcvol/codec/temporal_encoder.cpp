@@ -1,5 +1,7 @@
 #include "funcvol/codec/temporal_encoder.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -73,6 +75,15 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report, FitProfile* p
     own.offset = round_to_float32(own.offset);
     own.scale = round_to_float32(own.scale);
   }
+  // This step's bound, relative to its own scale (e_th, or from the absolute bound).
+  const double e_th = set.e_th_for(own.scale);
+  if (set.abs_error > 0 && !(e_th > set.cutoff))
+    throw OptionError(
+        "abs_error",
+        fmt::format("{:g} is {:.3g} of the value scale ({:g}) of step {} ({}); bounds down to the "
+                    "support cutoff ({:g} of the scale) can be encoded: give a larger bound",
+                    set.abs_error, set.abs_error / own.scale, own.scale, t_, samples.source,
+                    set.cutoff));
   StepReport local;
   StepReport& rep = report ? *report : local;
   rep.step = t_;
@@ -92,13 +103,13 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report, FitProfile* p
   // shrinks every later step's e_th a hundredfold).
   const double q = own.scale / group_.scale;  // step t's unit in the group's units
   bool forced = t_ == 0 || set.temporal == Temporal::IE || t_ % std::size_t(set.gof) == 0 ||
-                !(q * set.e_th < 0.5) || !(q * set.e_th > 4 * set.cutoff);
+                !(q * e_th < 0.5) || !(q * e_th > 4 * set.cutoff);
   const bool rate = set.modes == Modes::Rate;
   Frame frame;
   frame.time = samples.time;
   std::optional<Candidate> best;  // rate: the best P-frame, against which mode 3 is tried
   if (!forced) {
-    fit.e_th = q * set.e_th;
+    fit.e_th = q * e_th;
     // r(t) = Y(t) − f(t−1) in the group's units (Eq. 3), by adding f(t−1) into a fitter that
     // fits with the P-frame norm if mode 1 follows.
     FitOptions pfit = fit;
@@ -112,7 +123,7 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report, FitProfile* p
     for (const Gaussian& g : previous_) residual->add(g);
     frame.stats.e_max_prev = residual->residual_max() / q;  // Eq. 4, in step t's normalisation
     frame.stats.e_rms_prev = residual->residual_rms() / q;  // Eq. 5
-    if (rate && frame.stats.e_max_prev < set.e_th) {
+    if (rate && frame.stats.e_max_prev < e_th) {
       // Skip: f(t − 1) already meets e_th on every point; a frame of no functions is the
       // fewest bytes any frame can take.
       frame.type = FrameType::P;
@@ -171,7 +182,7 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report, FitProfile* p
         if (!best->better_than(b)) best = std::move(b);
       }
       if (!(best->met && best->bytes <= last_independent_bytes_)) forced = true;  // try mode 3
-    } else if (frame.stats.e_max_prev < set.e_th) {
+    } else if (frame.stats.e_max_prev < e_th) {
       // Mode 2 (I-frame in the group's units, so f(t−1)'s functions are valid warm starts).
       residual.reset();
       std::vector<Vec3f>().swap(samples.gradients);  // copied into unit
@@ -205,7 +216,7 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report, FitProfile* p
       rep.fit = fitter.run(frame.functions, profile);
       order_for_coding(frame, fit);
       previous_ = frame.functions;
-    } else if (frame.stats.e_rms_prev < set.alpha * set.e_th) {
+    } else if (frame.stats.e_rms_prev < set.alpha * e_th) {
       // Mode 1 (P-frame): encode only the residual; the frame stores only its new functions.
       frame.type = FrameType::P;
       frame.mode = Mode::Residual;
@@ -223,7 +234,7 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report, FitProfile* p
     c.frame = frame;
     c.frame.type = FrameType::I;
     c.frame.mode = Mode::Independent;
-    fit.e_th = set.e_th;
+    fit.e_th = e_th;
     UnitStep unit = make_unit_step(samples, domain_, own, h1);
     std::vector<Vec3f>().swap(samples.gradients);  // copied into unit (memory of large steps)
     Fitter fitter(std::move(unit.x), std::move(unit.y), std::move(unit.gradient), fit,
@@ -259,7 +270,7 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report, FitProfile* p
   rep.sum_sq_data = m.sum_sq_data;
   frame.stats.points = samples.size();
   frame.stats.evaluated = std::uint32_t(previous_.size());
-  frame.stats.met_threshold = m.e_max < set.e_th;
+  frame.stats.met_threshold = m.e_max < e_th;
   frame.stats.seconds = seconds_since(t0);
   ++t_;
   return frame;

@@ -123,6 +123,7 @@ std::vector<std::uint8_t> encode_meta(const SequenceInfo& info) {
   if (s.quant_budget > 0) j["settings"]["quant_budget"] = s.quant_budget;
   if (s.modes != Modes::Paper) j["settings"]["modes"] = to_string(s.modes);
   if (s.basis == Basis::Oriented) j["settings"]["basis"] = to_string(s.basis);
+  if (s.abs_error > 0) j["settings"]["abs_error"] = s.abs_error;
   // Compact, and keys sorted (nlohmann's default object), so equal infos give equal bytes.
   std::string text = j.dump(-1, ' ', false, json::error_handler_t::replace);
   return {text.begin(), text.end()};
@@ -170,6 +171,12 @@ SequenceInfo decode_meta(std::span<const std::uint8_t> payload, const std::strin
   if (s.contains("coarse_levels"))  // optional: absent means 0
     e.coarse_levels = static_cast<int>(f.integer(s, "coarse_levels", "settings", 0, 6));
   if (s.contains("basis")) e.basis = parse_enum<Basis>(f, s, "basis");  // absent: axis-aligned
+  if (s.contains("abs_error")) {  // optional: absent means no absolute bound
+    e.abs_error = f.number(s, "abs_error", "settings");
+    if (!(e.abs_error > 0)) f.fail("settings.abs_error", "must be > 0 when present");
+  }
+  if (!(e.e_th >= 0) || (e.e_th == 0 && e.abs_error == 0))
+    f.fail("settings.e_th", "must be ≥ 0, and 0 only with settings.abs_error");
   e.modes = Modes::Paper;  // absent: the paper's rules (files before version 4)
   if (s.contains("modes")) e.modes = parse_enum<Modes>(f, s, "modes");
 

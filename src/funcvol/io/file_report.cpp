@@ -45,6 +45,7 @@ FileReport report_file(const std::string& path) {
     fr.scale = f.scale;
     fr.e_max = f.stats.e_max_curr;
     fr.e_rms = f.stats.e_rms_curr;
+    fr.e_max_abs = f.stats.e_max_curr * f.scale;  // a frame's scale is its step's own
     // The file writes −1 where a step was not measured against f(t − 1) (forced I-frames).
     if (f.stats.e_max_prev >= 0) fr.e_max_prev = f.stats.e_max_prev;
     if (f.stats.e_rms_prev >= 0) fr.e_rms_prev = f.stats.e_rms_prev;
@@ -54,6 +55,7 @@ FileReport report_file(const std::string& path) {
     r.frame_bytes += fr.bytes;
     r.function_bytes += fr.function_bytes + fr.change_bytes;
     r.e_max = std::max(r.e_max, fr.e_max);
+    r.e_max_abs = std::max(r.e_max_abs, fr.e_max_abs);
     r.frames.push_back(std::move(fr));
   }
   return r;
@@ -82,6 +84,7 @@ nlohmann::json to_json(const FileReport& r) {
                       {"budget", f.budget},
                       {"lambda_step", f.lambda_step},
                       {"e_max", f.e_max},
+                      {"e_max_abs", f.e_max_abs},
                       {"offset", f.offset},
                       {"scale", f.scale},
                       {"e_rms", f.e_rms},
@@ -98,6 +101,8 @@ nlohmann::json to_json(const FileReport& r) {
           {"input_bytes", i.input_bytes},
           {"ratio", r.ratio()},
           {"e_th", i.settings.e_th},
+          {"abs_error", i.settings.abs_error > 0 ? nlohmann::json(i.settings.abs_error)
+                                                 : nlohmann::json(nullptr)},
           {"normalize", to_string(i.settings.normalize)},
           {"norm", to_string(i.settings.norm)},
           {"basis", to_string(i.settings.basis)},
@@ -112,6 +117,7 @@ nlohmann::json to_json(const FileReport& r) {
           {"bytes_per_function", r.bytes_per_function()},
           {"bytes_per_frame", r.bytes_per_frame()},
           {"e_max", r.e_max},
+          {"e_max_abs", r.e_max_abs},
           {"points_per_step", i.points_per_step},
           {"world_bounds", {{b.lo.x, b.lo.y, b.lo.z}, {b.hi.x, b.hi.y, b.hi.z}}},
           {"program_version", i.program_version},

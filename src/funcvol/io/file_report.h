@@ -25,7 +25,8 @@ struct FrameReport {
   std::uint64_t function_bytes = 0;  // of it, the coded functions
   std::uint64_t change_bytes = 0;    // of it, an update frame's change stream
   double budget = 0, lambda_step = 0, offset = 0, scale = 1;
-  double e_max = 0, e_rms = 0;
+  double e_max = 0, e_rms = 0;  // relative to the step's value scale (its frame's `scale`)
+  double e_max_abs = 0;         // e_max · scale: the largest |f̂ − f| in the data's units
   std::optional<double> e_max_prev, e_rms_prev;  // none where not measured against f(t − 1)
   double seconds = 0;
   bool met_threshold = true;
@@ -37,7 +38,7 @@ struct FileReport {
   unsigned format_version = 0;
   std::uint64_t bytes = 0;  // the file's size
   std::uint64_t functions = 0, frame_bytes = 0, function_bytes = 0;
-  double e_max = 0;
+  double e_max = 0, e_max_abs = 0;
   std::vector<FrameReport> frames;
 
   double ratio() const { return bytes ? double(info.input_bytes) / double(bytes) : 0; }
