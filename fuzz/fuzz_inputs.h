@@ -24,7 +24,7 @@ inline void read_container(const std::filesystem::path& file) {
   const Sequence sequence = read_sequence(file);
   const Box3& b = sequence.info.world_bounds;
   const Vec3 centre = 0.5 * b.lo + 0.5 * b.hi;
-  const std::vector<Vec3f> points = {to_float(b.lo), to_float(centre), to_float(b.hi)};
+  const std::vector<Vec3> points = {b.lo, centre, b.hi};
   Grid grid;
   if (!sequence.info.grids.empty()) {
     grid = sequence.info.grids.front();

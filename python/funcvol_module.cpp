@@ -33,8 +33,8 @@ namespace {
 using Points = py::array_t<double, py::array::c_style | py::array::forcecast>;
 using Values = py::array_t<float, py::array::c_style | py::array::forcecast>;
 
-// An (N, 3) array as float32 world points (the library's positions).
-std::vector<Vec3f> points_of(const Points& points, const char* what) {
+// An (N, 3) array as float64 world points (the library's positions).
+std::vector<Vec3> points_of(const Points& points, const char* what) {
   if (points.ndim() != 2 || points.shape(1) != 3) {
     std::string shape;
     for (py::ssize_t d = 0; d < points.ndim(); ++d) {
@@ -45,13 +45,13 @@ std::vector<Vec3f> points_of(const Points& points, const char* what) {
                           ")");
   }
   const auto p = points.unchecked<2>();
-  std::vector<Vec3f> out(std::size_t(p.shape(0)));
+  std::vector<Vec3> out(std::size_t(p.shape(0)));
   for (py::ssize_t i = 0; i < p.shape(0); ++i) {
     for (int a = 0; a < 3; ++a)
       if (!std::isfinite(p(i, a)))
         throw py::value_error(std::string(what) + ": point " + std::to_string(i) +
                               " is not finite");
-    out[std::size_t(i)] = {float(p(i, 0)), float(p(i, 1)), float(p(i, 2))};
+    out[std::size_t(i)] = {p(i, 0), p(i, 1), p(i, 2)};
   }
   return out;
 }
@@ -86,7 +86,7 @@ class PySequence {
 
   py::list frames() const { return py::list(info()["frames"]); }
 
-  std::vector<double> eval(const std::vector<Vec3f>& points, std::optional<std::size_t> step,
+  std::vector<double> eval(const std::vector<Vec3>& points, std::optional<std::size_t> step,
                            std::optional<double> time) const {
     if (step.has_value() == time.has_value())
       throw py::value_error("eval: give step= or time= (one of them)");
@@ -151,14 +151,14 @@ class PySequence {
       if (step) {
         v = seq_.evaluate_grid(*step, g);
       } else {
-        MemoryBudget{}.require(g.point_count() * (sizeof(Vec3f) + sizeof(double)),
+        MemoryBudget{}.require(g.point_count() * (sizeof(Vec3) + sizeof(double)),
                                "eval_grid at a time");
-        std::vector<Vec3f> points(g.point_count());
+        std::vector<Vec3> points(g.point_count());
         for (int k = 0; k < g.dims[2]; ++k)
           for (int j = 0; j < g.dims[1]; ++j)
             for (int i = 0; i < g.dims[0]; ++i) {
               const Vec3 p = g.position(i, j, k);
-              points[g.index(i, j, k)] = {float(p.x), float(p.y), float(p.z)};
+              points[g.index(i, j, k)] = p;
             }
         v = evaluate_at_time(seq_, *time, points);
       }
@@ -214,7 +214,7 @@ class PySequence {
 // an iterator when the encoder reads step t (with the GIL held for that), so a generator streams.
 class IteratorSeries final : public Series {
  public:
-  IteratorSeries(std::vector<Vec3f> points, py::iterator steps, std::size_t count,
+  IteratorSeries(std::vector<Vec3> points, py::iterator steps, std::size_t count,
                  std::vector<double> times)
       : points_(std::make_shared<PointSet>()),
         steps_(std::move(steps)),
@@ -283,7 +283,7 @@ PySequence encode_numpy(const Points& points, const py::object& values, const st
                         std::optional<std::vector<double>> times, std::optional<std::size_t> steps,
                         bool overwrite, const std::string& field, std::optional<int> threads,
                         const py::object& progress, const py::kwargs& options) {
-  std::vector<Vec3f> p = points_of(points, "points");
+  std::vector<Vec3> p = points_of(points, "points");
   std::size_t count = 0;
   if (steps)
     count = *steps;
@@ -447,7 +447,7 @@ PYBIND11_MODULE(funcvol, m) {
   m.def(
       "verify",
       [](const PySequence& s, const Points& points, const py::object& values) {
-        const std::vector<Vec3f> p = points_of(points, "points");
+        const std::vector<Vec3> p = points_of(points, "points");
         const std::vector<std::vector<float>> v = steps_of(values, p.size());
         if (v.size() != s.size())
           throw py::value_error("values: " + std::to_string(v.size()) + " steps, the file has " +

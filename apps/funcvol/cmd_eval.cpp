@@ -54,7 +54,7 @@ void add_eval(CLI::App& app, const Globals& /*globals*/) {
         throw Error(args->file + ": " + e.what());
       }
     }
-    const std::vector<Vec3f> points = read_points(args->points);
+    const std::vector<Vec3> points = read_points(args->points);
     const std::vector<double> values = time->count()
                                            ? evaluate_at_time(sequence, args->time, points)
                                            : sequence.evaluate(args->step, points);

@@ -77,7 +77,7 @@ def test_cli_eval_reads_npy_and_csv_by_header_names(encoded, tmp_path):
     seq, path, _, _ = encoded
     rng = np.random.default_rng(5)
     pts = rng.uniform(0, 1, size=(40, 3))
-    ours = seq.eval(pts.astype(np.float32), step=1)
+    ours = seq.eval(pts, step=1)  # float64 points, kept float64 by every reader
     np.save(tmp_path / "p.npy", pts)  # float64 (N, 3), as numpy writes it
     subprocess.run([CLI, "eval", path, "--step", "1", "--points", str(tmp_path / "p.npy"),
                     "-o", str(tmp_path / "v.npy")], check=True, capture_output=True)
@@ -86,13 +86,13 @@ def test_cli_eval_reads_npy_and_csv_by_header_names(encoded, tmp_path):
     # Columns in the order z, y, x, quoted, after a comment: read by name, not by position.
     with open(tmp_path / "p.csv", "w") as f:
         f.write('# points for eval\n"z","y","x"\n')
-        for x, y, z in pts.astype(np.float32):
+        for x, y, z in pts:
             f.write(f"{z!r},{y!r},{x!r}\n")
     subprocess.run([CLI, "eval", path, "--step", "1", "--points", str(tmp_path / "p.csv"),
                     "-o", str(tmp_path / "v.csv")], check=True, capture_output=True)
     table = np.loadtxt(tmp_path / "v.csv", delimiter=",", skiprows=1)
     assert table.shape == (40, 4)
-    assert np.array_equal(table[:, :3].astype(np.float32), pts.astype(np.float32))
+    assert np.array_equal(table[:, :3], pts)  # the points back, float64 to the last bit
     assert np.array_equal(table[:, 3], ours)  # full float64 precision in the CSV
     np.save(tmp_path / "bad.npy", pts[:, :2])
     r = subprocess.run([CLI, "eval", path, "--step", "1", "--points", str(tmp_path / "bad.npy"),
@@ -118,11 +118,11 @@ def test_eval_grid_and_time_agree_with_eval(encoded):
     # At a time between steps, the grid is the points' evaluation at that time, on the lattice.
     lattice = seq.eval_grid(dims=(10, 10, 10), time=1.5)
     assert np.allclose(lattice.ravel(), half, rtol=0, atol=1e-5)
-    # At a step's time, the step's own evaluation at the same (float32) lattice points.
+    # At a step's time, the step's own evaluation at the same lattice points.
     i = np.arange(10)
     kk, jj, ii = np.meshgrid(i, i, i, indexing="ij")
     lat = np.stack([g["origin"][a] + idx.ravel() * g["spacing"][a]
-                    for a, idx in enumerate((ii, jj, kk))], axis=1).astype(np.float32)
+                    for a, idx in enumerate((ii, jj, kk))], axis=1)
     assert np.array_equal(seq.eval_grid(dims=(10, 10, 10), time=1.0).ravel(),
                           seq.eval(lat, step=1))
     fns = seq.functions(1)

@@ -454,14 +454,30 @@ namespace {
 TEST_F(Cli, FilesOfThePreviousReleaseEvaluateBitForBit) {
   const fs::path source = FUNCVOL_SOURCE_DIR;
   const fs::path ref = source / "tests/reference/previous_release";
+  // That release read the CSV's points as float32 (today's readers keep float64): the same
+  // float32 points, as an .f32 file, are what it evaluated at.
+  {
+    std::ifstream csv(ref / "points.csv");
+    std::ofstream f32(p("points.f32"), std::ios::binary);
+    std::string line;
+    std::getline(csv, line);  // x,y,z
+    while (std::getline(csv, line)) {
+      std::stringstream cells(line);
+      std::string cell;
+      while (std::getline(cells, cell, ',')) {
+        const float v = std::strtof(cell.c_str(), nullptr);
+        f32.write(reinterpret_cast<const char*>(&v), sizeof v);
+      }
+    }
+  }
   for (const char* name : {"t4", "t4o", "t4e", "g4"})
     for (int step : {0, 2}) {
       const std::string stem = std::string(name) + "_step" + std::to_string(step);
       const fs::path out = p(stem + ".f32");
       const Result r = run(
           "eval " + (source / "fuzz/corpus/container" / (std::string(name) + ".fvol")).string() +
-          " --step " + std::to_string(step) + " --points " + (ref / "points.csv").string() +
-          " -o " + out.string());
+          " --step " + std::to_string(step) + " --points " + p("points.f32") + " -o " +
+          out.string());
       ASSERT_EQ(r.code, 0) << r.err;
       const std::string expected = slurp(ref / (stem + ".f32"));
       ASSERT_EQ(expected.size(), 200u * 4) << stem;

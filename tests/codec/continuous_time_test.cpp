@@ -41,7 +41,7 @@ struct Drift {
   std::vector<double> truth(double time) const {
     const Gaussian g = drifting(time);
     std::vector<double> v;
-    for (const Vec3f& p : points->positions) v.push_back(g.value(to_double(p)));
+    for (const Vec3& p : points->positions) v.push_back(g.value(p));
     return v;
   }
   Samples step(int t) const {
@@ -113,8 +113,8 @@ Sequence three_frames() {
 
 TEST(ContinuousTime, AppendedFunctionsFadeInAndIFramesBlend) {
   const Sequence s = three_frames();
-  std::vector<Vec3f> points;
-  for (int i = 0; i <= 10; ++i) points.push_back({0.1f * float(i), 0.45f, 0.5f});
+  std::vector<Vec3> points;
+  for (int i = 0; i <= 10; ++i) points.push_back({0.1 * i, 0.45, 0.5});
   const auto f0 = s.evaluate(0, points), f1 = s.evaluate(1, points), f2 = s.evaluate(2, points);
   const auto at1 = evaluate_at_time(s, 1.5, points);  // s = 0.75 of the way to step 1
   const auto at2 = evaluate_at_time(s, 2.4, points);  // 0.4 of the way across the I-frame

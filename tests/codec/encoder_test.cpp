@@ -28,8 +28,7 @@ TEST(EncodeIndependent, OffsetDataMeetsThresholdOnEveryPointWithRangeNormalisati
   s.points = points;
   s.source = "kelvin";
   const Gaussian bump{2.0f, {0.5f, 0.4f, 0.6f}, {0.15f, 0.1f, 0.2f}};
-  for (const Vec3f& p : points->positions)
-    s.values.push_back(300.f + float(bump.value(to_double(p))));
+  for (const Vec3& p : points->positions) s.values.push_back(300.f + float(bump.value(p)));
   EncodeOptions options;
   options.settings.normalize = Normalize::Range;
   const Domain domain = Domain::fit(points->bounds());
@@ -41,7 +40,7 @@ TEST(EncodeIndependent, OffsetDataMeetsThresholdOnEveryPointWithRangeNormalisati
   for (float v : s.values) lo = std::min<double>(lo, v), hi = std::max<double>(hi, v);
   double worst = 0;
   for (std::size_t i = 0; i < s.size(); ++i) {
-    const Vec3 u = domain.unit_from_world(to_double(points->positions[i]));
+    const Vec3 u = domain.unit_from_world(points->positions[i]);
     double sum = 0;
     for (const Gaussian& g : f.functions)
       if (g.support(options.settings.cutoff).contains(u)) sum += g.value(u);

@@ -54,13 +54,13 @@ TEST(Sequence, PointAndGridEvaluationEqualBruteForce) {
   g.origin = {-1, 0, 2};
   g.spacing = {0.5, 0.6, 1.0};
   const auto grid_values = s.evaluate_grid(1, g);
-  std::vector<Vec3f> points;
+  std::vector<Vec3> points;
   for (int k = 0; k < 5; ++k)
     for (int j = 0; j < 7; ++j)
-      for (int i = 0; i < 9; ++i) points.push_back(to_float(g.position(i, j, k)));
+      for (int i = 0; i < 9; ++i) points.push_back(g.position(i, j, k));
   const auto point_values = s.evaluate(1, points);
   for (std::size_t i = 0; i < points.size(); ++i) {
-    const double brute = s.evaluate(1, to_double(points[i]));
+    const double brute = s.evaluate(1, points[i]);
     EXPECT_NEAR(point_values[i], brute, 1e-12) << i;
     EXPECT_NEAR(grid_values[i], brute, 1e-6) << i;  // grid positions in double, points in float
   }

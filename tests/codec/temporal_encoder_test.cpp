@@ -20,9 +20,9 @@ class TemporalModes : public ::testing::Test {
     Samples s;
     s.points = points_;
     s.time = time;
-    for (const Vec3f& p : points_->positions) {
+    for (const Vec3& p : points_->positions) {
       double v = 0;
-      for (const Gaussian& g : gs) v += g.value(to_double(p));
+      for (const Gaussian& g : gs) v += g.value(p);
       s.values.push_back(float(v));
     }
     return s;

@@ -52,7 +52,7 @@ TEST(Generators, GaussiansFieldIsTheSumOfItsKnownFunctions) {
   const auto gs = moving_gaussians(5);
   for (std::size_t i = 0; i < points.size(); i += 37) {
     double v = 0;
-    for (const Gaussian& g : gs) v += g.value(to_double(points.positions[i]));
+    for (const Gaussian& g : gs) v += g.value(points.positions[i]);
     EXPECT_FLOAT_EQ(values[i], float(v));
   }
   // They move: the first centre differs between steps.

@@ -18,7 +18,7 @@ TEST(Gradients, CentralDifferencesAreExactForALinearFieldOnAGrid) {
   g.spacing = {0.5, 0.25, 2.0};
   Samples s;
   auto points = std::make_shared<PointSet>(PointSet::from_grid(g));
-  for (const Vec3f& p : points->positions) s.values.push_back(float(linear(to_double(p))));
+  for (const Vec3& p : points->positions) s.values.push_back(float(linear(p)));
   s.points = points;
   estimate_gradients(s);
   ASSERT_EQ(s.gradients.size(), s.values.size());
@@ -36,7 +36,7 @@ TEST(Gradients, CentralDifferencesApproximateAQuadratic) {
   g.spacing = {0.1, 0.1, 0.1};
   Samples s;
   auto points = std::make_shared<PointSet>(PointSet::from_grid(g));
-  for (const Vec3f& p : points->positions) s.values.push_back(p.x * p.x);
+  for (const Vec3& p : points->positions) s.values.push_back(float(p.x * p.x));
   s.points = points;
   estimate_gradients(s);
   const std::size_t c = g.index(5, 1, 1);
@@ -49,7 +49,7 @@ TEST(Gradients, LeastSquaresPlaneRecoversALinearFieldOnScatteredPoints) {
   auto points = std::make_shared<PointSet>();
   for (int i = 0; i < 2000; ++i) points->positions.push_back({u(rng), u(rng), u(rng)});
   Samples s;
-  for (const Vec3f& p : points->positions) s.values.push_back(float(linear(to_double(p))));
+  for (const Vec3& p : points->positions) s.values.push_back(float(linear(p)));
   s.points = points;
   estimate_gradients(s);
   for (std::size_t i = 0; i < s.size(); i += 17) {
@@ -66,7 +66,8 @@ TEST(Gradients, ScatteredGradientsDoNotDependOnThreadCount) {
   for (int i = 0; i < 5000; ++i) points->positions.push_back({u(rng), u(rng), u(rng)});
   Samples a;
   a.points = points;
-  for (const Vec3f& p : points->positions) a.values.push_back(std::sin(7 * p.x) * p.y + p.z * p.z);
+  for (const Vec3& p : points->positions)
+    a.values.push_back(float(std::sin(7 * p.x) * p.y + p.z * p.z));
   Samples b = a;
   estimate_gradients(a, {12, 1});
   estimate_gradients(b, {12, 2});

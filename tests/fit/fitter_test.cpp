@@ -35,7 +35,7 @@ Problem on_unit_grid(int n, std::vector<float> (*values)(const Grid&)) {
   for (float v : s.values) m = std::max(m, double(v));
   Problem p;
   for (std::size_t i = 0; i < s.size(); ++i) {
-    p.x.push_back(to_double(s.points->positions[i]));
+    p.x.push_back(s.points->positions[i]);
     p.y.push_back(s.values[i] / m);
     const Vec3f g = s.gradients[i];
     p.grad.push_back({float(g.x / m), float(g.y / m), float(g.z / m)});
@@ -100,7 +100,7 @@ TEST(Fitter, RecoversThreeGaussians) {
   for (float a : v) m = std::max(m, std::abs(double(a)));
   Problem p;
   for (std::size_t i = 0; i < ps.size(); ++i) {
-    const Vec3 x = to_double(ps.positions[i]);
+    const Vec3 x = ps.positions[i];
     p.x.push_back(x);
     p.y.push_back(v[i] / m);
     Vec3 g;

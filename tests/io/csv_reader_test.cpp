@@ -10,9 +10,9 @@ namespace funcvol::test {
 namespace {
 
 // Rows of the analytic field at `positions`, formatted with full float precision.
-std::string csv_rows(const std::vector<Vec3f>& positions, double t, bool with_t) {
+std::string csv_rows(const std::vector<Vec3>& positions, double t, bool with_t) {
   std::string text;
-  for (const Vec3f& p : positions) {
+  for (const Vec3& p : positions) {
     if (with_t) text += fmt::format("{},", t);
     text += fmt::format("{},{},{},{}\n", p.x, p.y, p.z, field(p.x, p.y, p.z, t));
   }
@@ -64,7 +64,7 @@ TEST(CsvReader, TColumnGroupsRowsIntoStepsInIncreasingT) {
   EXPECT_EQ(s0.time, 0.5);
   EXPECT_EQ(s1.time, 2.5);
   expect_field(s0, a, 0.5);
-  std::vector<Vec3f> twice = b;
+  std::vector<Vec3> twice = b;
   twice.insert(twice.end(), b.begin(), b.end());
   expect_field(s1, twice, 2.5);
 }
@@ -77,7 +77,7 @@ TEST(CsvReader, FieldPicksTheValueColumnAndParaViewNamesWork) {
              "8, 4, 5, 6, 0, 0, -2\n");
   Samples rho = open_series(dir.str("p.csv"))->read_step(0);
   EXPECT_EQ(rho.values, (std::vector<float>{7, 8}));
-  EXPECT_EQ(rho.points->positions[1], (Vec3f{4, 5, 6}));
+  EXPECT_EQ(rho.points->positions[1], (Vec3{4, 5, 6}));
   EXPECT_EQ(open_series(dir.str("p.csv"), {"v:magnitude"})->read_step(0).values,
             (std::vector<float>{5, 2}));
   EXPECT_NE(error_of([&] {

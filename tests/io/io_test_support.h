@@ -72,40 +72,39 @@ inline void write_floats(const fs::path& file, const std::vector<float>& values)
 }
 
 // Scattered positions that are exact in float and not on a grid.
-inline std::vector<Vec3f> scattered_points(int n, float shift = 0) {
-  std::vector<Vec3f> points;
+inline std::vector<Vec3> scattered_points(int n, float shift = 0) {
+  std::vector<Vec3> points;
   for (int i = 0; i < n; ++i)
     points.push_back(
-        Vec3f{0.25f * float(i % 5) + shift, 0.5f * float((i * 7) % 3) - 1.0f, 0.125f * float(i)});
+        Vec3{double(0.25f * float(i % 5) + shift), 0.5 * ((i * 7) % 3) - 1.0, 0.125 * i});
   return points;
 }
 
-inline vtkSmartPointer<vtkPoints> vtk_points(const std::vector<Vec3f>& positions,
+inline vtkSmartPointer<vtkPoints> vtk_points(const std::vector<Vec3>& positions,
                                              bool double_precision = false) {
   auto points = vtkSmartPointer<vtkPoints>::New();
   double_precision ? points->SetDataTypeToDouble() : points->SetDataTypeToFloat();
-  for (const Vec3f& p : positions) points->InsertNextPoint(p.x, p.y, p.z);
+  for (const Vec3& p : positions) points->InsertNextPoint(p.x, p.y, p.z);
   return points;
 }
 
 // One named float array of the analytic field at the given positions.
-inline vtkSmartPointer<vtkFloatArray> field_array(const std::vector<Vec3f>& positions,
+inline vtkSmartPointer<vtkFloatArray> field_array(const std::vector<Vec3>& positions,
                                                   const std::string& name, double t = 0) {
   auto array = vtkSmartPointer<vtkFloatArray>::New();
   array->SetName(name.c_str());
-  for (const Vec3f& p : positions) array->InsertNextValue(field(p.x, p.y, p.z, t));
+  for (const Vec3& p : positions) array->InsertNextValue(field(p.x, p.y, p.z, t));
   return array;
 }
 
 // Checks positions and values against the analytic field, exactly.
-inline void expect_field(const Samples& samples, const std::vector<Vec3f>& positions,
-                         double t = 0) {
+inline void expect_field(const Samples& samples, const std::vector<Vec3>& positions, double t = 0) {
   ASSERT_TRUE(samples.points);
   ASSERT_EQ(samples.points->size(), positions.size());
   ASSERT_EQ(samples.values.size(), positions.size());
   for (std::size_t i = 0; i < positions.size(); ++i) {
     EXPECT_EQ(samples.points->positions[i], positions[i]) << "point " << i;
-    const Vec3f& p = positions[i];
+    const Vec3& p = positions[i];
     EXPECT_EQ(samples.values[i], field(p.x, p.y, p.z, t)) << "point " << i;
   }
 }

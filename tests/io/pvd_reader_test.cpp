@@ -9,7 +9,7 @@
 namespace funcvol::test {
 namespace {
 
-void write_vtp(const fs::path& file, const std::vector<Vec3f>& positions, double t) {
+void write_vtp(const fs::path& file, const std::vector<Vec3>& positions, double t) {
   vtkNew<vtkPolyData> poly;
   poly->SetPoints(vtk_points(positions));
   poly->GetPointData()->AddArray(field_array(positions, "T", t));
@@ -55,7 +55,7 @@ TEST(PvdReader, PartsOfOneTimestepAreConcatenated) {
                                      "<DataSet timestep=\"2\" part=\"1\" file=\"p1.vtp\"/>\n"));
   auto series = open_series(dir.str("p.pvd"));
   ASSERT_EQ(series->step_count(), 1u);
-  std::vector<Vec3f> all = first;
+  std::vector<Vec3> all = first;
   all.insert(all.end(), second.begin(), second.end());
   expect_field(series->read_step(0), all, 2);
 }

@@ -74,7 +74,7 @@ int encode_and_check(const Case& c) {
     const ValueScaling own = value_scaling_of(values[t], options.settings.normalize);
     double worst = 0;
     for (std::size_t i = 0; i < points->size(); ++i) {
-      const Vec3 u = back.info.domain.unit_from_world(to_double(points->positions[i]));
+      const Vec3 u = back.info.domain.unit_from_world(points->positions[i]);
       const double f_hat =
           iframe.offset + iframe.scale * evaluate_sum(fns, u, options.settings.cutoff);
       worst = std::max(worst, std::abs(f_hat - values[t][i]) / own.scale);

@@ -13,13 +13,13 @@ namespace {
 
 std::vector<float> analytic_values(const PointSet& points, double t) {
   std::vector<float> values;
-  for (const Vec3f& p : points.positions) values.push_back(field(p.x, p.y, p.z, t));
+  for (const Vec3& p : points.positions) values.push_back(field(p.x, p.y, p.z, t));
   return values;
 }
 
-std::vector<float> interleaved(const std::vector<Vec3f>& positions) {
+std::vector<float> interleaved(const std::vector<Vec3>& positions) {
   std::vector<float> xyz;
-  for (const Vec3f& p : positions) xyz.insert(xyz.end(), {p.x, p.y, p.z});
+  for (const Vec3& p : positions) xyz.insert(xyz.end(), {float(p.x), float(p.y), float(p.z)});
   return xyz;
 }
 

@@ -35,7 +35,7 @@ void write_vti_with_vtk(const fs::path& file, vtkImageData* image) {
 }
 
 // Tetrahedra over scattered points: point data "T", a 3-vector "velocity", cell data "pressure".
-vtkSmartPointer<vtkUnstructuredGrid> analytic_mesh(const std::vector<Vec3f>& positions) {
+vtkSmartPointer<vtkUnstructuredGrid> analytic_mesh(const std::vector<Vec3>& positions) {
   auto mesh = vtkSmartPointer<vtkUnstructuredGrid>::New();
   mesh->SetPoints(vtk_points(positions));
   for (vtkIdType c = 0; c + 3 < vtkIdType(positions.size()); c += 4) {
@@ -46,7 +46,7 @@ vtkSmartPointer<vtkUnstructuredGrid> analytic_mesh(const std::vector<Vec3f>& pos
   vtkNew<vtkDoubleArray> velocity;
   velocity->SetName("velocity");
   velocity->SetNumberOfComponents(3);
-  for (const Vec3f& p : positions) velocity->InsertNextTuple3(3 * p.x, 4 * p.x, 0);  // |v| = 5|x|
+  for (const Vec3& p : positions) velocity->InsertNextTuple3(3 * p.x, 4 * p.x, 0);  // |v| = 5|x|
   mesh->GetPointData()->AddArray(velocity);
   vtkNew<vtkFloatArray> pressure;
   pressure->SetName("pressure");
@@ -72,7 +72,7 @@ TEST(VtkReader, ImageDataGivesGridPositionsXFastestAndExactValues) {
   ASSERT_TRUE(s.points->grid);
   EXPECT_EQ(*s.points->grid, kGrid);
   expect_field(s, PointSet::from_grid(kGrid).positions);
-  EXPECT_EQ(s.points->positions[1], (Vec3f{-0.5f, 0.5f, 2.0f}));  // x fastest
+  EXPECT_EQ(s.points->positions[1], (Vec3{-0.5, 0.5, 2.0}));  // x fastest
   EXPECT_EQ(s.source, dir.str("a.vti"));
   EXPECT_TRUE(s.gradients.empty());
 }
@@ -143,7 +143,7 @@ TEST(VtkReader, CellDataFieldIsSampledAtCellCentres) {
   ASSERT_EQ(s.size(), 3u);
   for (std::size_t c = 0; c < 3; ++c) {
     Vec3 centre;  // a tetrahedron's parametric centre maps to the mean of its 4 corners
-    for (std::size_t k = 0; k < 4; ++k) centre = centre + 0.25 * to_double(positions[4 * c + k]);
+    for (std::size_t k = 0; k < 4; ++k) centre = centre + 0.25 * positions[4 * c + k];
     for (int a = 0; a < 3; ++a) EXPECT_NEAR(s.points->positions[c][a], centre[a], 1e-6);
     EXPECT_EQ(s.values[c], float(c) + 0.5f);
   }

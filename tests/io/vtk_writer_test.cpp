@@ -15,7 +15,7 @@ const Grid kGrid{{5, 4, 3}, Vec3{-2, 1, 0.5}, Vec3{0.25, 0.5, 1}};
 
 std::vector<float> analytic_values(const Grid& grid, double t = 0) {
   std::vector<float> values;
-  for (const Vec3f& p : PointSet::from_grid(grid).positions)
+  for (const Vec3& p : PointSet::from_grid(grid).positions)
     values.push_back(field(p.x, p.y, p.z, t));
   return values;
 }

@@ -143,7 +143,7 @@ TimeField field_at_time(const Sequence& sequence, double time) {
 }
 
 std::vector<double> evaluate_at_time(const Sequence& sequence, double time,
-                                     std::span<const Vec3f> world) {
+                                     std::span<const Vec3> world) {
   const TimeSpan at = locate_time(sequence, time);
   if (at.s == 0) return sequence.evaluate(at.step, world);
   const Frame& next = sequence.frames[at.step + 1];

@@ -55,6 +55,6 @@ TimeField field_at_time(const Sequence& sequence, double time);
 // f(time, x) in the data's units at world points (threads; deterministic). At a step's time,
 // exactly Sequence::evaluate; across an I-frame, (1 − s)·f̂(t) + s·f̂(t + 1) point by point.
 std::vector<double> evaluate_at_time(const Sequence& sequence, double time,
-                                     std::span<const Vec3f> world);
+                                     std::span<const Vec3> world);
 
 }  // namespace funcvol

@@ -58,7 +58,7 @@ double Sequence::evaluate(std::size_t t, Vec3 world) const {
 
 std::vector<double> decode_points(std::span<const Gaussian> functions, double offset, double scale,
                                   const Domain& domain, double cutoff,
-                                  std::span<const Vec3f> world) {
+                                  std::span<const Vec3> world) {
   // Through the BSP tree (paper §4.1): a point costs the functions of its leaf, not all M.
   HierarchyOptions options;
   options.cutoff = cutoff;
@@ -66,12 +66,12 @@ std::vector<double> decode_points(std::span<const Gaussian> functions, double of
   std::vector<double> out(world.size());
   parallel_blocks(world.size(), [&](std::size_t b0, std::size_t b1, std::size_t) {
     for (std::size_t i = b0; i < b1; ++i)
-      out[i] = offset + scale * hierarchy.evaluate(domain.unit_from_world(to_double(world[i])));
+      out[i] = offset + scale * hierarchy.evaluate(domain.unit_from_world(world[i]));
   });
   return out;
 }
 
-std::vector<double> Sequence::evaluate(std::size_t t, std::span<const Vec3f> world) const {
+std::vector<double> Sequence::evaluate(std::size_t t, std::span<const Vec3> world) const {
   const Frame& base = frames[iframe_of(t)];
   return decode_points(functions_for(t), base.offset, base.scale, info.domain, info.settings.cutoff,
                        world);

@@ -70,8 +70,7 @@ struct SequenceInfo {
 // order (truncated, paper Eq. 1–2). The one decoding path: Sequence, the encoder's own error
 // measurement and verify all call it. Threads; deterministic.
 std::vector<double> decode_points(std::span<const Gaussian> functions, double offset, double scale,
-                                  const Domain& domain, double cutoff,
-                                  std::span<const Vec3f> world);
+                                  const Domain& domain, double cutoff, std::span<const Vec3> world);
 
 class Sequence {
  public:
@@ -87,7 +86,7 @@ class Sequence {
   // f(t, x) in the data's units at a world point (paper Eq. 2). Throws Error on bad t.
   double evaluate(std::size_t t, Vec3 world) const;
   // Values of step t at many world points (threads; deterministic).
-  std::vector<double> evaluate(std::size_t t, std::span<const Vec3f> world) const;
+  std::vector<double> evaluate(std::size_t t, std::span<const Vec3> world) const;
   // Values on a grid (world coordinates), x fastest; cost ∝ Σ points inside each support.
   // Refuses (Error) a grid whose values would need more than `budget` before allocating.
   std::vector<double> evaluate_grid(std::size_t t, const Grid& grid,

@@ -17,7 +17,7 @@ UnitStep make_unit_step(const Samples& samples, const Domain& domain, const Valu
   parallel_blocks(n, [&](std::size_t b0, std::size_t b1, std::size_t) {
     for (std::size_t i = b0; i < b1; ++i) {
       // The same expression as decode_points, so encoder and decoder see identical coordinates.
-      u.x[i] = domain.unit_from_world(to_double(world[i]));
+      u.x[i] = domain.unit_from_world(world[i]);
       u.y[i] = (double(samples.values[i]) - norm.offset) / norm.scale;
       if (with_gradients) {
         const Vec3f g = samples.gradients[i];

@@ -79,7 +79,7 @@ std::vector<float> gaussians_field(const PointSet& points, int t) {
   parallel_blocks(points.size(), [&](std::size_t b0, std::size_t b1, std::size_t) {
     for (std::size_t i = b0; i < b1; ++i) {
       double v = 0;
-      for (const Gaussian& g : gs) v += g.value(to_double(points.positions[i]));
+      for (const Gaussian& g : gs) v += g.value(points.positions[i]);
       out[i] = static_cast<float>(v);
     }
   });
@@ -126,7 +126,7 @@ class GeneratedSeries final : public Series {
         s.values.resize(points_->size());
         const double t = double(i) * time_scale_;
         for (std::size_t k = 0; k < points_->size(); ++k)
-          s.values[k] = float(heating_at(to_double(points_->positions[k]), t));
+          s.values[k] = float(heating_at(points_->positions[k], t));
         break;
       }
       case Generator::Gaussians:

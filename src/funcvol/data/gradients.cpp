@@ -40,9 +40,9 @@ void grid_gradients(Samples& s, const Grid& g, int threads) {
 }
 
 struct CloudAdaptor {
-  const std::vector<Vec3f>& points;
+  const std::vector<Vec3>& points;
   std::size_t kdtree_get_point_count() const { return points.size(); }
-  float kdtree_get_pt(std::size_t i, std::size_t dim) const { return points[i][int(dim)]; }
+  double kdtree_get_pt(std::size_t i, std::size_t dim) const { return points[i][int(dim)]; }
   template <class B>
   bool kdtree_get_bbox(B&) const {
     return false;
@@ -50,7 +50,7 @@ struct CloudAdaptor {
 };
 
 using KdTree =
-    nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, CloudAdaptor>,
+    nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, CloudAdaptor>,
                                         CloudAdaptor, 3, std::uint32_t>;
 
 void scattered_gradients(Samples& s, int k_requested, int threads) {
@@ -66,9 +66,9 @@ void scattered_gradients(Samples& s, int k_requested, int threads) {
       n,
       [&](std::size_t b0, std::size_t b1, std::size_t) {
         std::vector<std::uint32_t> idx(k);
-        std::vector<float> dist2(k);
+        std::vector<double> dist2(k);
         for (std::size_t i = b0; i < b1; ++i) {
-          const float q[3] = {pts[i].x, pts[i].y, pts[i].z};
+          const double q[3] = {pts[i].x, pts[i].y, pts[i].z};
           const std::size_t found = tree.knnSearch(q, k, idx.data(), dist2.data());
           // Weighted least squares for v(x) ≈ c + g·(x − x_i); weights fall with distance so that
           // the plane is local, normalised by the k-th distance so the fit is scale free.
@@ -76,8 +76,8 @@ void scattered_gradients(Samples& s, int k_requested, int threads) {
           Eigen::Matrix4d ata = Eigen::Matrix4d::Zero();
           Eigen::Vector4d atb = Eigen::Vector4d::Zero();
           for (std::size_t m = 0; m < found; ++m) {
-            const Vec3f& p = pts[idx[m]];
-            Eigen::Vector4d row(1.0, double(p.x) - q[0], double(p.y) - q[1], double(p.z) - q[2]);
+            const Vec3& p = pts[idx[m]];
+            Eigen::Vector4d row(1.0, p.x - q[0], p.y - q[1], p.z - q[2]);
             const double w = 1.0 / (1.0 + dist2[m] / h2);
             ata += w * row * row.transpose();
             atb += w * row * double(s.values[idx[m]]);

@@ -9,7 +9,7 @@ namespace funcvol {
 Box3 PointSet::bounds() const {
   if (grid) return grid->bounds();
   Box3 b;
-  for (const Vec3f& p : positions) b.expand(to_double(p));
+  for (const Vec3& p : positions) b.expand(p);
   return b;
 }
 
@@ -19,8 +19,7 @@ PointSet PointSet::from_grid(const Grid& grid) {
   set.positions.reserve(grid.point_count());
   for (int k = 0; k < grid.dims[2]; ++k)
     for (int j = 0; j < grid.dims[1]; ++j)
-      for (int i = 0; i < grid.dims[0]; ++i)
-        set.positions.push_back(to_float(grid.position(i, j, k)));
+      for (int i = 0; i < grid.dims[0]; ++i) set.positions.push_back(grid.position(i, j, k));
   return set;
 }
 
@@ -39,7 +38,7 @@ void Samples::validate() const {
       throw Error(where + ": value " + std::to_string(i) + " is " +
                   (std::isnan(values[i]) ? "NaN" : "infinite"));
   for (std::size_t i = 0; i < points->size(); ++i) {
-    const Vec3f& p = points->positions[i];
+    const Vec3& p = points->positions[i];
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
       throw Error(where + ": position of point " + std::to_string(i) + " is not finite");
   }

@@ -38,8 +38,8 @@ struct Grid {
 };
 
 struct PointSet {
-  std::vector<Vec3f> positions;
-  std::optional<Grid> grid;  // set when positions are exactly this grid, x fastest
+  std::vector<Vec3> positions;  // world coordinates, float64 as read (georeferenced data too)
+  std::optional<Grid> grid;     // set when positions are exactly this grid, x fastest
 
   std::size_t size() const { return positions.size(); }
   Box3 bounds() const;

@@ -260,7 +260,7 @@ class CsvSeries final : public Series {
         }
         value = std::sqrt(value);
       }
-      points.positions.push_back(to_float(p));
+      points.positions.push_back(p);
       samples.values.push_back(static_cast<float>(value));
     }
     samples.points = share_points(last_points_, std::move(points));

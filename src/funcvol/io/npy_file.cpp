@@ -20,7 +20,7 @@ constexpr char kMagic[] = "\x93NUMPY";
 
 }  // namespace
 
-std::vector<Vec3f> read_npy_points(const std::filesystem::path& file) {
+std::vector<Vec3> read_npy_points(const std::filesystem::path& file) {
   const std::string where = file.string();
   std::ifstream in(file, std::ios::binary);
   if (!in) throw Error(where + ": cannot open");
@@ -72,7 +72,7 @@ std::vector<Vec3f> read_npy_points(const std::filesystem::path& file) {
   const std::uint64_t offset = std::uint64_t(in.tellg());
   if (ec || n > (std::uint64_t(1) << 40) || size < offset + data_bytes)
     throw Error(fmt::format("{}: {} points declared, the file holds fewer", where, n));
-  std::vector<Vec3f> points(n);
+  std::vector<Vec3> points(n);
   std::vector<double> row(3);
   for (std::size_t i = 0; i < n; ++i) {
     if (doubles) {
@@ -84,7 +84,7 @@ std::vector<Vec3f> read_npy_points(const std::filesystem::path& file) {
     }
     if (!std::isfinite(row[0]) || !std::isfinite(row[1]) || !std::isfinite(row[2]))
       throw Error(fmt::format("{}: point {} is not finite", where, i));
-    points[i] = {float(row[0]), float(row[1]), float(row[2])};
+    points[i] = {row[0], row[1], row[2]};  // float64 kept
   }
   if (!in) throw Error(where + ": read failed");
   return points;

@@ -11,7 +11,7 @@
 
 namespace funcvol {
 
-std::vector<Vec3f> read_npy_points(const std::filesystem::path& file);
+std::vector<Vec3> read_npy_points(const std::filesystem::path& file);
 // Written atomically (io/atomic_file.h); an existing file only when overwrite.
 void write_npy_values(const std::filesystem::path& file, std::span<const double> values,
                       bool overwrite);

@@ -19,7 +19,7 @@ namespace {
 
 bool has_extension(const std::filesystem::path& p, const char* ext) { return p.extension() == ext; }
 
-std::vector<Vec3f> read_points_f32(const std::filesystem::path& file) {
+std::vector<Vec3> read_points_f32(const std::filesystem::path& file) {
   std::error_code ec;
   const auto bytes = std::filesystem::file_size(file, ec);
   if (ec) throw Error(file.string() + ": cannot read (" + ec.message() + ")");
@@ -28,21 +28,25 @@ std::vector<Vec3f> read_points_f32(const std::filesystem::path& file) {
         fmt::format("{}: {} bytes is not a whole number of points (12 bytes each: x y z "
                     "float32)",
                     file.string(), bytes));
-  std::vector<Vec3f> points(bytes / 12);
+  std::vector<Vec3f> stored(bytes / 12);
   std::ifstream in(file, std::ios::binary);
-  in.read(reinterpret_cast<char*>(points.data()), std::streamsize(bytes));
+  in.read(reinterpret_cast<char*>(stored.data()), std::streamsize(bytes));
   if (!in) throw Error(file.string() + ": read failed");
-  for (std::size_t i = 0; i < points.size(); ++i)
-    if (!std::isfinite(points[i].x) || !std::isfinite(points[i].y) || !std::isfinite(points[i].z))
+  std::vector<Vec3> points(stored.size());
+  for (std::size_t i = 0; i < stored.size(); ++i) {
+    const Vec3f& p = stored[i];
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
       throw Error(fmt::format("{}: point {} is not finite", file.string(), i));
+    points[i] = to_double(p);
+  }
   return points;
 }
 
 }  // namespace
 
-std::vector<Vec3f> read_points(const std::filesystem::path& file) {
+std::vector<Vec3> read_points(const std::filesystem::path& file) {
   if (!std::filesystem::exists(file)) throw Error(file.string() + ": no such file");
-  std::vector<Vec3f> points;
+  std::vector<Vec3> points;
   if (has_extension(file, ".f32")) {
     points = read_points_f32(file);
   } else if (has_extension(file, ".npy")) {
@@ -66,7 +70,7 @@ std::vector<Vec3f> read_points(const std::filesystem::path& file) {
   return points;
 }
 
-void write_point_values(const std::filesystem::path& file, std::span<const Vec3f> points,
+void write_point_values(const std::filesystem::path& file, std::span<const Vec3> points,
                         std::span<const double> values, bool overwrite) {
   if (has_extension(file, ".f32")) {
     std::vector<float> out(values.begin(), values.end());

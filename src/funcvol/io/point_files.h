@@ -12,8 +12,8 @@
 
 namespace funcvol {
 
-std::vector<Vec3f> read_points(const std::filesystem::path& file);
-void write_point_values(const std::filesystem::path& file, std::span<const Vec3f> points,
+std::vector<Vec3> read_points(const std::filesystem::path& file);
+void write_point_values(const std::filesystem::path& file, std::span<const Vec3> points,
                         std::span<const double> values, bool overwrite);
 void write_text_file(const std::filesystem::path& file, const std::string& text, bool overwrite);
 

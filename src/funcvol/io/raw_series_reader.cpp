@@ -176,7 +176,7 @@ class RawSeries final : public Series {
     PointSet points;
     points.positions.resize(count_);
     for (std::size_t i = 0; i < count_; ++i)
-      points.positions[i] = Vec3f{xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]};
+      points.positions[i] = Vec3{xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]};
     return points;
   }
 

@@ -25,7 +25,9 @@ std::string file_stem_for(const std::string& field) {
 void write_positions(const fs::path& file, const PointSet& points) {
   std::vector<float> xyz;
   xyz.reserve(points.size() * 3);
-  for (const Vec3f& p : points.positions) xyz.insert(xyz.end(), {p.x, p.y, p.z});
+  // The raw layout stores float32 positions (io/raw_series.h).
+  for (const Vec3& p : points.positions)
+    xyz.insert(xyz.end(), {float(p.x), float(p.y), float(p.z)});
   write_float32_file(file, xyz);
 }
 

@@ -203,7 +203,7 @@ PointSet explicit_positions(vtkDataSet* data, bool cell_data) {
     points.positions.resize(static_cast<std::size_t>(centres->GetNumberOfTuples()));
     for (vtkIdType i = 0; i < centres->GetNumberOfTuples(); ++i) {
       const double* c = centres->GetTuple3(i);
-      points.positions[static_cast<std::size_t>(i)] = to_float(Vec3{c[0], c[1], c[2]});
+      points.positions[static_cast<std::size_t>(i)] = Vec3{c[0], c[1], c[2]};
     }
     return points;
   }
@@ -212,14 +212,14 @@ PointSet explicit_positions(vtkDataSet* data, bool cell_data) {
     if (auto* xyz = vtkArrayDownCast<vtkFloatArray>(point_set->GetPoints()->GetData())) {
       const float* f = xyz->GetPointer(0);  // fast path: float32 points, as most writers store
       for (std::size_t i = 0; i < points.positions.size(); ++i)
-        points.positions[i] = Vec3f{f[3 * i], f[3 * i + 1], f[3 * i + 2]};
+        points.positions[i] = Vec3{f[3 * i], f[3 * i + 1], f[3 * i + 2]};
       return points;
     }
   }
   double p[3];
   for (vtkIdType i = 0; i < data->GetNumberOfPoints(); ++i) {
     data->GetPoint(i, p);
-    points.positions[static_cast<std::size_t>(i)] = to_float(Vec3{p[0], p[1], p[2]});
+    points.positions[static_cast<std::size_t>(i)] = Vec3{p[0], p[1], p[2]};  // float64 kept
   }
   return points;
 }

@@ -77,7 +77,7 @@ vtkSmartPointer<vtkDataSet> mesh_geometry(const MeshValues& step) {
     points->SetNumberOfPoints(static_cast<vtkIdType>(step.positions.size()));
     vtkNew<vtkCellArray> vertices;
     for (std::size_t i = 0; i < step.positions.size(); ++i) {
-      const Vec3f& p = step.positions[i];
+      const Vec3& p = step.positions[i];
       points->SetPoint(static_cast<vtkIdType>(i), p.x, p.y, p.z);
       const vtkIdType id = static_cast<vtkIdType>(i);
       vertices->InsertNextCell(1, &id);

@@ -30,7 +30,7 @@ struct MeshValues {
   // its own arrays are not. Empty: `positions` are written as a point cloud (.vtp, vertex cells).
   std::string mesh_file;
   bool cell_data = false;  // the values belong to the file's cells (positions: cell centres)
-  std::span<const Vec3f> positions;
+  std::span<const Vec3> positions;
   std::span<const float> decoded;  // one per position, named `name`
   std::span<const float> error;    // empty, or decoded − input, named NAME_error
   std::string name;
