@@ -51,7 +51,8 @@ std::vector<Vec3> read_points(const std::filesystem::path& file) {
     points = read_points_f32(file);
   } else if (has_extension(file, ".npy")) {
     points = read_npy_points(file);
-  } else if (has_extension(file, ".csv") || is_vtk_data_file(file)) {
+  } else if (has_extension(file, ".csv") || is_vtk_data_file(file) ||
+             is_partitioned_vtk_file(file)) {
     // The reader `encode` uses: columns by their header names (any order, quoted, with # comment
     // lines), or a VTK file's points.
     ReadOptions options;

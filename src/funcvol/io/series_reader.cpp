@@ -4,6 +4,8 @@
 
 #include <glob.h>
 
+#include <set>
+
 #include <cctype>
 #include <fstream>
 
@@ -40,20 +42,29 @@ std::vector<fs::path> expand_glob(const std::string& pattern) {
 std::unique_ptr<Series> open_file_list(std::vector<fs::path> files, const ReadOptions& options,
                                        const std::string& what) {
   std::size_t vtk = 0, csv = 0;
+  // Pieces that a partitioned file in the list names are that file's step, not steps of their own.
+  std::set<fs::path> pieces;
+  for (const fs::path& f : files)
+    if (is_partitioned_vtk_file(f))
+      for (const fs::path& piece : partitioned_pieces(f)) pieces.insert(piece.lexically_normal());
+  if (!pieces.empty())
+    std::erase_if(files, [&](const fs::path& f) { return pieces.count(f.lexically_normal()) > 0; });
   for (const fs::path& f : files) {
-    if (is_vtk_data_file(f))
+    if (is_vtk_data_file(f) || is_partitioned_vtk_file(f))
       ++vtk;
     else if (is_csv_file(f))
       ++csv;
     else
-      throw Error(what + ": " + f.string() + " is not a .vti/.vtu/.vtp/.vts/.vtr/.vtk/.csv file");
+      throw Error(what + ": " + f.string() +
+                  " is not a VTK (.vti .vtu .vtp .vts .vtr .vtk, partitioned .pvtu .pvtp .pvti "
+                  ".pvts .pvtr .vtm) or .csv file");
   }
   if (vtk > 0 && csv > 0)
     throw Error(what + ": mixes " + std::to_string(vtk) + " VTK files and " + std::to_string(csv) +
                 " CSV files; name one kind (a glob such as 'out_*.vtu')");
   if (csv > 0) return open_csv_series(std::move(files), options, "CSV files " + what);
   std::vector<VtkStep> steps;
-  for (fs::path& f : files) steps.push_back(VtkStep{{std::move(f)}, 0, false});
+  for (const fs::path& f : files) steps.push_back(VtkStep{step_files(f), 0, false});
   return open_vtk_series(std::move(steps), options, "VTK files " + what);
 }
 
@@ -64,7 +75,7 @@ std::unique_ptr<Series> open_directory(const fs::path& dir, const ReadOptions& o
   for (const fs::directory_entry& entry : fs::directory_iterator(dir)) {
     if (!entry.is_regular_file()) continue;
     const fs::path& p = entry.path();
-    if (is_vtk_data_file(p) || is_csv_file(p)) files.push_back(p);
+    if (is_vtk_data_file(p) || is_partitioned_vtk_file(p) || is_csv_file(p)) files.push_back(p);
   }
   if (files.empty())
     throw Error(dir.string() +
@@ -140,12 +151,13 @@ std::unique_ptr<Series> open_series(const std::string& spec, const ReadOptions& 
                   ": not a funcvol raw series (expected \"format\": \"funcvol-raw-series\")");
     return open_raw_series(path, options);
   }
-  if (is_vtk_data_file(path))
-    return open_vtk_series({VtkStep{{path}, 0, false}}, options, "VTK file " + spec);
+  if (is_vtk_data_file(path) || is_partitioned_vtk_file(path))
+    return open_vtk_series({VtkStep{step_files(path), 0, false}}, options, "VTK file " + spec);
   if (is_csv_file(path)) return open_csv_series({path}, options, "CSV file " + spec);
   throw Error(spec +
               ": unknown input type (expected .pvd, series.json, .vti/.vtu/.vtp/.vts/.vtr/"
-              ".vtk, .csv, a directory of those, or a glob pattern)");
+              ".vtk, partitioned .pvtu/.pvtp/.pvti/.pvts/.pvtr/.vtm, .csv, a directory of those, "
+              "or a glob pattern)");
 }
 
 }  // namespace funcvol

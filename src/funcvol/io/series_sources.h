@@ -20,6 +20,13 @@ struct VtkStep {
 };
 
 bool is_vtk_data_file(const std::filesystem::path& path);  // .vti .vtu .vtp .vts .vtr .vtk
+// .pvtu .pvtp .pvti .pvts .pvtr (parallel pieces) and .vtm (multiblock): one step in several files.
+bool is_partitioned_vtk_file(const std::filesystem::path& path);
+// The serial files of a partitioned file, relative to it, in order (nested ones expanded).
+// Throws Error naming the file when it is not valid XML or names no pieces.
+std::vector<std::filesystem::path> partitioned_pieces(const std::filesystem::path& file);
+// A step's files: a partitioned file's pieces, or the file itself.
+std::vector<std::filesystem::path> step_files(const std::filesystem::path& file);
 bool is_csv_file(const std::filesystem::path& path);
 
 // The DataSet entries of a .pvd, grouped by timestep, in increasing timestep order; file paths are
