@@ -25,6 +25,43 @@ TEST(AtomicPath, TargetAppearsOnlyAtCommit) {
   EXPECT_FALSE(fs::exists(file.temp_path()));
 }
 
+// Every writer treats a missing parent directory alike: created for the output, and removed
+// again, while empty, when the output does not happen. A directory that was there stays.
+TEST(AtomicPath, MissingParentsAreCreatedAndRemovedAgainWhenNothingIsCommitted) {
+  TempDir dir;
+  {
+    AtomicFile file(dir / "a" / "b" / "x.bin", false);
+    file.write({reinterpret_cast<const std::uint8_t*>("abc"), 3});
+    EXPECT_TRUE(fs::is_directory(dir / "a" / "b"));
+  }  // not committed
+  EXPECT_FALSE(fs::exists(dir / "a"));
+  {
+    AtomicPath path(dir / "c" / "d" / "y.txt", false);
+    write_text(path.temp_path(), "y");
+  }
+  EXPECT_FALSE(fs::exists(dir / "c"));
+  fs::create_directories(dir / "kept");
+  { AtomicFile file(dir / "kept" / "new" / "z.bin", false); }
+  EXPECT_TRUE(fs::is_directory(dir / "kept"));  // not ours: stays
+  EXPECT_FALSE(fs::exists(dir / "kept" / "new"));
+  {
+    AtomicFile file(dir / "e" / "f" / "x.bin", false);
+    file.write({reinterpret_cast<const std::uint8_t*>("abc"), 3});
+    file.commit();
+    AtomicPath path(dir / "g" / "y.txt", false);
+    write_text(path.temp_path(), "y");
+    path.commit();
+  }
+  EXPECT_EQ(read_text(dir / "g" / "y.txt"), "y");
+  EXPECT_EQ(fs::file_size(dir / "e" / "f" / "x.bin"), 3u);
+  // A parent that cannot be made (a file is in the way) is named.
+  write_text(dir / "plain", "p");
+  EXPECT_NE(error_of([&] {
+              AtomicFile f(dir / "plain" / "sub" / "x.bin", false);
+            }).find("cannot create directory"),
+            std::string::npos);
+}
+
 TEST(AtomicPath, DestructorWithoutCommitRemovesTheTemporaryAndKeepsTheOldFile) {
   TempDir dir;
   write_text(dir / "a.txt", "old");

@@ -42,6 +42,7 @@ AtomicFile::AtomicFile(fs::path target, bool overwrite)
   if (!target_.has_filename()) throw Error(target_.string() + ": not a file name");
   remove_stale_temporaries(target_);  // first: it may put back an output a killed run moved aside
   check_replaceable(target_, OutputKind::File, overwrite_);
+  parents_ = CreatedDirectories(target_);
 
   // "x" (C11 exclusive create) so that we never truncate someone else's temporary, e.g. a second
   // writer to the same target in this process; a counter then makes the name unique.
@@ -68,6 +69,7 @@ AtomicFile::AtomicFile(AtomicFile&& other) noexcept
     : target_(std::move(other.target_)),
       temporary_(std::move(other.temporary_)),
       file_(std::move(other.file_)),
+      parents_(std::move(other.parents_)),
       on_interrupt_(std::move(other.on_interrupt_)),
       size_(other.size_),
       overwrite_(other.overwrite_),
@@ -109,6 +111,7 @@ void AtomicFile::commit() {
   if (std::fclose(file_.release()) != 0) fail("close failed: " + errno_text());
   place();
   committed_ = true;
+  parents_.keep();
   on_interrupt_.release();
   sync_directory(target_.parent_path());
 }

@@ -11,14 +11,16 @@
 #include <memory>
 #include <span>
 
+#include "funcvol/io/atomic_path.h"
 #include "funcvol/io/interrupt_cleanup.h"
 
 namespace funcvol {
 
 class AtomicFile {
  public:
-  // Creates `.NAME.tmp.<pid>` beside `target`. Throws Error("NAME: exists; use --force to
-  // overwrite") when the target exists and `overwrite` is false, or when the temporary cannot be
+  // Creates `.NAME.tmp.<pid>` beside `target` (and the target's missing parent directories,
+  // removed again while empty when nothing is committed). Throws Error("NAME: exists; use --force
+  // to overwrite") when the target exists and `overwrite` is false, or when the temporary cannot be
   // created.
   AtomicFile(std::filesystem::path target, bool overwrite);
   ~AtomicFile();
@@ -50,6 +52,7 @@ class AtomicFile {
   std::filesystem::path target_;
   std::filesystem::path temporary_;
   std::unique_ptr<std::FILE, Closer> file_;
+  CreatedDirectories parents_;
   RemoveOnInterrupt on_interrupt_;  // the temporary, until it is renamed into place
   std::uint64_t size_ = 0;
   bool overwrite_ = false;

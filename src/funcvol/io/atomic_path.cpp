@@ -80,6 +80,38 @@ void refuse_input_as_output(const fs::path& output, const std::vector<fs::path>&
                   "); refusing to overwrite it — choose another output name");
 }
 
+namespace {
+
+// Removes the directories of `dirs` that are empty, innermost first.
+void remove_empty(const std::vector<fs::path>& dirs) {
+  std::error_code ec;  // nothing useful to do on failure while cleaning up
+  for (auto it = dirs.rbegin(); it != dirs.rend(); ++it)
+    if (fs::is_directory(*it, ec) && fs::is_empty(*it, ec)) fs::remove(*it, ec);
+}
+
+}  // namespace
+
+CreatedDirectories::CreatedDirectories(const fs::path& target) {
+  std::vector<fs::path> missing;
+  std::error_code ec;
+  for (fs::path dir = target.parent_path(); !dir.empty() && !fs::exists(dir, ec);
+       dir = dir.parent_path()) {
+    missing.push_back(dir);
+    if (dir == dir.parent_path()) break;
+  }
+  for (auto it = missing.rbegin(); it != missing.rend(); ++it) {
+    if (!fs::create_directory(*it, ec) && ec) {
+      const std::string problem = it->string() + ": cannot create directory: " + ec.message();
+      remove_empty(created_);  // the ones made so far
+      created_.clear();
+      throw Error(problem);
+    }
+    created_.push_back(*it);
+  }
+}
+
+CreatedDirectories::~CreatedDirectories() { remove_empty(created_); }
+
 AtomicPath::AtomicPath(fs::path target, bool overwrite, OutputKind kind)
     : target_(std::move(target)), overwrite_(overwrite), kind_(kind) {
   if (target_.empty()) throw Error("output path is empty");
@@ -87,11 +119,7 @@ AtomicPath::AtomicPath(fs::path target, bool overwrite, OutputKind kind)
   std::error_code ec;
   remove_stale_temporaries(target_);  // first: it may put back an output a killed run moved aside
   check_replaceable(target_, kind_, overwrite_);
-  const fs::path parent = target_.parent_path();
-  if (!parent.empty()) {
-    fs::create_directories(parent, ec);
-    if (ec) throw Error(parent.string() + ": cannot create directory: " + ec.message());
-  }
+  parents_ = CreatedDirectories(target_);
   temp_ = sibling(target_, "tmp");
   remove_quietly(temp_);  // a leftover of an earlier crash of a process with our pid
   on_interrupt_ = RemoveOnInterrupt(temp_);
@@ -129,6 +157,7 @@ void AtomicPath::commit() {
       throw Error(target_.string() + ": cannot rename " + temp_.string() + ": " + ec.message());
   }
   committed_ = true;
+  parents_.keep();
   on_interrupt_.release();
 }
 

@@ -25,9 +25,32 @@ void mark_output_directory(const std::filesystem::path& dir);
 void refuse_input_as_output(const std::filesystem::path& output,
                             const std::vector<std::filesystem::path>& inputs);
 
+// The missing parent directories of an output, created on construction. Unless keep() is called
+// (the output was committed), those of them still empty are removed again on destruction: an
+// output that did not happen leaves no directory behind, and only what we made, while empty.
+class CreatedDirectories {
+ public:
+  CreatedDirectories() = default;
+  // Throws Error "DIR: cannot create directory: …".
+  explicit CreatedDirectories(const std::filesystem::path& target);
+  CreatedDirectories(CreatedDirectories&& other) noexcept : created_(std::move(other.created_)) {
+    other.created_.clear();
+  }
+  CreatedDirectories& operator=(CreatedDirectories&& other) noexcept {
+    std::swap(created_, other.created_);  // ours goes with `other`, which removes it
+    return *this;
+  }
+  ~CreatedDirectories();
+  void keep() { created_.clear(); }
+
+ private:
+  std::vector<std::filesystem::path> created_;  // outermost first
+};
+
 class AtomicPath {
  public:
-  // Throws as check_replaceable(). Creates the target's parent directories. The temporary is
+  // Throws as check_replaceable(). Creates the target's missing parent directories (removed again,
+  // while empty, when nothing is committed: CreatedDirectories). The temporary is
   // ".NAME.tmp.<pid>" beside target; nothing is created at temp_path() (the writer makes the
   // file or, for OutputKind::Directory, the directory, and marks it with mark_output_directory).
   AtomicPath(std::filesystem::path target, bool overwrite, OutputKind kind = OutputKind::File);
@@ -50,6 +73,7 @@ class AtomicPath {
   std::filesystem::path temp_;
   bool overwrite_ = false;
   OutputKind kind_ = OutputKind::File;
+  CreatedDirectories parents_;
   RemoveOnInterrupt on_interrupt_;  // temp_, until it is renamed into place
   bool committed_ = false;
 };
