@@ -15,11 +15,13 @@
 
 #include "commands.h"
 #include "funcvol/codec/continuous_time.h"
+#include "funcvol/codec/function_list.h"
 #include "funcvol/core/error.h"
 #include "funcvol/core/step_selection.h"
 #include "funcvol/io/container.h"
 #include "funcvol/io/interrupt_cleanup.h"
 #include "funcvol/io/png_writer.h"
+#include "funcvol/render/annotation.h"
 #include "render_backend.h"
 #include "render_setup.h"
 
@@ -48,6 +50,44 @@ std::string output_for(const std::string& out, const std::string& input, std::si
       .string();
 }
 
+// The rendering with what explains it: the data box's outline and axes over it, a title (file,
+// step or time, frame kind, functions, the step's error) above and the transfer function's
+// colour bar with the value range and the field's name below.
+std::vector<std::uint8_t> annotated(const Image& image, const Scene& scene,
+                                    const SequenceInfo& info, const std::vector<std::string>& title,
+                                    int* width, int* height) {
+  Picture picture = Picture::of(image.width, image.height, image.to_rgb8());
+  draw_box_outline(picture, scene.camera, info.world_bounds);
+  auto byte = [](float c) { return std::uint8_t(std::lround(255 * std::clamp(c, 0.f, 1.f))); };
+  const Rgb8 background{byte(scene.background.r), byte(scene.background.g),
+                        byte(scene.background.b)};
+  const std::string field = info.field.empty() ? "value" : info.field;
+  const Picture out = framed(
+      picture, title,
+      colour_bar(image.width, scene.transfer_function,
+                 field + " (transfer function " + scene.transfer_function.name() + ")", background),
+      background);
+  *width = out.width;
+  *height = out.height;
+  return out.rgb;
+}
+
+void write_picture(const std::string& out, const Image& image, const Scene& scene,
+                   const SequenceInfo& info, const std::vector<std::string>& title, bool plain,
+                   bool force) {
+  if (plain) return write_png(out, image.width, image.height, image.to_rgb8(), force);
+  int w = 0, h = 0;
+  const auto rgb = annotated(image, scene, info, title, &w, &h);
+  write_png(out, w, h, rgb, force);
+}
+
+std::string frame_line(const Sequence& sequence, std::size_t t) {
+  const Frame& f = sequence.frames[t];
+  return fmt::format("step {} (time {:g}), {}-frame {}, e_max {:.4g} ({})", t, f.time,
+                     f.type == FrameType::I ? "I" : "P", frame_kind(f), f.stats.e_max_curr,
+                     sequence.info.settings.bound_text());
+}
+
 }  // namespace
 
 void add_render(CLI::App& app, const Globals& globals) {
@@ -57,6 +97,7 @@ void add_render(CLI::App& app, const Globals& globals) {
     std::optional<std::size_t> step;
     std::optional<double> time;
     bool quiet = false;
+    bool no_annotations = false;
     RenderArgs render;
   };
   auto args = std::make_shared<Args>();
@@ -79,6 +120,8 @@ void add_render(CLI::App& app, const Globals& globals) {
       ->required();
   sub->add_flag("-f,--force", args->force, "overwrite existing outputs");
   sub->add_flag("-q,--quiet", args->quiet, "no line per image");
+  sub->add_flag("--no-annotations", args->no_annotations,
+                "the rendering alone: no title, colour bar or box outline");
   add_render_options(sub, args->render, true);
   sub->callback([args, &globals] {
     args->render.memory = globals.memory();
@@ -105,7 +148,13 @@ void add_render(CLI::App& app, const Globals& globals) {
       RenderStats stats;
       backend->set_field(field.field);
       const Image image = backend->render(scene, options, &stats);
-      write_png(args->out, image.width, image.height, image.to_rgb8(), args->force);
+      write_picture(
+          args->out, image, scene, sequence.info,
+          {std::filesystem::path(args->file).filename().string() + ": " +
+               fmt::format("time {:g}: between steps {} and {} (s = {:.3g})", *args->time,
+                           span.step, next, span.s),
+           fmt::format("{} functions, {}", field.functions, sequence.info.settings.bound_text())},
+          args->no_annotations, args->force);
       if (!args->quiet)
         std::printf("%s: time %g (step %zu + %.3g), %zu functions, %s %s %dx%d x %d, %.3f s\n",
                     args->out.c_str(), *args->time, span.step, span.s, field.functions,
@@ -143,7 +192,11 @@ void add_render(CLI::App& app, const Globals& globals) {
         backend->set_field(step_field.field);
         const Image image = backend->render(scene, options, &stats);
         const std::string& out = outputs[k];
-        write_png(out, image.width, image.height, image.to_rgb8(), args->force);
+        write_picture(
+            out, image, scene, sequence.info,
+            {std::filesystem::path(args->file).filename().string() + ": " + frame_line(sequence, t),
+             fmt::format("{} functions evaluated", sequence.frames[t].stats.evaluated)},
+            args->no_annotations, args->force);
         written.push_back(out);
         run_so_far.emplace_back(out);
         if (!args->quiet) {

@@ -13,7 +13,9 @@
 #include "funcvol/io/container.h"
 #include "funcvol/io/png_writer.h"
 #include "funcvol/io/series_reader.h"
+#include "funcvol/render/annotation.h"
 #include "funcvol/render/colormap.h"
+#include "funcvol/render/font_table.h"
 
 namespace funcvol::cli {
 
@@ -38,11 +40,49 @@ ScalarImage plane_image(const Grid& plane, int axis, std::span<const double> val
   return img;
 }
 
+// The panels with what explains them: a title, each panel's name above it, and under the value
+// panels their shared colour bar (viridis over the values' range), under the error panel its own
+// (magma from 0 to e_th, in units of the step's value scale).
+Picture annotated_panels(const std::vector<ScalarImage>& panels, int gap,
+                         const std::vector<std::string>& names, const std::string& title,
+                         const std::string& field) {
+  constexpr Rgb8 kBackground{24, 24, 24}, kInk{235, 235, 235};
+  int w = 0, h = 0;
+  std::vector<std::uint8_t> rgb = compose_panels(panels, gap, &w, &h);
+  const Picture composite = Picture::of(w, h, std::move(rgb));
+  const int label = kGlyphHeight + 4;
+  Picture body(w, label + h + kBarHeight, kBackground);
+  body.paste(composite, 0, label);
+  int x = gap;
+  for (std::size_t k = 0; k < panels.size(); ++k) {
+    draw_text(body, x + (panels[k].width - text_width(names[k])) / 2, 2, names[k], kInk);
+    x += panels[k].width + gap;
+  }
+  // The value panels (all but an error panel) share one bar; the error panel has its own.
+  const bool with_error = panels.size() == 3;
+  const std::size_t values = with_error ? 2 : panels.size();
+  int value_width = 0;
+  for (std::size_t k = 0; k < values; ++k) value_width += panels[k].width + (k ? gap : 0);
+  const ScalarImage& v = panels.front();
+  body.paste(
+      colour_bar(
+          value_width, [&](double t) { return colour(v.map, t); }, v.lo, v.hi, field, kBackground),
+      gap, label + h);
+  if (with_error) {
+    const ScalarImage& e = panels[2];
+    body.paste(colour_bar(
+                   e.width, [&](double t) { return colour(e.map, t); }, e.lo, e.hi,
+                   "|error| / scale", kBackground),
+               gap + value_width + gap, label + h);
+  }
+  return framed(body, {title}, Picture(), kBackground);
+}
+
 }  // namespace
 
 void add_slice(CLI::App& app, const Globals& globals) {
   struct Args {
-    bool force = false;
+    bool force = false, no_annotations = false;
     std::string file, input, out, axis = "z", field;
     std::size_t step = 0;
     double position = 0.5;
@@ -65,6 +105,8 @@ void add_slice(CLI::App& app, const Globals& globals) {
       ->check(CLI::Range(2, 2048));
   sub->add_option("-o,--output", args->out, "output .png")->required();
   sub->add_flag("-f,--force", args->force, "overwrite an existing output");
+  sub->add_flag("--no-annotations", args->no_annotations,
+                "the panels alone: no title, panel names or colour bars");
   sub->callback([args, &globals] {
     check_outputs({args->out}, {args->file, args->input}, args->force);
     const Sequence sequence = read_sequence_through(args->file, args->step);
@@ -117,7 +159,24 @@ void add_slice(CLI::App& app, const Globals& globals) {
       panels.push_back(dec);
     }
     int w = 0, h = 0;
-    const auto rgb = compose_panels(panels, 4, &w, &h);
+    std::vector<std::uint8_t> rgb;
+    if (args->no_annotations) {
+      rgb = compose_panels(panels, 4, &w, &h);
+    } else {
+      const std::vector<std::string> names =
+          args->input.empty() ? std::vector<std::string>{"decoded"}
+                              : std::vector<std::string>{"original", "decoded", "|error|"};
+      const Picture picture =
+          annotated_panels(panels, 4, names,
+                           fmt::format("{}: step {} (time {:g}), {} = {:.4g}, {}",
+                                       std::filesystem::path(args->file).filename().string(),
+                                       args->step, sequence.frames[args->step].time, args->axis,
+                                       plane.origin[axis], sequence.info.settings.bound_text()),
+                           sequence.info.field.empty() ? "value" : sequence.info.field);
+      w = picture.width;
+      h = picture.height;
+      rgb = picture.rgb;
+    }
     write_png(args->out, w, h, rgb);
     std::printf("%s: step %zu, %c = %g, %s (%d×%d), values %g..%g\n", args->out.c_str(), args->step,
                 args->axis[0], plane.origin[axis],

@@ -66,7 +66,8 @@ class RenderCli : public funcvol::testing::TempDirTest {
 fs::path RenderCli::data_;
 
 TEST_F(RenderCli, RendersAStepToAPngThatShowsTheFunnel) {
-  const Result r = run("render " + file() + " --step 2 --size 48 --samples 64 -o " + p("a.png"));
+  const Result r = run("render --no-annotations " + file() +
+                       " --step 2 --size 48 --samples 64 -o " + p("a.png"));
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("step 2 P"), std::string::npos) << r.out;
   const funcvol::Image img = read_png(p("a.png"));
@@ -79,8 +80,9 @@ TEST_F(RenderCli, RendersAStepToAPngThatShowsTheFunnel) {
   for (const std::string method : {"slice", "raycast"}) {
     std::string global;
     for (const std::string h : {"none", "bsp", "octree"}) {
-      const Result m = run("render " + file() + " --step 4 --size 24 --samples 32 --method " +
-                           method + " --hierarchy " + h + " -f -o " + p("b.png"));
+      const Result m =
+          run("render --no-annotations " + file() + " --step 4 --size 24 --samples 32 --method " +
+              method + " --hierarchy " + h + " -f -o " + p("b.png"));
       ASSERT_EQ(m.code, 0) << method << " " << h << ": " << m.err;
       const std::string png = funcvol::testing::slurp(p("b.png"));
       if (h == "none")
@@ -92,13 +94,14 @@ TEST_F(RenderCli, RendersAStepToAPngThatShowsTheFunnel) {
 }
 
 TEST_F(RenderCli, StepOutOfRangeFailsNamingTheFileAndWritesNothing) {
-  const Result r = run("render " + file() + " --step 5 -o " + p("x.png"));
+  const Result r = run("render --no-annotations " + file() + " --step 5 -o " + p("x.png"));
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find(file()), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("out of range"), std::string::npos) << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   EXPECT_FALSE(fs::exists(p("x.png")));
-  EXPECT_EQ(run("render " + file() + " --steps 3:7 -o " + p("s_%02d.png")).code, 1);
+  EXPECT_EQ(run("render --no-annotations " + file() + " --steps 3:7 -o " + p("s_%02d.png")).code,
+            1);
   EXPECT_EQ(entries(), 0u);
 }
 
@@ -106,37 +109,42 @@ TEST_F(RenderCli, StepOutOfRangeFailsNamingTheFileAndWritesNothing) {
 // and 4 (I) it draws a blend unlike either; outside the series' times it fails like --step.
 TEST_F(RenderCli, TimeBetweenStepsDrawsTheContinuousField) {
   const std::string common = " --size 32 --samples 48 --hierarchy none -o ";
-  ASSERT_EQ(run("render " + file() + " --step 4" + common + p("s4.png")).code, 0);
-  const Result at = run("render " + file() + " --time 4" + common + p("t4.png"));
+  ASSERT_EQ(run("render --no-annotations " + file() + " --step 4" + common + p("s4.png")).code, 0);
+  const Result at = run("render --no-annotations " + file() + " --time 4" + common + p("t4.png"));
   ASSERT_EQ(at.code, 0) << at.err;
   EXPECT_EQ(funcvol::testing::slurp(p("t4.png")), funcvol::testing::slurp(p("s4.png")));
-  ASSERT_EQ(run("render " + file() + " --step 3 --no-cache" + common + p("s3.png")).code, 0);
-  const Result half = run("render " + file() + " --time 3.5" + common + p("t35.png"));
+  ASSERT_EQ(
+      run("render --no-annotations " + file() + " --step 3 --no-cache" + common + p("s3.png")).code,
+      0);
+  const Result half =
+      run("render --no-annotations " + file() + " --time 3.5" + common + p("t35.png"));
   ASSERT_EQ(half.code, 0) << half.err;
   EXPECT_NE(half.out.find("time 3.5 (step 3 + 0.5)"), std::string::npos) << half.out;
   const std::string mid = funcvol::testing::slurp(p("t35.png"));
   EXPECT_NE(mid, funcvol::testing::slurp(p("s3.png")));
   EXPECT_NE(mid, funcvol::testing::slurp(p("s4.png")));
-  const Result late = run("render " + file() + " --time 4.5 -o " + p("x.png"));
+  const Result late = run("render --no-annotations " + file() + " --time 4.5 -o " + p("x.png"));
   EXPECT_EQ(late.code, 1);
   EXPECT_NE(late.err.find("time 4.5 is outside the series' times [0, 4]"), std::string::npos)
       << late.err;
   EXPECT_FALSE(fs::exists(p("x.png")));
-  EXPECT_NE(run("render " + file() + " --time 1 --step 1 -o " + p("x.png")).code, 0);
+  EXPECT_NE(run("render --no-annotations " + file() + " --time 1 --step 1 -o " + p("x.png")).code,
+            0);
 }
 
 TEST_F(RenderCli, BadTransferFunctionFileFailsNamingItAndWritesNothing) {
   std::ofstream(p("bad.json")) << "[{\"Name\": \"broken\", \"RGBPoints\": [0, 1, 0]}]";
-  const Result r =
-      run("render " + file() + " --step 1 --tf " + p("bad.json") + " -o " + p("x.png"));
+  const Result r = run("render --no-annotations " + file() + " --step 1 --tf " + p("bad.json") +
+                       " -o " + p("x.png"));
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find(p("bad.json")), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(p("x.png")));
-  const Result missing =
-      run("render " + file() + " --step 1 --tf " + p("none.json") + " -o " + p("x.png"));
+  const Result missing = run("render --no-annotations " + file() + " --step 1 --tf " +
+                             p("none.json") + " -o " + p("x.png"));
   EXPECT_EQ(missing.code, 1);
   EXPECT_NE(missing.err.find(p("none.json")), std::string::npos) << missing.err;
-  const Result unknown = run("render " + file() + " --step 1 --tf rainbow -o " + p("x.png"));
+  const Result unknown =
+      run("render --no-annotations " + file() + " --step 1 --tf rainbow -o " + p("x.png"));
   EXPECT_EQ(unknown.code, 1);
   EXPECT_NE(unknown.err.find("rainbow"), std::string::npos) << unknown.err;
   EXPECT_FALSE(fs::exists(p("x.png")));
@@ -145,8 +153,9 @@ TEST_F(RenderCli, BadTransferFunctionFileFailsNamingItAndWritesNothing) {
 TEST_F(RenderCli, AParaViewPresetFileIsUsed) {
   std::ofstream(p("red.json")) << R"([{"Name": "red", "RGBPoints": [0, 1, 0, 0, 1, 1, 0, 0],
                                       "Points": [0, 0, 0.5, 0, 1, 1, 0.5, 0]}])";
-  const Result r = run("render " + file() + " --step 1 --size 32 --samples 64 --tf " +
-                       p("red.json") + " -o " + p("red.png"));
+  const Result r =
+      run("render --no-annotations " + file() + " --step 1 --size 32 --samples 64 --tf " +
+          p("red.json") + " -o " + p("red.png"));
   ASSERT_EQ(r.code, 0) << r.err;
   const funcvol::Image img = read_png(p("red.png"));
   const funcvol::Rgb c = img.at(16, 16);
@@ -163,13 +172,14 @@ TEST_F(RenderCli, AParaViewPresetFileIsUsed) {
 TEST_F(RenderCli, GlBackendDrawsTheCpuPicture) {
   for (const std::string method : {"raycast", "slice"}) {
     const std::string common = " --size 64 --samples 96 --termination 2 --method " + method;
-    const Result cpu =
-        run("render " + file() + common + " --step 2 --backend cpu -o " + p("cpu.png"));
+    const Result cpu = run("render --no-annotations " + file() + common +
+                           " --step 2 --backend cpu -o " + p("cpu.png"));
     ASSERT_EQ(cpu.code, 0) << cpu.err;
     const std::pair<std::string, bool> gl_cases[] = {
         {" --step 2", true}, {" --step 1", false}, {" --step 2 --azimuth 31", false}};
     for (const auto& [args, right] : gl_cases) {
-      const Result gl = run("render " + file() + common + args + " --backend gl -o " + p("gl.png"));
+      const Result gl = run("render --no-annotations " + file() + common + args +
+                            " --backend gl -o " + p("gl.png"));
       ASSERT_EQ(gl.code, 0) << gl.err;
       const double db = funcvol::psnr(read_png(p("cpu.png")), read_png(p("gl.png")));
       std::printf("%s%s: PSNR %.1f dB\n", method.c_str(), args.c_str(), db);
@@ -185,37 +195,53 @@ TEST_F(RenderCli, GlBackendDrawsTheCpuPicture) {
 #endif
 
 TEST_F(RenderCli, BadOptionsAndAnUnknownBackendFailBeforeAnyWork) {
-  const Result bad = run("render " + file() + " --step 1 --backend vulkan -o " + p("x.png"));
+  const Result bad =
+      run("render --no-annotations " + file() + " --step 1 --backend vulkan -o " + p("x.png"));
   EXPECT_EQ(bad.code, 1);
   EXPECT_NE(bad.err.find("--backend vulkan: unknown backend"), std::string::npos) << bad.err;
-  EXPECT_EQ(run("render " + file() + " --step 1 --elevation 90 -o " + p("x.png")).code, 1);
-  EXPECT_EQ(run("render " + file() + " --step 1 --range 2 1 -o " + p("x.png")).code, 1);
-  EXPECT_EQ(run("render " + file() + " --steps 1:2 -o " + p("nopattern.png")).code, 1);
-  EXPECT_EQ(run("render " + file() + " --steps 2:1 -o " + p("s_%d.png")).code, 1);
-  EXPECT_EQ(run("render " + p("missing.fvol") + " --step 0 -o " + p("x.png")).code, 1);
-  EXPECT_EQ(run("render " + file() + " --step 1 --method splat -o " + p("x.png")).code, 2);
+  EXPECT_EQ(
+      run("render --no-annotations " + file() + " --step 1 --elevation 90 -o " + p("x.png")).code,
+      1);
+  EXPECT_EQ(
+      run("render --no-annotations " + file() + " --step 1 --range 2 1 -o " + p("x.png")).code, 1);
+  EXPECT_EQ(run("render --no-annotations " + file() + " --steps 1:2 -o " + p("nopattern.png")).code,
+            1);
+  EXPECT_EQ(run("render --no-annotations " + file() + " --steps 2:1 -o " + p("s_%d.png")).code, 1);
+  EXPECT_EQ(run("render --no-annotations " + p("missing.fvol") + " --step 0 -o " + p("x.png")).code,
+            1);
+  EXPECT_EQ(
+      run("render --no-annotations " + file() + " --step 1 --method splat -o " + p("x.png")).code,
+      2);
   EXPECT_EQ(entries(), 0u);
 }
 
 TEST_F(RenderCli, StepsWriteNumberedImagesToAPatternOrADirectory) {
   const std::string opts = " --size 16 --samples 16 ";
-  ASSERT_EQ(run("render " + file() + " --steps 1:3" + opts + "-o " + p("f_%03d.png")).code, 0);
+  ASSERT_EQ(
+      run("render --no-annotations " + file() + " --steps 1:3" + opts + "-o " + p("f_%03d.png"))
+          .code,
+      0);
   for (const char* f : {"f_001.png", "f_002.png", "f_003.png"}) EXPECT_TRUE(fs::exists(p(f))) << f;
   fs::create_directories(p("frames"));
-  const Result d = run("render " + file() + " --steps 3:4" + opts + "-o " + p("frames"));
+  const Result d =
+      run("render --no-annotations " + file() + " --steps 3:4" + opts + "-o " + p("frames"));
   ASSERT_EQ(d.code, 0) << d.err;
   EXPECT_TRUE(fs::exists(p("frames/t_0003.png")));
   EXPECT_TRUE(fs::exists(p("frames/t_0004.png")));
   // A run across groups (P-frames 2–3 of the first, then I-frame 4) draws every step as a run of
   // one step would (given one colour scale: a run's default spans all its steps).
-  ASSERT_EQ(
-      run("render " + file() + " --steps 2:4 --range 0 0.35" + opts + "-o " + p("g_%d.png")).code,
-      0);
-  ASSERT_EQ(run("render " + file() + " --step 2 --range 0 0.35" + opts + "-o " + p("one.png")).code,
+  ASSERT_EQ(run("render --no-annotations " + file() + " --steps 2:4 --range 0 0.35" + opts + "-o " +
+                p("g_%d.png"))
+                .code,
+            0);
+  ASSERT_EQ(run("render --no-annotations " + file() + " --step 2 --range 0 0.35" + opts + "-o " +
+                p("one.png"))
+                .code,
             0);
   EXPECT_EQ(funcvol::testing::slurp(p("g_2.png")), funcvol::testing::slurp(p("one.png")));
   // An existing image is not replaced without --force, and nothing else is written either.
-  const Result again = run("render " + file() + " --steps 0:1" + opts + "-o " + p("f_%03d.png"));
+  const Result again =
+      run("render --no-annotations " + file() + " --steps 0:1" + opts + "-o " + p("f_%03d.png"));
   EXPECT_EQ(again.code, 1);
   EXPECT_NE(again.err.find("f_001.png"), std::string::npos) << again.err;
   EXPECT_FALSE(fs::exists(p("f_000.png")));
@@ -226,9 +252,14 @@ TEST_F(RenderCli, StepsWriteNumberedImagesToAPatternOrADirectory) {
 // too coarse for the residual functions, which is the paper's own caveat in §4.3).
 TEST_F(RenderCli, CachedPFrameLooksLikeDirectEvaluation) {
   const std::string opts = " --size 96 --samples 128 ";
-  ASSERT_EQ(run("render " + file() + " --step 3" + opts + "--cache-size 64 -o " + p("c.png")).code,
+  ASSERT_EQ(run("render --no-annotations " + file() + " --step 3" + opts + "--cache-size 64 -o " +
+                p("c.png"))
+                .code,
             0);
-  ASSERT_EQ(run("render " + file() + " --step 3" + opts + "--no-cache -o " + p("d.png")).code, 0);
+  ASSERT_EQ(
+      run("render --no-annotations " + file() + " --step 3" + opts + "--no-cache -o " + p("d.png"))
+          .code,
+      0);
   EXPECT_GE(funcvol::psnr(read_png(p("c.png")), read_png(p("d.png"))), 40.0);
 }
 

@@ -171,12 +171,12 @@ TEST_F(ViewCommand, ScriptedScreenshotsAreWhatTheCpuRendererDraws) {
   ASSERT_EQ(r.code, 0) << r.out << r.err;
   EXPECT_NE(r.out.find("step 2/3 P"), std::string::npos) << r.out;  // the status line
   // The CPU reference, stepping through all steps (one colour scale, as the viewer's).
-  ASSERT_EQ(cli("render " + p("s.fvol") + " --backend cpu --steps 0:3 -o " + p("cpu_slice") +
-                "/ --method slice --hierarchy bsp" + options)
+  ASSERT_EQ(cli("render --no-annotations " + p("s.fvol") + " --backend cpu --steps 0:3 -o " +
+                p("cpu_slice") + "/ --method slice --hierarchy bsp" + options)
                 .code,
             0);
-  ASSERT_EQ(cli("render " + p("s.fvol") + " --backend cpu --steps 0:3 -o " + p("cpu_ray") +
-                "/ --method raycast --hierarchy none" + options)
+  ASSERT_EQ(cli("render --no-annotations " + p("s.fvol") + " --backend cpu --steps 0:3 -o " +
+                p("cpu_ray") + "/ --method raycast --hierarchy none" + options)
                 .code,
             0);
   expect_same_picture(p("slice.png"), p("cpu_slice/s_0003.png"), 96, p("cpu_slice/s_0002.png"));
@@ -189,10 +189,10 @@ TEST_F(ViewCommand, ScreenshotOptionDrawsOneFrameAndExits) {
       " --size 64 --samples 64 --tf viridis --azimuth 120 --elevation -30 --termination 2";
   Result r = view(p("s.fvol") + " --step 1 --screenshot " + p("one.png") + options);
   ASSERT_EQ(r.code, 0) << r.err;
-  ASSERT_EQ(
-      cli("render " + p("s.fvol") + " --backend cpu --steps 0:3 -o " + p("cpu") + "/" + options)
-          .code,
-      0);
+  ASSERT_EQ(cli("render --no-annotations " + p("s.fvol") + " --backend cpu --steps 0:3 -o " +
+                p("cpu") + "/" + options)
+                .code,
+            0);
   expect_same_picture(p("one.png"), p("cpu/s_0001.png"), 64, p("cpu/s_0002.png"));
   // An existing file is not replaced without --force, and nothing opens before that is known.
   r = view(p("s.fvol") + " --screenshot " + p("one.png"));
@@ -208,8 +208,8 @@ TEST_F(ViewCommand, SavedTransferFunctionDrawsTheSamePictureInTheRenderer) {
                                  << "screenshot " << p("shot.png") << "\nquit\n";
   const std::string options = " --size 64 --samples 64 --hierarchy octree --termination 2";
   ASSERT_EQ(view(p("s.fvol") + options + " --script " + p("script.txt")).code, 0);
-  ASSERT_EQ(cli("render " + p("s.fvol") + " --backend cpu --step 0 -o " + p("cpu.png") + " --tf " +
-                p("tf.json") + " --range 2.5 4" + options)
+  ASSERT_EQ(cli("render --no-annotations " + p("s.fvol") + " --backend cpu --step 0 -o " +
+                p("cpu.png") + " --tf " + p("tf.json") + " --range 2.5 4" + options)
                 .code,
             0);
   expect_same_picture(p("shot.png"), p("cpu.png"), 64);
