@@ -127,8 +127,11 @@ TEST_F(ParaViewPresetFile, SavedPresetLoadsBackToTheSameTable) {
   EXPECT_THROW(
       save_paraview_preset(TransferFunction::preset("grayscale", 0, 1), dir_ / "g.json", false),
       Error);
+  // A missing folder is made, as every writer does; one that cannot be (a file in the way) fails.
+  save_paraview_preset(TransferFunction::preset("grayscale", 0, 1), dir_ / "new/sub/g.json");
+  EXPECT_TRUE(fs::is_regular_file(dir_ / "new/sub/g.json"));
   EXPECT_THROW(
-      save_paraview_preset(TransferFunction::preset("grayscale", 0, 1), dir_ / "no/such/g.json"),
+      save_paraview_preset(TransferFunction::preset("grayscale", 0, 1), dir_ / "g.json/sub/g.json"),
       Error);
 }
 
