@@ -26,6 +26,9 @@ TEST(Annotation, TextIsTheFontsCoverage) {
         ASSERT_EQ(p.at(n * kGlyphWidth + i, j)[0], kGlyphs[g][j][i]) << n << " " << i << "," << j;
   }
   EXPECT_EQ(text_width("abc"), 3 * kGlyphWidth);
+  EXPECT_EQ(drawable("|error| ≤ 0.5, 32³ − 1"), "|error| <= 0.5, 32^3 - 1");
+  EXPECT_EQ(drawable("Δt \x01"), "?t ?");
+  EXPECT_EQ(text_width("≤"), 2 * kGlyphWidth);
   // A byte outside printable ASCII is drawn as '?'; text off the picture is clipped.
   Picture q(kGlyphWidth, kGlyphHeight, {0, 0, 0}), r(kGlyphWidth, kGlyphHeight, {0, 0, 0});
   draw_text(q, 0, 0, "\xC3", {255, 255, 255});

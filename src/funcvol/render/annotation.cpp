@@ -46,9 +46,35 @@ void Picture::paste(const Picture& other, int x, int y) {
     for (int i = 0; i < other.width; ++i) set(x + i, y + j, other.at(i, j));
 }
 
-int text_width(std::string_view text) { return int(text.size()) * kGlyphWidth; }
+std::string drawable(std::string_view text) {
+  static constexpr std::pair<std::string_view, std::string_view> kSpelt[] = {
+      {"≤", "<="}, {"≥", ">="}, {"−", "-"}, {"–", "-"},   {"—", "-"},  {"×", "x"},
+      {"²", "^2"}, {"³", "^3"}, {"·", "*"}, {"…", "..."}, {"±", "+-"}, {"°", "deg"}};
+  std::string out;
+  for (std::size_t i = 0; i < text.size();) {
+    const unsigned char ch = static_cast<unsigned char>(text[i]);
+    if (ch < 0x80) {
+      out += ch >= 32 && ch <= 126 ? char(ch) : '?';
+      ++i;
+      continue;
+    }
+    // One UTF-8 sequence (or one stray byte): spelt when we know it, else '?'.
+    std::size_t n = ch >= 0xF0 ? 4 : ch >= 0xE0 ? 3 : ch >= 0xC0 ? 2 : 1;
+    n = std::min(n, text.size() - i);
+    const std::string_view sequence = text.substr(i, n);
+    std::string_view spelt = "?";
+    for (const auto& [symbol, ascii] : kSpelt)
+      if (symbol == sequence) spelt = ascii;
+    out += spelt;
+    i += n;
+  }
+  return out;
+}
 
-void draw_text(Picture& picture, int x, int y, std::string_view text, Rgb8 c) {
+int text_width(std::string_view text) { return int(drawable(text).size()) * kGlyphWidth; }
+
+void draw_text(Picture& picture, int x, int y, std::string_view utf8, Rgb8 c) {
+  const std::string text = drawable(utf8);
   for (std::size_t n = 0; n < text.size(); ++n) {
     const unsigned char ch = static_cast<unsigned char>(text[n]);
     const int g = ch >= 32 && ch <= 126 ? ch - 32 : '?' - 32;

@@ -1,8 +1,8 @@
 // render/annotation: what makes a picture explain itself without the command line that made it —
 // a title line, a colour bar with the value range and the field's name, and for volume renderings
 // the data box's outline with its axes — drawn into 8-bit RGB pictures (what write_png takes).
-// Text is printable ASCII in a 7×13 cell font (font_table.h, from matplotlib's DejaVu Sans Mono);
-// other bytes are drawn as '?'. No I/O.
+// Text is drawn in a 7×13 cell font of printable ASCII (font_table.h, from matplotlib's DejaVu
+// Sans Mono); other characters are spelt in ASCII where we use them, else '?'. No I/O.
 #pragma once
 #include <array>
 #include <cstdint>
@@ -34,7 +34,11 @@ struct Picture {
   void paste(const Picture& other, int x, int y);
 };
 
-int text_width(std::string_view text);
+// UTF-8 text as the font can draw it: printable ASCII kept, a few symbols our messages use spelt
+// in ASCII (≤ "<=", ≥ ">=", − and – and — "-", × "x", ² "^2", ³ "^3", · "*", …), any other
+// character "?".
+std::string drawable(std::string_view text);
+int text_width(std::string_view text);  // of drawable(text)
 // Text with its cell's top-left at (x, y), each glyph's coverage blended in colour c.
 void draw_text(Picture& picture, int x, int y, std::string_view text, Rgb8 c);
 
