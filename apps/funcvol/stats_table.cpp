@@ -16,6 +16,11 @@ bool ends_with(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() &&
          s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
+
+// e^prev is stored as −1 where a step was not measured against f(t − 1) (a forced I-frame):
+// null in JSON, an empty field in CSV.
+nlohmann::json previous(double v) { return v < 0 ? nlohmann::json(nullptr) : nlohmann::json(v); }
+std::string previous_text(double v) { return v < 0 ? std::string() : fmt::format("{:.6g}", v); }
 }  // namespace
 
 bool stats_format_known(const std::string& path) {
@@ -38,8 +43,8 @@ void write_stats(const std::string& path, const std::vector<StatsRow>& rows,
                             {"new_functions", r.frame.functions.size()},
                             {"evaluated_functions", s.evaluated},
                             {"one_point_functions", r.fit.spikes},
-                            {"e_max_prev", s.e_max_prev},
-                            {"e_rms_prev", s.e_rms_prev},
+                            {"e_max_prev", previous(s.e_max_prev)},
+                            {"e_rms_prev", previous(s.e_rms_prev)},
                             {"e_max_curr", s.e_max_curr},
                             {"e_rms_curr", s.e_rms_curr},
                             {"points", s.points},
@@ -59,12 +64,12 @@ void write_stats(const std::string& path, const std::vector<StatsRow>& rows,
     for (const StatsRow& r : rows) {
       const FrameStats& s = r.frame.stats;
       const ListChange c = list_change(r.frame);
-      text += fmt::format(
-          "{},{},{},{},{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{},{},{:.4f},{},{},{},{}\n", r.step,
-          r.frame.time, r.frame.type == FrameType::I ? "I" : "P", int(r.frame.mode),
-          r.frame.functions.size(), s.evaluated, r.fit.spikes, s.e_max_prev, s.e_rms_prev,
-          s.e_max_curr, s.e_rms_curr, s.points, s.met_threshold ? 1 : 0, s.seconds,
-          frame_kind(r.frame), c.updated, c.removed, r.bytes);
+      text += fmt::format("{},{},{},{},{},{},{},{},{},{:.6g},{:.6g},{},{},{:.4f},{},{},{},{}\n",
+                          r.step, r.frame.time, r.frame.type == FrameType::I ? "I" : "P",
+                          int(r.frame.mode), r.frame.functions.size(), s.evaluated, r.fit.spikes,
+                          previous_text(s.e_max_prev), previous_text(s.e_rms_prev), s.e_max_curr,
+                          s.e_rms_curr, s.points, s.met_threshold ? 1 : 0, s.seconds,
+                          frame_kind(r.frame), c.updated, c.removed, r.bytes);
     }
   }
   write_text_file(path, text, overwrite);

@@ -211,6 +211,10 @@ TEST_F(Cli, GenEncodeInfoVerifyEvalExportOnTheTornado) {
     std::string cell;
     for (int c = 0; c < 5; ++c) std::getline(ss, cell, ',');
     EXPECT_EQ(std::stoul(cell), j["frames"][rows]["functions"].get<std::size_t>());
+    // e_max_prev (column 8): empty where the step was not measured against the previous one,
+    // as info --json says null.
+    for (int c = 5; c < 8; ++c) std::getline(ss, cell, ',');
+    EXPECT_EQ(cell.empty(), j["frames"][rows]["e_max_prev"].is_null()) << line;
     ++rows;
   }
   EXPECT_EQ(rows, 3);
