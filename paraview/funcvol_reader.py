@@ -10,8 +10,9 @@ The reader `FuncvolReader` gives
     default) means the input's grid where the series came from one, else 64³;
   - output 1: the points and cells of the mesh named in `MeshFileName` (.vtu, .vtp, .vts, .vtr,
     .vti or legacy .vtk; none: empty), with the decoded field at its points; where the mesh has
-    a point array of the field's name (the data it was encoded from), that one is kept as
-    NAME_input and NAME_error = decoded − input is added;
+    a point array of the field's name (the data it was encoded from) and the time shown is the
+    mesh's own (its TimeValue, or the series has one step), that one is kept as NAME_input and
+    NAME_error = decoded − input is added;
   - time: the steps' times for ParaView's time slider; a time between two steps is evaluated
     between them (funcvol's continuous time), not snapped to a step;
   - field data: the file's e_th and, for the step shown (the one at or before the time), its
@@ -55,6 +56,7 @@ def read_mesh(path):
     append.Update()
     mesh = vtkUnstructuredGrid()
     mesh.ShallowCopy(append.GetOutput())
+    mesh.SetFieldData(data.GetFieldData())  # TimeValue, which the append filter drops
     return mesh
 
 
@@ -206,7 +208,12 @@ class FuncvolReader(VTKPythonAlgorithmBase):
             decoded = self._values(seq, t, step, lambda **when: seq.eval(points, **when))
             pd = dsa.WrapDataObject(out_mesh).PointData
             given = self._mesh.GetPointData().GetArray(name)
-            if given is not None and given.GetNumberOfComponents() == 1:
+            # The mesh's own values are of one time: its TimeValue, or the only step there is.
+            mesh_time = self._mesh.GetFieldData().GetArray("TimeValue")
+            mesh_time = mesh_time.GetValue(0) if mesh_time is not None else (
+                float(seq.times[0]) if len(seq) == 1 else None)
+            if (given is not None and given.GetNumberOfComponents() == 1 and
+                    mesh_time is not None and abs(mesh_time - t) <= 1e-9 * max(1.0, abs(t))):
                 out_mesh.GetPointData().RemoveArray(name)
                 original = numpy_support.vtk_to_numpy(given).astype(np.float64)
                 pd.append(original, name + "_input")

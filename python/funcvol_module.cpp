@@ -77,11 +77,8 @@ class PySequence {
 
   // `funcvol info --json` of the file, read on first use (io/file_report.h).
   py::dict info() const {
-    if (!info_) {
-      const std::string json = to_json(report_file(path_)).dump();
-      info_ = py::module_::import("json").attr("loads")(json);
-    }
-    return py::dict(*info_);
+    if (!info_) info_ = to_json(report_file(path_)).dump();
+    return py::module_::import("json").attr("loads")(*info_);  // a fresh dict: callers may edit it
   }
 
   py::list frames() const { return py::list(info()["frames"]); }
@@ -207,7 +204,7 @@ class PySequence {
 
   Sequence seq_;
   std::string path_;
-  mutable std::optional<py::object> info_;
+  mutable std::optional<std::string> info_;  // the JSON text, read on first use
 };
 
 // A series Python hands over one step at a time: shared points, the values of step t taken from
@@ -284,6 +281,7 @@ PySequence encode_numpy(const Points& points, const py::object& values, const st
                         bool overwrite, const std::string& field, std::optional<int> threads,
                         const py::object& progress, const py::kwargs& options) {
   std::vector<Vec3> p = points_of(points, "points");
+  if (p.empty()) throw py::value_error("points: no points (an (N, 3) array with N ≥ 1)");
   std::size_t count = 0;
   if (steps)
     count = *steps;

@@ -76,7 +76,7 @@ void encode_command(const Args& args, MpiJob* job) {
     rows.push_back(StatsRow{report.step, frame, report.fit, writer->bytes_written() - before});
     if (!frame.stats.met_threshold)
       std::fprintf(stderr, "\rfuncvol: warning: step %zu: e_max %.4g ≥ e_th %.4g (%s)\n",
-                   report.step, frame.stats.e_max_curr, options.settings.e_th_for(frame.scale),
+                   report.step, frame.stats.e_max_curr, report.e_th,
                    report.fit.brief().c_str());
     progress.update(++done, fmt::format("{} functions", frame.functions.size()));
   };

@@ -112,12 +112,21 @@ void export_command(const Args& args, const Globals& globals) {
       const std::vector<double> decoded = sequence.evaluate(t, at.points->positions);
       std::vector<float> error;
       if (!args.error_of.empty()) {
-        const Samples given =
-            truth ? truth->read_step(input_step(*truth, args.error_of, cursor.steps(), t)) : at;
+        // The data of step t: one step of input serves a file of one step only.
+        const Series& source = truth ? *truth : *mesh;
+        if (source.step_count() != cursor.steps())
+          throw Error(args.error_of + ": " + std::to_string(source.step_count()) +
+                      " steps, the file has " + std::to_string(cursor.steps()) +
+                      " (--error-of needs the series the file was encoded from)");
+        const Samples given = truth ? truth->read_step(t) : at;
         if (given.size() != decoded.size())
           throw Error(args.error_of + ": step " + std::to_string(t) + " has " +
                       std::to_string(given.size()) + " values for the mesh's " +
                       std::to_string(decoded.size()) + " points");
+        if (truth && given.points->positions != at.points->positions)
+          throw Error(args.error_of + ": step " + std::to_string(t) +
+                      ": its points are not the mesh's (same count, other places or order); "
+                      "give the series the mesh came from");
         float lo = given.values.empty() ? 0.f : given.values.front(), hi = lo;
         for (float v : given.values) lo = std::min(lo, v), hi = std::max(hi, v);
         error.resize(decoded.size());

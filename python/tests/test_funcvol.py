@@ -164,8 +164,10 @@ def test_an_absolute_bound_holds_on_every_point_in_data_units(tmp_path):
     for t in range(len(kelvin)):
         err = np.abs(seq.eval(points, step=t) - kelvin[t].astype(np.float64))
         assert err.max() <= 0.05, f"step {t}: {err.max()} K"
-        assert err.max() == pytest.approx(seq.frames[t]["e_max_abs"], rel=1e-5)
-    assert seq.info["e_max_abs"] == pytest.approx(max(f["e_max_abs"] for f in seq.frames))
+        if seq.frames[t]["mode"] != 2:  # a mode-2 frame stores its group's scale: None
+            assert err.max() == pytest.approx(seq.frames[t]["e_max_abs"], rel=1e-5)
+    assert seq.info["e_max_abs"] == pytest.approx(
+        max(f["e_max_abs"] for f in seq.frames if f["e_max_abs"] is not None))
     both = funcvol.encode(points, kelvin, str(tmp_path / "b.fvol"), abs=0.5, error=0.01)
     for t in range(len(kelvin)):
         y = kelvin[t].astype(np.float64)

@@ -146,9 +146,10 @@ TEST_F(Cli, AnAbsoluteBoundIsStoredVerifiedAndReported) {
   EXPECT_EQ(j["abs_error"], 0.05);
   EXPECT_EQ(j["e_th"], 0.0);
   EXPECT_LE(j["e_max_abs"].get<double>(), 0.05);
-  for (const auto& f : j["frames"])
-    EXPECT_DOUBLE_EQ(f["e_max_abs"].get<double>(),
-                     f["e_max"].get<double>() * f["scale"].get<double>());
+  for (const auto& f : j["frames"])  // null only where a mode-2 frame stores its group's scale
+    if (f["mode"] != 2)
+      EXPECT_DOUBLE_EQ(f["e_max_abs"].get<double>(),
+                       f["e_max"].get<double>() * f["scale"].get<double>());
   // Without --abs, no absolute bound is stored: null.
   ASSERT_EQ(run("encode " + p("h") + " -o " + p("r.fvol")).code, 0);
   EXPECT_TRUE(nlohmann::json::parse(run("info --json " + p("r.fvol")).out)["abs_error"].is_null());

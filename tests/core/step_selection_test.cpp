@@ -19,6 +19,7 @@ TEST(StepSelection, EachFormGivesItsSteps) {
   EXPECT_EQ(parse_steps("0:9:4", 10), Steps({0, 4, 8}));
   EXPECT_EQ(parse_steps("7,1:2,0:8:4", 10), Steps({0, 1, 2, 4, 7, 8}));  // sorted, each once
   EXPECT_EQ(parse_steps("4:4", 5), Steps({4}));
+  EXPECT_EQ(parse_steps("5:9:18446744073709551615", 10), Steps({5}));  // no wrap-around
 }
 
 TEST(StepSelection, AgreesWithMembershipOnEveryStep) {

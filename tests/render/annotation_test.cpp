@@ -28,6 +28,7 @@ TEST(Annotation, TextIsTheFontsCoverage) {
   EXPECT_EQ(text_width("abc"), 3 * kGlyphWidth);
   EXPECT_EQ(drawable("|error| ≤ 0.5, 32³ − 1"), "|error| <= 0.5, 32^3 - 1");
   EXPECT_EQ(drawable("Δt \x01"), "?t ?");
+  EXPECT_EQ(drawable("caf\xE9.vtu"), "caf?.vtu");  // Latin-1: one byte, not the ASCII after it
   EXPECT_EQ(text_width("≤"), 2 * kGlyphWidth);
   // A byte outside printable ASCII is drawn as '?'; text off the picture is clipped.
   Picture q(kGlyphWidth, kGlyphHeight, {0, 0, 0}), r(kGlyphWidth, kGlyphHeight, {0, 0, 0});

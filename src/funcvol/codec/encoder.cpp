@@ -119,8 +119,7 @@ void SummaryTally::add(const Frame& frame, const StepReport& report) {
   s_.points += n;
   s_.input_bytes += n * 4;
   s_.e_max = std::max(s_.e_max, frame.stats.e_max_curr);
-  // The frame's scale is the step's own (I-frames: the group's, which is the step's).
-  s_.e_max_abs = std::max(s_.e_max_abs, frame.stats.e_max_curr * frame.scale);
+  s_.e_max_abs = std::max(s_.e_max_abs, report.e_max_abs);
   sum_sq_unit_ += frame.stats.e_rms_curr * frame.stats.e_rms_curr * double(n);
   sum_sq_data_ += report.sum_sq_data;
   lo_ = std::min(lo_, report.value_min);

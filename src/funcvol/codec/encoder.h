@@ -39,6 +39,8 @@ struct StepReport {
   FitReport fit;
   double sum_sq_data = 0;               // Σ (y − f)² over the step's points, in data units
   double value_min = 0, value_max = 0;  // of the step's input values (PSNR over the series)
+  double e_th = 0;       // the bound this step had to meet, relative to its own value scale
+  double e_max_abs = 0;  // max |f̂ − f| over the step's points, in the data's units
 };
 
 struct ErrorMeasure {

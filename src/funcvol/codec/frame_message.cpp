@@ -40,6 +40,8 @@ std::vector<std::uint8_t> encode_step_message(const Frame& frame, const StepRepo
   w.f64(report.sum_sq_data);
   w.f64(report.value_min);
   w.f64(report.value_max);
+  w.f64(report.e_th);
+  w.f64(report.e_max_abs);
   if (report.step > std::numeric_limits<std::uint32_t>::max())
     throw Error(fmt::format("step {} does not fit a frame's u32 step index", report.step));
   w.f32(frame.budget);
@@ -77,6 +79,8 @@ StepMessage decode_step_message(std::span<const std::uint8_t> bytes, const std::
   m.report.sum_sq_data = r.f64();
   m.report.value_min = r.f64();
   m.report.value_max = r.f64();
+  m.report.e_th = r.f64();
+  m.report.e_max_abs = r.f64();
   const float budget = r.f32();
   if (!(std::isfinite(budget) && budget >= 0)) throw Error(context + ": bad quantisation budget");
   const std::uint32_t base = r.u32();

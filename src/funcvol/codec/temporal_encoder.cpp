@@ -267,6 +267,8 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report, FitProfile* p
   const ErrorMeasure m = measure_errors(samples.values, decoded, own.scale);
   frame.stats.e_max_curr = m.e_max;
   frame.stats.e_rms_curr = m.e_rms;
+  rep.e_th = e_th;
+  rep.e_max_abs = m.e_max * own.scale;  // (a mode-2 frame's scale is its group's, not its own)
   rep.sum_sq_data = m.sum_sq_data;
   frame.stats.points = samples.size();
   frame.stats.evaluated = std::uint32_t(previous_.size());

@@ -51,7 +51,10 @@ std::vector<std::size_t> parse_steps(const std::string& text, std::size_t step_c
                                      (step_count == 0 ? std::string(" is past the end (no steps)")
                                                       : " is past the last step, " +
                                                             std::to_string(step_count - 1)));
-    for (std::size_t t = a; t <= b; t += s) out.push_back(t);
+    for (std::size_t t = a;; t += s) {
+      out.push_back(t);
+      if (b - t < s) break;  // (t + s would pass b, or wrap around)
+    }
     if (comma == std::string_view::npos) break;
     rest.remove_prefix(comma + 1);
   }

@@ -100,17 +100,24 @@ CreatedDirectories::CreatedDirectories(const fs::path& target) {
     if (dir == dir.parent_path()) break;
   }
   for (auto it = missing.rbegin(); it != missing.rend(); ++it) {
-    if (!fs::create_directory(*it, ec) && ec) {
+    const bool made = fs::create_directory(*it, ec);
+    if (ec) {
       const std::string problem = it->string() + ": cannot create directory: " + ec.message();
+      on_interrupt_.clear();
       remove_empty(created_);  // the ones made so far
       created_.clear();
       throw Error(problem);
     }
+    if (!made) continue;  // someone else made it meanwhile: not ours to remove
     created_.push_back(*it);
+    on_interrupt_.emplace_back(*it, RemoveOnInterrupt::Removal::IfEmpty);
   }
 }
 
-CreatedDirectories::~CreatedDirectories() { remove_empty(created_); }
+CreatedDirectories::~CreatedDirectories() {
+  on_interrupt_.clear();
+  remove_empty(created_);
+}
 
 AtomicPath::AtomicPath(fs::path target, bool overwrite, OutputKind kind)
     : target_(std::move(target)), overwrite_(overwrite), kind_(kind) {

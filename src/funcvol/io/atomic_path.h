@@ -33,18 +33,25 @@ class CreatedDirectories {
   CreatedDirectories() = default;
   // Throws Error "DIR: cannot create directory: …".
   explicit CreatedDirectories(const std::filesystem::path& target);
-  CreatedDirectories(CreatedDirectories&& other) noexcept : created_(std::move(other.created_)) {
+  CreatedDirectories(CreatedDirectories&& other) noexcept
+      : created_(std::move(other.created_)), on_interrupt_(std::move(other.on_interrupt_)) {
     other.created_.clear();
+    other.on_interrupt_.clear();
   }
   CreatedDirectories& operator=(CreatedDirectories&& other) noexcept {
     std::swap(created_, other.created_);  // ours goes with `other`, which removes it
+    std::swap(on_interrupt_, other.on_interrupt_);
     return *this;
   }
   ~CreatedDirectories();
-  void keep() { created_.clear(); }
+  void keep() {
+    created_.clear();
+    on_interrupt_.clear();
+  }
 
  private:
   std::vector<std::filesystem::path> created_;  // outermost first
+  std::vector<RemoveOnInterrupt> on_interrupt_;  // the same, removed while empty on a signal
 };
 
 class AtomicPath {

@@ -45,7 +45,7 @@ FileReport report_file(const std::string& path) {
     fr.scale = f.scale;
     fr.e_max = f.stats.e_max_curr;
     fr.e_rms = f.stats.e_rms_curr;
-    fr.e_max_abs = f.stats.e_max_curr * f.scale;  // a frame's scale is its step's own
+    if (f.mode != Mode::Reoptimise) fr.e_max_abs = f.stats.e_max_curr * f.scale;
     // The file writes −1 where a step was not measured against f(t − 1) (forced I-frames).
     if (f.stats.e_max_prev >= 0) fr.e_max_prev = f.stats.e_max_prev;
     if (f.stats.e_rms_prev >= 0) fr.e_rms_prev = f.stats.e_rms_prev;
@@ -55,7 +55,7 @@ FileReport report_file(const std::string& path) {
     r.frame_bytes += fr.bytes;
     r.function_bytes += fr.function_bytes + fr.change_bytes;
     r.e_max = std::max(r.e_max, fr.e_max);
-    r.e_max_abs = std::max(r.e_max_abs, fr.e_max_abs);
+    r.e_max_abs = std::max(r.e_max_abs, fr.e_max_abs.value_or(0.0));
     r.frames.push_back(std::move(fr));
   }
   return r;
@@ -84,7 +84,7 @@ nlohmann::json to_json(const FileReport& r) {
                       {"budget", f.budget},
                       {"lambda_step", f.lambda_step},
                       {"e_max", f.e_max},
-                      {"e_max_abs", f.e_max_abs},
+                      {"e_max_abs", optional(f.e_max_abs)},
                       {"offset", f.offset},
                       {"scale", f.scale},
                       {"e_rms", f.e_rms},

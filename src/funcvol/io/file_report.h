@@ -26,7 +26,9 @@ struct FrameReport {
   std::uint64_t change_bytes = 0;    // of it, an update frame's change stream
   double budget = 0, lambda_step = 0, offset = 0, scale = 1;
   double e_max = 0, e_rms = 0;  // relative to the step's value scale (its frame's `scale`)
-  double e_max_abs = 0;         // e_max · scale: the largest |f̂ − f| in the data's units
+  // e_max · the step's value scale: the largest |f̂ − f| in the data's units. None for a mode-2
+  // (re-optimised) I-frame, whose stored scale is its group's, not the step's own.
+  std::optional<double> e_max_abs;
   std::optional<double> e_max_prev, e_rms_prev;  // none where not measured against f(t − 1)
   double seconds = 0;
   bool met_threshold = true;
@@ -38,7 +40,8 @@ struct FileReport {
   unsigned format_version = 0;
   std::uint64_t bytes = 0;  // the file's size
   std::uint64_t functions = 0, frame_bytes = 0, function_bytes = 0;
-  double e_max = 0, e_max_abs = 0;
+  double e_max = 0;
+  double e_max_abs = 0;  // over the frames that know it (see FrameReport::e_max_abs)
   std::vector<FrameReport> frames;
 
   double ratio() const { return bytes ? double(info.input_bytes) / double(bytes) : 0; }

@@ -5,9 +5,11 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <mutex>
 #include <set>
+#include <vector>
 #include <string>
 #include <thread>
 
@@ -19,6 +21,7 @@ namespace {
 struct Registry {
   std::mutex mutex;
   std::multiset<fs::path> paths;
+  std::multiset<fs::path> empty_dirs;  // removed only when empty, innermost first
 };
 
 // Never destroyed: a signal during exit() must still find it.
@@ -49,6 +52,14 @@ sigset_t interrupt_signals() {
     std::error_code ignored;
     fs::remove_all(p, ignored);
   }
+  std::vector<fs::path> dirs(r.empty_dirs.begin(), r.empty_dirs.end());
+  std::sort(dirs.begin(), dirs.end(), [](const fs::path& a, const fs::path& b) {
+    return a.string().size() > b.string().size();  // a child's path is longer than its parent's
+  });
+  for (const fs::path& d : dirs) {
+    std::error_code ignored;
+    if (fs::is_directory(d, ignored) && fs::is_empty(d, ignored)) fs::remove(d, ignored);
+  }
   // End the process as the signal would have: default action, delivered to this thread.
   ::signal(signal_number, SIG_DFL);
   sigset_t one;
@@ -72,16 +83,17 @@ void install_interrupt_cleanup() {
   std::thread(watch).detach();
 }
 
-RemoveOnInterrupt::RemoveOnInterrupt(fs::path path) : path_(std::move(path)) {
+RemoveOnInterrupt::RemoveOnInterrupt(fs::path path, Removal how)
+    : path_(std::move(path)), how_(how) {
   if (path_.empty()) return;
   std::lock_guard lock(registry().mutex);
-  registry().paths.insert(path_);
+  (how_ == Removal::Tree ? registry().paths : registry().empty_dirs).insert(path_);
 }
 
 RemoveOnInterrupt::~RemoveOnInterrupt() { release(); }
 
 RemoveOnInterrupt::RemoveOnInterrupt(RemoveOnInterrupt&& other) noexcept
-    : path_(std::move(other.path_)) {
+    : path_(std::move(other.path_)), how_(other.how_) {
   other.path_.clear();
 }
 
@@ -89,6 +101,7 @@ RemoveOnInterrupt& RemoveOnInterrupt::operator=(RemoveOnInterrupt&& other) noexc
   if (this != &other) {
     release();
     path_ = std::move(other.path_);
+    how_ = other.how_;
     other.path_.clear();
   }
   return *this;
@@ -97,7 +110,7 @@ RemoveOnInterrupt& RemoveOnInterrupt::operator=(RemoveOnInterrupt&& other) noexc
 void RemoveOnInterrupt::release() {
   if (path_.empty()) return;
   std::lock_guard lock(registry().mutex);
-  auto& paths = registry().paths;
+  auto& paths = how_ == Removal::Tree ? registry().paths : registry().empty_dirs;
   if (auto it = paths.find(path_); it != paths.end()) paths.erase(it);
   path_.clear();
 }

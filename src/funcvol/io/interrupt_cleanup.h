@@ -18,8 +18,11 @@ void install_interrupt_cleanup();
 // Registers `path` (a file or a directory tree) for removal on interrupt while alive.
 class RemoveOnInterrupt {
  public:
+  // Tree: the path and all below it (a temporary); IfEmpty: a directory we created for an
+  // output, removed only when empty, after every Tree path is gone.
+  enum class Removal { Tree, IfEmpty };
   RemoveOnInterrupt() = default;
-  explicit RemoveOnInterrupt(std::filesystem::path path);
+  explicit RemoveOnInterrupt(std::filesystem::path path, Removal how = Removal::Tree);
   ~RemoveOnInterrupt();
   RemoveOnInterrupt(RemoveOnInterrupt&& other) noexcept;
   RemoveOnInterrupt& operator=(RemoveOnInterrupt&& other) noexcept;
@@ -30,6 +33,7 @@ class RemoveOnInterrupt {
 
  private:
   std::filesystem::path path_;
+  Removal how_ = Removal::Tree;
 };
 
 // Removes ".NAME.tmp.PID[.N]" and ".NAME.old.PID" beside `target` that belong to this user and

@@ -73,7 +73,7 @@ vtkSmartPointer<vtkDataSet> mesh_geometry(const MeshValues& step) {
   if (step.mesh_file.empty()) {
     auto cloud = vtkSmartPointer<vtkPolyData>::New();
     vtkNew<vtkPoints> points;
-    points->SetDataTypeToFloat();
+    points->SetDataTypeToDouble();  // positions are float64 (georeferenced data too)
     points->SetNumberOfPoints(static_cast<vtkIdType>(step.positions.size()));
     vtkNew<vtkCellArray> vertices;
     for (std::size_t i = 0; i < step.positions.size(); ++i) {

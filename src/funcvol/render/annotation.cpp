@@ -61,6 +61,11 @@ std::string drawable(std::string_view text) {
     // One UTF-8 sequence (or one stray byte): spelt when we know it, else '?'.
     std::size_t n = ch >= 0xF0 ? 4 : ch >= 0xE0 ? 3 : ch >= 0xC0 ? 2 : 1;
     n = std::min(n, text.size() - i);
+    for (std::size_t k = 1; k < n; ++k)  // a sequence cut short ends at its first non-continuation
+      if ((static_cast<unsigned char>(text[i + k]) & 0xC0) != 0x80) {
+        n = k;
+        break;
+      }
     const std::string_view sequence = text.substr(i, n);
     std::string_view spelt = "?";
     for (const auto& [symbol, ascii] : kSpelt)
@@ -97,9 +102,14 @@ std::optional<std::array<double, 2>> project(const Camera& camera, Vec3 world, i
 
 namespace {
 
+// Whether a projected point is near enough to the picture to be drawn with int coordinates.
+bool drawable_at(const std::array<double, 2>& p) {
+  return std::abs(p[0]) < 1e6 && std::abs(p[1]) < 1e6;
+}
+
 void draw_line(Picture& p, std::array<double, 2> a, std::array<double, 2> b, Rgb8 c) {
+  if (!drawable_at(a) || !drawable_at(b)) return;  // an end next to the eye: nothing sensible
   const int n = int(std::ceil(std::max(std::abs(b[0] - a[0]), std::abs(b[1] - a[1])))) + 1;
-  if (n > 100000) return;  // far off the picture: nothing sensible to draw
   for (int k = 0; k <= n; ++k) {
     const double t = double(k) / n;
     p.blend(int(std::lround(a[0] + t * (b[0] - a[0]))), int(std::lround(a[1] + t * (b[1] - a[1]))),
@@ -125,7 +135,8 @@ void draw_box_outline(Picture& picture, const Camera& camera, const Box3& box) {
     }
   static constexpr const char* kAxes[3] = {"x", "y", "z"};
   for (int axis = 0; axis < 3; ++axis)
-    if (const auto end = project(camera, corner(1 << axis), picture.width, picture.height))
+    if (const auto end = project(camera, corner(1 << axis), picture.width, picture.height);
+        end && drawable_at(*end))
       draw_text(picture, int((*end)[0]) + 3, int((*end)[1]) - kGlyphHeight / 2, kAxes[axis], kEdge);
 }
 
