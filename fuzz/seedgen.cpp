@@ -51,6 +51,8 @@ int frame_messages(const fs::path& out, int argc, char** argv) {
       report.sum_sq_data = 1.5;
       report.value_min = -1;
       report.value_max = 2;
+      report.e_th = 0.05;
+      report.e_max_abs = 0.125;
       const auto bytes = funcvol::encode_step_message(reader.read_frame(i), report);
       const fs::path file = out / (fs::path(argv[a]).stem().string() + "_" + std::to_string(i));
       std::ofstream(file, std::ios::binary)

@@ -322,10 +322,16 @@ PySequence encode_numpy(const Points& points, const py::object& values, const st
       request.format_version = py::cast<std::uint32_t>(value);
     else if (k == "quant_budget")
       request.quant_budget = py::cast<double>(value);
+    else if (k == "axis_scale") {
+      const auto w = py::cast<std::vector<double>>(value);
+      if (w.size() != 3) throw py::value_error("axis_scale: three weights (x, y, z)");
+      request.axis_scale = std::array<double, 3>{w[0], w[1], w[2]};
+    } else if (k == "min_points_per_function")
+      request.min_points_per_function = py::cast<double>(value);
     else
       throw py::value_error("encode: unknown option '" + k +
                             "' (alpha, norm, pframe_norm, basis, max_functions, coarse_to_fine, "
-                            "format_version, quant_budget)");
+                            "format_version, quant_budget, axis_scale, min_points_per_function)");
   }
   EncodeOptions encode_options;
   try {
@@ -356,6 +362,10 @@ PySequence encode_numpy(const Points& points, const py::object& values, const st
       SequenceInfo named = info;
       named.field = field;
       writer = std::make_unique<ContainerWriter>(path, named, overwrite);
+    };
+    callbacks.warning = [&](const std::string& w) {
+      py::gil_scoped_acquire gil;
+      if (PyErr_WarnEx(PyExc_UserWarning, w.c_str(), 1) != 0) throw py::error_already_set();
     };
     std::size_t done = 0;
     callbacks.frame = [&](const Frame& f, const StepReport&) {
@@ -437,7 +447,9 @@ PYBIND11_MODULE(funcvol, m) {
         "none when abs is given); abs: max |decoded − input| in the data's units (both hold "
         "when both are given). Options as `funcvol encode`: error, abs, "
         "normalize, temporal, modes, gof, and as keywords alpha, norm, pframe_norm, basis, "
-        "max_functions, coarse_to_fine, format_version, quant_budget. threads: as --threads "
+        "max_functions, coarse_to_fine, format_version, quant_budget, axis_scale (x, y, z), "
+        "min_points_per_function (a UserWarning when the axes' spacing differs >10×). "
+        "threads: as --threads "
         "(default: OMP_NUM_THREADS, else all cores); progress: called as progress(done, total) "
         "after each step (an exception it raises stops the encoding). Returns the Sequence "
         "read back.");

@@ -4,6 +4,7 @@
 // the one file (codec/distributed_encode).
 #include <fmt/format.h>
 
+#include <array>
 #include <cstdio>
 #include <fstream>
 #include <memory>
@@ -32,6 +33,7 @@ struct Args {
   std::string modes = "rate";
   double error = 0.05, abs_error = 0;
   double quant_budget = kDefaultQuantBudget;
+  std::array<double, 3> axis_scale{1, 1, 1};
   bool reproducible = false;
   std::string assignment = "round-robin";
 };
@@ -63,6 +65,9 @@ void encode_command(const Args& args, MpiJob* job) {
     i.field = args.field.empty() ? series->field_name() : args.field;
     writer = std::make_unique<ContainerWriter>(args.out, i, args.force);
   };
+  callbacks.warning = [&](const std::string& w) {
+    if (root) std::fprintf(stderr, "\rfuncvol: warning: %s\n", w.c_str());
+  };
   std::size_t done = 0;
   callbacks.frame = [&](const Frame& frame, const StepReport& report) {
     const std::uint64_t before = writer->bytes_written();
@@ -76,8 +81,7 @@ void encode_command(const Args& args, MpiJob* job) {
     rows.push_back(StatsRow{report.step, frame, report.fit, writer->bytes_written() - before});
     if (!frame.stats.met_threshold)
       std::fprintf(stderr, "\rfuncvol: warning: step %zu: e_max %.4g ≥ e_th %.4g (%s)\n",
-                   report.step, frame.stats.e_max_curr, report.e_th,
-                   report.fit.brief().c_str());
+                   report.step, frame.stats.e_max_curr, report.e_th, report.fit.brief().c_str());
     progress.update(++done, fmt::format("{} functions", frame.functions.size()));
   };
   DistributedOptions distributed;
@@ -146,7 +150,8 @@ void add_encode(CLI::App& app, const Globals& globals) {
                   "group of frames: mode 3 (I-frame) at every GOF-th step")
       ->capture_default_str();
   sub->add_option("--max-functions", args->request.max_functions,
-                  "cap per step (0 = number of points); hitting it fails the step loudly");
+                  "cap per step (0 = number of points); hitting it fails the step loudly")
+      ->capture_default_str();
   sub->add_option("--coarse-to-fine", args->request.coarse_levels,
                   "I-frames: fit every 2^L-th grid point per axis first, then each finer level "
                   "(smooth fields: faster and fewer functions; fields with jumps: faster, more)")
@@ -161,9 +166,23 @@ void add_encode(CLI::App& app, const Globals& globals) {
   sub->add_option("--format-version", args->request.format_version,
                   "4: quantised, range-coded functions with update and skip frames (smallest "
                   "files); 3: the same without update frames; 1 (axis) or 2 (oriented): float32 "
-                  "parameters, readable by funcvol 0.1")
+                  "parameters, readable by funcvol 0.1; 5, written with --axis-scale: 4 with "
+                  "axis weights")
       ->capture_default_str()
-      ->check(CLI::Range(1, 4));
+      ->check(CLI::Range(1, 5));
+  sub->add_option("--axis-scale", args->axis_scale,
+                  "SX,SY,SZ: weigh the axes before fitting, for axes in different units "
+                  "(longitude, latitude in degrees, depth in metres: e.g. 1,1,0.01); stored in "
+                  "the file and applied by every decoder and renderer (which show the weighted "
+                  "box). Without it the encoder warns when the samples' spacing differs >10× "
+                  "between axes")
+      ->delimiter(',');
+  sub->add_option("--min-points-per-function", args->request.min_points_per_function,
+                  fmt::format("stop with an error when a step needs more than one function per "
+                              "this many points (and more than {}), naming the likely cause; 0: "
+                              "never",
+                              EncodeOptions{}.min_guarded_functions))
+      ->capture_default_str();
   sub->add_option("--quant-budget", args->quant_budget,
                   "β, formats 3–4: quantising one function may cost at most β·e_th in e_max; later "
                   "functions correct it (larger: fewer bytes per function, more functions)")
@@ -184,6 +203,7 @@ void add_encode(CLI::App& app, const Globals& globals) {
     if (sub->count("--error") > 0) args->request.error = args->error;
     if (sub->count("--abs") > 0) args->request.abs_error = args->abs_error;
     if (sub->count("--modes") > 0) args->request.modes = args->modes;
+    if (sub->count("--axis-scale") > 0) args->request.axis_scale = args->axis_scale;
     // Join the MPI job first: every rank must reach the same collective steps. A failure on a
     // worker goes to rank 0, which prints it and ends the job (no rank writes anything but 0).
     std::unique_ptr<MpiJob> job = join_mpi_job();

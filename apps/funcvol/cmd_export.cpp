@@ -22,17 +22,8 @@ namespace funcvol::cli {
 
 Grid export_grid(const SequenceInfo& info, int points_longest_axis) {
   if (points_longest_axis <= 0 && !info.grids.empty()) return info.grids.front();
-  const int n = points_longest_axis > 0 ? points_longest_axis : 64;
-  const Box3& b = info.world_bounds;
-  const Vec3 e = b.extent();
-  const double longest = std::max({e.x, e.y, e.z});
-  Grid g;
-  g.origin = b.lo;
-  for (int a = 0; a < 3; ++a) {
-    g.dims[a] = longest > 0 ? std::max(2, int(std::lround((n - 1) * e[a] / longest)) + 1) : 2;
-    g.spacing[a] = e[a] > 0 ? e[a] / (g.dims[a] - 1) : 1.0;
-  }
-  return g;
+  return proportional_grid(info.world_bounds, info.domain,
+                           points_longest_axis > 0 ? points_longest_axis : 64);
 }
 
 namespace {

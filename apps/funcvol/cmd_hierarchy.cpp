@@ -35,6 +35,7 @@ void add_hierarchy(CLI::App& app, const Globals& globals) {
   sub->add_flag("--all", args->all, "every step, and the sums over steps (the default)")
       ->excludes(step);
   sub->add_option("--type", args->type, "bsp (paper) or octree (Jang et al. 2004)")
+      ->capture_default_str()
       ->check(CLI::IsMember(choices<HierarchyType>()));
   sub->add_option("--max-per-cell", args->options.max_per_cell,
                   "M_max: split cells listing more functions")

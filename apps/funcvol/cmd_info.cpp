@@ -35,6 +35,9 @@ void add_info(CLI::App& app, const Globals& /*globals*/) {
         to_string(info.settings.norm), to_string(info.settings.basis), r.format_version,
         to_string(info.settings.temporal), to_string(info.settings.modes), info.settings.gof,
         info.settings.cutoff, static_cast<unsigned long long>(info.points_per_step));
+    if (info.domain.weighted())
+      std::printf("axes weighted by %g, %g, %g before the unit scale (--axis-scale)\n",
+                  info.domain.axis_scale.x, info.domain.axis_scale.y, info.domain.axis_scale.z);
     if (r.format_version >= 3)
       std::printf(
           "quantised: budget b = %g·e_th per function (Δλ = 2b/%d; Δ ln σ, Δμ and the rotation's "

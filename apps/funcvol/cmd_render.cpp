@@ -57,7 +57,7 @@ std::vector<std::uint8_t> annotated(const Image& image, const Scene& scene,
                                     const SequenceInfo& info, const std::vector<std::string>& title,
                                     int* width, int* height) {
   Picture picture = Picture::of(image.width, image.height, image.to_rgb8());
-  draw_box_outline(picture, scene.camera, info.world_bounds);
+  draw_box_outline(picture, scene.camera, info.domain.view_box(info.world_bounds));
   auto byte = [](float c) { return std::uint8_t(std::lround(255 * std::clamp(c, 0.f, 1.f))); };
   const Rgb8 background{byte(scene.background.r), byte(scene.background.g),
                         byte(scene.background.b)};
@@ -104,7 +104,7 @@ void add_render(CLI::App& app, const Globals& globals) {
   CLI::App* sub = app.add_subcommand(
       "render", "volume rendering of a step to PNG: ray casting or slicing, global or BSP/octree");
   sub->add_option("file", args->file, ".fvol file")->required();
-  auto* step = sub->add_option("--step", args->step, "time step index");
+  auto* step = sub->add_option("--step", args->step, "time step index (this, --steps or --time)");
   auto* steps =
       sub->add_option("--steps", args->steps,
                       "steps A, A:B, A:B:S or comma lists of them, numbered PNGs on one colour "

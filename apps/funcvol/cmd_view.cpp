@@ -30,7 +30,8 @@ void add_view(CLI::App& app, const Globals& globals) {
       "interactive viewer (GLFW + OpenGL 4.5): play the steps, orbit, change the "
       "renderer and edit the transfer function");
   sub->add_option("file", args->file, ".fvol file")->required();
-  sub->add_option("--step", args->step, "step shown first (and the one --screenshot draws)");
+  sub->add_option("--step", args->step, "step shown first (and the one --screenshot draws)")
+      ->capture_default_str();
   auto* shot = sub->add_option("--screenshot", args->screenshot,
                                "draw the step once at --size into this PNG and exit");
   sub->add_option("--script", args->script,

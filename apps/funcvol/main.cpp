@@ -86,6 +86,8 @@ std::string flag_of(const std::string& option) {
       {"pframe_norm", "--pframe-norm"},
       {"temporal", "--temporal"},
       {"basis", "--basis"},
+      {"axis_scale", "--axis-scale"},
+      {"min_points_per_function", "--min-points-per-function"},
   };
   for (const auto& [name, flag] : kFlags)
     if (name == option) return std::string(flag);
@@ -149,6 +151,7 @@ int main(int argc, char** argv) {
   cli::Globals globals;
   app.add_option("--threads", globals.threads,
                  "threads to use (0: OMP_NUM_THREADS if set, else all cores)")
+      ->capture_default_str()
       ->check(CLI::Range(0, 1024));
   app.add_option("--max-memory", globals.max_memory,
                  "largest grid, cache, image or tree one step may allocate (8G, 512M; default: "

@@ -105,7 +105,8 @@ StepFieldOptions step_field_options(const RenderArgs& a) {
 
 Scene make_scene(const RenderArgs& a, const SequenceInfo& info, std::array<double, 2> range) {
   Scene scene;
-  scene.camera = Camera::framing(info.world_bounds, a.azimuth, a.elevation, a.fov);
+  scene.camera =
+      Camera::framing(info.domain.view_box(info.world_bounds), a.azimuth, a.elevation, a.fov);
   if (a.distance) scene.camera.distance = *a.distance;
   scene.camera.validate();
   if (!a.range.empty()) range = {a.range[0], a.range[1]};

@@ -7,21 +7,9 @@
 
 namespace funcvol::viewer {
 
-Grid coarse_grid(const Box3& bounds, int points) {
-  const Vec3 extent = bounds.extent();
-  const double longest = std::max({extent.x, extent.y, extent.z});
-  Grid g;
-  g.origin = bounds.lo;
-  for (int a = 0; a < 3; ++a) {
-    const double share = longest > 0 ? extent[a] / longest : 1.0;
-    g.dims[std::size_t(a)] = std::max(2, int(std::lround((points - 1) * share)) + 1);
-    g.spacing[a] = extent[a] / (g.dims[std::size_t(a)] - 1);
-  }
-  return g;
-}
-
 std::vector<double> coarse_values(const Sequence& sequence, std::size_t t, int points) {
-  return sequence.evaluate_grid(t, coarse_grid(sequence.info.world_bounds, points));
+  return sequence.evaluate_grid(
+      t, proportional_grid(sequence.info.world_bounds, sequence.info.domain, points));
 }
 
 std::uint32_t Histogram::max_count() const {

@@ -11,10 +11,7 @@
 
 namespace funcvol::viewer {
 
-// A lattice over the data's world bounds with `points` nodes along the longest side (at least 2
-// per axis), the other sides in proportion.
-Grid coarse_grid(const Box3& world_bounds, int points);
-// Step t's values at the nodes of coarse_grid(info.world_bounds, points).
+// Step t's values at the nodes of proportional_grid(info.world_bounds, info.domain, points).
 std::vector<double> coarse_values(const Sequence& sequence, std::size_t t, int points = 32);
 
 struct Histogram {

@@ -180,6 +180,25 @@ def test_an_absolute_bound_holds_on_every_point_in_data_units(tmp_path):
         funcvol.encode(points, kelvin, str(tmp_path / "x.fvol"), abs=-1.0)
 
 
+def test_axis_scale_is_stored_and_applied_and_unweighted_units_warn(tmp_path):
+    """Depth in metres below a grid in degrees: without axis_scale a UserWarning names the weights
+    that even the spacing; with them the file holds them, and eval at the world points meets the
+    bound on every point (numpy)."""
+    points, values = moving_bump()
+    metres = points * np.array([10.0, 10.0, 2000.0])  # 10 levels 222 m apart, 1.1° apart
+    with pytest.warns(UserWarning, match=r"differs 200×.*--axis-scale 1,1,0.005"):
+        funcvol.encode(metres, values, str(tmp_path / "p.fvol"), min_points_per_function=0)
+    seq = funcvol.encode(metres, values, str(tmp_path / "w.fvol"), axis_scale=(1, 1, 0.005))
+    assert seq.info["axis_scale"] == [1.0, 1.0, 0.005]
+    assert seq.info["format_version"] == 5
+    for t in range(len(values)):
+        y = values[t].astype(np.float64)
+        err = np.abs(seq.eval(metres, step=t) - y).max() / (y.max() - y.min())
+        assert err < 0.05, f"step {t}: {err}"
+    with pytest.raises(ValueError, match="axis_scale"):
+        funcvol.encode(metres, values, str(tmp_path / "x.fvol"), axis_scale=(1, 0, 1))
+
+
 def test_cli_options_threads_and_progress(encoded, tmp_path):
     seq, _, points, values = encoded
     calls = []

@@ -124,10 +124,10 @@ TEST_F(ContainerCorruption, TextModeCopyIsRecognised) {
 
 TEST_F(ContainerCorruption, NewerFormatVersionIsNamed) {
   Bytes b = good;
-  store_le(b, 8, 5, 4);
-  EXPECT_TRUE(contains(reject(b), "format version 5 is newer than this funcvol reads (up to 4)"));
-  // Versions 3 and 4 frame their sections differently: the version-1 META does not read as one.
-  for (std::uint64_t v : {3, 4}) {
+  store_le(b, 8, 6, 4);
+  EXPECT_TRUE(contains(reject(b), "format version 6 is newer than this funcvol reads (up to 5)"));
+  // Versions 3 to 5 frame their sections differently: the version-1 META does not read as one.
+  for (std::uint64_t v : {3, 4, 5}) {
     store_le(b, 8, v, 4);
     EXPECT_TRUE(contains(reject(b), "section META")) << "version " << v;
   }

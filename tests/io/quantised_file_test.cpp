@@ -22,6 +22,7 @@ struct Case {
   Basis basis;
   std::uint32_t format_version = 4;
   Modes modes = Modes::Rate;
+  Vec3 axis_scale{1, 1, 1};  // ≠ 1: z stretched by its inverse (the same unit data), version 5
 };
 
 // Returns the number of P-frames, so the caller can see the residual frames were covered.
@@ -35,6 +36,14 @@ int encode_and_check(const Case& c) {
   } else {
     *points = PointSet::from_grid(unit_grid(14));
   }
+  std::vector<std::vector<float>> fields;
+  for (int t = 0; t < 6; ++t) fields.push_back(gaussians_field(*points, t));
+  const bool weighted = !(c.axis_scale == Vec3{1, 1, 1});
+  if (weighted) {
+    for (Vec3& p : points->positions)
+      p = Vec3{p.x / c.axis_scale.x, p.y / c.axis_scale.y, p.z / c.axis_scale.z};
+    points->grid.reset();
+  }
   EncodeOptions options;  // defaults: DE, range normalisation, quantised
   options.settings.basis = c.basis;
   options.settings.format_version = c.format_version;
@@ -43,7 +52,7 @@ int encode_and_check(const Case& c) {
   options.settings.gof = 4;
   EXPECT_GT(options.settings.quant_budget, 0);
   Sequence seq;
-  seq.info.domain = Domain::fit(points->bounds());
+  seq.info.domain = Domain::fit(points->bounds(), c.axis_scale);
   seq.info.world_bounds = points->bounds();
   seq.info.settings = options.settings;
   TemporalEncoder encoder(seq.info.domain, options);
@@ -51,7 +60,7 @@ int encode_and_check(const Case& c) {
   for (int t = 0; t < 6; ++t) {
     Samples s;
     s.points = points;
-    s.values = gaussians_field(*points, t);
+    s.values = fields[std::size_t(t)];
     s.time = t;
     values.push_back(s.values);
     seq.frames.push_back(encoder.encode(std::move(s)));
@@ -59,16 +68,33 @@ int encode_and_check(const Case& c) {
   TempDir dir;
   write_sequence(dir / "q.fvol", seq, false);
   const Bytes bytes = read_bytes(dir / "q.fvol");
-  EXPECT_EQ(load_u32(bytes, 8), c.format_version);
+  EXPECT_EQ(load_u32(bytes, 8), weighted ? 5u : c.format_version);
   const Sequence back = read_sequence(dir / "q.fvol");
+  EXPECT_TRUE(back.info.domain.axis_scale == c.axis_scale);
+  if (c.format_version == 4) {
+    // The version says whether there are weights: a weighted file called 4, or an unweighted
+    // one called 5, is refused (the header is not checksummed; META is).
+    Bytes other = bytes;
+    store_le(other, 8, weighted ? 4 : 5, 4);
+    write_bytes(dir / "other.fvol", other);
+    try {
+      (void)read_sequence(dir / "other.fvol");
+      ADD_FAILURE() << "version " << load_u32(other, 8) << " read";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("version 5 is exactly the files with axis weights"),
+                std::string::npos)
+          << e.what();
+    }
+  }
   EXPECT_EQ(back.frames.size(), seq.frames.size());
   int p_frames = 0;
   for (std::size_t t = 0; t < back.frames.size(); ++t) {
     const Frame& f = back.frames[t];
     p_frames += f.type == FrameType::P;
     // Version 4 stores a budget only where there is something quantised to decode.
-    if (c.format_version == 3 || !f.functions.empty() || f.mode == Mode::Update)
+    if (c.format_version == 3 || !f.functions.empty() || f.mode == Mode::Update) {
       EXPECT_GT(f.budget, 0) << "step " << t;
+    }
     const std::vector<Gaussian> fns = back.functions_for(t);
     const Frame& iframe = back.frames[back.iframe_of(t)];
     const ValueScaling own = value_scaling_of(values[t], options.settings.normalize);
@@ -94,6 +120,14 @@ TEST(QuantisedFile, BoundHoldsOnEveryPointFromTheFileAlone) {
         Case{"scattered, oriented", true, Basis::Oriented},
         Case{"grid, axis, paper modes", false, Basis::Axis, 4, Modes::Paper},
         Case{"grid, axis, version 3", false, Basis::Axis, 3, Modes::Paper},
+        Case{
+            "grid, axis, z weighted (version 5)", false, Basis::Axis, 4, Modes::Rate, {1, 1, 0.01}},
+        Case{"scattered, oriented, x weighted (version 5)",
+             true,
+             Basis::Oriented,
+             4,
+             Modes::Rate,
+             {4, 1, 1}},
         Case{"scattered, oriented, version 3", true, Basis::Oriented, 3, Modes::Paper}})
     p_frames += encode_and_check(c);
   EXPECT_GT(p_frames, 0) << "no P-frame: the test would not cover the residual frames";

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "funcvol/core/error.h"
+#include "funcvol/render/step_field.h"
 #include "render/render_test_support.h"
 
 namespace funcvol {
@@ -145,6 +146,41 @@ TEST(CpuRenderer, OptionsAreValidated) {
   EXPECT_THROW(render_cpu(s.scene, s.field, o), Error);
   EXPECT_EQ(parse_render_method("slice"), RenderMethod::Slice);
   EXPECT_THROW(parse_render_method("splat"), Error);
+}
+
+// Axis weights (encode --axis-scale): the same functions on a world stretched 100× along z,
+// with z weighted by 0.01, are the same unit field; cameras frame the weighted (view) box, so
+// the picture is the unstretched one — through the I-frame and through the P-frame cache,
+// whose grid spacing is weighted too.
+TEST(CpuRenderer, WeightedAxesDrawTheUnweightedPictureOfTheSameUnitField) {
+  const Sequence plain = testing::synthetic_sequence(20, 2, 3, 3);
+  Sequence stretched = plain;
+  Domain& d = stretched.info.domain;
+  d.axis_scale = {1, 1, 0.01};
+  d.origin.z *= 100;
+  stretched.info.world_bounds.lo.z *= 100;
+  stretched.info.world_bounds.hi.z *= 100;
+  stretched.info.grids[0].origin.z *= 100;
+  stretched.info.grids[0].spacing.z *= 100;
+  const Box3 view = d.view_box(stretched.info.world_bounds);
+  EXPECT_NEAR(view.lo.z, plain.info.world_bounds.lo.z, 1e-12);
+  EXPECT_NEAR(view.hi.z, plain.info.world_bounds.hi.z, 1e-12);
+  for (std::size_t t : {std::size_t(0), std::size_t(2)}) {
+    StepFieldBuilder a, b;
+    const StepField fa = a.build(plain, t), fb = b.build(stretched, t);
+    for (RenderMethod m : {RenderMethod::RayCast, RenderMethod::Slice}) {
+      Scene sa, sb;
+      sa.camera = Camera::framing(plain.info.world_bounds, 30, 20);
+      sb.camera = Camera::framing(view, 30, 20);
+      sa.transfer_function = sb.transfer_function = TransferFunction::preset("cool-warm", 1, 6);
+      RenderOptions o;
+      o.width = o.height = 40;
+      o.method = m;
+      const Image ia = render_cpu(sa, fa.field, o), ib = render_cpu(sb, fb.field, o);
+      EXPECT_LT(max_difference(ia, ib), 1e-4) << "step " << t;
+      EXPECT_GT(max_difference(ia, Image(40, 40)), 0.1);  // the picture shows something
+    }
+  }
 }
 
 }  // namespace

@@ -20,7 +20,7 @@ TEST(Histogram, CoarseGridKeepsTheBoxAspectAndItsValuesAreTheSequences) {
   Box3 box;
   box.expand({0, 0, 0});
   box.expand({2, 1, 0.5});
-  const Grid g = coarse_grid(box, 9);
+  const Grid g = proportional_grid(box, Domain{}, 9);
   EXPECT_EQ(g.dims, (std::array<int, 3>{9, 5, 3}));
   EXPECT_NEAR(g.position(8, 4, 2).x, 2, 1e-12);
   EXPECT_NEAR(g.position(8, 4, 2).z, 0.5, 1e-12);

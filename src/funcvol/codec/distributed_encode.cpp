@@ -65,6 +65,7 @@ void run_worker(Series& series, const EncodeOptions& options, RankTransport& tra
   domain.origin.y = r.f64();
   domain.origin.z = r.f64();
   domain.scale = r.f64();
+  for (int a = 0; a < 3; ++a) domain.axis_scale[a] = r.f64();
   if (series.step_count() != steps)
     throw Error(series.description() + ": " + std::to_string(series.step_count()) +
                 " steps here, " + std::to_string(steps) + " on rank 0");
@@ -122,12 +123,14 @@ DistributedSummary encode_series_distributed(Series& series, const EncodeOptions
   first->validate();
   const SequenceInfo info = sequence_info(series, *first, options);
   if (callbacks.begin) callbacks.begin(info);
+  warn_of_axis_spacing(*first, info, options, callbacks);
   const GroupPlan plan(steps, options.settings, ranks, distributed.assignment);
   {
     ByteWriter w;
     w.u64(steps);
-    for (double v :
-         {info.domain.origin.x, info.domain.origin.y, info.domain.origin.z, info.domain.scale})
+    const Domain& d = info.domain;
+    for (double v : {d.origin.x, d.origin.y, d.origin.z, d.scale, d.axis_scale.x, d.axis_scale.y,
+                     d.axis_scale.z})
       w.f64(v);
     for (int r = 1; r < ranks; ++r) transport.send(r, kSetup, w.bytes());
   }

@@ -5,6 +5,7 @@
 // Problems are OptionError naming the option ("quant_budget must be > 0 …"), which the CLI shows
 // as its flag and Python raises as ValueError.
 #pragma once
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -26,6 +27,9 @@ struct EncodeRequest {
   std::string basis = "axis";
   std::uint32_t format_version = 4;
   std::optional<double> quant_budget;  // β; none: kDefaultQuantBudget in versions 3–4
+  // Axis weights x, y, z (EncodeOptions::axis_scale); with them the file is version 5.
+  std::optional<std::array<double, 3>> axis_scale;
+  double min_points_per_function = EncodeOptions{}.min_points_per_function;
 
   // Throws OptionError (or Error for a name that is not a choice) on the first problem.
   EncodeOptions options() const;

@@ -1,9 +1,11 @@
 #include "funcvol/codec/encoder.h"
 
 #include <fmt/format.h>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
+#include "funcvol/codec/axis_spacing.h"
 #include "funcvol/codec/temporal_encoder.h"
 #include "funcvol/core/error.h"
 #include "funcvol/core/memory.h"
@@ -33,6 +35,21 @@ void EncodeOptions::validate() const {
   if (pframe_joint_neighbours < 0 || pframe_joint_neighbours > 64)
     throw OptionError("pframe_joint_neighbours",
                       "must be in 0..64, got " + std::to_string(pframe_joint_neighbours));
+  if (axis_scale) {
+    const Vec3 w = *axis_scale;
+    for (int a = 0; a < 3; ++a)
+      if (!(w[a] > 0) || !std::isfinite(w[a]))
+        throw OptionError("axis_scale", fmt::format("must be finite and > 0 on every axis, got "
+                                                    "{:g},{:g},{:g}",
+                                                    w.x, w.y, w.z));
+    if (std::max({w.x, w.y, w.z}) > 1e12 * std::min({w.x, w.y, w.z}))
+      throw OptionError("axis_scale", fmt::format("{:g},{:g},{:g} is absurd (axes weighed more "
+                                                  "than 10^12 apart)",
+                                                  w.x, w.y, w.z));
+  }
+  if (!(min_points_per_function >= 0) || !std::isfinite(min_points_per_function))
+    throw OptionError("min_points_per_function", "must be a finite number ≥ 0, got " +
+                                                     std::to_string(min_points_per_function));
   if (gradients.neighbours < 4 || gradients.neighbours > 256)
     throw OptionError("gradients.neighbours",
                       "must be in 4..256, got " + std::to_string(gradients.neighbours));
@@ -144,7 +161,7 @@ SequenceInfo sequence_info(const Series& series, const Samples& first,
                            const EncodeOptions& options) {
   SequenceInfo info;
   info.world_bounds = first.points->bounds();
-  info.domain = Domain::fit(info.world_bounds);
+  info.domain = Domain::fit(info.world_bounds, options.axis_scale.value_or(Vec3{1, 1, 1}));
   info.settings = options.settings;
   info.source = series.description();
   info.points_per_step = first.size();
@@ -152,6 +169,13 @@ SequenceInfo sequence_info(const Series& series, const Samples& first,
   info.program_version = FUNCVOL_VERSION;
   info.input_bytes = std::uint64_t(first.size()) * 4 * series.step_count();
   return info;
+}
+
+void warn_of_axis_spacing(const Samples& first, const SequenceInfo& info,
+                          const EncodeOptions& options, const EncodeCallbacks& callbacks) {
+  if (options.axis_scale || !callbacks.warning) return;  // weights given: the user's choice
+  if (const std::string w = axis_spacing(*first.points, info.domain).warning(); !w.empty())
+    callbacks.warning(first.source + ": " + w);
 }
 
 EncodeSummary encode_series(Series& series, const EncodeOptions& options,
@@ -168,6 +192,7 @@ EncodeSummary encode_series(Series& series, const EncodeOptions& options,
     if (t == 0) {
       const SequenceInfo info = sequence_info(series, samples, options);
       if (callbacks.begin) callbacks.begin(info);
+      warn_of_axis_spacing(samples, info, options, callbacks);
       encoder = std::make_unique<TemporalEncoder>(info.domain, options);
     }
     StepReport report;

@@ -3,6 +3,7 @@
 // codec/temporal_encoder. Knows nothing of files: the caller writes the frames.
 #pragma once
 #include <functional>
+#include <optional>
 #include <string>
 
 #include "funcvol/codec/sequence.h"
@@ -21,6 +22,17 @@ struct EncodeOptions {
   // makes them spread and overlap more, not less (tornado 32³ × 100, DE: 0 → 6,024 functions,
   // 2 → 6,270, 4 → 6,370, 8 → 6,485). I-frames keep tuning.joint_neighbours (8: 602 → 425).
   int pframe_joint_neighbours = 0;
+  // Weights of the axes (x, y, z) before the one unit scale (core/domain.h: --axis-scale), for
+  // axes in different units; stored as the file's domain.axis_scale. nullopt: 1, 1, 1, and the
+  // encoder warns when the sample spacing differs more than 10× between axes (axis_spacing.h).
+  std::optional<Vec3> axis_scale;
+  // A fit that needs more than one function per this many points stops the encode with an
+  // error naming the likely cause (the functions would cost about what the samples do:
+  // unweighted axes in different units, noise, or a bound finer than the data resolve); 0:
+  // never. The tornado 32³ at e_th 0.5 % needs one per 15 points. Small steps are not stopped
+  // below min_guarded_functions: there a tight bound is cheap, and may need that many.
+  double min_points_per_function = 10;
+  std::uint32_t min_guarded_functions = 4096;
   void validate() const;
   // The I-frame fit: settings' e_th, norm, cutoff, max_functions, coarse_levels, basis, and tuning.
   FitOptions fit_options() const;
@@ -96,8 +108,15 @@ SequenceInfo sequence_info(const Series& series, const Samples& first,
 struct EncodeCallbacks {
   // Called once, after the first step is read, with the metadata the container needs first.
   std::function<void(const SequenceInfo&)> begin;
+  // Something the user should know that does not stop the encode (one line, no prefix).
+  std::function<void(const std::string&)> warning;
   std::function<void(const Frame&, const StepReport&)> frame;
 };
+
+// Warns through callbacks.warning when no axis_scale was given and the first step's samples
+// are spaced more than 10× differently along two axes (codec/axis_spacing.h).
+void warn_of_axis_spacing(const Samples& first, const SequenceInfo& info,
+                          const EncodeOptions& options, const EncodeCallbacks& callbacks);
 
 EncodeSummary encode_series(Series& series, const EncodeOptions& options,
                             const EncodeCallbacks& callbacks);

@@ -12,6 +12,20 @@
 
 namespace funcvol {
 
+Grid proportional_grid(const Box3& world, const Domain& domain, int longest) {
+  if (world.empty()) throw Error("the data's box is empty");
+  const Vec3 e = world.extent();
+  const Vec3 weighted = hadamard(e, domain.axis_scale);
+  const double top = std::max({weighted.x, weighted.y, weighted.z});
+  Grid g;
+  g.origin = world.lo;
+  for (int a = 0; a < 3; ++a) {
+    g.dims[a] = top > 0 ? std::max(2, int(std::lround((longest - 1) * weighted[a] / top)) + 1) : 2;
+    g.spacing[a] = e[a] > 0 ? e[a] / (g.dims[a] - 1) : 1.0;
+  }
+  return g;
+}
+
 std::size_t Sequence::iframe_of(std::size_t t) const {
   if (t >= frames.size())
     throw Error("step " + std::to_string(t) + " out of range: the file has " +
@@ -89,8 +103,7 @@ std::vector<double> Sequence::evaluate_grid(std::size_t t, const Grid& grid,
   std::array<std::vector<double>, 3> axes;
   for (int a = 0; a < 3; ++a)
     for (int i = 0; i < grid.dims[a]; ++i)
-      axes[a].push_back((1.0 / info.domain.scale) *
-                        ((grid.origin[a] + i * grid.spacing[a]) - info.domain.origin[a]));
+      axes[a].push_back(info.domain.unit_axis(a, grid.origin[a] + i * grid.spacing[a]));
   HierarchyOptions options;
   options.cutoff = info.settings.cutoff;
   const std::vector<double> sum = Hierarchy(functions, Box3{}, options).evaluate_lattice(axes);

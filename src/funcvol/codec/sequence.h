@@ -66,6 +66,12 @@ struct SequenceInfo {
   std::string program_version;
 };
 
+// A lattice over `world` with `longest` nodes along the side that is longest in the unit frame
+// (the box weighted by domain.axis_scale) and proportionally fewer, at least 2, along the others:
+// export's, slice's and the P-frame cache's grid when the input had none, and the viewer's
+// histogram grid. Throws Error for an empty box.
+Grid proportional_grid(const Box3& world, const Domain& domain, int longest);
+
 // f at world points for one step: offset + scale · Σ φ_j(unit_from_world(x)) over `functions` in
 // order (truncated, paper Eq. 1–2). The one decoding path: Sequence, the encoder's own error
 // measurement and verify all call it. Threads; deterministic.

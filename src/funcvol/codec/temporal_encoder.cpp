@@ -66,9 +66,26 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report, FitProfile* p
   const FrameFormat format = frame_format_for(set);
   const bool rotated = set.basis == Basis::Oriented;
   FitOptions fit = options_.fit_options();
+  // The failure guard (EncodeOptions::min_points_per_function): every fit of this step is capped
+  // at one function per that many points (at least min_guarded_functions), where that is below
+  // the user's cap.
+  std::uint32_t guard = 0;
+  if (options_.min_points_per_function > 0) {
+    const double g =
+        std::max(double(options_.min_guarded_functions),
+                 std::floor(double(samples.size()) / options_.min_points_per_function));
+    if (g < double(samples.size()) && (fit.max_functions == 0 || g < double(fit.max_functions))) {
+      guard = std::uint32_t(g);
+      fit.max_functions = guard;
+    }
+  }
   const bool h1 = fit.norm == Norm::H1;
   const bool any_h1 = h1 || set.pframe_norm == Norm::H1;
-  if (any_h1 && samples.gradients.empty()) estimate_gradients(samples, options_.gradients);
+  if (any_h1 && samples.gradients.empty()) {
+    GradientOptions gradients = options_.gradients;
+    gradients.axis_scale = domain_.axis_scale;
+    estimate_gradients(samples, gradients);
+  }
   ValueScaling own = value_scaling_of(samples.values, set.normalize);
   if (fit.quant_budget > 0) {
     // Formats 3 and 4 store a frame's offset and scale as float32: evaluate with those.
@@ -273,6 +290,15 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report, FitProfile* p
   frame.stats.points = samples.size();
   frame.stats.evaluated = std::uint32_t(previous_.size());
   frame.stats.met_threshold = m.e_max < e_th;
+  if (guard && !frame.stats.met_threshold && rep.fit.status == FitStatus::FunctionCap)
+    throw Error(fmt::format(
+        "{}: step {} stopped at {} functions for {} points (more than one per {:g}) with e_max "
+        "{:.3g} over the bound ({}): the data varies faster than its samples resolve along some "
+        "axis — axes in different units (weigh them with --axis-scale), noise, or a bound too "
+        "tight for the data (give a larger --error or --abs); --min-points-per-function 0 lets "
+        "the encoder go on",
+        samples.source, t_, guard, samples.size(), options_.min_points_per_function, m.e_max,
+        set.bound_text()));
   frame.stats.seconds = seconds_since(t0);
   ++t_;
   return frame;

@@ -12,8 +12,10 @@ UnitStep make_unit_step(const Samples& samples, const Domain& domain, const Valu
   u.x.resize(n);
   u.y.resize(n);
   if (with_gradients) u.gradient.resize(n);
-  // ∇ in unit coordinates of the normalised value: ∂(y/scale)/∂(x/domain.scale).
-  const double gradient_factor = domain.scale / norm.scale;
+  // ∇ in unit coordinates of the normalised value: ∂(y/scale)/∂u_a with
+  // u_a = (x_a − origin_a) · axis_scale_a / domain.scale.
+  Vec3 factor;
+  for (int a = 0; a < 3; ++a) factor[a] = domain.scale / (domain.axis_scale[a] * norm.scale);
   parallel_blocks(n, [&](std::size_t b0, std::size_t b1, std::size_t) {
     for (std::size_t i = b0; i < b1; ++i) {
       // The same expression as decode_points, so encoder and decoder see identical coordinates.
@@ -21,8 +23,7 @@ UnitStep make_unit_step(const Samples& samples, const Domain& domain, const Valu
       u.y[i] = (double(samples.values[i]) - norm.offset) / norm.scale;
       if (with_gradients) {
         const Vec3f g = samples.gradients[i];
-        u.gradient[i] = {float(g.x * gradient_factor), float(g.y * gradient_factor),
-                         float(g.z * gradient_factor)};
+        u.gradient[i] = {float(g.x * factor.x), float(g.y * factor.y), float(g.z * factor.z)};
       }
     }
   });

@@ -23,6 +23,9 @@ struct Vec3f {
   friend constexpr bool operator==(Vec3f a, Vec3f b) = default;
 };
 
+// The product axis by axis (axis weights, anisotropic spacings).
+constexpr Vec3 hadamard(Vec3 a, Vec3 b) { return {a.x * b.x, a.y * b.y, a.z * b.z}; }
+
 constexpr Vec3 to_double(Vec3f v) { return {v.x, v.y, v.z}; }
 constexpr Vec3f to_float(Vec3 v) {
   return {static_cast<float>(v.x), static_cast<float>(v.y), static_cast<float>(v.z)};

@@ -53,8 +53,15 @@ using KdTree =
     nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, CloudAdaptor>,
                                         CloudAdaptor, 3, std::uint32_t>;
 
-void scattered_gradients(Samples& s, int k_requested, int threads) {
-  const auto& pts = s.points->positions;
+void scattered_gradients(Samples& s, int k_requested, int threads, Vec3 axis_scale) {
+  // Neighbours and planes in weighted coordinates; ∂/∂x_a = w_a · ∂/∂(w_a x_a).
+  const bool weighted = !(axis_scale == Vec3{1, 1, 1});
+  std::vector<Vec3> scaled;
+  if (weighted) {
+    scaled.reserve(s.points->positions.size());
+    for (const Vec3& p : s.points->positions) scaled.push_back(hadamard(p, axis_scale));
+  }
+  const auto& pts = weighted ? scaled : s.points->positions;
   const std::size_t n = pts.size();
   s.gradients.assign(n, Vec3f{});
   if (n < 4) return;  // too few points for a plane: gradients stay zero
@@ -84,7 +91,8 @@ void scattered_gradients(Samples& s, int k_requested, int threads) {
           }
           Eigen::Vector4d sol = ata.ldlt().solve(atb);
           if (!sol.allFinite()) sol.setZero();  // degenerate neighbourhood (coplanar points)
-          s.gradients[i] = {float(sol[1]), float(sol[2]), float(sol[3])};
+          s.gradients[i] = {float(sol[1] * axis_scale.x), float(sol[2] * axis_scale.y),
+                            float(sol[3] * axis_scale.z)};
         }
       },
       1024, threads);
@@ -97,7 +105,7 @@ void estimate_gradients(Samples& samples, const GradientOptions& options) {
   if (samples.points->grid && samples.points->grid->point_count() == samples.values.size())
     grid_gradients(samples, *samples.points->grid, options.threads);
   else
-    scattered_gradients(samples, options.neighbours, options.threads);
+    scattered_gradients(samples, options.neighbours, options.threads, options.axis_scale);
 }
 
 }  // namespace funcvol

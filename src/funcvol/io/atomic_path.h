@@ -50,7 +50,7 @@ class CreatedDirectories {
   }
 
  private:
-  std::vector<std::filesystem::path> created_;  // outermost first
+  std::vector<std::filesystem::path> created_;   // outermost first
   std::vector<RemoveOnInterrupt> on_interrupt_;  // the same, removed while empty on a signal
 };
 

@@ -22,7 +22,7 @@ namespace funcvol {
 
 // The container layout's own version, independent of the program version (as in zfp): it
 // changes only when the bytes on disk change meaning. A reader refuses newer versions by name.
-inline constexpr std::uint32_t kContainerFormatVersion = 4;  // the newest this build reads
+inline constexpr std::uint32_t kContainerFormatVersion = 5;  // the newest this build reads
 // Version 1 holds axis-aligned functions only (7 floats each); version 2 adds each function's
 // orientation (11 floats); version 3 holds quantised, range-coded functions of either basis;
 // version 4 (the default) adds update frames and compact statistics. A file is version 3 or 4

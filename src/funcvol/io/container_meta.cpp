@@ -124,6 +124,7 @@ std::vector<std::uint8_t> encode_meta(const SequenceInfo& info) {
   if (s.modes != Modes::Paper) j["settings"]["modes"] = to_string(s.modes);
   if (s.basis == Basis::Oriented) j["settings"]["basis"] = to_string(s.basis);
   if (s.abs_error > 0) j["settings"]["abs_error"] = s.abs_error;
+  if (info.domain.weighted()) j["domain"]["axis_scale"] = to_json(info.domain.axis_scale);
   // Compact, and keys sorted (nlohmann's default object), so equal infos give equal bytes.
   std::string text = j.dump(-1, ' ', false, json::error_handler_t::replace);
   return {text.begin(), text.end()};
@@ -146,6 +147,12 @@ SequenceInfo decode_meta(std::span<const std::uint8_t> payload, const std::strin
   info.domain.origin = f.vec3(domain, "origin", "domain");
   info.domain.scale = f.number(domain, "scale", "domain");
   if (!(info.domain.scale > 0)) f.fail("domain.scale", "must be > 0");
+  if (domain.contains("axis_scale")) {
+    info.domain.axis_scale = f.vec3(domain, "axis_scale", "domain");
+    for (int a = 0; a < 3; ++a)
+      if (!(info.domain.axis_scale[a] > 0))
+        f.fail("domain.axis_scale", "must be > 0 on every axis");
+  }
   const json& bounds = f.member(j, "world_bounds", "");
   info.world_bounds.lo = f.vec3(bounds, "lo", "world_bounds");
   info.world_bounds.hi = f.vec3(bounds, "hi", "world_bounds");
@@ -222,6 +229,7 @@ std::string info_problem(const SequenceInfo& info) {
   };
   for (int a = 0; a < 3; ++a) {
     values.push_back({"domain.origin", info.domain.origin[a]});
+    values.push_back({"domain.axis_scale", info.domain.axis_scale[a]});
     values.push_back({"world_bounds.lo", info.world_bounds.lo[a]});
     values.push_back({"world_bounds.hi", info.world_bounds.hi[a]});
     for (const Grid& g : info.grids) {
@@ -234,6 +242,15 @@ std::string info_problem(const SequenceInfo& info) {
     if (!std::isfinite(v)) return fmt::format("{} is {}, not a finite number", name, v);
   if (!(info.domain.scale > 0))
     return fmt::format("domain.scale is {}, must be > 0", info.domain.scale);
+  for (int a = 0; a < 3; ++a)
+    if (!(info.domain.axis_scale[a] > 0))
+      return fmt::format("domain.axis_scale is {}, must be > 0 on every axis",
+                         info.domain.axis_scale[a]);
+  if (info.domain.weighted() && (s.quant_budget <= 0 || s.format_version == 3))
+    return "domain.axis_scale needs format version 5 (version 4's quantised layout), not " +
+           std::to_string(format_version_for(s));
+  if (s.format_version == 5 && !info.domain.weighted())
+    return "format version 5 holds a weighted domain (domain.axis_scale) only";
   for (const Grid& g : info.grids)
     for (int d : g.dims)
       if (d < 0) return fmt::format("a grid dimension is {}, must be ≥ 0", d);

@@ -157,7 +157,7 @@ void ContainerReader::read_sections() {
   if (quantised != (version_ >= 3))
     fail(
         fmt::format("section META: settings.quant_budget is {} but the file is format version {} "
-                    "(versions 3 and 4 are exactly the quantised files; file corrupt)",
+                    "(versions 3 to 5 are exactly the quantised files; file corrupt)",
                     info_.settings.quant_budget, version_));
   if (version_ < 3 && (version_ == 2) != (info_.settings.basis == Basis::Oriented)) {
     fail(
@@ -165,6 +165,11 @@ void ContainerReader::read_sections() {
                     "(version 2 is exactly the oriented basis; file corrupt)",
                     info_.settings.basis == Basis::Oriented ? "oriented" : "axis", version_));
   }
+  if ((version_ == 5) != info_.domain.weighted())
+    fail(
+        fmt::format("section META: domain.axis_scale is {} but the file is format version {} "
+                    "(version 5 is exactly the files with axis weights; file corrupt)",
+                    info_.domain.weighted() ? "given" : "absent", version_));
   format_ = frame_format_for(info_.settings);
   format_.points_per_step = info_.points_per_step;
 

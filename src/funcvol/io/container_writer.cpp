@@ -24,6 +24,7 @@ ContainerWriter::ContainerWriter(std::filesystem::path out, const SequenceInfo& 
   ByteWriter header;
   header.raw(kMagic);
   format_ = frame_format_for(info.settings);
+  if (info.domain.weighted()) format_.version = 5;  // version 4 with domain.axis_scale
   format_.points_per_step = info.points_per_step;
   framing_ = section_framing(format_.version);
   header.u32(format_.version);

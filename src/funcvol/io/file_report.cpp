@@ -120,6 +120,7 @@ nlohmann::json to_json(const FileReport& r) {
           {"e_max_abs", r.e_max_abs},
           {"points_per_step", i.points_per_step},
           {"world_bounds", {{b.lo.x, b.lo.y, b.lo.z}, {b.hi.x, b.hi.y, b.hi.z}}},
+          {"axis_scale", {i.domain.axis_scale.x, i.domain.axis_scale.y, i.domain.axis_scale.z}},
           {"program_version", i.program_version},
           {"frames", frames}};
 }

@@ -9,9 +9,9 @@
 #include <cerrno>
 #include <mutex>
 #include <set>
-#include <vector>
 #include <string>
 #include <thread>
+#include <vector>
 
 namespace funcvol {
 namespace fs = std::filesystem;

@@ -4,6 +4,7 @@
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
 #include <vtkDataSetAttributes.h>
+#include <vtkDoubleArray.h>
 #include <vtkFieldData.h>
 #include <vtkFloatArray.h>
 #include <vtkImageData.h>
@@ -16,6 +17,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <optional>
 
 #include "funcvol/core/error.h"
 #include "funcvol/io/vtk_dataset.h"
@@ -26,9 +28,20 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Writes straight to `file`; callers make it atomic.
+// A "TimeValue" field array holding `time`, as ParaView writes into each file of a time series,
+// so that a step file read alone still says which time it is.
+void set_time_value(vtkDataObject* data, double time) {
+  vtkNew<vtkDoubleArray> value;
+  value->SetName("TimeValue");
+  value->SetNumberOfTuples(1);
+  value->SetValue(0, time);
+  data->GetFieldData()->AddArray(value);
+}
+
+// Writes straight to `file`; callers make it atomic. time: a step of a series (TimeValue).
 void write_vti_file(const fs::path& file, const fs::path& shown_as, const Grid& grid,
-                    std::span<const float> values, const std::string& name) {
+                    std::span<const float> values, const std::string& name,
+                    std::optional<double> time = std::nullopt) {
   const std::string where = shown_as.string();
   if (grid.dims[0] < 1 || grid.dims[1] < 1 || grid.dims[2] < 1)
     throw Error(where + ": grid dimensions " +
@@ -47,6 +60,7 @@ void write_vti_file(const fs::path& file, const fs::path& shown_as, const Grid& 
   array->SetNumberOfTuples(static_cast<vtkIdType>(values.size()));
   std::copy(values.begin(), values.end(), array->GetPointer(0));
   image->GetPointData()->SetScalars(array);
+  if (time) set_time_value(image, *time);
 
   VtkErrorCapture capture;
   vtkNew<vtkXMLImageDataWriter> writer;
@@ -182,7 +196,7 @@ void PvdExport::add_step(double time, const Grid& grid, std::span<const float> v
                          const std::string& name) {
   if (finished_) throw Error(pvd_.target().string() + ": add_step after finish");
   const std::string file = fmt::format("{}_{:04d}.vti", stem_, entries_.size());
-  write_vti_file(folder_.temp_path() / file, folder_.target() / file, grid, values, name);
+  write_vti_file(folder_.temp_path() / file, folder_.target() / file, grid, values, name, time);
   entries_.emplace_back(time, stem_ + "/" + file);
 }
 
@@ -205,6 +219,7 @@ std::string PvdExport::add_mesh_step(double time, const MeshValues& step) {
                                          : static_cast<vtkDataSetAttributes*>(data->GetPointData());
   attributes->SetScalars(float_array(step.decoded, step.name));
   if (!step.error.empty()) attributes->AddArray(float_array(step.error, step.name + "_error"));
+  set_time_value(data, time);
 
   const std::string file = fmt::format("{}_{:04d}{}", stem_, entries_.size(), extension);
   const fs::path shown = folder_.target() / file;

@@ -19,7 +19,7 @@ struct Camera {
   Vec3 up{0, 0, 1};       // world axis the orbit turns around (the tornado's axis is z)
   double azimuth = 30;    // degrees around `up`, from the reference axis (see basis())
   double elevation = 20;  // degrees above the plane perpendicular to `up`; |e| < 90
-  double distance = 3;    // eye to look_at, world units
+  double distance = 3;    // eye to look_at, in view units (Domain: world ⊙ axis_scale)
   double fov_y = 30;      // vertical field of view, degrees, in (0, 180)
 
   // Throws Error naming the offending field (non-finite, distance ≤ 0, |elevation| ≥ 90, ...).

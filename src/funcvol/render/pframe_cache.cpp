@@ -33,16 +33,8 @@ void PFrameCache::lay_out(const SequenceInfo& info) {
   } else {
     const int n =
         options_.resolution > 0 ? options_.resolution : PFrameCacheOptions::kDefaultResolution;
-    const Box3& b = info.world_bounds;
-    if (b.empty()) throw Error("P-frame cache: the file's data box is empty");
-    const Vec3 e = b.extent();
-    const double longest = std::max({e.x, e.y, e.z});
-    world_.origin = b.lo;
-    for (int a = 0; a < 3; ++a) {
-      world_.dims[a] =
-          longest > 0 ? std::max(2, int(std::lround((n - 1) * e[a] / longest)) + 1) : 2;
-      world_.spacing[a] = e[a] > 0 ? e[a] / (world_.dims[a] - 1) : 1.0;
-    }
+    if (info.world_bounds.empty()) throw Error("P-frame cache: the file's data box is empty");
+    world_ = proportional_grid(info.world_bounds, info.domain, n);
   }
   for (int a = 0; a < 3; ++a)
     if (world_.dims[a] < 2) world_.dims[a] = 2;  // trilinear needs two nodes per axis
@@ -53,7 +45,7 @@ void PFrameCache::lay_out(const SequenceInfo& info) {
   auto grid = std::make_shared<ValueGrid>();
   grid->dims = world_.dims;
   grid->origin = info.domain.unit_from_world(world_.origin);
-  grid->spacing = (1.0 / info.domain.scale) * world_.spacing;
+  grid->spacing = (1.0 / info.domain.scale) * hadamard(world_.spacing, info.domain.axis_scale);
   grid->values.assign(grid->size(), 0.0f);
   grid_ = std::move(grid);
   sum_.assign(grid_->size(), 0.0);

@@ -68,7 +68,7 @@ struct FieldBase {
 
 // Where the field lives and in what units.
 struct FieldSetup {
-  Domain frame;      // world ↔ unit (the encoding's Domain); cameras are in world units
+  Domain frame;      // world ↔ unit (the encoding's Domain); cameras are in its view space
   Box3 box;          // the data's box in unit coordinates: where samples are taken
   double scale = 1;  // s: data units per unit of λ (the I-frame's normalisation)
   double cutoff = kDefaultCutoff;  // global rendering's support test (HR takes the hierarchy's)

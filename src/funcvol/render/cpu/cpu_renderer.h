@@ -17,8 +17,8 @@
 
 namespace funcvol {
 
-// Draws `field` as seen by scene.camera (world coordinates; the field's frame() maps them to the
-// unit frame). Throws Error on bad options or an invalid camera.
+// Draws `field` as seen by scene.camera (view coordinates, world ⊙ axis_scale; the field's frame()
+// maps them to the unit frame). Throws Error on bad options or an invalid camera.
 Image render_cpu(const Scene& scene, const RenderField& field, const RenderOptions& options,
                  RenderStats* stats = nullptr);
 

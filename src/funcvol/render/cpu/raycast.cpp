@@ -37,7 +37,7 @@ void raycast_rows(const Frame& frame, int y0, int y1, Image& image, BlockStats& 
   for (int y = y0; y < y1; ++y)
     for (int x = 0; x < image.width; ++x) {
       Ray ray = frame.rays(x, y);
-      ray.origin = field.frame().unit_from_world(ray.origin);  // one scale: directions keep
+      ray.origin = field.frame().unit_from_view(ray.origin);  // one scale: directions keep
       const auto hit = intersect(ray, field.domain());
       Accumulator acc;
       if (hit) {

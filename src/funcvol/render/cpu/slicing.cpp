@@ -17,7 +17,7 @@ void slice_rows(const Frame& frame, int y0, int y1, Image& image, BlockStats& st
   const int planes = frame.options.samples;
   const float stop = float(frame.options.termination_opacity);
   const Domain& unit = field.frame();
-  const Vec3 eye = unit.unit_from_world(frame.rays.eye());
+  const Vec3 eye = unit.unit_from_view(frame.rays.eye());
   const Vec3 forward = frame.rays.basis().forward;
   // The planes span the box's depth range along the view direction.
   const Box3& box = field.domain();
@@ -42,7 +42,7 @@ void slice_rows(const Frame& frame, int y0, int y1, Image& image, BlockStats& st
   for (int y = y0; y < y1; ++y)
     for (int x = 0; x < image.width; ++x) {
       Ray ray = frame.rays(x, y);
-      ray.origin = unit.unit_from_world(ray.origin);
+      ray.origin = unit.unit_from_view(ray.origin);
       Pixel p;
       for (int a = 0; a < 3; ++a) {
         p.o[a] = float(ray.origin[a]);

@@ -233,7 +233,7 @@ void GlRenderer::draw(const Scene& scene, const RenderOptions& options, GlRender
 
   const GLuint program = slicing ? s.slice.get() : s.raycast.get();
   const PixelRays rays(scene.camera, options.width, options.height);
-  const Vec3 eye = s.frame.unit_from_world(rays.eye());
+  const Vec3 eye = s.frame.unit_from_view(rays.eye());
   const CameraBasis& basis = rays.basis();
   set(program, "eye", eye);
   set(program, "forward", basis.forward);
