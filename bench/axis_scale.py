@@ -31,9 +31,16 @@ def atlas(nx, ny, path):
     lon = np.arange(nx) * 1.5
     lat = -45 + np.arange(ny) * 1.5
     z, y, x = np.meshgrid(np.array(LEVELS, float), lat, lon, indexing="ij")
-    surface = (20 * np.cos(np.radians(y)) + 3 * np.sin(2 * np.pi * x / 40) * np.cos(2 * np.pi * y / 30)
-               + 2 * np.exp(-((x - 60) ** 2 + (y + 10) ** 2) / (2 * 8 ** 2)))
-    temperature = 2 + (surface - 2) * np.exp(-z / 600)
+    # Basin-scale gradient, 40 eddies (σ 2–4°, each with its own depth decay) and a thermocline
+    # 40 m thick whose depth varies by ±150 m across the basin.
+    rng = np.random.default_rng(7)
+    surface = 20 * np.cos(np.radians(y)) + 3 * np.sin(2 * np.pi * x / 40) * np.cos(2 * np.pi * y / 30)
+    for _ in range(40):
+        cx, cy = rng.uniform(0, lon[-1]), rng.uniform(lat[0], lat[-1])
+        s, a, d = rng.uniform(2, 4), rng.uniform(-2, 2), rng.uniform(100, 800)
+        surface = surface + a * np.exp(-((x - cx) ** 2 + (y - cy) ** 2) / (2 * s * s) - z / d)
+    thermocline = 300 + 150 * np.sin(2 * np.pi * x / 60) * np.cos(2 * np.pi * y / 45)
+    temperature = 2 + (surface - 2) * 0.5 * (1 - np.tanh((z - thermocline) / 40))
     pts = np.stack([x.ravel(), y.ravel(), z.ravel()], axis=1)
     poly = vtk.vtkPolyData()
     points = vtk.vtkPoints()

@@ -148,7 +148,7 @@ void run(Args* args) {
       "fn DE", "fn IE", "GR-DE slc", "HR-DE slc", "GR-DE ray", "HR-DE ray", "HR-IE slc");
   std::string table = header, details;
   for (std::size_t t : args->steps) {
-    const Scene scene = make_scene(ra, de.info, value_range(de, t, t));
+    const Scene scene = make_scene(ra, de, t, t);
     const StepField g = gr_de.build(de, t), h = hr_de.build(de, t);
     const Timing gs = time_render(*backend, scene, g.field, slice, args->min_seconds);
     const Timing hs = time_render(*backend, scene, h.field, slice, args->min_seconds);

@@ -141,8 +141,7 @@ void add_render(CLI::App& app, const Globals& globals) {
       }
       // The colour scale of the steps it lies between (at a step's time, as --step draws it).
       const std::size_t next = span.s == 0 ? span.step : span.step + 1;
-      const Scene scene =
-          make_scene(args->render, sequence.info, value_range(sequence, span.step, next));
+      const Scene scene = make_scene(args->render, sequence, span.step, next);
       const RenderOptions options = render_options(args->render);
       const auto backend = make_render_backend(args->render.backend);
       RenderStats stats;
@@ -177,8 +176,7 @@ void add_render(CLI::App& app, const Globals& globals) {
     for (std::size_t t : steps)
       outputs.push_back(args->steps.empty() ? args->out : output_for(args->out, args->file, t));
     check_outputs(outputs, {args->file}, args->force);
-    const Scene scene =
-        make_scene(args->render, sequence.info, value_range(sequence, steps.front(), steps.back()));
+    const Scene scene = make_scene(args->render, sequence, steps.front(), steps.back());
     const RenderOptions options = render_options(args->render);
     StepFieldBuilder builder(step_field_options(args->render));
     const auto backend = make_render_backend(args->render.backend);

@@ -51,30 +51,30 @@ Picture annotated_panels(const std::vector<ScalarImage>& panels, int gap,
   std::vector<std::uint8_t> rgb = compose_panels(panels, gap, &w, &h);
   const Picture composite = Picture::of(w, h, std::move(rgb));
   const int label = kGlyphHeight + 4;
-  Picture body(w, label + h + kBarHeight, kBackground);
-  body.paste(composite, 0, label);
-  int x = gap;
-  for (std::size_t k = 0; k < panels.size(); ++k) {
-    draw_text(body, x + (panels[k].width - text_width(names[k])) / 2, 2, names[k], kInk);
-    x += panels[k].width + gap;
-  }
   // The value panels (all but an error panel) share one bar; the error panel has its own.
   const bool with_error = panels.size() == 3;
   const std::size_t values = with_error ? 2 : panels.size();
   int value_width = 0;
   for (std::size_t k = 0; k < values; ++k) value_width += panels[k].width + (k ? gap : 0);
   const ScalarImage& v = panels.front();
-  body.paste(
-      colour_bar(
-          value_width, [&](double t) { return colour(v.map, t); }, v.lo, v.hi, field, kBackground),
-      gap, label + h);
+  const Picture value_bar = colour_bar(
+      value_width, [&](double t) { return colour(v.map, t); }, v.lo, v.hi, field, kBackground);
+  Picture error_bar;
   if (with_error) {
     const ScalarImage& e = panels[2];
-    body.paste(colour_bar(
-                   e.width, [&](double t) { return colour(e.map, t); }, e.lo, e.hi,
-                   "|error| / scale", kBackground),
-               gap + value_width + gap, label + h);
+    error_bar = colour_bar(
+        e.width, [&](double t) { return colour(e.map, t); }, e.lo, e.hi, "|error| / scale",
+        kBackground);
   }
+  Picture body(w, label + h + std::max(value_bar.height, error_bar.height), kBackground);
+  body.paste(composite, 0, label);
+  int x = gap;
+  for (std::size_t k = 0; k < panels.size(); ++k) {
+    draw_text(body, x + (panels[k].width - text_width(names[k])) / 2, 2, names[k], kInk);
+    x += panels[k].width + gap;
+  }
+  body.paste(value_bar, gap, label + h);
+  if (with_error) body.paste(error_bar, gap + value_width + gap, label + h);
   return framed(body, {title}, Picture(), kBackground);
 }
 

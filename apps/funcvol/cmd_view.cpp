@@ -65,8 +65,7 @@ void add_view(CLI::App& app, const Globals& globals) {
     viewer::ViewerConfig config;
     config.file = args->file;
     // One colour scale for the whole sequence, as `render --steps 0:N-1` uses.
-    config.scene =
-        make_scene(args->render, sequence.info, value_range(sequence, 0, sequence.size() - 1));
+    config.scene = make_scene(args->render, sequence, 0, sequence.size() - 1);
     config.render = render_options(args->render);
     config.field = step_field_options(args->render);
     config.step = step;

@@ -35,8 +35,9 @@ void add_render_options(CLI::App* sub, RenderArgs& a, bool with_method) {
       ->check(CLI::Range(1, 65536))
       ->capture_default_str();
   sub->add_option("--tf", a.tf,
-                  "transfer function: tornado, grayscale, cool-warm, viridis, magma, or a "
-                  "ParaView colormap preset FILE.json")
+                  "transfer function: auto (placed by the step's values: clear up to the "
+                  "median, rising through the 90th and 99th percentiles), tornado, grayscale, "
+                  "cool-warm, viridis, magma, or a ParaView colormap preset FILE.json")
       ->capture_default_str();
   sub->add_option("--range", a.range,
                   "value range LO HI the transfer function spans "
@@ -55,6 +56,10 @@ void add_render_options(CLI::App* sub, RenderArgs& a, bool with_method) {
       ->check(CLI::Range(2, 1024));
   sub->add_flag("--no-cache", a.no_cache,
                 "evaluate P-frames from all their frames instead of the f(t-1) cache");
+  sub->add_flag("--no-jitter", a.no_jitter,
+                "ray casting: sample every ray at the same distances from the eye (shows as "
+                "bands on thin layers; the default shifts each pixel's samples by its own "
+                "fraction of a step)");
   sub->add_option("--termination", a.termination, "early ray termination opacity (>= 1: off)")
       ->capture_default_str();
   sub->add_option("--max-per-cell", a.max_per_cell, "hierarchy M_max")->capture_default_str();
@@ -86,6 +91,7 @@ RenderOptions render_options(const RenderArgs& a) {
   o.samples = a.samples;
   o.method = parse_render_method(a.method);
   o.termination_opacity = a.termination;
+  o.jitter = !a.no_jitter;
   return o;
 }
 
@@ -103,7 +109,10 @@ StepFieldOptions step_field_options(const RenderArgs& a) {
   return o;
 }
 
-Scene make_scene(const RenderArgs& a, const SequenceInfo& info, std::array<double, 2> range) {
+Scene make_scene(const RenderArgs& a, const Sequence& sequence, std::size_t first,
+                 std::size_t last) {
+  const SequenceInfo& info = sequence.info;
+  std::array<double, 2> range = value_range(sequence, first, last);
   Scene scene;
   scene.camera =
       Camera::framing(info.domain.view_box(info.world_bounds), a.azimuth, a.elevation, a.fov);
@@ -111,7 +120,13 @@ Scene make_scene(const RenderArgs& a, const SequenceInfo& info, std::array<doubl
   scene.camera.validate();
   if (!a.range.empty()) range = {a.range[0], a.range[1]};
   if (!(range[1] > range[0])) range[1] = range[0] + 1;  // a constant field: any range shows it
-  scene.transfer_function = transfer_function_from_argument(a.tf, range[0], range[1]);
+  if (a.tf == "auto") {
+    const std::vector<double> values = sequence.evaluate_grid(
+        first, proportional_grid(info.world_bounds, info.domain, 32), a.memory);
+    scene.transfer_function = TransferFunction::from_distribution(values, range[0], range[1]);
+  } else {
+    scene.transfer_function = transfer_function_from_argument(a.tf, range[0], range[1]);
+  }
   return scene;
 }
 

@@ -22,12 +22,13 @@ struct RenderArgs {
   std::string hierarchy = "bsp";
   int size = 600;
   int samples = 256;
-  std::string tf = "tornado";
+  std::string tf = "auto";
   std::vector<double> range;  // LO HI, empty: the encoded range
   double azimuth = 30, elevation = 20, fov = 30;
   std::optional<double> distance;
   int cache_size = 0;
   bool no_cache = false;
+  bool no_jitter = false;
   double termination = 0.99;
   int max_per_cell = HierarchyOptions{}.max_per_cell;
   int max_level = HierarchyOptions{}.max_level;
@@ -41,8 +42,11 @@ void check_render_args(const RenderArgs& args);
 
 RenderOptions render_options(const RenderArgs& args);
 StepFieldOptions step_field_options(const RenderArgs& args);
-// Camera framing the data box (unless --distance), transfer function over --range or `range`.
-Scene make_scene(const RenderArgs& args, const SequenceInfo& info, std::array<double, 2> range);
+// Camera framing the data box (unless --distance), transfer function over --range or the
+// encoded range of steps [first, last] (value_range); --tf auto places it by step first's values
+// on a lattice of 32 points along the longest side (TransferFunction::from_distribution).
+Scene make_scene(const RenderArgs& args, const Sequence& sequence, std::size_t first,
+                 std::size_t last);
 // Frames 0..last of FILE with the functions every step of [first, last] needs (frames before the
 // I-frame of `first` keep none). Throws Error naming the file when a step is out of range.
 Sequence read_steps(const std::string& file, std::size_t first, std::size_t last);

@@ -1,18 +1,23 @@
-// The ImGui panels over the volume: time (slider, play/pause, loop, speed, what the step is) and
-// rendering (method, hierarchy, samples, cache, adaptive quality, screenshot). Widgets change the
-// viewer's wanted state; apply_changes() makes it so before the next drawing.
+// The ImGui panels in their strip left of the volume: time (slider, play/pause, loop, speed, what
+// the step is) and rendering (method, hierarchy, samples, cache, adaptive quality, screenshot);
+// and the overlay on the volume (title, colour bar). Widgets change the viewer's wanted state;
+// apply_changes() makes it so before the next drawing.
 #include <imgui.h>
 
+#include <fmt/format.h>
+
 #include <algorithm>
+#include <cmath>
 
 #include "funcvol/codec/function_list.h"
 #include "funcvol/core/error.h"
+#include "funcvol/render/annotation.h"
 #include "viewer_app.h"
 
 namespace funcvol::viewer {
 
 void Viewer::panels() {
-  // A fixed width, and a height that follows the open sections; see-through over the volume.
+  // A fixed width inside the strip (kPanelStrip), and a height that follows the open sections.
   ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_FirstUseEver);
   ImGui::SetNextWindowSizeConstraints(ImVec2(340, 0), ImVec2(340, 1e6f));
   ImGui::SetNextWindowBgAlpha(0.78f);
@@ -28,6 +33,42 @@ void Viewer::panels() {
   open_all_panels_ = false;
   if (!message_.empty()) ImGui::TextWrapped("%s", message_.c_str());
   ImGui::End();
+}
+
+void Viewer::overlay(int width, int height) {
+  ImDrawList* draw = ImGui::GetBackgroundDrawList();  // over the volume, under the panels
+  const ImU32 ink = IM_COL32(235, 235, 235, 255);
+  const float x0 = float(strip()) + 12, x1 = float(strip() + width) - 12;
+  const float line = ImGui::GetTextLineHeight();
+  const Frame& f = step_.frame();
+  const std::string title =
+      fmt::format("{}: step {} (time {:g}), {}-frame {}", config_.file.filename().string(),
+                  step_.step(), f.time, f.type == FrameType::I ? "I" : "P", frame_kind(f));
+  draw->AddText(ImVec2(x0, 6), ink, title.c_str());
+  // The colour bar: the transfer function's colours across its range, the ends' values under it
+  // and the field's name between them.
+  const TransferFunction& tf = tf_.function();
+  const float y0 = float(height) - 2 * line - 18, y1 = y0 + 10;
+  if (x1 - x0 < 40 || y0 < 2 * line + 12) return;  // no room in a tiny window
+  constexpr int kSegments = 128;
+  for (int k = 0; k < kSegments; ++k) {
+    const Rgba c = tf.lookup(tf.lo() + (k + 0.5) / kSegments * (tf.hi() - tf.lo()));
+    auto byte = [](float v) { return int(std::lround(255 * std::clamp(v, 0.f, 1.f))); };
+    const float a = x0 + (x1 - x0) * float(k) / kSegments;
+    const float b = x0 + (x1 - x0) * float(k + 1) / kSegments;
+    draw->AddRectFilled(ImVec2(a, y0), ImVec2(b + 0.5f, y1),
+                        IM_COL32(byte(c.r), byte(c.g), byte(c.b), 255));
+  }
+  const std::string lo = label_number(tf.lo()), hi = label_number(tf.hi());
+  const std::string& field = step_.sequence().info.field;
+  const std::string label =
+      (field.empty() ? std::string("value") : field) + " (transfer function " + tf.name() + ")";
+  draw->AddText(ImVec2(x0, y1 + 3), ink, lo.c_str());
+  draw->AddText(ImVec2(x1 - ImGui::CalcTextSize(hi.c_str()).x, y1 + 3), ink, hi.c_str());
+  const float w = ImGui::CalcTextSize(label.c_str()).x;
+  const bool below =
+      ImGui::CalcTextSize(lo.c_str()).x + w + ImGui::CalcTextSize(hi.c_str()).x + 24 > x1 - x0;
+  draw->AddText(ImVec2((x0 + x1 - w) / 2, y1 + 3 + (below ? line + 2 : 0)), ink, label.c_str());
 }
 
 void Viewer::time_panel() {

@@ -44,13 +44,17 @@ Presenter::~Presenter() {
   if (sampler_) glDeleteSamplers(1, &sampler_);
 }
 
-void Presenter::draw(unsigned texture, bool premultiplied, Rgb background, int width, int height) {
+void Presenter::draw(unsigned texture, bool premultiplied, Rgb background, int x, int width,
+                     int height) {
   const GLuint program = program_.get();
   glProgramUniform1i(program, glGetUniformLocation(program, "premultiplied"), premultiplied);
   glProgramUniform3f(program, glGetUniformLocation(program, "background"), background.r,
                      background.g, background.b);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
-  glViewport(0, 0, width, height);
+  glDisable(GL_SCISSOR_TEST);
+  glClearColor(background.r, background.g, background.b, 1.0f);
+  glClear(GL_COLOR_BUFFER_BIT);  // the panels' strip too
+  glViewport(x, 0, width, height);
   glDisable(GL_BLEND);
   glDisable(GL_DEPTH_TEST);
   glUseProgram(program);
@@ -73,8 +77,8 @@ void Presenter::hold(unsigned texture, int texture_width, int texture_height, bo
   held_premultiplied_ = premultiplied;
 }
 
-void Presenter::draw_held(Rgb background, int width, int height) {
-  if (held_) draw(held_.get(), held_premultiplied_, background, width, height);
+void Presenter::draw_held(Rgb background, int x, int width, int height) {
+  if (held_) draw(held_.get(), held_premultiplied_, background, x, width, height);
 }
 
 }  // namespace funcvol::viewer

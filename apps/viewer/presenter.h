@@ -18,12 +18,13 @@ class Presenter {
 
   // Draws `texture` into the default framebuffer of width × height; `premultiplied`: composite
   // over `background` (slicing).
-  void draw(unsigned texture, bool premultiplied, Rgb background, int width, int height);
+  // Into the window's x..x + width columns (the panels' strip left of them in the background).
+  void draw(unsigned texture, bool premultiplied, Rgb background, int x, int width, int height);
 
   // Keeps a copy of a texture_width × texture_height picture, to be shown while the renderer's
   // own texture is being redrawn band by band (refine.h).
   void hold(unsigned texture, int texture_width, int texture_height, bool premultiplied);
-  void draw_held(Rgb background, int width, int height);
+  void draw_held(Rgb background, int x, int width, int height);
 
  private:
   gl::Program program_;

@@ -45,7 +45,9 @@ Viewer::Viewer(const Sequence& sequence, const ViewerConfig& config)
       field_options_(config.field),
       render_options_(config.render),
       // --screenshot draws one frame and leaves: no need to show the window for it.
-      window_(config.render.width, config.render.height, title(config), config.screenshot.empty()),
+      // The volume at --size beside a strip for the panels, so that they cover none of it.
+      window_(config.render.width + (config.screenshot.empty() ? kPanelStrip : 0),
+              config.render.height, title(config), config.screenshot.empty()),
       scene_(config.scene) {
   render_options_.validate();
 }
@@ -88,8 +90,12 @@ void Viewer::frame() {
 
   int width = 0, height = 0;
   window_.framebuffer_size(width, height);
+  width -= strip();
   if (width != width_ || height != height_) redraw_ = true;
-  if (width > 0 && height > 0) draw(width, height, interacting, now);  // 0 × 0: minimised
+  if (width > 0 && height > 0) {  // 0 × 0: minimised
+    draw(width, height, interacting, now);
+    overlay(width, height);
+  }
   window_.draw_ui();
   // What the frame cost besides the volume (panels, playback, presenting; not the swap, which may
   // wait for the display): the next interactive drawing gets the rest of the frame budget.
@@ -230,10 +236,10 @@ void Viewer::draw(int width, int height, bool interacting, double now) {
     }
   }
   if (showing_held_)
-    presenter_.draw_held(scene_.background, width, height);
+    presenter_.draw_held(scene_.background, strip(), width, height);
   else
     presenter_.draw(renderer_.colour_texture(), drawn_method_ == RenderMethod::Slice,
-                    scene_.background, width, height);
+                    scene_.background, strip(), width, height);
 }
 
 int Viewer::cost_key() const {

@@ -42,6 +42,13 @@ class Viewer {
   std::string status_line() const;
   // panels.cpp, tf_editor.cpp
   void panels();
+  // The title (file, step, time, frame kind) and the transfer function's colour bar (range and
+  // field name) over the volume's width x height, as `render` annotates its pictures.
+  void overlay(int width, int height);
+  // Pixels left of the volume for the panels: kPanelStrip while they show (none for
+  // --screenshot, which draws the volume alone).
+  static constexpr int kPanelStrip = 356;
+  int strip() const { return show_panels_ && config_.screenshot.empty() ? kPanelStrip : 0; }
   void time_panel();
   void render_panel();
   void tf_panel();

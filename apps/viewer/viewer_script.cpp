@@ -110,7 +110,10 @@ void Viewer::screenshot(const std::filesystem::path& file, bool overwrite) {
   apply_changes();
   // The render size: the window's framebuffer (the --screenshot window is --size exactly).
   int width = config_.render.width, height = config_.render.height;
-  if (config_.screenshot.empty()) window_.framebuffer_size(width, height);
+  if (config_.screenshot.empty()) {
+    window_.framebuffer_size(width, height);
+    width = std::max(1, width - strip());
+  }
   RenderOptions options = render_options_;
   options.width = width;
   options.height = height;

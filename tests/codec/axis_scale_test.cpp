@@ -182,8 +182,7 @@ TEST(AxisScaleEncode, AFitThatNeedsAFunctionPerFewPointsStopsWithTheCauseAndTheF
     ADD_FAILURE() << "no error";
   } catch (const Error& e) {
     const std::string m = e.what();
-    EXPECT_NE(m.find("noise: step 0 stopped at 256 functions for 13824 points"), std::string::npos)
-        << m;
+    EXPECT_NE(m.find("stopped at 256 functions for 13824 points"), std::string::npos) << m;
     EXPECT_NE(m.find("--axis-scale"), std::string::npos) << m;
     EXPECT_NE(m.find("--min-points-per-function 0"), std::string::npos) << m;
   }

@@ -192,6 +192,21 @@ TEST_F(DistributedEncode, ThreeRanksMakeTheFramesOfOneProcessInOrder) {
   expect_same(one, three);
 }
 
+// The setup message carries the whole Domain: weighted axes reach the workers too.
+TEST_F(DistributedEncode, AxisWeightsReachEveryRank) {
+  EncodeOptions o = small_options(Temporal::DE, 3);
+  o.axis_scale = Vec3{1, 0.5, 2};
+  const Encoded one = run_single(o);
+  const Encoded unweighted = run_single(small_options(Temporal::DE, 3));
+  const auto w = decode_step_message(one.frames[0], "w").frame.functions;
+  const auto u = decode_step_message(unweighted.frames[0], "u").frame.functions;
+  EXPECT_FALSE(w.size() == u.size() && w.front().center == u.front().center)
+      << "the weights change nothing: the test would not see them lost";
+  const Encoded three = run_distributed(3, o, {});
+  ASSERT_EQ(three.error, "");
+  expect_same(one, three);
+}
+
 TEST_F(DistributedEncode, BlocksIndependentStepsAndIdleRanksToo) {
   DistributedOptions blocks;
   blocks.assignment = GroupAssignment::Blocks;

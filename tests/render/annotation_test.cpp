@@ -68,6 +68,23 @@ TEST(Annotation, TheColourBarShowsTheMapAcrossItsWidth) {
     for (int x = x0; x < x0 + text_width("300"); ++x) EXPECT_EQ(bar.at(x, y), left.at(x, y));
 }
 
+// A label that does not fit between the end values goes on a line of its own, whole.
+TEST(Annotation, ALongLabelGoesBelowTheEndValuesNotOverThem) {
+  const auto map = [](double t) { return colour(Colormap::Magma, t); };
+  const std::string label = "temperature (transfer function auto)";
+  const Picture bar = colour_bar(200, map, 20, 24.41, label, {9, 9, 9});
+  ASSERT_EQ(bar.height, kBarHeight + kGlyphHeight + 2);
+  Picture expected(200, bar.height, {9, 9, 9});
+  draw_text(expected, (200 - text_width(label)) / 2, 16 + kGlyphHeight, label, {230, 230, 230});
+  for (int y = 16 + kGlyphHeight; y < bar.height; ++y)
+    for (int x = 0; x < 200; ++x) ASSERT_EQ(bar.at(x, y), expected.at(x, y)) << x << "," << y;
+  // Between the end values, on their line, nothing is written.
+  for (int y = 14; y < 14 + kGlyphHeight; ++y)
+    for (int x = 8 + text_width("20") + 2; x < 192 - text_width("24.41") - 2; ++x)
+      ASSERT_EQ(bar.at(x, y), (Rgb8{9, 9, 9})) << x << "," << y;
+  EXPECT_EQ(colour_bar(400, map, 20, 24.41, label, {9, 9, 9}).height, kBarHeight);  // it fits
+}
+
 TEST(Annotation, TheOutlineTouchesOnlyTheBoxEdges) {
   const Box3 box{{0, 0, 0}, {1, 1, 1}};
   const Camera camera = Camera::framing(box, 30, 20);
@@ -133,7 +150,9 @@ TEST_F(AnnotatedPictures, RenderAndSliceCarryTitleAndColourBar) {
   EXPECT_EQ(pw, 160);
   EXPECT_EQ(ph, 160);
   EXPECT_GE(w, 160);
-  EXPECT_EQ(h, 160 + 2 * (kGlyphHeight + 3) + 4 + kBarHeight);  // two title lines, one bar
+  // Two title lines and one bar, whose label ("magnitude (transfer function auto)", 238 pixels)
+  // takes a line of its own under a 160-pixel picture.
+  EXPECT_EQ(h, 160 + 2 * (kGlyphHeight + 3) + 4 + kBarHeight + kGlyphHeight + 2);
   // The rendering sits in the middle, unchanged but for the outline's pixels.
   const int x0 = (w - 160) / 2, y0 = 2 * (kGlyphHeight + 3) + 4;
   int same = 0;

@@ -74,18 +74,21 @@ inline Sequence synthetic_sequence(int base, int pframes, int per_p, unsigned se
   return s;
 }
 
-// Colour of one pixel by the definition: samples at t = k·Δ (Δ = diagonal / S) inside `box`
-// along the camera ray, f = offset + scale · Σ φ (truncated, double), α' = 1 − (1 − α)^(256/S).
+// Colour of one pixel by the definition: samples at t = (k + j)·Δ (Δ = diagonal / S, j the
+// pixel's ray_jitter, or 0) inside `box` along the camera ray, f = offset + scale · Σ φ
+// (truncated, double), α' = 1 − (1 − α)^(256/S).
 inline Rgb reference_pixel(const Camera& camera, int px, int py, int size, const Box3& box,
                            const std::vector<Gaussian>& functions, double offset, double scale,
-                           const TransferFunction& tf, int samples, Rgb background) {
+                           const TransferFunction& tf, int samples, Rgb background,
+                           bool jitter = true) {
   const Ray ray = camera.ray(px, py, size, size);
   const auto hit = intersect(ray, box);
+  const double j = jitter ? double(ray_jitter(px, py)) : 0.0;
   double r = 0, g = 0, b = 0, a = 0;
   if (hit) {
     const double step = length(box.extent()) / samples;
-    for (long k = long(std::ceil(hit->t_near / step)); k * step <= hit->t_far; ++k) {
-      const Vec3 p = ray.at(k * step);
+    for (long k = long(std::ceil(hit->t_near / step - j)); (k + j) * step <= hit->t_far; ++k) {
+      const Vec3 p = ray.at((k + j) * step);
       const Rgba c = tf.lookup(offset + scale * evaluate_sum(functions, p));
       const double alpha = 1 - std::pow(1 - double(c.a), double(kReferenceSamples) / samples);
       r += (1 - a) * alpha * c.r;

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -74,6 +75,44 @@ TEST(TransferFunction, PresetsSpanTheirColourMapsAndUnknownNamesAreRefused) {
     EXPECT_NE(std::string(e.what()).find("viridis"), std::string::npos);
   }
   EXPECT_THROW(TransferFunction::preset("grayscale", 1, 1), Error);
+}
+
+// The default ("auto") against the distribution it was given: a room at 300 K where a tenth of
+// the air is a warm layer (300.5–302 K) and 1 % a plume (up to 313 K) — the case where the
+// tornado preset, clear below 45 % of the range, shows the plume alone.
+TEST(TransferFunction, AutoOpacityFollowsTheValuesNotTheRange) {
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<double> background(300, 300.3), layer(300.5, 302), plume(302, 313);
+  std::vector<double> v;
+  for (int i = 0; i < 8900; ++i) v.push_back(background(rng));
+  for (int i = 0; i < 1000; ++i) v.push_back(layer(rng));
+  for (int i = 0; i < 100; ++i) v.push_back(plume(rng));
+  const TransferFunction tf = TransferFunction::from_distribution(v, 300, 313);
+  EXPECT_EQ(tf.name(), "auto");
+  std::vector<double> sorted = v;
+  std::sort(sorted.begin(), sorted.end());
+  const double q50 = sorted[4999], q90 = sorted[8999], q99 = sorted[9899];
+  EXPECT_EQ(tf.lookup(q50 - 0.06).a, 0.0f);  // the background half is clear (a table entry
+                                             // below the knot: 13 / 255 K)
+  // The knots sit at the quantiles.
+  ASSERT_EQ(tf.opacity_points().size(), 5u);
+  EXPECT_NEAR(tf.opacity_points()[1].x * 13 + 300, q50, 1e-9);
+  EXPECT_NEAR(tf.opacity_points()[2].x * 13 + 300, q90, 1e-9);
+  EXPECT_NEAR(tf.opacity_points()[3].x * 13 + 300, q99, 1e-9);
+  EXPECT_NEAR(tf.lookup(q90).a, 0.04, 0.01);  // the table's linear steps around the knot
+  // The warm layer is seen; under the tornado preset it is not.
+  const TransferFunction tornado = TransferFunction::preset("tornado", 300, 313);
+  EXPECT_GT(tf.lookup(301.5).a, 0.005f);
+  EXPECT_EQ(tornado.lookup(301.5).a, 0.0f);
+  // A constant field and no values still give an increasing ramp inside the range.
+  const std::vector<double> flat(100, 300.0);
+  for (const TransferFunction& t : {TransferFunction::from_distribution(flat, 300, 313),
+                                    TransferFunction::from_distribution({}, 300, 313)}) {
+    const auto o = t.opacity_points();
+    for (std::size_t i = 1; i < o.size(); ++i) EXPECT_GT(o[i].x, o[i - 1].x) << t.name();
+    EXPECT_GT(t.lookup(313).a, 0.3f);
+  }
+  EXPECT_THROW(TransferFunction::from_distribution(v, 1, 1), Error);
 }
 
 }  // namespace

@@ -292,13 +292,12 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report, FitProfile* p
   frame.stats.met_threshold = m.e_max < e_th;
   if (guard && !frame.stats.met_threshold && rep.fit.status == FitStatus::FunctionCap)
     throw Error(fmt::format(
-        "{}: step {} stopped at {} functions for {} points (more than one per {:g}) with e_max "
+        "stopped at {} functions for {} points (more than one per {:g}) with e_max "
         "{:.3g} over the bound ({}): the data varies faster than its samples resolve along some "
         "axis — axes in different units (weigh them with --axis-scale), noise, or a bound too "
         "tight for the data (give a larger --error or --abs); --min-points-per-function 0 lets "
         "the encoder go on",
-        samples.source, t_, guard, samples.size(), options_.min_points_per_function, m.e_max,
-        set.bound_text()));
+        guard, samples.size(), options_.min_points_per_function, m.e_max, set.bound_text()));
   frame.stats.seconds = seconds_since(t0);
   ++t_;
   return frame;

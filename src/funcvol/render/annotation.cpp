@@ -167,6 +167,30 @@ Picture framed(const Picture& picture, const std::vector<std::string>& title, co
   return out;
 }
 
+namespace {
+
+// Whether the label must go on a line of its own below the end values.
+bool label_below(int width, double lo, double hi, const std::string& label) {
+  return text_width(label_number(lo)) + text_width(label) + text_width(label_number(hi)) +
+             2 * kGlyphWidth >
+         width - 16;
+}
+
+}  // namespace
+
+int colour_bar_height(int width, double lo, double hi, const std::string& label) {
+  return kBarHeight + (label_below(width, lo, hi, label) ? kGlyphHeight + 2 : 0);
+}
+
+void draw_colour_bar_text(Picture& bar, double lo, double hi, const std::string& label, Rgb8 ink) {
+  const std::string left = label_number(lo), right = label_number(hi);
+  const int x0 = 8, x1 = bar.width - 8;
+  draw_text(bar, x0, 14, left, ink);
+  draw_text(bar, x1 - text_width(right), 14, right, ink);
+  draw_text(bar, (bar.width - text_width(label)) / 2,
+            label_below(bar.width, lo, hi, label) ? 16 + kGlyphHeight : 14, label, ink);
+}
+
 std::string label_number(double v) { return fmt::format("{:.4g}", v); }
 
 }  // namespace funcvol

@@ -52,7 +52,9 @@ std::optional<std::array<double, 2>> project(const Camera& camera, Vec3 world, i
 void draw_box_outline(Picture& picture, const Camera& camera, const Box3& box);
 
 // A horizontal colour bar of `width` pixels: the colours of `map(t)` for t across [0, 1], its
-// two end values and a label ("density", "|error| / range") beneath. Height: kBarHeight.
+// two end values and a label ("density", "|error| / range") beneath, between them, or a line
+// further down where it does not fit between them. Height: kBarHeight, or kBarHeight +
+// kGlyphHeight + 2 with the label on its own line.
 inline constexpr int kBarHeight = 34;
 template <class Map>
 Picture colour_bar(int width, Map&& map, double lo, double hi, const std::string& label,
@@ -66,6 +68,10 @@ Picture colour_bar(int width, const TransferFunction& tf, const std::string& lab
 Picture framed(const Picture& picture, const std::vector<std::string>& title, const Picture& below,
                Rgb8 background);
 
+// A colour bar's height for these texts, and its end values and label drawn into `bar`.
+int colour_bar_height(int width, double lo, double hi, const std::string& label);
+void draw_colour_bar_text(Picture& bar, double lo, double hi, const std::string& label, Rgb8 ink);
+
 // Number text for labels: 4 significant digits, no trailing zeros ("312.5", "0.05", "1.2e+06").
 std::string label_number(double v);
 
@@ -73,16 +79,13 @@ template <class Map>
 Picture colour_bar(int width, Map&& map, double lo, double hi, const std::string& label,
                    Rgb8 background) {
   constexpr Rgb8 kInk{230, 230, 230};
-  Picture bar(width, kBarHeight, background);
   const int x0 = 8, x1 = width - 8;
+  Picture bar(width, colour_bar_height(width, lo, hi, label), background);
   for (int x = x0; x < x1; ++x) {
     const Rgb8 c = map((x - x0 + 0.5) / double(x1 - x0));
     for (int y = 2; y < 12; ++y) bar.set(x, y, c);
   }
-  const std::string left = label_number(lo), right = label_number(hi);
-  draw_text(bar, x0, 14, left, kInk);
-  draw_text(bar, x1 - text_width(right), 14, right, kInk);
-  draw_text(bar, (width - text_width(label)) / 2, 14, label, kInk);
+  draw_colour_bar_text(bar, lo, hi, label, kInk);
   return bar;
 }
 

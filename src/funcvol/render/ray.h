@@ -4,6 +4,7 @@
 #pragma once
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <optional>
 
 #include "funcvol/core/vec3.h"
@@ -19,6 +20,21 @@ inline double length(Vec3 a) { return std::sqrt(dot(a, a)); }
 inline Vec3 normalized(Vec3 a) {
   const double l = length(a);
   return l > 0 ? (1.0 / l) * a : a;
+}
+
+// Ray casting's per-pixel start: the fraction of a step, in [0, 1), by which pixel (x, y)'s
+// samples are shifted along its ray (t = (k + jitter)·Δ). Without it every ray samples the same
+// shells around the eye, which print as wood-grain bands on thin layers (a 3-D Bénard slab);
+// with it they become fine noise of the same mean. A hash (lowbias32) of the pixel, the same in
+// the GL shader (render/gl/shaders.cpp), so both backends sample the same points.
+inline float ray_jitter(int x, int y) {
+  std::uint32_t h = (std::uint32_t(x) * 0x8da6b343u) ^ (std::uint32_t(y) * 0xd8163841u);
+  h ^= h >> 16;
+  h *= 0x7feb352du;
+  h ^= h >> 15;
+  h *= 0x846ca68bu;
+  h ^= h >> 16;
+  return float(h >> 8) * (1.0f / 16777216.0f);
 }
 
 // Points origin + t·direction, t ≥ 0; direction has unit length.

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "funcvol/core/error.h"
@@ -145,6 +146,46 @@ bool TransferFunction::transparent(double v0, double v1) const {
 }
 
 std::span<const std::string_view> TransferFunction::preset_names() { return kPresets; }
+
+TransferFunction TransferFunction::from_distribution(std::span<const double> values, double lo,
+                                                     double hi) {
+  if (!(lo < hi)) throw Error(fmt::format("transfer function range [{}, {}] is empty", lo, hi));
+  std::vector<double> v;
+  for (double x : values)
+    if (std::isfinite(x)) v.push_back(x);
+  std::array<double, 3> at{0.5, 0.9, 0.99};  // of the range; the quantiles replace them
+  if (!v.empty()) {
+    const double q[3] = {0.5, 0.9, 0.99};
+    for (int i = 0; i < 3; ++i) {
+      const auto k = std::ptrdiff_t(std::floor(q[i] * double(v.size() - 1)));
+      std::nth_element(v.begin(), v.begin() + k, v.end());
+      at[std::size_t(i)] = std::clamp((v[std::size_t(k)] - lo) / (hi - lo), 0.0, 1.0);
+    }
+  }
+  // Strictly increasing and below 1, so the rise has room on a field with a constant top too.
+  constexpr double kGap = 0.01;
+  for (int i = 0; i < 3; ++i)
+    at[std::size_t(i)] = std::clamp(
+        at[std::size_t(i)], i == 0 ? 0.0 : at[std::size_t(i) - 1] + kGap, 1.0 - kGap * (3 - i));
+  const double alpha[3] = {0.0, 0.04, 0.15}, shade[3] = {0.3, 0.55, 0.8};
+  std::vector<ColourPoint> colour;
+  std::vector<OpacityPoint> opacity;
+  auto magma = [](double t) {
+    const auto c = funcvol::colour(Colormap::Magma, t);
+    return Rgb{c[0] / 255.f, c[1] / 255.f, c[2] / 255.f};
+  };
+  if (at[0] > 0) {
+    colour.push_back({0.0, magma(0.25)});
+    opacity.push_back({0.0, 0.0});
+  }
+  for (int i = 0; i < 3; ++i) {
+    colour.push_back({at[std::size_t(i)], magma(shade[i])});
+    opacity.push_back({at[std::size_t(i)], alpha[i]});
+  }
+  colour.push_back({1.0, magma(0.98)});
+  opacity.push_back({1.0, 0.35});
+  return TransferFunction("auto", colour, opacity, lo, hi);
+}
 
 TransferFunction TransferFunction::preset(std::string_view name, double lo, double hi) {
   std::vector<ColourPoint> colour;

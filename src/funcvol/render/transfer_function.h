@@ -53,6 +53,13 @@ class TransferFunction {
   // on a ramp that hides the slow background flow). Throws Error naming the known presets.
   static TransferFunction preset(std::string_view name, double lo, double hi);
   static std::span<const std::string_view> preset_names();
+  // "auto", the renderers' default: opacity and colour placed by the distribution of `values`
+  // (a sample of the step, e.g. a coarse lattice): transparent up to the median — the half of
+  // the volume most alike, the background of any field —, then rising through the 90th and
+  // 99th percentiles to the top, with magma's colours spread over that rise, so the structure
+  // shows whatever the field's offset, range or skew (a room at 300–313 K with a small plume as
+  // well as the tornado). No values: the presets' ramp. Throws Error when !(lo < hi).
+  static TransferFunction from_distribution(std::span<const double> values, double lo, double hi);
   // The opacity ramp of the presets: transparent below 20 % of the range, then rising.
   static std::vector<OpacityPoint> default_opacity();
 

@@ -44,9 +44,10 @@ void raycast_rows(const Frame& frame, int y0, int y1, Image& image, BlockStats& 
         ++stats.rays;
         const float o[3] = {float(ray.origin.x), float(ray.origin.y), float(ray.origin.z)};
         const float d[3] = {float(ray.direction.x), float(ray.direction.y), float(ray.direction.z)};
-        const long k_end = floor_long(hit->t_far / step);
-        for (long k = ceil_long(hit->t_near / step); k <= k_end; ++k) {
-          const float t = float(double(k) * step);
+        const double j = frame.options.jitter ? double(ray_jitter(x, y)) : 0.0;
+        const long k_end = floor_long(hit->t_far / step - j);
+        for (long k = ceil_long(hit->t_near / step - j); k <= k_end; ++k) {
+          const float t = float((double(k) + j) * step);
           const float px = o[0] + t * d[0], py = o[1] + t * d[1], pz = o[2] + t * d[2];
           std::array<int, 3> cell{};
           int voxel = 0;
@@ -57,7 +58,7 @@ void raycast_rows(const Frame& frame, int y0, int y1, Image& image, BlockStats& 
               // Every value in this voxel — or in the largest clear block around it — is
               // transparent: go on at the first sample beyond it.
               const float exit = block_exit(sampler, cell, frame.empty.block_level(voxel), o, d);
-              const long next = std::max(k + 1, ceil_long(double(exit) / step));
+              const long next = std::max(k + 1, ceil_long(double(exit) / step - j));
               skipped += std::uint64_t(std::min(next, k_end + 1) - k);
               k = next - 1;
               continue;

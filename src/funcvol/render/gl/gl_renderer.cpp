@@ -277,6 +277,7 @@ void GlRenderer::draw(const Scene& scene, const RenderOptions& options, GlRender
   if (!slicing) {
     glDisable(GL_BLEND);
     set(program, "step_length", float(diagonal / options.samples));
+    set(program, "jitter", options.jitter ? 1 : 0);
     set(program, "stop_opacity", float(options.termination_opacity));
     set(program, "background", Vec3{scene.background.r, scene.background.g, scene.background.b});
     glDrawArrays(GL_TRIANGLES, 0, 3);

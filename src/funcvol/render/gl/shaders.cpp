@@ -166,6 +166,7 @@ bool sample_value(vec3 p, ivec3 c, out float value) {
 
 const char* kRayCast = R"(
 uniform float step_length;    // box diagonal / S
+uniform int jitter;           // 1: shift each pixel's samples by ray_jitter()
 uniform float stop_opacity;
 uniform vec3 background;
 out vec4 colour;
@@ -182,16 +183,29 @@ float block_exit(ivec3 c, int m, vec3 o, vec3 d) {
   return t;
 }
 
-// raycast_rows(): samples at t = k·Δ, front to back, early termination.
+// render/ray.h ray_jitter(): the same hash of the pixel, so both backends sample alike.
+float ray_jitter(int x, int y) {
+  uint h = (uint(x) * 0x8da6b343u) ^ (uint(y) * 0xd8163841u);
+  h ^= h >> 16;
+  h *= 0x7feb352du;
+  h ^= h >> 15;
+  h *= 0x846ca68bu;
+  h ^= h >> 16;
+  return float(h >> 8) * (1.0 / 16777216.0);
+}
+
+// raycast_rows(): samples at t = (k + j)·Δ, front to back, early termination.
 void main() {
   vec3 d = pixel_direction();
   vec3 acc = vec3(0.0);
   float alpha = 0.0;
   float t0, t1;
+  float j = jitter != 0 ? ray_jitter(int(gl_FragCoord.x),
+                                     int(viewport.y) - 1 - int(gl_FragCoord.y)) : 0.0;
   if (intersect_box(eye, d, t0, t1)) {
-    int k_end = int(floor(t1 / step_length));
-    for (int k = int(ceil(t0 / step_length)); k <= k_end; ++k) {
-      float t = float(k) * step_length;
+    int k_end = int(floor(t1 / step_length - j));
+    for (int k = int(ceil(t0 / step_length - j)); k <= k_end; ++k) {
+      float t = (float(k) + j) * step_length;
       vec3 p = eye + t * d;
       ivec3 c = ivec3(0);
       if (hierarchical) {
@@ -199,7 +213,7 @@ void main() {
         uint level = skip_empty ? texelFetch(empty_level, c, 0).r : 0u;
         if (level != 0u) {
           float exit_t = block_exit(c, int(level) - 1, eye, d);
-          k = max(k + 1, int(ceil(exit_t / step_length))) - 1;
+          k = max(k + 1, int(ceil(exit_t / step_length - j))) - 1;
           continue;
         }
       }
