@@ -112,14 +112,17 @@ void add_encode(CLI::App& app, const Globals& globals) {
                   ".pvd, series.json, a directory, a glob ('out_*.vtu') or one file")
       ->required();
   sub->add_option("-o,--output", args->out, "output .fvol file")->required();
-  sub->add_option("--field", args->field, "array to encode; NAME:magnitude for a vector field");
+  sub->add_option(
+      "--field", args->field,
+      "array to encode; NAME:magnitude for a vector field (default: the first point-data "
+      "array, else the first cell-data array; CSV: the first column not x, y, z, t)");
   sub->add_option("-e,--error", args->error,
                   "e_th: max error allowed on every point, relative to the step's value scale "
                   "(--normalize); with --abs only when given")
       ->capture_default_str();
   sub->add_option("--abs", args->abs_error,
                   "max |decoded − input| allowed on every point, in the data's units (as zfp's "
-                  "and SZ's absolute bound); with --error, both hold");
+                  "and SZ's absolute bound); with --error, both hold (default: none)");
   sub->add_option("--normalize", args->request.normalize,
                   "errors relative to: max (paper: the step's max value) or range (max − min, "
                   "with a per-frame offset)")
@@ -174,8 +177,8 @@ void add_encode(CLI::App& app, const Globals& globals) {
                   "SX,SY,SZ: weigh the axes before fitting, for axes in different units "
                   "(longitude, latitude in degrees, depth in metres: e.g. 1,1,0.01); stored in "
                   "the file and applied by every decoder and renderer (which show the weighted "
-                  "box). Without it the encoder warns when the samples' spacing differs >10× "
-                  "between axes")
+                  "box). Default: 1,1,1, and the encoder warns when the samples' spacing differs "
+                  ">10× between axes")
       ->delimiter(',');
   sub->add_option("--min-points-per-function", args->request.min_points_per_function,
                   fmt::format("stop with an error when a step needs more than one function per "
@@ -188,7 +191,8 @@ void add_encode(CLI::App& app, const Globals& globals) {
                   "functions correct it (larger: fewer bytes per function, more functions)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1.0));
-  sub->add_option("--stats", args->stats, "write per-step statistics (.csv or .json)");
+  sub->add_option("--stats", args->stats,
+                  "write per-step statistics (.csv or .json; default: none)");
   sub->add_flag("--reproducible", args->reproducible,
                 "store 0 as each step's encode time in the file, so that the same input gives the "
                 "same bytes (any --threads, any number of MPI ranks); --stats keeps the times");

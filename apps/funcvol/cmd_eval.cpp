@@ -23,12 +23,13 @@ void add_eval(CLI::App& app, const Globals& /*globals*/) {
   auto args = std::make_shared<Args>();
   CLI::App* sub = app.add_subcommand("eval", "evaluate an encoding at arbitrary points");
   sub->add_option("file", args->file, ".fvol file")->required();
-  CLI::Option* step = sub->add_option("--step", args->step, "time step index (this or --time)");
+  CLI::Option* step =
+      sub->add_option("--step", args->step, "time step index (one of --step, --time is required)");
   CLI::Option* time =
       sub->add_option("--time", args->time,
                       "a time in the series' units (the steps' time values), between steps too: "
                       "moving functions move, new ones fade in, removed ones out; across an "
-                      "I-frame the two steps blend");
+                      "I-frame the two steps blend (one of --step, --time is required)");
   step->excludes(time);
   time->excludes(step);
   sub->add_option("--points", args->points,

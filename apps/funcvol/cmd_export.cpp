@@ -176,11 +176,13 @@ void add_export(CLI::App& app, const Globals& globals) {
   sub->add_option("--mesh", args->mesh,
                   "write each step on this mesh instead of a grid: a VTK file (.vtu .vtp .vts .vtr "
                   ".vti .vtk; used for every step) or the series the file was encoded from "
-                  "(.pvd, directory, glob: step t on step t's file; raw or CSV: a point cloud)")
+                  "(.pvd, directory, glob: step t on step t's file; raw or CSV: a point cloud; "
+                  "default: none, a grid)")
       ->excludes(grid);
   sub->add_option("--error-of", args->error_of,
                   "also write NAME_error = decoded − input at every point, the input read from "
-                  "this series (the data the file was encoded from; without --mesh, also the mesh)")
+                  "this series (the data the file was encoded from; without --mesh, also the mesh; "
+                  "default: none)")
       ->excludes(grid);
   sub->add_option("--field", args->field,
                   "the input's array to read with --mesh / --error-of (default: the file's field)");

@@ -104,15 +104,17 @@ void add_render(CLI::App& app, const Globals& globals) {
   CLI::App* sub = app.add_subcommand(
       "render", "volume rendering of a step to PNG: ray casting or slicing, global or BSP/octree");
   sub->add_option("file", args->file, ".fvol file")->required();
-  auto* step = sub->add_option("--step", args->step, "time step index (this, --steps or --time)");
+  auto* step = sub->add_option("--step", args->step,
+                               "time step index (one of --step, --steps, --time is required)");
   auto* steps =
       sub->add_option("--steps", args->steps,
                       "steps A, A:B, A:B:S or comma lists of them, numbered PNGs on one colour "
-                      "scale");
+                      "scale (one of --step, --steps, --time is required)");
   steps->excludes(step);
   sub->add_option("--time", args->time,
                   "a time in the series' units, between steps too (as eval --time: moving "
-                  "functions move; across an I-frame the steps blend); no P-frame cache")
+                  "functions move; across an I-frame the steps blend); no P-frame cache; one of "
+                  "--step, --steps, --time is required")
       ->excludes(step)
       ->excludes(steps);
   sub->add_option("-o,--output", args->out,

@@ -93,7 +93,9 @@ void add_slice(CLI::App& app, const Globals& globals) {
       "slice", "PNG of an axis-aligned slice: [original | decoded | |error|] with --input");
   sub->add_option("file", args->file, ".fvol file")->required();
   sub->add_option("--step", args->step, "time step index")->capture_default_str();
-  sub->add_option("--input", args->input, "the gridded series it was encoded from, to compare");
+  sub->add_option("--input", args->input,
+                  "the gridded series it was encoded from, to compare (default: none, the "
+                  "decoded panel alone)");
   sub->add_option("--field", args->field, "array of the input (default: the file's)");
   sub->add_option("--axis", args->axis, "slice across x, y or z")
       ->capture_default_str()

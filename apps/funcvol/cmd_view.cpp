@@ -30,13 +30,14 @@ void add_view(CLI::App& app, const Globals& globals) {
       "interactive viewer (GLFW + OpenGL 4.5): play the steps, orbit, change the "
       "renderer and edit the transfer function");
   sub->add_option("file", args->file, ".fvol file")->required();
-  sub->add_option("--step", args->step, "step shown first (and the one --screenshot draws)")
-      ->capture_default_str();
-  auto* shot = sub->add_option("--screenshot", args->screenshot,
-                               "draw the step once at --size into this PNG and exit");
+  sub->add_option("--step", args->step,
+                  "step shown first (and the one --screenshot draws; default: 0)");
+  auto* shot = sub->add_option(
+      "--screenshot", args->screenshot,
+      "draw the step once at --size into this PNG and exit (default: none, the window)");
   sub->add_option("--script", args->script,
                   "run viewer commands from FILE (step T, method slice, hierarchy bsp, "
-                  "screenshot out.png, quit, ...; see apps/viewer/script.h)")
+                  "screenshot out.png, quit, ...; see apps/viewer/script.h; default: none)")
       ->excludes(shot);
   sub->add_flag("--fixed-quality", args->fixed_quality,
                 "always draw at full size and samples (default: reduced while interacting)");

@@ -130,6 +130,49 @@ TEST_F(Cli, HelpAndVersionExitZero) {
   EXPECT_EQ(run("encode").code, 2);
 }
 
+// Every option that takes a value says what it is when not given: its default after "=", a
+// "default: …" in its text, or REQUIRED; choices are listed as {a,b}. Read from every
+// subcommand's --help (options are entries starting "  -" and run to the next one).
+TEST_F(Cli, EveryHelpShowsDefaultsAndChoices) {
+  const std::string top = run("--help").out;
+  std::vector<std::string> commands;
+  for (const char* c : {"gen", "encode", "info", "verify", "eval", "export", "slice", "render",
+                        "hierarchy", "view"})
+    if (top.find(std::string("  ") + c) != std::string::npos) commands.push_back(c);
+  ASSERT_GE(commands.size(), 9u) << top;
+  for (const std::string& c : commands) {
+    const std::string help = run(c + " --help").out;
+    std::vector<std::string> entries;
+    std::istringstream lines(help);
+    for (std::string line; std::getline(lines, line);) {
+      if (line.rfind("  -", 0) == 0)
+        entries.push_back(line);
+      else if (!entries.empty() && line.rfind("      ", 0) == 0)
+        entries.back() += " " + line;
+      else if (!line.empty() && line[0] != ' ')
+        entries.emplace_back();  // a new section ends the entry
+    }
+    int with_value = 0;
+    for (const std::string& e : entries) {
+      if (e.empty()) continue;
+      const std::string head = e.substr(0, e.find("  ", 2));
+      const bool takes_value =
+          head.find(" TEXT") != std::string::npos || head.find(" INT") != std::string::npos ||
+          head.find(" UINT") != std::string::npos || head.find("FLOAT") != std::string::npos;
+      if (!takes_value) continue;
+      ++with_value;
+      EXPECT_TRUE(head.find('=') != std::string::npos || e.find("default") != std::string::npos ||
+                  e.find("Default") != std::string::npos ||
+                  e.find("REQUIRED") != std::string::npos ||
+                  e.find("is required") != std::string::npos)
+          << c << ": " << e;
+    }
+    if (c != "info") EXPECT_GT(with_value, 0) << c;  // info takes a file and --json alone
+  }
+  EXPECT_NE(run("render --help").out.find("--method TEXT:{raycast,slice}=raycast"),
+            std::string::npos);
+}
+
 // --abs: the bound in data units, stored in the file, checked by verify from the file alone and
 // reported in both vocabularies (relative and absolute) by encode, info and verify.
 TEST_F(Cli, AnAbsoluteBoundIsStoredVerifiedAndReported) {
