@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <png.h>
 
+#include <algorithm>
 #include <random>
 
 #include "cli/cli_support.h"
@@ -181,6 +182,51 @@ TEST_F(ViewCommand, ScriptedScreenshotsAreWhatTheCpuRendererDraws) {
             0);
   expect_same_picture(p("slice.png"), p("cpu_slice/s_0003.png"), 96, p("cpu_slice/s_0002.png"));
   expect_same_picture(p("raycast.png"), p("cpu_ray/s_0002.png"), 96, p("cpu_ray/s_0003.png"));
+}
+
+// The window as the user sees it: the panels in a strip left of the volume, which is drawn at
+// --size whole (rows between the title and the colour bar are the volume's screenshot), with
+// the title above and the transfer function's colours along the bar below.
+TEST_F(ViewCommand, PanelsKeepOffTheVolumeWhichCarriesTitleAndColourBar) {
+  SkipUnlessRunnable();
+  // (a wait: an auto-sized ImGui window shows from its second frame on)
+  std::ofstream(p("script.txt")) << "step 1\nscreenshot " << p("volume.png")
+                                 << "\nwait 0.3\nwindow-shot " << p("window.png") << "\nquit\n";
+  const Result r =
+      view(p("s.fvol") + " --size 200 --samples 64 --tf viridis --script " + p("script.txt"));
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  const Image volume = read_png(p("volume.png")), window = read_png(p("window.png"));
+  ASSERT_EQ(volume.width, 200);
+  constexpr int kStrip = 356;  // viewer_app.h kPanelStrip
+  ASSERT_EQ(window.width, 200 + kStrip);
+  ASSERT_EQ(window.height, 200);
+  EXPECT_GT(coloured_pixels(volume), 2000);
+  // Rows 30..140: the volume, pixel for pixel (to the 8-bit rounding of the two read-backs).
+  double worst = 0;
+  for (int y = 30; y < 140; ++y)
+    for (int x = 0; x < 200; ++x) {
+      const Rgb a = volume.at(x, y), b = window.at(kStrip + x, y);
+      worst = std::max({worst, double(std::abs(a.r - b.r)), double(std::abs(a.g - b.g)),
+                        double(std::abs(a.b - b.b))});
+    }
+  EXPECT_LE(worst, 1.5 / 255);
+  // The panel is in the strip: its light text is there, left of the volume.
+  int panel_ink = 0;
+  for (int y = 0; y < 200; ++y)
+    for (int x = 0; x < kStrip; ++x) panel_ink += window.at(x, y).r > 0.6f;
+  EXPECT_GT(panel_ink, 100);
+  // The title's ink above the volume's rows; the bar's middle shows viridis at mid-range.
+  int title_ink = 0;
+  for (int y = 0; y < 24; ++y)
+    for (int x = kStrip; x < kStrip + 200; ++x) title_ink += window.at(x, y).r > 0.6f;
+  EXPECT_GT(title_ink, 30);
+  bool found = false;
+  for (int y = 140; y < 200 && !found; ++y) {
+    const Rgb c = window.at(kStrip + 100, y);
+    found = std::abs(c.r - 33 / 255.f) < 0.05f && std::abs(c.g - 145 / 255.f) < 0.05f &&
+            std::abs(c.b - 140 / 255.f) < 0.05f;
+  }
+  EXPECT_TRUE(found) << "no viridis(0.5) in the colour bar's column";
 }
 
 TEST_F(ViewCommand, ScreenshotOptionDrawsOneFrameAndExits) {
