@@ -1,5 +1,7 @@
-// funcvol encode INPUT -o OUT.fvol [--error 0.05] [--normalize max|range] [--norm h1|l2]
-//                      [--stats FILE.csv|FILE.json] [--reproducible]
+// funcvol encode INPUT -o OUT.fvol [--error 0.05] [--abs E] [--normalize max|range] [--norm h1|l2]
+//                      [--axis-scale SX,SY,SZ] [--stats FILE.csv|FILE.json] [--reproducible]
+// Warnings (axes in different units, steps over the bound) go to stderr; the summary line to
+// stdout.
 // Under mpirun (mpi_job.h) the ranks split the series at its forced mode-3 steps and rank 0 writes
 // the one file (codec/distributed_encode).
 #include <fmt/format.h>

@@ -27,7 +27,9 @@ class TemporalEncoder {
   // as one that ran through all earlier steps (codec/group_plan).
   TemporalEncoder(const Domain& domain, const EncodeOptions& options, std::size_t first_step = 0);
   // Encodes step t (t counts from first_step and must increase by one per call). profile (may
-  // be null): the step's fit adds its work counters and seconds by phase to it.
+  // be null): the step's fit adds its work counters and seconds by phase to it. Throws Error
+  // when the failure guard (EncodeOptions::min_points_per_function) stops a fit that still
+  // misses the bound, naming the likely causes and the fixes.
   Frame encode(Samples samples, StepReport* report = nullptr, FitProfile* profile = nullptr);
 
  private:
