@@ -68,9 +68,10 @@ TEST(Quantiser, EveryParameterIsWithinHalfItsStep) {
       for (int a = 0; a < 3; ++a)
         EXPECT_LE(std::abs(double(s.center[a]) - g.center[a]),
                   0.5 * q.centre_step(lambda, s.sigma, a) * (1 + 1e-4) + 1e-7);
-      if (rotated)  // ε ≤ ‖δr‖ ≤ (√3/2)·Δ_r
+      if (rotated) {  // ε ≤ ‖δr‖ ≤ (√3/2)·Δ_r
         EXPECT_LE(angle_between(s.rotation, g.rotation),
                   0.5 * std::sqrt(3.0) * q.rotation_step(lambda, s.sigma) * (1 + 1e-3) + 1e-6);
+      }
     }
   }
 }
