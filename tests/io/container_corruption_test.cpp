@@ -241,6 +241,12 @@ TEST_F(ContainerCorruption, BadMetadataIsRejectedEvenWithValidChecksum) {
       {"{", "["},
       // 2²¹·2²¹·2²² wraps a 64-bit node count to 0 (render and export wrote out of bounds).
       {"\"dims\":[32,16,1]", "\"dims\":[2097152,2097152,4194304]"},
+      // Axis weights: not > 0, not numbers, not three; and good ones in a version-1 file (only
+      // version 5 has them: a reader must not decode them at unweighted places, or drop them).
+      {"\"scale\":3.0000000000000004", "\"scale\":3.0000000000000004,\"axis_scale\":[1,0,1]"},
+      {"\"scale\":3.0000000000000004", "\"scale\":3.0000000000000004,\"axis_scale\":[1,\"a\",1]"},
+      {"\"scale\":3.0000000000000004", "\"scale\":3.0000000000000004,\"axis_scale\":[1,1]"},
+      {"\"scale\":3.0000000000000004", "\"scale\":3.0000000000000004,\"axis_scale\":[1,1,2]"},
   };
   for (const auto& [from, to] : edits) {
     SCOPED_TRACE(to);
