@@ -169,7 +169,7 @@ void ContainerReader::read_sections() {
     fail(
         fmt::format("section META: domain.axis_scale is {} but the file is format version {} "
                     "(version 5 is exactly the files with axis weights; file corrupt)",
-                    info_.domain.weighted() ? "given" : "absent", version_));
+                    info_.domain.weighted() ? "given" : "absent (or 1, 1, 1)", version_));
   format_ = frame_format_for(info_.settings);
   format_.points_per_step = info_.points_per_step;
 
