@@ -9,10 +9,11 @@ The reader `FuncvolReader` gives
   - output 0: image data (vtkImageData) at `Resolution` over the data's bounds; 0 0 0 (the
     default) means the input's grid where the series came from one, else 64³;
   - output 1: the points and cells of the mesh named in `MeshFileName` (.vtu, .vtp, .vts, .vtr,
-    .vti or legacy .vtk; none: empty), with the decoded field at its points; where the mesh has
-    a point array of the field's name (the data it was encoded from) and the time shown is the
-    mesh's own (its TimeValue, or the series has one step), that one is kept as NAME_input and
-    NAME_error = decoded − input is added;
+    .vti or legacy .vtk; or a .pvd series — the series the file was encoded from —, of which the
+    dataset at or before the time shown is used; none: empty), with the decoded field at its
+    points; where the mesh has a point array of the field's name (the data it was encoded from)
+    and the time shown is the mesh's own (its .pvd timestep, its TimeValue, or the series has one
+    step), that one is kept as NAME_input and NAME_error = decoded − input is added;
   - time: the steps' times for ParaView's time slider; a time between two steps is evaluated
     between them (funcvol's continuous time), not snapped to a step;
   - field data: the file's e_th and, for the step shown (the one at or before the time), its
@@ -36,6 +37,29 @@ from vtkmodules.vtkCommonDataModel import (vtkDataObject, vtkImageData, vtkUnstr
 from vtkmodules.vtkCommonExecutionModel import vtkStreamingDemandDrivenPipeline
 
 import funcvol
+
+
+def pvd_entries(path):
+    """[(timestep, [files…])] of a ParaView collection, in time order (the parts of a timestep
+    together)."""
+    import xml.etree.ElementTree as ET
+    try:
+        root = ET.parse(path).getroot()
+    except (ET.ParseError, OSError) as e:
+        raise RuntimeError(f"{path}: not a readable .pvd ({e})")
+    by_time = {}
+    for d in root.iter("DataSet"):
+        try:
+            t = float(d.get("timestep", "0"))
+        except ValueError:
+            raise RuntimeError(f"{path}: timestep {d.get('timestep')!r} is not a number")
+        f = d.get("file")
+        if not f:
+            raise RuntimeError(f"{path}: a DataSet without a file")
+        by_time.setdefault(t, []).append(os.path.join(os.path.dirname(path), f))
+    if not by_time:
+        raise RuntimeError(f"{path}: no DataSet entries")
+    return sorted(by_time.items())
 
 
 def read_mesh(path):
@@ -71,6 +95,7 @@ class FuncvolReader(VTKPythonAlgorithmBase):
         self._resolution = (0, 0, 0)
         self._mesh_file_name = ""
         self._mesh = None
+        self._meshes = {}  # a .pvd's mesh of the time last shown, by its timestep
 
     def FillOutputPortInformation(self, port, info):
         info.Set(vtkDataObject.DATA_TYPE_NAME(),
@@ -98,13 +123,40 @@ class FuncvolReader(VTKPythonAlgorithmBase):
 
     @smproperty.stringvector(name="MeshFileName", default_values="")
     @smdomain.filelist()
-    @smhint.filechooser(extensions="vtu vtp vts vtr vti vtk", file_description="VTK files")
+    @smhint.filechooser(extensions="vtu vtp vts vtr vti vtk pvd", file_description="VTK files")
     def SetMeshFileName(self, name):
         name = name or ""
         if name != self._mesh_file_name:
             self._mesh_file_name = name
             self._mesh = None
+            self._meshes = {}
             self.Modified()
+
+    def _mesh_at(self, t):
+        """The mesh for time t and its own time (None where unknown): a .pvd's dataset at or
+        before t (the first before the first), else the one file and its TimeValue."""
+        path = self._mesh_file_name
+        if path.lower().endswith(".pvd"):
+            entries = pvd_entries(path)
+            at = [e for e in entries if e[0] <= t + 1e-9 * max(1.0, abs(t))]
+            own_time, files = at[-1] if at else entries[0]
+            if own_time not in self._meshes:
+                if len(files) == 1:
+                    mesh = read_mesh(files[0])
+                else:  # the parts of one time: appended, as one mesh
+                    from vtkmodules.vtkFiltersCore import vtkAppendFilter
+                    append = vtkAppendFilter()
+                    for f in files:
+                        append.AddInputData(read_mesh(f))
+                    append.Update()
+                    mesh = vtkUnstructuredGrid()
+                    mesh.ShallowCopy(append.GetOutput())
+                self._meshes = {own_time: mesh}  # one kept: steps are read one at a time
+            return self._meshes[own_time], own_time
+        if self._mesh is None:
+            self._mesh = read_mesh(path)
+        time = self._mesh.GetFieldData().GetArray("TimeValue")
+        return self._mesh, (time.GetValue(0) if time is not None else None)
 
     @smproperty.doublevector(name="TimestepValues", information_only="1",
                              si_class="vtkSITimeStepsProperty")
@@ -201,17 +253,16 @@ class FuncvolReader(VTKPythonAlgorithmBase):
 
         out_mesh = vtkUnstructuredGrid.GetData(outInfoVec, 1)
         if self._mesh_file_name:
-            if self._mesh is None:
-                self._mesh = read_mesh(self._mesh_file_name)
-            out_mesh.ShallowCopy(self._mesh)
+            mesh, mesh_time = self._mesh_at(t)
+            out_mesh.ShallowCopy(mesh)
             points = numpy_support.vtk_to_numpy(out_mesh.GetPoints().GetData()).astype(np.float64)
             decoded = self._values(seq, t, step, lambda **when: seq.eval(points, **when))
             pd = dsa.WrapDataObject(out_mesh).PointData
-            given = self._mesh.GetPointData().GetArray(name)
-            # The mesh's own values are of one time: its TimeValue, or the only step there is.
-            mesh_time = self._mesh.GetFieldData().GetArray("TimeValue")
-            mesh_time = mesh_time.GetValue(0) if mesh_time is not None else (
-                float(seq.times[0]) if len(seq) == 1 else None)
+            given = mesh.GetPointData().GetArray(name)
+            # The mesh's own values are of one time: its .pvd timestep or TimeValue, or the only
+            # step there is.
+            if mesh_time is None and len(seq) == 1:
+                mesh_time = float(seq.times[0])
             if (given is not None and given.GetNumberOfComponents() == 1 and
                     mesh_time is not None and abs(mesh_time - t) <= 1e-9 * max(1.0, abs(t))):
                 out_mesh.GetPointData().RemoveArray(name)

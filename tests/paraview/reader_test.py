@@ -3,8 +3,9 @@ OpenDataFile picks it for .fvol; its time steps are the file's; its image output
 `funcvol export` (same grid, same values to float32) at every step; a time between steps equals
 `funcvol eval --time` at the grid's points; Resolution sets the grid over the data's bounds; the
 mesh output keeps the named mesh's points and cells, with the decoded field equal to
-`funcvol eval` and an error array within e_th of the input on every point; field data carry the
-step's bound and frame kind. Run by CTest through scripts/pvpython with FUNCVOL_CLI set."""
+`funcvol eval` and an error array within e_th of the input on every point — for one step file,
+and for the series' .pvd at every step's time (none between steps, none for a file whose time is
+not known); field data carry the step's bound and frame kind. Run by CTest through scripts/pvpython with FUNCVOL_CLI set."""
 import json
 import os
 import subprocess
@@ -141,6 +142,41 @@ with tempfile.TemporaryDirectory() as work:
               f"mesh: |error| ≤ e_th on every point ({np.max(np.abs(error))} vs {bound})")
     else:
         check(False, f"mesh field {field} is the file's field {name}")
+
+    # The series as the mesh (its .pvd): at a step's time that step's file, with its input and
+    # error; between steps the file before, decoded at the time, without an error array.
+    step_files = sorted(os.path.join(d, f) for d, _, fs in os.walk(data)
+                        for f in fs if f.endswith(".vti"))
+    reader.MeshFileName = os.path.join(data, "tornado.pvd")
+    for t in (0, 2):
+        reader.UpdatePipeline(float(t))
+        mesh = sm.Fetch(reader, idx=1)
+        original = array(read_vti(step_files[t]), name)
+        check(np.array_equal(array(mesh, name + "_input"), original), f"pvd mesh t={t}: input")
+        error = array(mesh, name + "_error")
+        bound = 0.05 * (original.max() - original.min())
+        check(np.max(np.abs(error)) <= bound * (1 + 1e-6), f"pvd mesh t={t}: |error| ≤ e_th")
+    reader.UpdatePipeline(1.5)
+    mesh = sm.Fetch(reader, idx=1)
+    check(mesh.GetPointData().GetArray(name + "_error") is None, "pvd mesh t=1.5: no error array")
+    points = numpy_support.vtk_to_numpy(mesh.GetPoints().GetData())
+    cli = cli_eval(fvol, points, ["--time", "1.5"], work)
+    check(np.allclose(array(mesh, name), cli, rtol=1e-6, atol=1e-6), "pvd mesh t=1.5: eval --time")
+
+    # A step file without its time (VTK's writer, no TimeValue): the time it belongs to is not
+    # known, so no step gets an error array from it.
+    from vtkmodules.vtkIOXML import vtkXMLImageDataWriter
+    untimed = read_vti(step_files[1])
+    untimed.GetFieldData().Initialize()
+    writer = vtkXMLImageDataWriter()
+    writer.SetInputData(untimed)
+    writer.SetFileName(os.path.join(work, "untimed.vti"))
+    check(writer.Write() == 1, "untimed mesh written")
+    reader.MeshFileName = os.path.join(work, "untimed.vti")
+    reader.UpdatePipeline(1.0)
+    mesh = sm.Fetch(reader, idx=1)
+    check(mesh.GetPointData().GetArray(name + "_error") is None, "untimed mesh: no error array")
+    check(mesh.GetPointData().GetArray(name) is not None, "untimed mesh: decoded field")
 
 if failures:
     print(f"{len(failures)} checks failed")
