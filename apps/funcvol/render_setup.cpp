@@ -57,9 +57,9 @@ void add_render_options(CLI::App* sub, RenderArgs& a, bool with_method) {
   sub->add_flag("--no-cache", a.no_cache,
                 "evaluate P-frames from all their frames instead of the f(t-1) cache");
   sub->add_flag("--no-jitter", a.no_jitter,
-                "ray casting: sample every ray at the same distances from the eye (shows as "
-                "bands on thin layers; the default shifts each pixel's samples by its own "
-                "fraction of a step)");
+                "sample every ray at the same distances (ray casting) or planes (slicing) — "
+                "shows as bands on thin layers; the default shifts each pixel's samples by its "
+                "own fraction of a step");
   sub->add_option("--termination", a.termination, "early ray termination opacity (>= 1: off)")
       ->capture_default_str();
   sub->add_option("--max-per-cell", a.max_per_cell, "hierarchy M_max")->capture_default_str();

@@ -185,9 +185,9 @@ TEST(CpuRenderer, WeightedAxesDrawTheUnweightedPictureOfTheSameUnitField) {
 
 // A thin slab (a 3-D Bénard cell: 1 × 1 × 0.04) of a constant field seen at a slant: with every
 // ray sampled at the same distances from the eye, the number of samples inside the slab jumps
-// in bands, so a pixel's error against a 4096-sample rendering is its neighbour's (measured:
-// correlation 0.68); with the per-pixel jitter the error is noise, uncorrelated between
-// neighbours (0.015), of no larger size.
+// in bands, so a pixel's error against a 4096-sample rendering is its neighbour's (measured, ray
+// casting: correlation 0.68); with the per-pixel jitter the error is noise, uncorrelated between
+// neighbours (0.015), of no larger size. Slicing's planes likewise.
 TEST(CpuRenderer, JitterTurnsThinSlabBandsIntoNoise) {
   Box3 slab;
   slab.expand({0, 0, 0});
@@ -202,39 +202,43 @@ TEST(CpuRenderer, JitterTurnsThinSlabBandsIntoNoise) {
   const OpacityPoint opacity[] = {{0, 0.05}, {1, 0.05}};
   scene.transfer_function = TransferFunction("flat", colour, opacity, 0, 1);
   scene.background = {0, 0, 0};
-  RenderOptions o;
-  o.width = o.height = 96;
-  o.samples = 4096;
-  o.jitter = false;
-  const Image truth = render_cpu(scene, field, o);
-  o.samples = 48;
-  const Image banded = render_cpu(scene, field, o);
-  o.jitter = true;
-  const Image jittered = render_cpu(scene, field, o);
-  // Over the slab's pixels: the error's RMS and its correlation with the next pixel's.
-  struct Stats {
-    double rms, neighbour;
-  };
-  auto stats = [&](const Image& img) {
-    double sxy = 0, sxx = 0;
-    int n = 0;
-    for (int y = 0; y < 96; ++y)
-      for (int x = 0; x + 1 < 96; ++x) {
-        if (truth.at(x, y).r < 0.05f || truth.at(x + 1, y).r < 0.05f) continue;  // off the slab
-        const double a = img.at(x, y).r - truth.at(x, y).r;
-        const double b = img.at(x + 1, y).r - truth.at(x + 1, y).r;
-        sxy += a * b;
-        sxx += a * a;
-        ++n;
-      }
-    EXPECT_GT(n, 500);
-    return Stats{std::sqrt(sxx / n), sxy / sxx};
-  };
-  const Stats b = stats(banded), j = stats(jittered);
-  EXPECT_GT(b.rms, 0.01) << "no bands to remove: the test would not see them";
-  EXPECT_GT(b.neighbour, 0.5);
-  EXPECT_LT(std::abs(j.neighbour), 0.1) << "banded " << b.neighbour;
-  EXPECT_LT(j.rms, 1.2 * b.rms);
+  for (RenderMethod method : {RenderMethod::RayCast, RenderMethod::Slice}) {
+    SCOPED_TRACE(to_string(method));
+    RenderOptions o;
+    o.width = o.height = 96;
+    o.method = method;
+    o.samples = 4096;
+    o.jitter = false;
+    const Image truth = render_cpu(scene, field, o);
+    o.samples = 48;
+    const Image banded = render_cpu(scene, field, o);
+    o.jitter = true;
+    const Image jittered = render_cpu(scene, field, o);
+    // Over the slab's pixels: the error's RMS and its correlation with the next pixel's.
+    struct Stats {
+      double rms, neighbour;
+    };
+    auto stats = [&](const Image& img) {
+      double sxy = 0, sxx = 0;
+      int n = 0;
+      for (int y = 0; y < 96; ++y)
+        for (int x = 0; x + 1 < 96; ++x) {
+          if (truth.at(x, y).r < 0.05f || truth.at(x + 1, y).r < 0.05f) continue;  // off the slab
+          const double a = img.at(x, y).r - truth.at(x, y).r;
+          const double b = img.at(x + 1, y).r - truth.at(x + 1, y).r;
+          sxy += a * b;
+          sxx += a * a;
+          ++n;
+        }
+      EXPECT_GT(n, 500);
+      return Stats{std::sqrt(sxx / n), sxy / sxx};
+    };
+    const Stats b = stats(banded), j = stats(jittered);
+    EXPECT_GT(b.rms, 0.01) << "no bands to remove: the test would not see them";
+    EXPECT_GT(b.neighbour, 0.5);
+    EXPECT_LT(std::abs(j.neighbour), 0.1) << "banded " << b.neighbour;
+    EXPECT_LT(j.rms, 1.2 * b.rms);
+  }
 }
 
 }  // namespace

@@ -22,10 +22,11 @@ inline Vec3 normalized(Vec3 a) {
   return l > 0 ? (1.0 / l) * a : a;
 }
 
-// Ray casting's per-pixel start: the fraction of a step, in [0, 1), by which pixel (x, y)'s
-// samples are shifted along its ray (t = (k + jitter)·Δ). Without it every ray samples the same
-// shells around the eye, which print as wood-grain bands on thin layers (a 3-D Bénard slab);
-// with it they become fine noise of the same mean. A hash (lowbias32) of the pixel, the same in
+// The per-pixel start of the samples: the fraction of a step, in [0, 1), by which pixel (x, y)'s
+// samples are shifted along its ray (ray casting: t = (k + jitter)·Δ; slicing: its planes at
+// (k + jitter)·spacing). Without it every ray samples the same shells around the eye (or the
+// same planes), which print as wood-grain bands on thin layers (a 3-D Bénard slab); with it
+// they become fine noise of the same mean. A hash (lowbias32) of the pixel, the same in
 // the GL shader (render/gl/shaders.cpp), so both backends sample the same points.
 inline float ray_jitter(int x, int y) {
   std::uint32_t h = (std::uint32_t(x) * 0x8da6b343u) ^ (std::uint32_t(y) * 0xd8163841u);

@@ -26,8 +26,8 @@ struct RenderOptions {
   // Ray casting: the step is the box diagonal / samples (a ray through the whole diagonal takes
   // `samples` samples). Slicing: this many planes across the box's depth along the view.
   int samples = 256;  // Table 3: 256 ray samples, 256 slices
-  // Ray casting: shift each pixel's samples by its ray_jitter (render/ray.h) against banding on
-  // thin layers; off: every ray samples at t = k·Δ.
+  // Shift each pixel's samples (ray casting) or planes (slicing) by its ray_jitter
+  // (render/ray.h) against banding on thin layers; off: t = k·Δ, planes at (k + ½)·spacing.
   bool jitter = true;
   // Stop a ray once its accumulated opacity reaches this; ≥ 1 never stops early.
   double termination_opacity = 0.99;

@@ -34,6 +34,7 @@ void slice_rows(const Frame& frame, int y0, int y1, Image& image, BlockStats& st
   struct Pixel {
     float o[3], d[3];
     float inv_cos = 1, ratio = 1;
+    float shift = 0;           // (j − ½)·spacing: the pixel's planes off the polygons' depths
     int first = 0, last = -1;  // planes whose intersection lies on the ray's chord in the box
     Accumulator acc;
   };
@@ -54,10 +55,14 @@ void slice_rows(const Frame& frame, int y0, int y1, Image& image, BlockStats& st
         ++stats.rays;
         p.inv_cos = float(1 / cos_theta);
         p.ratio = float(spacing / cos_theta / reference);
-        // Plane k sits at depth d_min + (k + ½)·spacing; its point on the ray at t = depth / cos θ.
-        p.first = std::max(0, int(ceil_long((hit->t_near * cos_theta - d_min) / spacing - 0.5)));
+        // Plane k sits at depth d_min + (k + j)·spacing, j = ½ or, with jitter, the pixel's
+        // ray_jitter (against bands on thin layers, as ray casting); its point on the ray at
+        // t = depth / cos θ.
+        const double j = frame.options.jitter ? double(ray_jitter(x, y)) : 0.5;
+        p.shift = float((j - 0.5) * spacing);
+        p.first = std::max(0, int(ceil_long((hit->t_near * cos_theta - d_min) / spacing - j)));
         p.last =
-            std::min(planes - 1, int(floor_long((hit->t_far * cos_theta - d_min) / spacing - 0.5)));
+            std::min(planes - 1, int(floor_long((hit->t_far * cos_theta - d_min) / spacing - j)));
       }
       pixels.push_back(p);
     }
@@ -89,7 +94,7 @@ void slice_rows(const Frame& frame, int y0, int y1, Image& image, BlockStats& st
         continue;
       }
       ++a;
-      const float t = depth * p.inv_cos;
+      const float t = (depth + p.shift) * p.inv_cos;
       const float x = p.o[0] + t * p.d[0], y = p.o[1] + t * p.d[1], z = p.o[2] + t * p.d[2];
       const int voxel = hierarchical ? sampler.voxel_index(sampler.voxel_cell(x, y, z)) : 0;
       float value;

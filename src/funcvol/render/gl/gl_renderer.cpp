@@ -296,14 +296,20 @@ void GlRenderer::draw(const Scene& scene, const RenderOptions& options, GlRender
     set(program, "plane_spacing", float(spacing));
     set(program, "reference_step", float(diagonal / kReferenceSamples));
     set(program, "planes", options.samples);
+    set(program, "jitter", options.jitter ? 1 : 0);
     // Each plane is drawn as its cross-section of the box (a triangle fan), front to back in one
     // draw call: GL blends primitives in order. The box is grown by a hair so that rasterisation
     // covers every pixel whose ray meets the plane inside the box; the fragment shader still
-    // decides per pixel, exactly as over the full viewport.
+    // decides per pixel, exactly as over the full viewport. With jitter a pixel samples its
+    // plane up to half a spacing before or after the polygon's depth, ½·spacing / cos θ away
+    // along its ray (θ at most the image corner's angle): grown by that, the polygon still
+    // covers every such pixel.
     // With empty space skipped, only the occupied part of the box (every fragment outside it
     // would find a clear voxel and be discarded).
     Box3 grown = skip ? s.occupied : s.box;
-    const double margin = 1e-3 * diagonal;
+    const double corner_cos =
+        1 / std::sqrt(1 + rays.half_x() * rays.half_x() + rays.half_y() * rays.half_y());
+    const double margin = 1e-3 * diagonal + (options.jitter ? 0.5 * spacing / corner_cos : 0.0);
     if (!grown.empty())
       for (int a = 0; a < 3; ++a) grown.lo[a] -= margin, grown.hi[a] += margin;
     std::vector<float> vertices;

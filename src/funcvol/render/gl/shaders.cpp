@@ -58,6 +58,24 @@ uniform ivec3 grid_last_cell;
 uniform float tf_lo, tf_to_index, tf_last;
 
 // Camera/PixelRays::operator(): row 0 at the top.
+// render/ray.h ray_jitter(): the same hash of the pixel, so both backends sample alike;
+// pixel (x, y) as the CPU counts it, rows from the top.
+float ray_jitter(int x, int y) {
+  uint h = (uint(x) * 0x8da6b343u) ^ (uint(y) * 0xd8163841u);
+  h ^= h >> 16;
+  h *= 0x7feb352du;
+  h ^= h >> 15;
+  h *= 0x846ca68bu;
+  h ^= h >> 16;
+  return float(h >> 8) * (1.0 / 16777216.0);
+}
+
+uniform int jitter;  // 1: shift each pixel's samples by ray_jitter()
+float pixel_jitter() {
+  return jitter != 0 ? ray_jitter(int(gl_FragCoord.x), int(viewport.y) - 1 - int(gl_FragCoord.y))
+                     : 0.0;
+}
+
 vec3 pixel_direction() {
   float x = floor(gl_FragCoord.x), y = viewport.y - 1.0 - floor(gl_FragCoord.y);
   float sx = (2.0 * (x + 0.5) / viewport.x - 1.0) * half_extent.x;
@@ -166,7 +184,6 @@ bool sample_value(vec3 p, ivec3 c, out float value) {
 
 const char* kRayCast = R"(
 uniform float step_length;    // box diagonal / S
-uniform int jitter;           // 1: shift each pixel's samples by ray_jitter()
 uniform float stop_opacity;
 uniform vec3 background;
 out vec4 colour;
@@ -183,25 +200,13 @@ float block_exit(ivec3 c, int m, vec3 o, vec3 d) {
   return t;
 }
 
-// render/ray.h ray_jitter(): the same hash of the pixel, so both backends sample alike.
-float ray_jitter(int x, int y) {
-  uint h = (uint(x) * 0x8da6b343u) ^ (uint(y) * 0xd8163841u);
-  h ^= h >> 16;
-  h *= 0x7feb352du;
-  h ^= h >> 15;
-  h *= 0x846ca68bu;
-  h ^= h >> 16;
-  return float(h >> 8) * (1.0 / 16777216.0);
-}
-
 // raycast_rows(): samples at t = (k + j)·Δ, front to back, early termination.
 void main() {
   vec3 d = pixel_direction();
   vec3 acc = vec3(0.0);
   float alpha = 0.0;
   float t0, t1;
-  float j = jitter != 0 ? ray_jitter(int(gl_FragCoord.x),
-                                     int(viewport.y) - 1 - int(gl_FragCoord.y)) : 0.0;
+  float j = pixel_jitter();
   if (intersect_box(eye, d, t0, t1)) {
     int k_end = int(floor(t1 / step_length - j));
     for (int k = int(ceil(t0 / step_length - j)); k <= k_end; ++k) {
@@ -241,16 +246,18 @@ uniform float d_min, plane_spacing, reference_step;
 uniform int planes;
 out vec4 colour;              // premultiplied; blended front to back (1 − A_dst, 1)
 
-// slice_rows(): plane k on the ray at t = depth / cos θ, if k is on the ray's chord in the box.
+// slice_rows(): plane k on the ray at t = depth / cos θ, if k is on the ray's chord in the box;
+// with jitter the pixel's planes sit at d_min + (k + j)·spacing instead of (k + ½).
 void main() {
   vec3 d = pixel_direction();
   float cos_theta = dot(d, forward);
   float t0, t1;
   if (cos_theta <= 0.0 || !intersect_box(eye, d, t0, t1)) discard;
-  int first = max(0, int(ceil((t0 * cos_theta - d_min) / plane_spacing - 0.5)));
-  int last = min(planes - 1, int(floor((t1 * cos_theta - d_min) / plane_spacing - 0.5)));
+  float j = jitter != 0 ? pixel_jitter() : 0.5;
+  int first = max(0, int(ceil((t0 * cos_theta - d_min) / plane_spacing - j)));
+  int last = min(planes - 1, int(floor((t1 * cos_theta - d_min) / plane_spacing - j)));
   if (plane < first || plane > last) discard;
-  float t = plane_depth / cos_theta;
+  float t = (plane_depth + (j - 0.5) * plane_spacing) / cos_theta;
   vec3 p = eye + t * d;
   ivec3 c = hierarchical ? voxel_cell(p) : ivec3(0);
   float v;
