@@ -60,7 +60,8 @@ def main():
                     "--force"], check=True, capture_output=True)
     subprocess.run([FV, "encode", data, "-o", fvol, "--force"], check=True, capture_output=True)
     rng = np.random.default_rng(7)
-    points = rng.uniform(0, 1, size=(a.points, 3))
+    # The points as the .f32 file gives them to the CLI: both evaluate at the same positions.
+    points = rng.uniform(0, 1, size=(a.points, 3)).astype(np.float32).astype(np.float64)
     pfile, vfile = os.path.join(a.output, "p.f32"), os.path.join(a.output, "v.f32")
     points.astype(np.float32).tofile(pfile)
 

@@ -75,15 +75,14 @@ inline Sequence synthetic_sequence(int base, int pframes, int per_p, unsigned se
 }
 
 // Colour of one pixel by the definition: samples at t = (k + j)·Δ (Δ = diagonal / S, j the
-// pixel's ray_jitter, or 0) inside `box` along the camera ray, f = offset + scale · Σ φ
-// (truncated, double), α' = 1 − (1 − α)^(256/S).
+// pixel's ray_jitter, as RenderOptions::jitter's default) inside `box` along the camera ray, f =
+// offset + scale · Σ φ (truncated, double), α' = 1 − (1 − α)^(256/S).
 inline Rgb reference_pixel(const Camera& camera, int px, int py, int size, const Box3& box,
                            const std::vector<Gaussian>& functions, double offset, double scale,
-                           const TransferFunction& tf, int samples, Rgb background,
-                           bool jitter = true) {
+                           const TransferFunction& tf, int samples, Rgb background) {
   const Ray ray = camera.ray(px, py, size, size);
   const auto hit = intersect(ray, box);
-  const double j = jitter ? double(ray_jitter(px, py)) : 0.0;
+  const double j = ray_jitter(px, py);
   double r = 0, g = 0, b = 0, a = 0;
   if (hit) {
     const double step = length(box.extent()) / samples;

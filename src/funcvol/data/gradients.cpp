@@ -39,10 +39,16 @@ void grid_gradients(Samples& s, const Grid& g, int threads) {
       1, threads);
 }
 
+// The points in weighted coordinates (x ⊙ weight), computed as the tree asks: no copy of 10^8
+// positions for the weights.
 struct CloudAdaptor {
   const std::vector<Vec3>& points;
+  Vec3 weight;
   std::size_t kdtree_get_point_count() const { return points.size(); }
-  double kdtree_get_pt(std::size_t i, std::size_t dim) const { return points[i][int(dim)]; }
+  double kdtree_get_pt(std::size_t i, std::size_t dim) const {
+    return points[i][int(dim)] * weight[int(dim)];
+  }
+  Vec3 at(std::size_t i) const { return hadamard(points[i], weight); }
   template <class B>
   bool kdtree_get_bbox(B&) const {
     return false;
@@ -55,18 +61,11 @@ using KdTree =
 
 void scattered_gradients(Samples& s, int k_requested, int threads, Vec3 axis_scale) {
   // Neighbours and planes in weighted coordinates; ∂/∂x_a = w_a · ∂/∂(w_a x_a).
-  const bool weighted = !(axis_scale == Vec3{1, 1, 1});
-  std::vector<Vec3> scaled;
-  if (weighted) {
-    scaled.reserve(s.points->positions.size());
-    for (const Vec3& p : s.points->positions) scaled.push_back(hadamard(p, axis_scale));
-  }
-  const auto& pts = weighted ? scaled : s.points->positions;
-  const std::size_t n = pts.size();
+  const std::size_t n = s.points->positions.size();
   s.gradients.assign(n, Vec3f{});
   if (n < 4) return;  // too few points for a plane: gradients stay zero
   const std::size_t k = std::min<std::size_t>(std::max(k_requested, 4) + 1, n);
-  CloudAdaptor cloud{pts};
+  const CloudAdaptor cloud{s.points->positions, axis_scale};
   KdTree tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
   tree.buildIndex();
   parallel_blocks(
@@ -75,7 +74,8 @@ void scattered_gradients(Samples& s, int k_requested, int threads, Vec3 axis_sca
         std::vector<std::uint32_t> idx(k);
         std::vector<double> dist2(k);
         for (std::size_t i = b0; i < b1; ++i) {
-          const double q[3] = {pts[i].x, pts[i].y, pts[i].z};
+          const Vec3 c = cloud.at(i);
+          const double q[3] = {c.x, c.y, c.z};
           const std::size_t found = tree.knnSearch(q, k, idx.data(), dist2.data());
           // Weighted least squares for v(x) ≈ c + g·(x − x_i); weights fall with distance so that
           // the plane is local, normalised by the k-th distance so the fit is scale free.
@@ -83,7 +83,7 @@ void scattered_gradients(Samples& s, int k_requested, int threads, Vec3 axis_sca
           Eigen::Matrix4d ata = Eigen::Matrix4d::Zero();
           Eigen::Vector4d atb = Eigen::Vector4d::Zero();
           for (std::size_t m = 0; m < found; ++m) {
-            const Vec3& p = pts[idx[m]];
+            const Vec3 p = cloud.at(idx[m]);
             Eigen::Vector4d row(1.0, p.x - q[0], p.y - q[1], p.z - q[2]);
             const double w = 1.0 / (1.0 + dist2[m] / h2);
             ata += w * row * row.transpose();

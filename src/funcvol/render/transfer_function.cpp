@@ -21,6 +21,12 @@ constexpr double kCoolWarm[9][3] = {{59, 76, 192},   {98, 130, 234},  {141, 176,
                                     {184, 208, 249}, {221, 221, 221}, {245, 196, 173},
                                     {244, 154, 123}, {222, 96, 77},   {180, 4, 38}};
 
+// One colour of a map at t ∈ [0, 1] (its 8-bit entry), for control points.
+Rgb map_colour(Colormap map, double t) {
+  const auto c = colour(map, t);
+  return {c[0] / 255.f, c[1] / 255.f, c[2] / 255.f};
+}
+
 // matplotlib's 256 entries, each at the centre of its bin (the ends held to 0 and 1): linear
 // interpolation between them stays within 1/255 of matplotlib's own lookup.
 std::vector<ColourPoint> from_colormap(Colormap map) {
@@ -170,10 +176,7 @@ TransferFunction TransferFunction::from_distribution(std::span<const double> val
   const double alpha[3] = {0.0, 0.04, 0.15}, shade[3] = {0.3, 0.55, 0.8};
   std::vector<ColourPoint> colour;
   std::vector<OpacityPoint> opacity;
-  auto magma = [](double t) {
-    const auto c = funcvol::colour(Colormap::Magma, t);
-    return Rgb{c[0] / 255.f, c[1] / 255.f, c[2] / 255.f};
-  };
+  auto magma = [](double t) { return map_colour(Colormap::Magma, t); };
   if (at[0] > 0) {
     colour.push_back({0.0, magma(0.25)});
     opacity.push_back({0.0, 0.0});
@@ -208,8 +211,7 @@ TransferFunction TransferFunction::preset(std::string_view name, double lo, doub
     // fastest wind at the rim; the steep rise at the top keeps the twist readable, not a fog.
     constexpr double kAt[7] = {0.45, 0.55, 0.65, 0.75, 0.85, 0.93, 1.0};
     for (int k = 0; k < 7; ++k) {
-      const auto c = funcvol::colour(Colormap::Magma, (k + 2) / 8.0);  // from its purple on
-      colour.push_back({kAt[k], {c[0] / 255.f, c[1] / 255.f, c[2] / 255.f}});
+      colour.push_back({kAt[k], map_colour(Colormap::Magma, (k + 2) / 8.0)});  // purple on
     }
     opacity = {{0.0, 0.0}, {0.45, 0.0}, {0.6, 0.02}, {0.8, 0.08}, {1.0, 0.35}};
   } else {
