@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <string>
 #include <vector>
@@ -62,16 +63,30 @@ int main(int argc, char** argv) {
       throw Error(std::string(argv[1]) + ": format version " +
                   std::to_string(reader.format_version()) + ", not 3 (nothing is quantised)");
     const bool rotated = reader.info().settings.basis == Basis::Oriented;
-    std::uint64_t functions = 0, range = 0, zstd_frames = 0, frame_bytes = 0;
+    std::uint64_t functions = 0, range = 0, range_group = 0, range_pgroup = 0, zstd_frames = 0,
+                  frame_bytes = 0;
     std::vector<SymbolRow> all;
+    StreamModels group;   // carried from frame to frame, fresh at each I-frame (format version 6)
+    StreamModels pgroup;  // carried over P-frames only
+    const int shift = std::getenv("SHIFT") ? std::atoi(std::getenv("SHIFT")) : kAdaptShift;
+    group.adapt_shift = pgroup.adapt_shift = shift;
     for (std::size_t t = 0; t < reader.frame_count(); ++t) {
       const Frame f = reader.read_frame(t);
       frame_bytes += reader.frame_bytes(t);
+      if (f.type == FrameType::I)
+        group = StreamModels{}, pgroup = StreamModels{},
+        group.adapt_shift = pgroup.adapt_shift = shift;
       if (f.functions.empty()) continue;
       const Quantiser q(f.budget, rotated);
       const std::vector<SymbolRow> rows = function_symbols(f.functions, q);
       functions += rows.size();
       range += encode_functions(f.functions, q).size();
+      range_group += encode_functions(f.functions, q, &group).size();
+      {
+        StreamModels fresh;
+        range_pgroup +=
+            encode_functions(f.functions, q, f.type == FrameType::I ? &fresh : &pgroup).size();
+      }
       zstd_frames += zstd_size(columns(rows, rotated));
       all.insert(all.end(), rows.begin(), rows.end());
     }
@@ -90,6 +105,8 @@ int main(int argc, char** argv) {
     };
     line("float32 (formats 1-2)", raw);
     line("range coder, per frame (format 3)", range);
+    line("range coder, models carried per group", range_group);
+    line("range coder, carried over P-frames", range_pgroup);
     line("range coder, one stream for the file", range_file);
     line("zstd -19 varint columns, per frame", zstd_frames);
     line("zstd -19 varint columns, whole file", zstd_file);

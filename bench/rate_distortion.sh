@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Bytes against max error: funcvol (format 3) and Debian's zfp CLI on the same tornado.
+# Bytes against max error: funcvol (the default format) and Debian's zfp CLI on the same tornado.
 #
 #   bench/rate_distortion.sh [--size 32] [--steps 100] [-o DIR] [--errors "0.005 0.01 0.02 0.05 0.1"]
 #

@@ -1,7 +1,8 @@
 // --axis-scale end to end (issue 16): a layered cloud written by VTK's own writer, longitude and
 // latitude in degrees and depth in metres. Without weights the encoder warns and names the
-// weights that even the spacing; with them the file is version 5, says so in info, and every
-// decoder applies them (verify checks every input point against the file's bound).
+// weights that even the spacing; with them the file (version 6, or 5 in version 4's layout) says so
+// in info, and every decoder applies them (verify checks every input point against the file's
+// bound).
 #include <gtest/gtest.h>
 #include <vtkCellArray.h>
 #include <vtkDoubleArray.h>
@@ -66,11 +67,18 @@ TEST_F(AxisScaleCli, WarnsWithoutWeightsAndWeightsAreStoredAndApplied) {
   ASSERT_EQ(weighted.code, 0) << weighted.err;
   EXPECT_EQ(weighted.err.find("warning"), std::string::npos) << weighted.err;
   const auto info = nlohmann::json::parse(run("info --json " + p("w.fvol")).out);
-  EXPECT_EQ(info["format_version"], 5);
+  EXPECT_EQ(info["format_version"], 6);  // the default layout, weighted or not
   EXPECT_EQ(info["axis_scale"], nlohmann::json::parse("[1.0, 1.0, 0.01]"));
   EXPECT_NE(run("info " + p("w.fvol")).out.find("axes weighted by 1, 1, 0.01"), std::string::npos);
   const Result verify = run("verify " + p("w.fvol") + " " + p("atlas.vtp"));
   EXPECT_EQ(verify.code, 0) << verify.out << verify.err;
+  // Version 4's layout with weights is version 5, for builds 0.5 and later.
+  ASSERT_EQ(run("encode " + p("atlas.vtp") + " --axis-scale 1,1,0.01 --format-version 4 -o " +
+                p("w5.fvol"))
+                .code,
+            0);
+  EXPECT_EQ(nlohmann::json::parse(run("info --json " + p("w5.fvol")).out)["format_version"], 5);
+  EXPECT_EQ(run("verify " + p("w5.fvol") + " " + p("atlas.vtp")).code, 0);
   if (plain.code == 0) {
     // Unweighted, the fit needs more functions for the same bound (or the guard stops it).
     const auto plain_info = nlohmann::json::parse(run("info --json " + p("plain.fvol")).out);

@@ -480,7 +480,7 @@ TEST_F(Cli, OrientedBasisWritesVersion2AndVerifiesOnEveryPoint) {
   EXPECT_EQ(version(p("a.fvol")), 1u);
   ASSERT_EQ(run("encode " + p("t") + " -o " + p("o3.fvol") + " --basis oriented --norm l2").code,
             0);
-  EXPECT_EQ(version(p("o3.fvol")), 4u);
+  EXPECT_EQ(version(p("o3.fvol")), 6u);
   EXPECT_EQ(run("verify " + p("o3.fvol") + " " + p("t")).code, 0);
   // Each older layout holds one basis only.
   const Result wrong = run("encode " + p("t") + " -o " + p("b.fvol") + " --format-version 2");

@@ -23,23 +23,6 @@ using namespace page;  // NOLINT: the test reads the page
 constexpr std::uint64_t kPoints = 4096;  // META's points_per_step in these frames
 const FrameFormat kAxis{4, false, kPoints};
 
-std::vector<Gaussian> random_functions(std::uint32_t seed, std::size_t n, const Quantiser& q) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(0, 1);
-  std::vector<Gaussian> out;
-  for (std::size_t i = 0; i < n; ++i) {
-    Gaussian g;
-    const double w = 0.05 + u(rng);  // never rounds to λ = 0
-    g.weight = float(u(rng) < 0.5 ? -w : w);
-    for (int a = 0; a < 3; ++a) {
-      g.center[a] = float(u(rng));
-      g.sigma[a] = float(0.01 + 0.2 * u(rng));
-    }
-    out.push_back(q.snap(g));
-  }
-  return out;
-}
-
 bool same(const Gaussian& a, const Gaussian& b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
 // An update frame on a list of 12: functions 2, 3 and 9 refitted (moved a little), 5 removed,
@@ -76,25 +59,6 @@ struct UpdateCase {
     frame.stats.evaluated = std::uint32_t(now.size());
   }
 };
-
-// The page's rules 1–4 of "Change stream", for the axis basis.
-Gaussian page_change(const Gaussian& old, const std::int64_t d[7], float budget) {
-  const PageSteps steps(budget);
-  auto round = [](double v) { return std::int64_t(std::nearbyint(v)); };
-  Gaussian g;
-  const std::int64_t kl = round(double(old.weight) / steps.lambda()) + d[0];
-  g.weight = float(double(kl) * steps.lambda());
-  const double l = double(std::abs(kl)) * steps.lambda();
-  const double ds = steps.sigma(l);
-  for (int a = 0; a < 3; ++a)
-    g.sigma[a] =
-        float(std::exp(double(round(std::log(double(old.sigma[a])) / ds) + d[1 + a]) * ds));
-  for (int a = 0; a < 3; ++a) {
-    const double dm = steps.centre(l, g.sigma[a]);
-    g.center[a] = float(double(round(double(old.center[a]) / dm) + d[4 + a]) * dm);
-  }
-  return g;
-}
 
 TEST(FormatV4, AnUpdateFrameDecodedByHandFromTheFormatPage) {
   const UpdateCase c;

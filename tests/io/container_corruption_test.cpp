@@ -124,10 +124,10 @@ TEST_F(ContainerCorruption, TextModeCopyIsRecognised) {
 
 TEST_F(ContainerCorruption, NewerFormatVersionIsNamed) {
   Bytes b = good;
-  store_le(b, 8, 6, 4);
-  EXPECT_TRUE(contains(reject(b), "format version 6 is newer than this funcvol reads (up to 5)"));
-  // Versions 3 to 5 frame their sections differently: the version-1 META does not read as one.
-  for (std::uint64_t v : {3, 4, 5}) {
+  store_le(b, 8, 7, 4);
+  EXPECT_TRUE(contains(reject(b), "format version 7 is newer than this funcvol reads (up to 6)"));
+  // Versions 3 to 6 frame their sections differently: the version-1 META does not read as one.
+  for (std::uint64_t v : {3, 4, 5, 6}) {
     store_le(b, 8, v, 4);
     EXPECT_TRUE(contains(reject(b), "section META")) << "version " << v;
   }
@@ -279,14 +279,16 @@ TEST_F(ContainerCorruption, TrailingBytesAreRejected) {
 namespace funcvol::test {
 namespace {
 
-// The same on a format-3 file the encoder wrote (fuzz/corpus/container/t4q.fvol: 3 steps of a 4³
-// tornado, varint framing, XXH32, range-coded functions).
-class ContainerCorruptionV3 : public ::testing::Test {
+// The same on files the encoder wrote (fuzz/corpus/container/): t4q.fvol, format 3 (3 steps of a
+// 4³ tornado, varint framing, XXH32, range-coded functions); t5v6.fvol, format 6 (12 steps of a
+// slowed 5³ tornado, two groups with skip, residual and update frames, models carried in each).
+class ContainerCorruptionV3
+    : public ::testing::TestWithParam<std::pair<const char*, std::uint32_t>> {
  protected:
   void SetUp() override {
-    good = read_bytes(fs::path(FUNCVOL_SOURCE_DIR) / "fuzz/corpus/container/t4q.fvol");
+    good = read_bytes(fs::path(FUNCVOL_SOURCE_DIR) / "fuzz/corpus/container" / GetParam().first);
     ASSERT_GT(good.size(), 100u);
-    ASSERT_EQ(load_u32(good, 8), 3u);
+    ASSERT_EQ(load_u32(good, 8), GetParam().second);
   }
   std::string message_for(const Bytes& bytes) {
     write_bytes(bad, bytes);
@@ -297,7 +299,7 @@ class ContainerCorruptionV3 : public ::testing::Test {
   Bytes good;
 };
 
-TEST_F(ContainerCorruptionV3, GoodFileIsAcceptedAndEveryTruncationIsRejected) {
+TEST_P(ContainerCorruptionV3, GoodFileIsAcceptedAndEveryTruncationIsRejected) {
   EXPECT_EQ(message_for(good), "");
   for (std::size_t cut = 0; cut < good.size(); ++cut) {
     const std::string m = message_for(Bytes(good.begin(), good.begin() + std::ptrdiff_t(cut)));
@@ -307,7 +309,7 @@ TEST_F(ContainerCorruptionV3, GoodFileIsAcceptedAndEveryTruncationIsRejected) {
   }
 }
 
-TEST_F(ContainerCorruptionV3, EverySingleBitFlipIsRejected) {
+TEST_P(ContainerCorruptionV3, EverySingleBitFlipIsRejected) {
   std::size_t accepted = 0;
   for (std::size_t byte = 0; byte < good.size(); ++byte)
     for (int bit = 0; bit < 8; ++bit) {
@@ -321,6 +323,13 @@ TEST_F(ContainerCorruptionV3, EverySingleBitFlipIsRejected) {
     }
   EXPECT_EQ(accepted, 0u) << "of " << 8 * good.size() << " flips";
 }
+
+INSTANTIATE_TEST_SUITE_P(Files, ContainerCorruptionV3,
+                         ::testing::Values(std::pair<const char*, std::uint32_t>{"t4q.fvol", 3},
+                                           std::pair<const char*, std::uint32_t>{"t5v6.fvol", 6}),
+                         [](const auto& info) {
+                           return "Version" + std::to_string(info.param.second);
+                         });
 
 }  // namespace
 }  // namespace funcvol::test

@@ -1,10 +1,12 @@
-// Format versions 3 and 4 end to end: a series encoded with quantisation, written, read back, and
+// Format versions 3 to 6 end to end: a series encoded with quantisation, written, read back, and
 // its e_max measured on every input point by an independent brute-force decode of the file's
 // functions (the truncated sum of gaussian.h over the list each step's frames make). Grid and
 // scattered inputs, both bases, both mode rules, every kind of frame: the bound holds for what the
-// decoder reads, and the file reports what it measured.
+// decoder reads, and the file reports what it measured. Version 6 (models carried within a
+// group): reading the frames in any order gives what reading them in order gives.
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <random>
 
 #include "funcvol/codec/encoder.h"
@@ -68,7 +70,7 @@ int encode_and_check(const Case& c) {
   TempDir dir;
   write_sequence(dir / "q.fvol", seq, false);
   const Bytes bytes = read_bytes(dir / "q.fvol");
-  EXPECT_EQ(load_u32(bytes, 8), weighted ? 5u : c.format_version);
+  EXPECT_EQ(load_u32(bytes, 8), weighted && c.format_version == 4 ? 5u : c.format_version);
   const Sequence back = read_sequence(dir / "q.fvol");
   EXPECT_TRUE(back.info.domain.axis_scale == c.axis_scale);
   if (c.format_version == 4) {
@@ -87,6 +89,28 @@ int encode_and_check(const Case& c) {
     }
   }
   EXPECT_EQ(back.frames.size(), seq.frames.size());
+  if (c.format_version == 6) {
+    // Random access: backwards, then every other frame, from one reader (each P-frame decodes
+    // its group from the I-frame; a frame read right after its predecessor does not).
+    ContainerReader reader(dir / "q.fvol");
+    std::vector<std::size_t> order;
+    for (std::size_t t = back.frames.size(); t-- > 0;) order.push_back(t);
+    for (std::size_t t = 1; t < back.frames.size(); t += 2) order.push_back(t);
+    for (std::size_t t : order) {
+      const Frame f = reader.read_frame(t);
+      const Frame& in_order = back.frames[t];
+      EXPECT_EQ(f.functions.size(), in_order.functions.size()) << "frame " << t;
+      if (f.functions.size() != in_order.functions.size()) continue;
+      EXPECT_EQ(std::memcmp(f.functions.data(), in_order.functions.data(),
+                            f.functions.size() * sizeof(Gaussian)),
+                0)
+          << "frame " << t;
+      EXPECT_EQ(f.changes.size(), in_order.changes.size()) << "frame " << t;
+      EXPECT_EQ(f.stats.evaluated, in_order.stats.evaluated) << "frame " << t;
+      EXPECT_EQ(f.offset, in_order.offset) << "frame " << t;
+      EXPECT_EQ(f.stats.evaluated, seq.frames[t].stats.evaluated) << "frame " << t;
+    }
+  }
   int p_frames = 0;
   for (std::size_t t = 0; t < back.frames.size(); ++t) {
     const Frame& f = back.frames[t];
@@ -128,7 +152,12 @@ TEST(QuantisedFile, BoundHoldsOnEveryPointFromTheFileAlone) {
              4,
              Modes::Rate,
              {4, 1, 1}},
-        Case{"scattered, oriented, version 3", true, Basis::Oriented, 3, Modes::Paper}})
+        Case{"scattered, oriented, version 3", true, Basis::Oriented, 3, Modes::Paper},
+        Case{"grid, axis, version 6", false, Basis::Axis, 6},
+        Case{"scattered, oriented, version 6", true, Basis::Oriented, 6},
+        Case{"grid, axis, paper modes, version 6", false, Basis::Axis, 6, Modes::Paper},
+        Case{
+            "grid, axis, z weighted, version 6", false, Basis::Axis, 6, Modes::Rate, {1, 1, 0.01}}})
     p_frames += encode_and_check(c);
   EXPECT_GT(p_frames, 0) << "no P-frame: the test would not cover the residual frames";
 }

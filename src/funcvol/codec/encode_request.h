@@ -25,9 +25,9 @@ struct EncodeRequest {
   std::uint32_t max_functions = 0;
   int coarse_levels = 0;
   std::string basis = "axis";
-  std::uint32_t format_version = 4;
-  std::optional<double> quant_budget;  // β; none: kDefaultQuantBudget in versions 3–4
-  // Axis weights x, y, z (EncodeOptions::axis_scale); with them the file is version 5.
+  std::uint32_t format_version = 6;
+  std::optional<double> quant_budget;  // β; none: kDefaultQuantBudget in versions 3–6
+  // Axis weights x, y, z (EncodeOptions::axis_scale); version 6 or 5 (version 4 with them).
   std::optional<std::array<double, 3>> axis_scale;
   double min_points_per_function = EncodeOptions{}.min_points_per_function;
 

@@ -3,10 +3,12 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstring>
 #include <limits>
 #include <optional>
+#include <stdexcept>
 #include <string_view>
 
 #include "funcvol/codec/function_coding.h"
@@ -105,6 +107,69 @@ constexpr std::uint8_t kV4Met = 16, kV4Time = 32, kV4Prev = 64, kV4Points = 128;
 
 std::uint64_t milliseconds(double seconds) { return std::uint64_t(std::llround(seconds * 1000)); }
 
+// Versions 4 and 6: e_max_curr (float32) and e_rms_curr, e^prev where stored (bfloat16, all
+// rounded up), the encode time in milliseconds and the point count where it is not META's.
+void write_compact_stats(ByteWriter& w, const FrameStats& s, bool has_prev, bool has_points) {
+  w.f32(float32_up(s.e_max_curr));
+  w.u16(bfloat16_up(s.e_rms_curr));
+  if (has_prev) {
+    w.u16(bfloat16_up(s.e_max_prev));
+    w.u16(bfloat16_up(s.e_rms_prev));
+  }
+  w.varint(milliseconds(s.seconds));
+  if (has_points) w.varint(s.points);
+}
+
+template <class Fail>
+void read_compact_stats(ByteReader& r, FrameStats& s, bool has_prev, bool has_points,
+                        std::uint64_t points_per_step, const Fail& fail) {
+  auto stat = [&](const char* name) {
+    const std::uint16_t h = r.u16();
+    if (h >= 0x7F80)
+      fail(fmt::format("{} is stored as bfloat16 0x{:04x}, not finite and ≥ 0", name, h));
+    return from_bfloat16(h);
+  };
+  s.e_max_curr = r.f32();
+  if (!(std::isfinite(s.e_max_curr) && s.e_max_curr >= 0))
+    fail(fmt::format("e_max_curr {} must be finite and ≥ 0", s.e_max_curr));
+  s.e_rms_curr = stat("e_rms_curr");
+  if (has_prev) {
+    s.e_max_prev = stat("e_max_prev");
+    s.e_rms_prev = stat("e_rms_prev");
+  }
+  const std::uint64_t ms = r.varint();
+  if (ms > (std::uint64_t(1) << 53)) fail(fmt::format("encode time {} ms is absurd", ms));
+  s.seconds = double(ms) / 1000;
+  s.points = has_points ? r.varint() : points_per_step;
+  if (has_points && s.points == points_per_step)
+    fail("stores a point count equal to META's points_per_step (which the layout leaves out)");
+}
+
+// Versions 4 and 6 after the header: the budget (when something is quantised), the change stream
+// (mode 4, to f.base functions) and the function stream of `count`, which ends the payload.
+template <class Fail>
+void read_streams(ByteReader& r, Frame& f, std::uint64_t count, FrameFormat format,
+                  const std::string& where, StreamModels* models, const Fail& fail) {
+  const bool update = f.mode == Mode::Update;
+  if (count > 0 || update) {
+    f.budget = r.f32();
+    if (!(std::isfinite(f.budget) && f.budget > 0))
+      fail(fmt::format("quantisation budget {} must be finite and > 0", f.budget));
+  }
+  if (update) {
+    const std::uint64_t length = r.varint();
+    if (length > r.remaining())
+      fail(fmt::format("change stream of {} bytes, but {} remain", length, r.remaining()));
+    f.changes = decode_changes(r.bytes(std::size_t(length)), f.base, format.rotated, where, models);
+  }
+  if (count > 0) {
+    f.functions =
+        decode_functions(r.rest(), count, Quantiser(f.budget, format.rotated), where, models);
+  } else if (r.remaining() != 0) {
+    fail(fmt::format("{} bytes follow a frame of no new functions", r.remaining()));
+  }
+}
+
 void encode_frame_v4(ByteWriter& w, const Frame& frame, std::uint32_t index, FrameFormat format) {
   const bool has_prev = frame.stats.e_max_prev >= 0;
   const bool has_time = !time_is_index(frame.time, index);
@@ -121,14 +186,7 @@ void encode_frame_v4(ByteWriter& w, const Frame& frame, std::uint32_t index, Fra
   if (has_time) w.f64(frame.time);
   w.f32(float(frame.offset));
   w.f32(float(frame.scale));
-  w.f32(float32_up(frame.stats.e_max_curr));
-  w.u16(bfloat16_up(frame.stats.e_rms_curr));
-  if (has_prev) {
-    w.u16(bfloat16_up(frame.stats.e_max_prev));
-    w.u16(bfloat16_up(frame.stats.e_rms_prev));
-  }
-  w.varint(milliseconds(frame.stats.seconds));
-  if (has_points) w.varint(frame.stats.points);
+  write_compact_stats(w, frame.stats, has_prev, has_points);
   w.varint(frame.stats.evaluated);
   w.varint(frame.functions.size());
   if (update) w.varint(frame.base);
@@ -160,26 +218,8 @@ Frame decode_frame_v4(std::span<const std::uint8_t> payload, std::size_t index, 
     fail("stores a time equal to its step index (which the layout leaves out)");
   f.offset = r.f32();
   f.scale = r.f32();
-  auto stat = [&](const char* name) {
-    const std::uint16_t h = r.u16();
-    if (h >= 0x7F80)
-      fail(fmt::format("{} is stored as bfloat16 0x{:04x}, not finite and ≥ 0", name, h));
-    return from_bfloat16(h);
-  };
-  f.stats.e_max_curr = r.f32();
-  if (!(std::isfinite(f.stats.e_max_curr) && f.stats.e_max_curr >= 0))
-    fail(fmt::format("e_max_curr {} must be finite and ≥ 0", f.stats.e_max_curr));
-  f.stats.e_rms_curr = stat("e_rms_curr");
-  if (flags & kV4Prev) {
-    f.stats.e_max_prev = stat("e_max_prev");
-    f.stats.e_rms_prev = stat("e_rms_prev");
-  }
-  const std::uint64_t ms = r.varint();
-  if (ms > (std::uint64_t(1) << 53)) fail(fmt::format("encode time {} ms is absurd", ms));
-  f.stats.seconds = double(ms) / 1000;
-  f.stats.points = (flags & kV4Points) ? r.varint() : format.points_per_step;
-  if ((flags & kV4Points) && f.stats.points == format.points_per_step)
-    fail("stores a point count equal to META's points_per_step (which the layout leaves out)");
+  read_compact_stats(r, f.stats, (flags & kV4Prev) != 0, (flags & kV4Points) != 0,
+                     format.points_per_step, fail);
   const std::uint64_t evaluated = r.varint();
   if (evaluated > std::numeric_limits<std::uint32_t>::max())
     fail(fmt::format("evaluated count {} does not fit 32 bits", evaluated));
@@ -192,29 +232,137 @@ Frame decode_frame_v4(std::span<const std::uint8_t> payload, std::size_t index, 
       fail(fmt::format("base {} does not fit 32 bits", base));
     f.base = std::uint32_t(base);
   }
-  if (count > 0 || update) {
-    f.budget = r.f32();
-    if (!(std::isfinite(f.budget) && f.budget > 0))
-      fail(fmt::format("quantisation budget {} must be finite and > 0", f.budget));
-  }
-  if (update) {
-    const std::uint64_t length = r.varint();
-    if (length > r.remaining())
-      fail(fmt::format("change stream of {} bytes, but {} remain", length, r.remaining()));
-    f.changes = decode_changes(r.bytes(std::size_t(length)), f.base, format.rotated, context);
-  }
-  if (count > 0) {
-    f.functions = decode_functions(r.rest(), count, Quantiser(f.budget, format.rotated), context);
-  } else if (r.remaining() != 0) {
-    fail(fmt::format("{} bytes follow a frame of no new functions", r.remaining()));
-  }
+  read_streams(r, f, count, format, context, nullptr, fail);
   if (std::string problem = frame_problem(f, index, format); !problem.empty()) fail(problem);
+  return f;
+}
+
+// Version 6 flags: bit 0 P-frame, bit 1 the other mode of the type (P: update; I: independent),
+// bit 2 met_threshold, bit 3 time stored, bit 4 e^prev stored, bit 5 points stored, bit 6 offset
+// stored; bit 7 reserved.
+constexpr std::uint8_t kV6Other = 2, kV6Met = 4, kV6Time = 8, kV6Prev = 16, kV6Points = 32,
+                       kV6Offset = 64, kV6Reserved = 128;
+
+// Equal as stored: the same float32 bit pattern (so −0 is not 0).
+bool same_float32(double a, double b) {
+  return std::bit_cast<std::uint32_t>(float(a)) == std::bit_cast<std::uint32_t>(float(b));
+}
+
+// |L(t)| after `frame` is applied to a list of `before` functions.
+std::uint64_t list_size_after(const Frame& frame, std::uint64_t before) {
+  if (frame.type == FrameType::I) return frame.functions.size();
+  std::uint64_t removed = 0;
+  for (const FunctionChange& c : frame.changes) removed += c.removed ? 1 : 0;
+  return before - std::min(before, removed) + frame.functions.size();
+}
+
+// The context a frame starts from: a fresh one for an I-frame, else the one given.
+FrameContext start_of(const Frame& frame, const FrameContext& before) {
+  return frame.type == FrameType::I ? FrameContext{} : before;
+}
+
+void encode_frame_v6(ByteWriter& w, const Frame& frame, std::uint32_t index, FrameFormat format,
+                     FrameContext& context) {
+  const bool p = frame.type == FrameType::P;
+  if (p && !context.started) throw Error("a P-frame with no frame of its group before it");
+  FrameContext next = start_of(frame, context);
+  const bool update = frame.mode == Mode::Update;
+  if (update && frame.base != context.list_size)
+    throw Error(fmt::format("it updates a list of {} functions, but L(t−1) holds {}", frame.base,
+                            context.list_size));
+  next.list_size = list_size_after(frame, context.list_size);
+  if (frame.stats.evaluated != next.list_size)
+    throw Error(fmt::format("it says {} functions are evaluated, but L(t) holds {}",
+                            frame.stats.evaluated, next.list_size));
+  next.offset = double(float(frame.offset));
+  next.started = true;
+  const bool has_prev = frame.stats.e_max_prev >= 0;
+  const bool has_time = !time_is_index(frame.time, index);
+  const bool has_points = frame.stats.points != format.points_per_step;
+  const bool has_offset = !p || !same_float32(frame.offset, context.offset);
+  std::uint8_t flags = 0;
+  if (p) flags |= kFlagP;
+  if (frame.mode == Mode::Update || frame.mode == Mode::Independent) flags |= kV6Other;
+  if (frame.stats.met_threshold) flags |= kV6Met;
+  if (has_time) flags |= kV6Time;
+  if (has_prev) flags |= kV6Prev;
+  if (has_points) flags |= kV6Points;
+  if (has_offset) flags |= kV6Offset;
+  w.u8(flags);
+  if (has_time) w.f64(frame.time);
+  if (has_offset) w.f32(float(frame.offset));
+  w.f32(float(frame.scale));
+  write_compact_stats(w, frame.stats, has_prev, has_points);
+  w.varint(frame.functions.size());
+  if (!frame.functions.empty() || update) w.f32(frame.budget);
+  if (update) {
+    const std::vector<std::uint8_t> changes =
+        encode_changes(frame.changes, frame.base, format.rotated, &next.models);
+    w.varint(changes.size());
+    w.raw(changes);
+  }
+  if (!frame.functions.empty())
+    w.raw(encode_functions(frame.functions, Quantiser(frame.budget, format.rotated), &next.models));
+  context = std::move(next);
+}
+
+Frame decode_frame_v6(std::span<const std::uint8_t> payload, std::size_t index, FrameFormat format,
+                      const std::string& where, FrameContext& context) {
+  auto fail = [&](const std::string& problem) { throw Error(where + ": " + problem); };
+  ByteReader r(payload, where);
+  Frame f;
+  const std::uint8_t flags = r.u8();
+  if (flags & kV6Reserved) fail(fmt::format("flags 0x{:02x} set the reserved bit 7", flags));
+  const bool p = (flags & kFlagP) != 0;
+  const bool other = (flags & kV6Other) != 0;
+  f.type = p ? FrameType::P : FrameType::I;
+  f.mode =
+      p ? (other ? Mode::Update : Mode::Residual) : (other ? Mode::Independent : Mode::Reoptimise);
+  if (p && !context.started) fail("is a P-frame, but no frame of its group was decoded before it");
+  FrameContext next = start_of(f, context);
+  f.stats.met_threshold = (flags & kV6Met) != 0;
+  f.time = (flags & kV6Time) ? r.f64() : double(index);
+  if ((flags & kV6Time) && time_is_index(f.time, std::uint32_t(index)))
+    fail("stores a time equal to its step index (which the layout leaves out)");
+  if (!p && !(flags & kV6Offset)) fail("is an I-frame without its offset");
+  f.offset = (flags & kV6Offset) ? double(r.f32()) : context.offset;
+  if (p && (flags & kV6Offset) && same_float32(f.offset, context.offset))
+    fail("stores an offset equal to the previous frame's (which the layout leaves out)");
+  f.scale = r.f32();
+  read_compact_stats(r, f.stats, (flags & kV6Prev) != 0, (flags & kV6Points) != 0,
+                     format.points_per_step, fail);
+  const std::uint64_t count = r.varint();
+  const bool update = f.mode == Mode::Update;
+  if (update) {
+    if (context.list_size > std::numeric_limits<std::uint32_t>::max())
+      fail(fmt::format("updates a list of {} functions (more than 32 bits count)",
+                       context.list_size));
+    f.base = std::uint32_t(context.list_size);
+  }
+  read_streams(r, f, count, format, where, &next.models, fail);
+  next.list_size = list_size_after(f, context.list_size);
+  if (next.list_size > std::numeric_limits<std::uint32_t>::max())
+    fail(fmt::format("L(t) holds {} functions (more than 32 bits count)", next.list_size));
+  f.stats.evaluated = std::uint32_t(next.list_size);
+  if (std::string problem = frame_problem(f, index, format); !problem.empty()) fail(problem);
+  next.offset = f.offset;
+  next.started = true;
+  context = std::move(next);
   return f;
 }
 
 }  // namespace
 
-void encode_frame(ByteWriter& w, const Frame& frame, std::uint32_t index, FrameFormat format) {
+bool frame_is_intra(std::span<const std::uint8_t> payload) {
+  return payload.empty() || (payload[0] & kFlagP) == 0;
+}
+
+void encode_frame(ByteWriter& w, const Frame& frame, std::uint32_t index, FrameFormat format,
+                  FrameContext* context) {
+  if (format.version >= 6) {
+    if (!context) throw std::logic_error("encode_frame: format version 6 needs a FrameContext");
+    return encode_frame_v6(w, frame, index, format, *context);
+  }
   if (format.version >= 4) return encode_frame_v4(w, frame, index, format);
   if (format.version == 3) return encode_frame_v3(w, frame, index, format.rotated);
   const std::uint32_t version = format.version;
@@ -244,15 +392,19 @@ void encode_frame(ByteWriter& w, const Frame& frame, std::uint32_t index, FrameF
   }
 }
 
-std::vector<std::uint8_t> encode_frame(const Frame& frame, std::uint32_t index,
-                                       FrameFormat format) {
+std::vector<std::uint8_t> encode_frame(const Frame& frame, std::uint32_t index, FrameFormat format,
+                                       FrameContext* context) {
   ByteWriter w;
-  encode_frame(w, frame, index, format);
+  encode_frame(w, frame, index, format, context);
   return w.take();
 }
 
 Frame decode_frame(std::span<const std::uint8_t> payload, std::size_t index, FrameFormat format,
-                   const std::string& context) {
+                   const std::string& context, FrameContext* group) {
+  if (format.version >= 6) {
+    if (!group) throw std::logic_error("decode_frame: format version 6 needs a FrameContext");
+    return decode_frame_v6(payload, index, format, context, *group);
+  }
   if (format.version >= 4) return decode_frame_v4(payload, index, format, context);
   if (format.version == 3) return decode_frame_v3(payload, index, format.rotated, context);
   const std::uint32_t version = format.version;
@@ -305,6 +457,15 @@ std::uint64_t frame_function_count(std::span<const std::uint8_t> payload, FrameF
     return (payload.size() - kFrameFixedBytes) / function_bytes(format.version);
   ByteReader r(payload, context);
   const std::uint8_t flags = r.u8();
+  if (format.version >= 6) {
+    if (flags & kV6Time) r.f64();
+    if (flags & kV6Offset) r.f32();
+    r.f32(), r.f32(), r.u16();
+    if (flags & kV6Prev) r.u16(), r.u16();
+    r.varint();
+    if (flags & kV6Points) r.varint();
+    return r.varint();
+  }
   r.varint();
   if (format.version >= 4) {
     if (flags & kV4Time) r.f64();

@@ -3,7 +3,9 @@
 // bytes, then 7 float32 per function (11 with the rotation in version 2). Version 3: a compact
 // header (flags, varints, float32 statistics), the frame's quantisation budget and its functions
 // as a range-coded stream of quantisation codes (codec/function_coding). Version 4: the same with
-// binary16 statistics and, for mode-4 frames, the change stream. The one serialisation of
+// binary16 statistics and, for mode-4 frames, the change stream. Version 6: version 4 coded
+// within a group — the streams' models carry from frame to frame, and a P-frame's header leaves
+// out what the frames before it fix (FrameContext). The one serialisation of
 // a Frame: the container writes and reads it, and the frame messages between MPI ranks
 // (codec/frame_message) carry it, so the two cannot drift apart. No file I/O; decoders check
 // every count against the bytes present before sizing anything by it.
@@ -14,6 +16,7 @@
 #include <vector>
 
 #include "funcvol/codec/frame.h"
+#include "funcvol/codec/function_coding.h"
 #include "funcvol/codec/sequence.h"
 #include "funcvol/core/byte_buffer.h"
 
@@ -24,6 +27,8 @@ inline constexpr std::uint64_t kFunctionBytes = 28;          // 7 × float32 (fo
 inline constexpr std::uint64_t kOrientedFunctionBytes = 44;  // 11 × float32 (version 2)
 inline constexpr std::uint64_t kMinFrameBytesV3 = 25;        // a version-3 FRAM with no functions
 inline constexpr std::uint64_t kMinFrameBytesV4 = 19;        // a version-4 FRAM with no functions
+inline constexpr std::uint64_t kMinFrameBytesV6 = 13;        // a version-6 FRAM with no functions
+inline constexpr int kAdaptShiftV6 = 5;  // the final adaptation shift of version 6's models
 constexpr std::uint64_t function_bytes(std::uint32_t version) {
   return version >= 2 ? kOrientedFunctionBytes : kFunctionBytes;
 }
@@ -38,10 +43,10 @@ struct FrameFormat {
 };
 
 // The format version a sequence with these settings is written in: settings.format_version when
-// set, else 4 when its functions are quantised, else 1 (axis-aligned) or 2 (oriented).
+// set, else 6 when its functions are quantised, else 1 (axis-aligned) or 2 (oriented).
 constexpr std::uint32_t format_version_for(const EncoderSettings& s) {
   if (s.format_version != 0) return s.format_version;
-  if (s.quant_budget > 0) return 4;
+  if (s.quant_budget > 0) return 6;
   return s.basis == Basis::Oriented ? 2 : 1;
 }
 constexpr FrameFormat frame_format_for(const EncoderSettings& s,
@@ -49,13 +54,34 @@ constexpr FrameFormat frame_format_for(const EncoderSettings& s,
   return {format_version_for(s), s.basis == Basis::Oriented, points_per_step};
 }
 
-// Appends frame `index` as a FRAM payload (version 1: the rotation is not stored).
-void encode_frame(ByteWriter& out, const Frame& frame, std::uint32_t index, FrameFormat format);
-std::vector<std::uint8_t> encode_frame(const Frame& frame, std::uint32_t index, FrameFormat format);
+// What a version-6 frame takes from the frames before it in its group (docs/FORMAT.md "Version
+// 6"): the streams' models as the previous frame left them, its offset and |L(t−1)|. An I-frame
+// starts afresh; a writer and a reader each keep one and advance it frame by frame.
+struct FrameContext {
+  FrameContext() {
+    models.adapt_shift = kAdaptShiftV6;
+    models.by_lambda = true;
+  }
+  StreamModels models;
+  double offset = 0;
+  std::uint64_t list_size = 0;  // |L(t)| of the last frame coded
+  bool started = false;         // a frame of the group has been coded (a P-frame needs one)
+};
+
+// Appends frame `index` as a FRAM payload (version 1: the rotation is not stored). Version 6
+// needs `context` (the frames before it in its group) and advances it; the other versions
+// ignore it. Throws Error for a version-6 frame its context cannot precede (a P-frame first,
+// `evaluated` or `base` not what the list gives).
+void encode_frame(ByteWriter& out, const Frame& frame, std::uint32_t index, FrameFormat format,
+                  FrameContext* context = nullptr);
+std::vector<std::uint8_t> encode_frame(const Frame& frame, std::uint32_t index, FrameFormat format,
+                                       FrameContext* context = nullptr);
 // The whole of `payload` as frame `index`; throws Error starting with `context` when it is not a
-// valid one (frame_problem).
+// valid one (frame_problem). Version 6 needs `group` (advanced only when the frame decodes).
 Frame decode_frame(std::span<const std::uint8_t> payload, std::size_t index, FrameFormat format,
-                   const std::string& context);
+                   const std::string& context, FrameContext* group = nullptr);
+// Whether a version-6 FRAM payload is an I-frame (its flags; nothing else is checked).
+bool frame_is_intra(std::span<const std::uint8_t> payload);
 // Only the function count of a FRAM payload (version 3 reads the header; versions 1–2 divide).
 std::uint64_t frame_function_count(std::span<const std::uint8_t> payload, FrameFormat format,
                                    const std::string& context);

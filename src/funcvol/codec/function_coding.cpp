@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <stdexcept>
 
@@ -32,13 +33,19 @@ std::uint64_t morton_key(const Gaussian& g) {
   return key;
 }
 
-// The models of one frame's stream and the state the predictions carry from function to function.
-struct StreamState {
-  IntModel lambda, sigma1, sigma2, sigma3;
-  IntModel rotation[3];
-  IntModel centre[3];
+// The state the predictions carry from function to function (fresh in every frame).
+struct Prediction {
   double prev_log_sigma1 = 0;  // ln σ₁ of the previous function (0 before the first)
   double prev_centre[3] = {0.5, 0.5, 0.5};  // μ of the previous function
+};
+
+// The models a stream codes with: the caller's (version 6) or fresh ones.
+struct ModelsInUse {
+  explicit ModelsInUse(StreamModels* carried) : m(carried ? carried : &own) {}
+  ModelsInUse(const ModelsInUse&) = delete;
+  ModelsInUse& operator=(const ModelsInUse&) = delete;
+  StreamModels own;
+  StreamModels* m;
 };
 
 // The encoder clamps μ to [−4, 4] (core/quantiser); a decoded centre beyond twice that is corrupt.
@@ -104,13 +111,13 @@ ChangeCodes change_codes(const Gaussian& old, const std::array<std::int64_t, 10>
   return {c, g};
 }
 
-struct ChangeModels {
-  std::uint16_t changed[2] = {kProbHalf, kProbHalf};  // by whether the previous function changed
-  std::uint16_t removed = kProbHalf;
-  IntModel delta[kSymbolColumns];
-};
-
 }  // namespace
+
+int lambda_context(std::int64_t lambda_code) {
+  const std::uint64_t magnitude =
+      lambda_code < 0 ? std::uint64_t(-(lambda_code + 1)) + 1 : std::uint64_t(lambda_code);
+  return std::clamp(int(std::bit_width(magnitude)), 3, 3 + kLambdaContexts - 1) - 3;
+}
 
 void sort_for_coding(std::vector<Gaussian>& functions) {
   std::vector<std::pair<std::uint64_t, std::size_t>> keys(functions.size());
@@ -189,9 +196,10 @@ Gaussian apply_change(const Gaussian& old, const FunctionChange& change, const Q
 }
 
 std::vector<std::uint8_t> encode_changes(std::span<const FunctionChange> changes,
-                                         std::uint32_t base, bool rotated) {
-  RangeEncoder enc;
-  ChangeModels m;
+                                         std::uint32_t base, bool rotated, StreamModels* models) {
+  ModelsInUse use(models);
+  RangeEncoder enc(use.m->adapt_shift);
+  ChangeModels& m = use.m->changes;
   std::size_t k = 0;
   int previous = 0;
   for (std::uint32_t j = 0; j < base; ++j) {
@@ -213,12 +221,14 @@ std::vector<std::uint8_t> encode_changes(std::span<const FunctionChange> changes
 }
 
 std::vector<FunctionChange> decode_changes(std::span<const std::uint8_t> bytes, std::uint32_t base,
-                                           bool rotated, const std::string& context) {
+                                           bool rotated, const std::string& context,
+                                           StreamModels* models) {
   if (base > kMaxDecisionsPerByte * (bytes.size() + 1))
     throw Error(fmt::format("{}: changes to {} functions cannot fit in a {}-byte change stream",
                             context, base, bytes.size()));
-  RangeDecoder dec(bytes);
-  ChangeModels m;
+  ModelsInUse use(models);
+  RangeDecoder dec(bytes, use.m->adapt_shift);
+  ChangeModels& m = use.m->changes;
   std::vector<FunctionChange> out;
   int previous = 0;
   for (std::uint32_t j = 0; j < base; ++j) {
@@ -246,33 +256,37 @@ std::vector<FunctionChange> decode_changes(std::span<const std::uint8_t> bytes, 
   return out;
 }
 
-std::vector<std::uint8_t> encode_functions(std::span<const Gaussian> functions,
-                                           const Quantiser& q) {
-  return encode_symbols(function_symbols(functions, q), q.rotated());
+std::vector<std::uint8_t> encode_functions(std::span<const Gaussian> functions, const Quantiser& q,
+                                           StreamModels* models) {
+  return encode_symbols(function_symbols(functions, q), q.rotated(), models);
 }
 
-std::vector<std::uint8_t> encode_symbols(std::span<const SymbolRow> rows, bool rotated) {
-  RangeEncoder enc;
-  StreamState s;
+std::vector<std::uint8_t> encode_symbols(std::span<const SymbolRow> rows, bool rotated,
+                                         StreamModels* models) {
+  ModelsInUse use(models);
+  RangeEncoder enc(use.m->adapt_shift);
+  FunctionModels& s = use.m->functions;
   for (const SymbolRow& row : rows) {
     enc.integer(s.lambda, row[0]);
-    enc.integer(s.sigma1, row[1]);
-    enc.integer(s.sigma2, row[2]);
-    enc.integer(s.sigma3, row[3]);
+    const int k = use.m->by_lambda ? lambda_context(row[0]) : 0;
+    for (int a = 0; a < 3; ++a) enc.integer(s.sigma[k][a], row[std::size_t(1 + a)]);
     if (rotated)
       for (int a = 0; a < 3; ++a) enc.integer(s.rotation[a], row[std::size_t(4 + a)]);
-    for (int a = 0; a < 3; ++a) enc.integer(s.centre[a], row[std::size_t(7 + a)]);
+    for (int a = 0; a < 3; ++a) enc.integer(s.centre[k][a], row[std::size_t(7 + a)]);
   }
   return enc.finish();
 }
 
 std::vector<Gaussian> decode_functions(std::span<const std::uint8_t> bytes, std::uint64_t count,
-                                       const Quantiser& q, const std::string& context) {
+                                       const Quantiser& q, const std::string& context,
+                                       StreamModels* models) {
   if (count > kMaxFunctionsPerByte * (bytes.size() + 1))
     throw Error(fmt::format("{}: {} functions cannot fit in a {}-byte function stream", context,
                             count, bytes.size()));
-  RangeDecoder dec(bytes);
-  StreamState s;
+  ModelsInUse use(models);
+  RangeDecoder dec(bytes, use.m->adapt_shift);
+  FunctionModels& s = use.m->functions;
+  Prediction p;
   // The stream's length bounds the count, but loosely (a crafted stream of skewed decisions can
   // be dense): the functions must also fit the memory limit, and the vector grows as they decode.
   MemoryBudget{}.require(checked_mul(count, sizeof(Gaussian)),
@@ -296,11 +310,13 @@ std::vector<Gaussian> decode_functions(std::span<const std::uint8_t> bytes, std:
                               context, j));
     const double abs_lambda = double(std::abs(c.lambda)) * q.lambda_step();
     const double ds = q.log_sigma_step(abs_lambda);
+    IntModel* sigma = s.sigma[use.m->by_lambda ? lambda_context(c.lambda) : 0];
+    IntModel* centre = s.centre[use.m->by_lambda ? lambda_context(c.lambda) : 0];
     c.sigma[0] =
-        checked(predict(s.prev_log_sigma1, ds) + checked(dec.integer(s.sigma1), "σ", j), "σ", j);
-    c.sigma[1] = checked(c.sigma[0] + checked(dec.integer(s.sigma2), "σ", j), "σ", j);
-    c.sigma[2] = checked(c.sigma[1] + checked(dec.integer(s.sigma3), "σ", j), "σ", j);
-    s.prev_log_sigma1 = double(c.sigma[0]) * ds;
+        checked(predict(p.prev_log_sigma1, ds) + checked(dec.integer(sigma[0]), "σ", j), "σ", j);
+    c.sigma[1] = checked(c.sigma[0] + checked(dec.integer(sigma[1]), "σ", j), "σ", j);
+    c.sigma[2] = checked(c.sigma[1] + checked(dec.integer(sigma[2]), "σ", j), "σ", j);
+    p.prev_log_sigma1 = double(c.sigma[0]) * ds;
     if (q.rotated())
       for (int a = 0; a < 3; ++a)
         c.rotation[std::size_t(a)] = checked(dec.integer(s.rotation[a]), "rotation", j);
@@ -313,15 +329,15 @@ std::vector<Gaussian> decode_functions(std::span<const std::uint8_t> bytes, std:
                                 d.sigma[a]));
     for (int a = 0; a < 3; ++a) {
       const double dm = q.centre_step(abs_lambda, d.sigma, a);
-      c.centre[std::size_t(a)] = checked(
-          predict(s.prev_centre[a], dm) + checked(dec.integer(s.centre[a]), "μ", j), "μ", j);
+      c.centre[std::size_t(a)] =
+          checked(predict(p.prev_centre[a], dm) + checked(dec.integer(centre[a]), "μ", j), "μ", j);
     }
     d = q.dequantise(c);
     for (int a = 0; a < 3; ++a)
       if (!(std::abs(d.center[a]) <= kCentreBound))
         throw Error(fmt::format("{}: function {}: μ decodes to {}, outside [−{}, {}]", context, j,
                                 d.center[a], kCentreBound, kCentreBound));
-    for (int a = 0; a < 3; ++a) s.prev_centre[a] = double(d.center[a]);
+    for (int a = 0; a < 3; ++a) p.prev_centre[a] = double(d.center[a]);
     out.push_back(d);
   }
   if (dec.overrun() > 4)

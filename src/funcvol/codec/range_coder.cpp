@@ -9,23 +9,26 @@ namespace {
 
 constexpr std::uint32_t kTop = 1u << 24;
 
-// A model is p (bits 0–11, the probability of a 0 in 2048ths) and n (bits 12–13, how many times
-// it has adapted, up to 3). The k-th update moves p by 1/2^k of the way (k = n + 1 ≤ kAdaptShift),
-// so a fresh model learns about as fast as a count would, then settles to 1/16.
+// A model is p (bits 0–11, the probability of a 0 in 2048ths) and n (bits 12–14, how many times
+// it has adapted, up to limit − 1). The k-th update moves p by 1/2^k of the way (k = n + 1 ≤
+// limit), so a fresh model learns about as fast as a count would, then settles to 1/2^limit.
 std::uint16_t probability(std::uint16_t model) { return std::uint16_t(model & 0x0FFF); }
 
-void adapt(std::uint16_t& model, int b) {
+void adapt(std::uint16_t& model, int b, int limit) {
   const unsigned n = model >> 12;
-  const unsigned shift = std::min<unsigned>(n + 1, kAdaptShift);
+  const unsigned shift = std::min<unsigned>(n + 1, unsigned(limit));
   unsigned p = probability(model);
   if (b)
     p -= p >> shift;
   else
     p += ((1u << kProbBits) - p) >> shift;
-  model = std::uint16_t(p | (std::min(n + 1, 3u) << 12));
+  model = std::uint16_t(p | (std::min(n + 1, unsigned(limit) - 1) << 12));
 }
 
 }  // namespace
+
+RangeEncoder::RangeEncoder(int adapt_shift)
+    : adapt_shift_(std::clamp(adapt_shift, 1, kMaxAdaptShift)) {}
 
 void RangeEncoder::shift_low() {
   if (std::uint32_t(low_) < 0xFF000000u || (low_ >> 32) != 0) {
@@ -56,7 +59,7 @@ void RangeEncoder::encode(std::uint32_t bound, int b) {
 
 void RangeEncoder::bit(std::uint16_t& prob, int b) {
   encode((range_ >> kProbBits) * probability(prob), b);
-  adapt(prob, b);
+  adapt(prob, b, adapt_shift_);
 }
 
 void RangeEncoder::direct_bit(int b) { encode((range_ >> kProbBits) * kProbHalf, b); }
@@ -102,7 +105,8 @@ std::vector<std::uint8_t> RangeEncoder::finish() {
   return std::move(out_);
 }
 
-RangeDecoder::RangeDecoder(std::span<const std::uint8_t> bytes) : bytes_(bytes) {
+RangeDecoder::RangeDecoder(std::span<const std::uint8_t> bytes, int adapt_shift)
+    : bytes_(bytes), adapt_shift_(std::clamp(adapt_shift, 1, kMaxAdaptShift)) {
   for (int i = 0; i < 4; ++i) code_ = (code_ << 8) | next();
 }
 
@@ -131,7 +135,7 @@ int RangeDecoder::decode(std::uint32_t bound) {
 
 int RangeDecoder::bit(std::uint16_t& prob) {
   const int b = decode((range_ >> kProbBits) * probability(prob));
-  adapt(prob, b);
+  adapt(prob, b, adapt_shift_);
   return b;
 }
 

@@ -18,7 +18,8 @@ namespace funcvol {
 
 inline constexpr int kProbBits = 11;
 inline constexpr std::uint16_t kProbHalf = 1 << (kProbBits - 1);
-inline constexpr int kAdaptShift = 4;
+inline constexpr int kAdaptShift = 4;  // the final rate 1/16 (format versions 3–5)
+inline constexpr int kMaxAdaptShift = 7;
 
 // Adaptive models for one stream of signed integers (|v| < 2⁶²).
 struct IntModel {
@@ -35,6 +36,8 @@ struct IntModel {
 
 class RangeEncoder {
  public:
+  // Models settle to moving 1/2^adapt_shift of the way (1 ≤ adapt_shift ≤ kMaxAdaptShift).
+  explicit RangeEncoder(int adapt_shift = kAdaptShift);
   void bit(std::uint16_t& prob, int b);
   void direct_bit(int b);  // probability ½, not adapted
   void integer(IntModel& m, std::int64_t v);
@@ -49,11 +52,12 @@ class RangeEncoder {
   std::uint8_t cache_ = 0;
   std::uint64_t cache_size_ = 1;
   std::vector<std::uint8_t> out_;
+  int adapt_shift_;
 };
 
 class RangeDecoder {
  public:
-  explicit RangeDecoder(std::span<const std::uint8_t> bytes);
+  explicit RangeDecoder(std::span<const std::uint8_t> bytes, int adapt_shift = kAdaptShift);
   int bit(std::uint16_t& prob);
   int direct_bit();
   std::int64_t integer(IntModel& m);
@@ -68,6 +72,7 @@ class RangeDecoder {
   std::uint64_t overrun_ = 0;
   std::uint32_t range_ = 0xFFFFFFFFu;
   std::uint32_t code_ = 0;
+  int adapt_shift_;
 };
 
 }  // namespace funcvol

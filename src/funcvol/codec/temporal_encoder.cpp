@@ -109,8 +109,11 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report, FitProfile* p
     rep.value_min = *lo;
     rep.value_max = *hi;
   }
-  auto bytes_of = [&](const Frame& f) {
-    return std::uint64_t(encode_frame(f, std::uint32_t(t_), format).size());
+  // A candidate's bytes as the file will hold them (version 6: after the frames before it).
+  auto bytes_of = [&](Candidate& c) {
+    c.frame.stats.evaluated = std::uint32_t(c.list.size());
+    FrameContext context = context_;
+    return std::uint64_t(encode_frame(c.frame, std::uint32_t(t_), format, &context).size());
   };
 
   // Forced mode 3: the first step, every GOF-th step (so each GOF block is independent of the
@@ -157,7 +160,7 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report, FitProfile* p
       residual.reset();
       order_for_coding(a.frame, pfit);
       a.list = next_list(previous_, a.frame, rotated, "residual frame");
-      a.bytes = bytes_of(a.frame);
+      a.bytes = bytes_of(a);
       best = std::move(a);
       if (format.version >= 4 && !previous_.empty()) {
         // (samples keep their gradients: mode 3 may be tried below.)
@@ -170,10 +173,15 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report, FitProfile* p
         b.frame.type = FrameType::P;
         b.frame.mode = Mode::Update;
         b.frame.base = std::uint32_t(previous_.size());
+        auto changes_bytes = [&](std::uint32_t base) {
+          StreamModels models = context_.models;  // version 6 codes after the frames before
+          return encode_changes(b.frame.changes, base, rotated,
+                                format.version >= 6 ? &models : nullptr)
+              .size();
+        };
         for (std::size_t j = 0; j < previous_.size(); ++j) {
           // Stop refitting once the changes alone cost what the residual frame does.
-          if (b.frame.changes.size() % 16 == 15 &&
-              encode_changes(b.frame.changes, std::uint32_t(j), rotated).size() >= best->bytes)
+          if (b.frame.changes.size() % 16 == 15 && changes_bytes(std::uint32_t(j)) >= best->bytes)
             break;
           const Fitter::Replacement r = fitter.try_replace(previous_[j]);
           if (r.kind == Fitter::Replacement::Kind::Replace) {
@@ -195,7 +203,7 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report, FitProfile* p
           b.frame.budget = quantiser.budget();  // also when nothing is added
         }
         b.list = next_list(previous_, b.frame, rotated, "update frame");
-        b.bytes = bytes_of(b.frame);
+        b.bytes = bytes_of(b);
         if (!best->better_than(b)) best = std::move(b);
       }
       if (!(best->met && best->bytes <= last_independent_bytes_)) forced = true;  // try mode 3
@@ -259,8 +267,8 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report, FitProfile* p
     c.fit = fitter.run(c.frame.functions, profile);
     c.met = fitter.converged();
     order_for_coding(c.frame, fit);
-    c.bytes = bytes_of(c.frame);
     c.list = c.frame.functions;
+    c.bytes = bytes_of(c);
     if (!best || !best->better_than(c)) {
       best = std::move(c);
       group_ = own;
@@ -299,6 +307,7 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report, FitProfile* p
         "the encoder go on",
         guard, samples.size(), options_.min_points_per_function, m.e_max, set.bound_text()));
   frame.stats.seconds = seconds_since(t0);
+  if (format.version >= 6) (void)encode_frame(frame, std::uint32_t(t_), format, &context_);
   ++t_;
   return frame;
 }

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "funcvol/codec/encoder.h"
+#include "funcvol/codec/frame_bytes.h"
 
 namespace funcvol {
 
@@ -39,6 +40,7 @@ class TemporalEncoder {
   std::vector<Gaussian> previous_;  // f(t−1): the current group's functions, I-frame first
   ValueScaling group_;              // the current I-frame's normalisation (P-frames add in it)
   std::uint64_t last_independent_bytes_ = 0;  // bytes of the group's last mode-3 frame (rate)
+  FrameContext context_;  // format version 6: the coders' state after step t − 1
 };
 
 }  // namespace funcvol

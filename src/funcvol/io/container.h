@@ -22,12 +22,15 @@ namespace funcvol {
 
 // The container layout's own version, independent of the program version (as in zfp): it
 // changes only when the bytes on disk change meaning. A reader refuses newer versions by name.
-inline constexpr std::uint32_t kContainerFormatVersion = 5;  // the newest this build reads
+inline constexpr std::uint32_t kContainerFormatVersion = 6;  // the newest this build reads
 // Version 1 holds axis-aligned functions only (7 floats each); version 2 adds each function's
 // orientation (11 floats); version 3 holds quantised, range-coded functions of either basis;
-// version 4 (the default) adds update frames and compact statistics. A file is version 3 or 4
-// exactly when settings.quant_budget > 0; otherwise version 2 exactly when settings.basis is
-// oriented, so `encode --format-version 1` files stay readable by builds that know only version 1.
+// version 4 adds update frames and compact statistics; version 5 is 4 with axis weights; version
+// 6 (the default) shares the coders' models and what a P-frame's header repeats within a group,
+// so reading frame i decodes its group from the I-frame (kept for the next frame). A file is
+// version 3 or 4 exactly when settings.quant_budget > 0; otherwise version 2 exactly when
+// settings.basis is oriented, so `encode --format-version 1` files stay readable by builds that
+// know only version 1.
 
 class ContainerWriter {
  public:
@@ -58,6 +61,7 @@ class ContainerWriter {
   bool finished_ = false;
   FrameFormat format_;
   container::SectionFraming framing_;
+  FrameContext context_;  // version 6: what the next frame starts from
 };
 
 class ContainerReader {
@@ -101,6 +105,7 @@ class ContainerReader {
   void read_index(const SectionHeader& index);
   void read_index_v1(const SectionHeader& index);
   void read_footer(const SectionHeader& index);
+  Frame read_frame_v6(std::size_t i);
 
   std::filesystem::path path_;
   std::string name_;  // path as the user gave it, for messages
@@ -111,6 +116,10 @@ class ContainerReader {
   std::uint32_t version_ = 0;
   FrameFormat format_;
   container::SectionFraming framing_;
+  // Version 6: the context after frame context_next_ − 1 (0: none), so that reading the frames in
+  // order decodes each once.
+  FrameContext context_;
+  std::size_t context_next_ = 0;
 };
 
 // One-call forms for tools and tests; write_sequence is all-or-nothing like ContainerWriter.

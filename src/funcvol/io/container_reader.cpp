@@ -157,7 +157,7 @@ void ContainerReader::read_sections() {
   if (quantised != (version_ >= 3))
     fail(
         fmt::format("section META: settings.quant_budget is {} but the file is format version {} "
-                    "(versions 3 to 5 are exactly the quantised files; file corrupt)",
+                    "(versions 3 to 6 are exactly the quantised files; file corrupt)",
                     info_.settings.quant_budget, version_));
   if (version_ < 3 && (version_ == 2) != (info_.settings.basis == Basis::Oriented)) {
     fail(
@@ -165,7 +165,7 @@ void ContainerReader::read_sections() {
                     "(version 2 is exactly the oriented basis; file corrupt)",
                     info_.settings.basis == Basis::Oriented ? "oriented" : "axis", version_));
   }
-  if ((version_ == 5) != info_.domain.weighted())
+  if (version_ <= 5 && (version_ == 5) != info_.domain.weighted())
     fail(
         fmt::format("section META: domain.axis_scale is {} but the file is format version {} "
                     "(version 5 is exactly the files with axis weights; file corrupt)",
@@ -193,7 +193,9 @@ void ContainerReader::read_sections() {
     const std::string what = fmt::format("section FRAM {}", k);
     // Only the shape here; the payload is checksummed and decoded by read_frame.
     if (version_ >= 3) {
-      const std::uint64_t least = version_ >= 4 ? kMinFrameBytesV4 : kMinFrameBytesV3;
+      const std::uint64_t least = version_ >= 6   ? kMinFrameBytesV6
+                                  : version_ >= 4 ? kMinFrameBytesV4
+                                                  : kMinFrameBytesV3;
       if (s.length < least)
         fail(fmt::format("{} is {} bytes; a frame is at least {} bytes (file corrupt)", what,
                          s.length, least));
@@ -282,8 +284,32 @@ std::uint64_t ContainerReader::function_count(std::size_t i) {
 Frame ContainerReader::read_frame(std::size_t i) {
   if (i >= frames_.size())
     fail(fmt::format("frame {} out of range (the file has {} frames)", i, frames_.size()));
+  if (version_ >= 6) return read_frame_v6(i);
   const std::string what = fmt::format("section FRAM {}", i);
   return decode_frame(read_payload(frames_[i], what), i, format_, name_ + ": " + what);
+}
+
+Frame ContainerReader::read_frame_v6(std::size_t i) {
+  auto what = [](std::size_t k) { return fmt::format("section FRAM {}", k); };
+  std::vector<std::uint8_t> payload = read_payload(frames_[i], what(i));
+  const std::size_t next = context_next_;
+  context_next_ = 0;  // until this read succeeds
+  if (!frame_is_intra(payload) && next != i) {
+    // A P-frame out of order: decode its group from the I-frame, found by the frames' flags.
+    std::size_t first = i;
+    while (first > 0) {
+      --first;
+      const SectionHeader& s = frames_[first];
+      if (s.length > 0 && frame_is_intra(read_at(s.offset + s.header_bytes, 1))) break;
+    }
+    context_ = FrameContext{};
+    for (std::size_t k = first; k < i; ++k)
+      (void)decode_frame(read_payload(frames_[k], what(k)), k, format_, name_ + ": " + what(k),
+                         &context_);
+  }
+  Frame f = decode_frame(payload, i, format_, name_ + ": " + what(i), &context_);
+  context_next_ = i + 1;
+  return f;
 }
 
 Sequence read_sequence(const std::filesystem::path& file) {

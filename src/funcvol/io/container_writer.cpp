@@ -24,7 +24,8 @@ ContainerWriter::ContainerWriter(std::filesystem::path out, const SequenceInfo& 
   ByteWriter header;
   header.raw(kMagic);
   format_ = frame_format_for(info.settings);
-  if (info.domain.weighted()) format_.version = 5;  // version 4 with domain.axis_scale
+  // Version 4 with domain.axis_scale is version 5 (version 6 holds weights or none).
+  if (info.domain.weighted() && format_.version == 4) format_.version = 5;
   format_.points_per_step = info.points_per_step;
   framing_ = section_framing(format_.version);
   header.u32(format_.version);
@@ -50,7 +51,15 @@ void ContainerWriter::write_frame(const Frame& frame) {
     throw Error(
         fmt::format("{}: cannot write frame {}: {}", file_.target().string(), index, problem));
   const std::uint64_t offset = file_.size();
-  write_section(kTagFrame, encode_frame(frame, static_cast<std::uint32_t>(index), format_));
+  std::vector<std::uint8_t> payload;
+  try {
+    // (Version 6 advances context_ only when the frame is coded.)
+    payload = encode_frame(frame, static_cast<std::uint32_t>(index), format_, &context_);
+  } catch (const Error& e) {
+    throw Error(
+        fmt::format("{}: cannot write frame {}: {}", file_.target().string(), index, e.what()));
+  }
+  write_section(kTagFrame, payload);
   frame_offsets_.push_back(offset);
 }
 

@@ -16,6 +16,7 @@ FileReport report_file(const std::string& path) {
   r.format_version = reader.format_version();
   r.bytes = reader.file_size();
   const bool rotated = r.info.settings.basis == Basis::Oriented;
+  FrameContext group;
   for (std::size_t t = 0; t < reader.frame_count(); ++t) {
     const Frame f = reader.read_frame(t);
     FrameReport fr;
@@ -30,15 +31,18 @@ FileReport report_file(const std::string& path) {
     fr.removed = change.removed;
     fr.evaluated = f.stats.evaluated;
     fr.bytes = reader.frame_bytes(t);
-    // Raw floats (versions 1–2) or the coded stream, re-coded here (the coder is deterministic).
+    // Raw floats (versions 1–2) or the coded streams, re-coded here (the coder is deterministic;
+    // version 6 codes with the models the group's frames before left: changes, then functions).
+    if (f.type == FrameType::I) group = FrameContext{};
+    StreamModels* models = reader.format_version() >= 6 ? &group.models : nullptr;
+    fr.change_bytes =
+        f.mode == Mode::Update ? encode_changes(f.changes, f.base, rotated, models).size() : 0;
     fr.function_bytes =
         reader.format_version() >= 3
             ? (f.functions.empty()
                    ? 0
-                   : encode_functions(f.functions, Quantiser(f.budget, rotated)).size())
+                   : encode_functions(f.functions, Quantiser(f.budget, rotated), models).size())
             : reader.bytes_per_function() * f.functions.size();
-    fr.change_bytes =
-        f.mode == Mode::Update ? encode_changes(f.changes, f.base, rotated).size() : 0;
     fr.budget = f.budget;
     fr.lambda_step = f.budget <= 0 ? 0.0 : Quantiser(f.budget, rotated).lambda_step();
     fr.offset = f.offset;
