@@ -1,20 +1,22 @@
-// bench_frame_coding FILE.fvol: what format version 3's function stream costs, against zstd on the
-// same symbols. For every frame of a version-3 file it takes the quantisation codes the stream
-// holds (codec/function_coding function_symbols) and codes them three ways: the adaptive range
-// coder of the format, zstd -19 per frame of the columns as zig-zag varints (random access kept),
-// and zstd -19 of all frames' columns at once (no random access: a lower bound for zstd). It also
-// prints each column's order-0 entropy over the file (bits per function) and what the container
-// spends around the streams. One line per coder, then a one-line summary.
+// bench_frame_coding FILE.fvol: what the quantised formats' function streams cost, against zstd
+// on the same symbols. For every frame of a file of format 3 or later it takes the quantisation
+// codes the stream holds (codec/function_coding function_symbols) and codes them several ways:
+// the adaptive range coder with fresh models per frame (formats 3–5), with the models carried
+// through each group of frames and chosen by λ (format 6), and with one model for the whole file;
+// zstd -19 per frame of the columns as zig-zag varints (random access kept), and zstd -19 of all
+// frames' columns at once (no random access: a lower bound for zstd). It also prints each
+// column's order-0 entropy over the file (bits per function) and what the container spends
+// around the streams. One line per coder, then a one-line summary.
 #include <fmt/format.h>
 #include <zstd.h>
 
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <map>
 #include <string>
 #include <vector>
 
+#include "funcvol/codec/frame_bytes.h"
 #include "funcvol/codec/function_coding.h"
 #include "funcvol/core/error.h"
 #include "funcvol/io/container.h"
@@ -54,39 +56,31 @@ std::vector<std::uint8_t> columns(const std::vector<SymbolRow>& rows, bool rotat
 
 int main(int argc, char** argv) {
   if (argc != 2) {
-    std::fprintf(stderr, "usage: bench_frame_coding FILE.fvol (format version 3)\n");
+    std::fprintf(stderr, "usage: bench_frame_coding FILE.fvol (format version 3 or later)\n");
     return 2;
   }
   try {
     ContainerReader reader(argv[1]);
     if (reader.format_version() < 3)
       throw Error(std::string(argv[1]) + ": format version " +
-                  std::to_string(reader.format_version()) + ", not 3 (nothing is quantised)");
+                  std::to_string(reader.format_version()) +
+                  ", not 3 or later (nothing is quantised)");
     const bool rotated = reader.info().settings.basis == Basis::Oriented;
-    std::uint64_t functions = 0, range = 0, range_group = 0, range_pgroup = 0, zstd_frames = 0,
-                  frame_bytes = 0;
+    std::uint64_t functions = 0, range = 0, range_group = 0, zstd_frames = 0, frame_bytes = 0;
     std::vector<SymbolRow> all;
-    StreamModels group;   // carried from frame to frame, fresh at each I-frame (format version 6)
-    StreamModels pgroup;  // carried over P-frames only
-    const int shift = std::getenv("SHIFT") ? std::atoi(std::getenv("SHIFT")) : kAdaptShift;
-    group.adapt_shift = pgroup.adapt_shift = shift;
+    FrameContext group;  // format 6: models carried frame to frame, fresh at each I-frame
     for (std::size_t t = 0; t < reader.frame_count(); ++t) {
       const Frame f = reader.read_frame(t);
       frame_bytes += reader.frame_bytes(t);
-      if (f.type == FrameType::I)
-        group = StreamModels{}, pgroup = StreamModels{},
-        group.adapt_shift = pgroup.adapt_shift = shift;
+      if (f.type == FrameType::I) group = FrameContext{};
+      // The change stream comes first and moves the group's models too (not counted here).
+      if (f.mode == Mode::Update) (void)encode_changes(f.changes, f.base, rotated, &group.models);
       if (f.functions.empty()) continue;
       const Quantiser q(f.budget, rotated);
       const std::vector<SymbolRow> rows = function_symbols(f.functions, q);
       functions += rows.size();
       range += encode_functions(f.functions, q).size();
-      range_group += encode_functions(f.functions, q, &group).size();
-      {
-        StreamModels fresh;
-        range_pgroup +=
-            encode_functions(f.functions, q, f.type == FrameType::I ? &fresh : &pgroup).size();
-      }
+      range_group += encode_functions(f.functions, q, &group.models).size();
       zstd_frames += zstd_size(columns(rows, rotated));
       all.insert(all.end(), rows.begin(), rows.end());
     }
@@ -95,6 +89,7 @@ int main(int argc, char** argv) {
     // per-frame streams pay for learning their models from scratch.
     const std::uint64_t range_file = encode_symbols(all, rotated).size();
     const double n = double(std::max<std::uint64_t>(functions, 1));
+    const std::uint64_t stored = reader.format_version() >= 6 ? range_group : range;  // the file's
     const std::uint64_t raw = functions * (rotated ? 44 : 28);
     std::printf("%s: %zu frames, %llu functions, %s basis, file %llu bytes\n", argv[1],
                 reader.frame_count(), (unsigned long long)functions, rotated ? "oriented" : "axis",
@@ -104,9 +99,8 @@ int main(int argc, char** argv) {
                   double(bytes) / n);
     };
     line("float32 (formats 1-2)", raw);
-    line("range coder, per frame (format 3)", range);
-    line("range coder, models carried per group", range_group);
-    line("range coder, carried over P-frames", range_pgroup);
+    line("range coder, per frame (format 3-5)", range);
+    line("range coder, per group (format 6)", range_group);
     line("range coder, one stream for the file", range_file);
     line("zstd -19 varint columns, per frame", zstd_frames);
     line("zstd -19 varint columns, whole file", zstd_file);
@@ -128,16 +122,16 @@ int main(int argc, char** argv) {
     }
     std::printf(" (sum %.2f B)\n", total_bits / 8 / n);
     std::printf(
-        "  container around the streams: %llu bytes (%.1f per frame: FRAM headers, "
-        "framing, INDX, META)\n",
-        (unsigned long long)(reader.file_size() - range),
-        double(reader.file_size() - range) /
+        "  container around the function streams: %llu bytes (%.1f per frame: FRAM headers, "
+        "change streams, framing, INDX, META)\n",
+        (unsigned long long)(reader.file_size() - stored),
+        double(reader.file_size() - stored) /
             double(std::max<std::size_t>(1, reader.frame_count())));
     std::printf(
-        "frame_coding: functions=%llu range=%.2f zstd_frame=%.2f zstd_file=%.2f B/function "
-        "frames_bytes=%llu file=%llu\n",
-        (unsigned long long)functions, double(range) / n, double(zstd_frames) / n,
-        double(zstd_file) / n, (unsigned long long)frame_bytes,
+        "frame_coding: functions=%llu range=%.2f range_group=%.2f zstd_frame=%.2f "
+        "zstd_file=%.2f B/function frames_bytes=%llu file=%llu\n",
+        (unsigned long long)functions, double(range) / n, double(range_group) / n,
+        double(zstd_frames) / n, double(zstd_file) / n, (unsigned long long)frame_bytes,
         (unsigned long long)reader.file_size());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_frame_coding: %s\n", e.what());

@@ -11,16 +11,19 @@
 
 namespace funcvol::fuzz {
 
-// A .fvol file: open, every frame, read_sequence, then a small evaluation of the decoded Sequence
-// (a few steps at one point, a few points through the BSP tree, and the META grid with its dims
-// cut to ≤ 6 per axis, so a valid file's large grid does not cost seconds per input; a huge grid
-// is the size limits' business, core/size_limits). Throws funcvol::Error on a bad file.
+// A .fvol file: open, every frame in order and backwards, read_sequence, then a small evaluation of
+// the decoded Sequence (a few steps at one point, a few points through the BSP tree, and the META
+// grid with its dims cut to ≤ 6 per axis, so a valid file's large grid does not cost seconds per
+// input; a huge grid is the size limits' business, core/size_limits). Throws funcvol::Error on a
+// bad file.
 inline void read_container(const std::filesystem::path& file) {
   ContainerReader reader(file);
   for (std::size_t i = 0; i < reader.frame_count(); ++i) {
     (void)reader.function_count(i);
     (void)reader.read_frame(i);
   }
+  // Out of order too (version 6 then decodes the frame's group from its I-frame).
+  for (std::size_t i = reader.frame_count(); i-- > 0;) (void)reader.read_frame(i);
   const Sequence sequence = read_sequence(file);
   const Box3& b = sequence.info.world_bounds;
   const Vec3 centre = 0.5 * b.lo + 0.5 * b.hi;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 
 #include "funcvol/codec/range_coder.h"
@@ -41,10 +42,10 @@ struct Prediction {
 
 // The models a stream codes with: the caller's (version 6) or fresh ones.
 struct ModelsInUse {
-  explicit ModelsInUse(StreamModels* carried) : m(carried ? carried : &own) {}
+  explicit ModelsInUse(StreamModels* carried) : m(carried ? carried : &own.emplace()) {}
   ModelsInUse(const ModelsInUse&) = delete;
   ModelsInUse& operator=(const ModelsInUse&) = delete;
-  StreamModels own;
+  std::optional<StreamModels> own;
   StreamModels* m;
 };
 

@@ -9,10 +9,11 @@
 // already meets is a skip frame (no functions); otherwise the residual frame (mode 1) and the
 // update frame (mode 4: refit the functions of f(t−1) that reach a point over e_th, remove those
 // that only hurt, then insert for what is left) are both encoded and the one of fewer bytes is
-// kept; mode 3 is tried when that costs more than the group's last independent frame. Mode 2 is
-// never chosen (a skip is always fewer bytes).
-// With settings.temporal == Temporal::IE every step is mode 3. Holds only f(t−1) between steps:
-// memory O(N + functions of the current group), never O(N·T). Knows nothing of files.
+// kept (bytes as the file holds them: in format version 6, coded after the group's frames before);
+// mode 3 is tried when that costs more than the group's last independent frame. Mode 2 is never
+// chosen (a skip is always fewer bytes). With settings.temporal == Temporal::IE every step is
+// mode 3. Holds only f(t−1) between steps: memory O(N + functions of the current group), never
+// O(N·T). Knows nothing of files.
 #pragma once
 #include <vector>
 

@@ -116,10 +116,11 @@ class ContainerReader {
   std::uint32_t version_ = 0;
   FrameFormat format_;
   container::SectionFraming framing_;
-  // Version 6: the context after frame context_next_ − 1 (0: none), so that reading the frames in
-  // order decodes each once.
+  // Version 6: the context after frame context_next_ − 1 (kNoContext: none), so that reading the
+  // frames in order decodes each once.
+  static constexpr std::size_t kNoContext = std::size_t(-1);
   FrameContext context_;
-  std::size_t context_next_ = 0;
+  std::size_t context_next_ = kNoContext;
 };
 
 // One-call forms for tools and tests; write_sequence is all-or-nothing like ContainerWriter.

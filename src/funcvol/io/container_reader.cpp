@@ -293,7 +293,7 @@ Frame ContainerReader::read_frame_v6(std::size_t i) {
   auto what = [](std::size_t k) { return fmt::format("section FRAM {}", k); };
   std::vector<std::uint8_t> payload = read_payload(frames_[i], what(i));
   const std::size_t next = context_next_;
-  context_next_ = 0;  // until this read succeeds
+  context_next_ = kNoContext;  // until this read succeeds
   if (!frame_is_intra(payload) && next != i) {
     // A P-frame out of order: decode its group from the I-frame, found by the frames' flags.
     std::size_t first = i;
