@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Which basis makes the smaller file at equal e_th: axis (H1, the default) against oriented (L2,
-# its best norm on the tornado), format 3, on the three built-in data sets.
+# its best norm on the tornado), in the default format, on the three built-in data sets.
 #
 #   bench/bases.sh [-o DIR] [--error 0.05]
 #
@@ -48,4 +48,5 @@ for spec in "tornado 100" "turbulence 20" "gaussians 20"; do
   total=$((total + 1))
   (( ${bytes[axis]} <= ${bytes[oriented]} )) && wins=$((wins + 1))
 done
-echo "bases: axis is smaller on $wins of $total data sets (e_th $error, format 3, verify ok on every file)" | tee -a "$table"
+version=$("$fv" info --json "$out/tornado_axis.fvol" | /usr/bin/python3 -c 'import json, sys; print(json.load(sys.stdin)["format_version"])')
+echo "bases: axis is smaller on $wins of $total data sets (e_th $error, format $version, verify ok on every file)" | tee -a "$table"

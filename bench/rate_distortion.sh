@@ -93,7 +93,8 @@ for e in $errors; do
   echo "  funcvol: $line" >> "$table"
 done
 printf "%s\n" "${rows[@]}" > "$out/rate_distortion.dat"
+version=$("$fv" info --json "$f" | /usr/bin/python3 -c 'import json, sys; print(json.load(sys.stdin)["format_version"])')
 /usr/bin/python3 "$root/bench/plot_rate_distortion.py" "$out/rate_distortion.dat" \
-  "$out/rate_distortion.png" "tornado ${size}³ × ${steps}"
+  "$out/rate_distortion.png" "tornado ${size}³ × ${steps}" "$version"
 awk 'NR > 1 && $1 !~ /funcvol:/ && NF == 7 { if (min == "" || $7 < min) min = $7; n++ }
      END { printf "rate_distortion: %d error levels, zfp needs %.2f× our bytes or more (smallest ratio)\n", n, min }' "$table" | tee -a "$table"

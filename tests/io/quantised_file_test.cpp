@@ -101,10 +101,9 @@ int encode_and_check(const Case& c) {
       const Frame& in_order = back.frames[t];
       EXPECT_EQ(f.functions.size(), in_order.functions.size()) << "frame " << t;
       if (f.functions.size() != in_order.functions.size()) continue;
-      EXPECT_EQ(std::memcmp(f.functions.data(), in_order.functions.data(),
-                            f.functions.size() * sizeof(Gaussian)),
-                0)
-          << "frame " << t;
+      for (std::size_t j = 0; j < f.functions.size(); ++j)
+        EXPECT_EQ(std::memcmp(&f.functions[j], &in_order.functions[j], sizeof(Gaussian)), 0)
+            << "frame " << t << ", function " << j;
       EXPECT_EQ(f.changes.size(), in_order.changes.size()) << "frame " << t;
       EXPECT_EQ(f.stats.evaluated, in_order.stats.evaluated) << "frame " << t;
       EXPECT_EQ(f.offset, in_order.offset) << "frame " << t;
