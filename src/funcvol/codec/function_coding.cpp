@@ -311,8 +311,9 @@ std::vector<Gaussian> decode_functions(std::span<const std::uint8_t> bytes, std:
                               context, j));
     const double abs_lambda = double(std::abs(c.lambda)) * q.lambda_step();
     const double ds = q.log_sigma_step(abs_lambda);
-    IntModel* sigma = s.sigma[use.m->by_lambda ? lambda_context(c.lambda) : 0];
-    IntModel* centre = s.centre[use.m->by_lambda ? lambda_context(c.lambda) : 0];
+    const int k = use.m->by_lambda ? lambda_context(c.lambda) : 0;
+    IntModel* sigma = s.sigma[k];
+    IntModel* centre = s.centre[k];
     c.sigma[0] =
         checked(predict(p.prev_log_sigma1, ds) + checked(dec.integer(sigma[0]), "σ", j), "σ", j);
     c.sigma[1] = checked(c.sigma[0] + checked(dec.integer(sigma[1]), "σ", j), "σ", j);
