@@ -328,10 +328,13 @@ PySequence encode_numpy(const Points& points, const py::object& values, const st
       request.axis_scale = std::array<double, 3>{w[0], w[1], w[2]};
     } else if (k == "min_points_per_function")
       request.min_points_per_function = py::cast<double>(value);
+    else if (k == "code_economy")
+      request.economise_codes = py::cast<bool>(value);
     else
       throw py::value_error("encode: unknown option '" + k +
                             "' (alpha, norm, pframe_norm, basis, max_functions, coarse_to_fine, "
-                            "format_version, quant_budget, axis_scale, min_points_per_function)");
+                            "format_version, quant_budget, axis_scale, min_points_per_function, "
+                            "code_economy)");
   }
   EncodeOptions encode_options;
   try {
@@ -448,7 +451,8 @@ PYBIND11_MODULE(funcvol, m) {
         "when both are given). Options as `funcvol encode`: error, abs, "
         "normalize, temporal, modes, gof, and as keywords alpha, norm, pframe_norm, basis, "
         "max_functions, coarse_to_fine, format_version, quant_budget, axis_scale (x, y, z), "
-        "min_points_per_function (a UserWarning when the axes' spacing differs >10×). "
+        "min_points_per_function (a UserWarning when the axes' spacing differs >10×), "
+        "code_economy (False: as --no-code-economy). "
         "threads: as --threads "
         "(default: OMP_NUM_THREADS, else all cores); progress: called as progress(done, total) "
         "after each step (an exception it raises stops the encoding). Returns the Sequence "

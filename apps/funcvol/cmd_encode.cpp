@@ -35,6 +35,7 @@ struct Args {
   std::string modes = "rate";
   double error = 0.05, abs_error = 0;
   double quant_budget = kDefaultQuantBudget;
+  bool no_code_economy = false;
   std::array<double, 3> axis_scale{1, 1, 1};
   bool reproducible = false;
   std::string assignment = "round-robin";
@@ -194,6 +195,9 @@ void add_encode(CLI::App& app, const Globals& globals) {
                   "functions correct it (larger: fewer bytes per function, more functions)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1.0));
+  sub->add_flag("--no-code-economy", args->no_code_economy,
+                "formats 3–6: keep every function's nearest codes instead of moving them to "
+                "cheaper ones where the error bound allows (larger files; for comparison)");
   sub->add_option("--stats", args->stats,
                   "write per-step statistics (.csv or .json; default: none)");
   sub->add_flag("--reproducible", args->reproducible,
@@ -207,6 +211,7 @@ void add_encode(CLI::App& app, const Globals& globals) {
   sub->add_flag("-f,--force", args->force, "overwrite existing outputs");
   sub->callback([args, &globals, sub] {
     if (sub->count("--quant-budget") > 0) args->request.quant_budget = args->quant_budget;
+    args->request.economise_codes = !args->no_code_economy;
     if (sub->count("--error") > 0) args->request.error = args->error;
     if (sub->count("--abs") > 0) args->request.abs_error = args->abs_error;
     if (sub->count("--modes") > 0) args->request.modes = args->modes;

@@ -211,6 +211,11 @@ def test_cli_options_threads_and_progress(encoded, tmp_path):
                          quant_budget=0.25, coarse_to_fine=1, threads=2)
     for t in range(4):  # every result is the same for any thread count
         assert np.array_equal(one.eval(points, step=t), two.eval(points, step=t))
+    # Without the code economy: the nearest codes, other functions, the same bound.
+    plain = funcvol.encode(points, values, str(tmp_path / "n.fvol"), basis="oriented",
+                           quant_budget=0.25, coarse_to_fine=1, code_economy=False)
+    assert any(not np.array_equal(plain.functions(t), one.functions(t)) for t in range(4))
+    assert all(e_max < 0.05 for e_max, _ in funcvol.verify(plain, points, values))
     v1 = funcvol.encode(points, values, str(tmp_path / "v1.fvol"), format_version=1)
     assert (v1.info["format_version"], v1.info["modes"]) == (1, "paper")
 
@@ -220,7 +225,7 @@ def test_cli_options_threads_and_progress(encoded, tmp_path):
     with pytest.raises(KeyboardInterrupt):
         funcvol.encode(points, values, str(tmp_path / "s.fvol"), progress=stop)
     assert not (tmp_path / "s.fvol").exists()
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["o.fvol", "t.fvol", "v1.fvol"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["n.fvol", "o.fvol", "t.fvol", "v1.fvol"]
 
 
 def test_bad_arguments_raise_value_error(encoded, tmp_path):

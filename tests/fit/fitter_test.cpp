@@ -8,6 +8,7 @@
 #include <cstring>
 #include <vector>
 
+#include "fit/unit_problem.h"
 #include "funcvol/core/error.h"
 #include "funcvol/core/parallel.h"
 #include "funcvol/data/generators.h"
@@ -19,34 +20,9 @@ using namespace funcvol;
 
 namespace {
 
-struct Problem {
-  std::vector<Vec3> x;
-  std::vector<double> y;
-  std::vector<Vec3f> grad;
-};
-
-// Values on unit_grid(n), normalised by their maximum; gradients from the grid.
-Problem on_unit_grid(int n, std::vector<float> (*values)(const Grid&)) {
-  Samples s;
-  s.points = std::make_shared<const PointSet>(PointSet::from_grid(unit_grid(n)));
-  s.values = values(*s.points->grid);
-  estimate_gradients(s);
-  double m = 0;
-  for (float v : s.values) m = std::max(m, double(v));
-  Problem p;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    p.x.push_back(s.points->positions[i]);
-    p.y.push_back(s.values[i] / m);
-    const Vec3f g = s.gradients[i];
-    p.grad.push_back({float(g.x / m), float(g.y / m), float(g.z / m)});
-  }
-  return p;
-}
-
-// Tornado step 0.
-Problem tornado(int n) {
-  return on_unit_grid(n, [](const Grid& g) { return tornado_magnitude(g.dims[0], 0); });
-}
+using test::on_unit_grid;
+using test::Problem;
+using test::tornado;
 
 // Turbulence step 0 (data/turbulence.h): a smooth field.
 Problem turbulence(int n) {
@@ -265,4 +241,24 @@ TEST(Fitter, OrientedMeetsThresholdEverywhereWithFewerFunctions) {
     axis.basis = Basis::Axis;
     EXPECT_LT(fns.size(), 0.8 * double(fit(p, axis, nullptr, nullptr, nullptr, dims).size()));
   }
+}
+
+TEST(Fitter, TrySwapRefusesWhatBreaksTheBoundAndLeavesTheResidualExactly) {
+  const Problem p = tornado(16);
+  FitOptions o;
+  Fitter f(p.x, p.y, p.grad, o);
+  std::vector<Gaussian> fns;
+  f.run(fns);
+  ASSERT_TRUE(f.converged());
+  const std::vector<double> r0(f.field().residual().begin(), f.field().residual().end());
+  // Doubling a function's weight puts points over e_th where it reaches: refused, untouched.
+  Gaussian doubled = fns[0];
+  doubled.weight *= 2;
+  EXPECT_FALSE(f.try_swap(fns[0], doubled, 1e300));
+  EXPECT_EQ(std::memcmp(f.field().residual().data(), r0.data(), r0.size() * sizeof(double)), 0);
+  // The same function again: taken, and the bookkeeping stays exact.
+  EXPECT_TRUE(f.try_swap(fns[0], fns[0], 1e-12));  // (r + φ − φ may differ from r in the last bit)
+  const Errors e = brute_force(p, fns, o.cutoff);
+  EXPECT_LT(e.max, o.e_th);
+  EXPECT_NEAR(f.residual_max(), e.max, 1e-9);
 }

@@ -67,6 +67,7 @@ EncodeOptions EncodeRequest::options() const {
     throw OptionError("quant_budget", "must be > 0 in format versions 3 to 6");
   s.format_version = layout;
   o.min_points_per_function = min_points_per_function;
+  o.economise_codes = economise_codes;
   o.validate();
   return o;
 }

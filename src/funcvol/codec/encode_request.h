@@ -30,6 +30,7 @@ struct EncodeRequest {
   // Axis weights x, y, z (EncodeOptions::axis_scale); version 6 or 5 (version 4 with them).
   std::optional<std::array<double, 3>> axis_scale;
   double min_points_per_function = EncodeOptions{}.min_points_per_function;
+  bool economise_codes = EncodeOptions{}.economise_codes;  // formats 3–6 (codec/code_economy)
 
   // Throws OptionError (or Error for a name that is not a choice) on the first problem.
   EncodeOptions options() const;

@@ -22,6 +22,9 @@ struct EncodeOptions {
   // makes them spread and overlap more, not less (tornado 32³ × 100, DE: 0 → 6,024 functions,
   // 2 → 6,270, 4 → 6,370, 8 → 6,485). I-frames keep tuning.joint_neighbours (8: 602 → 425).
   int pframe_joint_neighbours = 0;
+  // Rate-distortion quantisation of every quantised frame's new functions (codec/code_economy):
+  // codes moved to cheaper ones where the residual stays under e_th on every point.
+  bool economise_codes = true;
   // Weights of the axes (x, y, z) before the one unit scale (core/domain.h: --axis-scale), for
   // axes in different units; stored as the file's domain.axis_scale. nullopt: 1, 1, 1, and the
   // encoder warns when the sample spacing differs more than 10× between axes (axis_spacing.h).

@@ -131,35 +131,69 @@ void sort_for_coding(std::vector<Gaussian>& functions) {
   functions = std::move(sorted);
 }
 
+namespace {
+
+// g's row after the functions that left `p`, and p as g leaves it (function_symbols' loop body).
+SymbolRow row_after(Prediction& p, const Gaussian& g, const Quantiser& q) {
+  const QuantCodes c = q.quantise(g);
+  if (c.lambda == 0)
+    throw std::logic_error("function_symbols: a function with λ = 0 is not stored");
+  SymbolRow row{};
+  row[0] = c.lambda;
+  const double abs_lambda = double(std::abs(c.lambda)) * q.lambda_step();
+  const double ds = q.log_sigma_step(abs_lambda);
+  row[1] = c.sigma[0] - predict(p.prev_log_sigma1, ds);
+  row[2] = c.sigma[1] - c.sigma[0];
+  row[3] = c.sigma[2] - c.sigma[1];
+  p.prev_log_sigma1 = double(c.sigma[0]) * ds;
+  for (int a = 0; a < 3; ++a) row[std::size_t(4 + a)] = c.rotation[std::size_t(a)];
+  const Gaussian d = q.dequantise(c);
+  for (int a = 0; a < 3; ++a) {
+    const double dm = q.centre_step(abs_lambda, d.sigma, a);
+    row[std::size_t(7 + a)] = c.centre[std::size_t(a)] - predict(p.prev_centre[a], dm);
+    p.prev_centre[a] = double(d.center[a]);
+  }
+  return row;
+}
+
+Prediction prediction_after(const Gaussian* previous, const Quantiser& q) {
+  Prediction p;
+  if (previous) (void)row_after(p, *previous, q);
+  return p;
+}
+
+}  // namespace
+
 std::vector<SymbolRow> function_symbols(std::span<const Gaussian> functions, const Quantiser& q) {
   std::vector<SymbolRow> rows;
   rows.reserve(functions.size());
-  double prev_log_sigma1 = 0;
-  double prev_centre[3] = {0.5, 0.5, 0.5};
-  for (const Gaussian& g : functions) {
-    const QuantCodes c = q.quantise(g);
-    if (c.lambda == 0)
-      throw std::logic_error("function_symbols: a function with λ = 0 is not stored");
-    SymbolRow row{};
-    row[0] = c.lambda;
-    {
-      const double abs_lambda = double(std::abs(c.lambda)) * q.lambda_step();
-      const double ds = q.log_sigma_step(abs_lambda);
-      row[1] = c.sigma[0] - predict(prev_log_sigma1, ds);
-      row[2] = c.sigma[1] - c.sigma[0];
-      row[3] = c.sigma[2] - c.sigma[1];
-      prev_log_sigma1 = double(c.sigma[0]) * ds;
-      for (int a = 0; a < 3; ++a) row[std::size_t(4 + a)] = c.rotation[std::size_t(a)];
-      const Gaussian d = q.dequantise(c);
-      for (int a = 0; a < 3; ++a) {
-        const double dm = q.centre_step(abs_lambda, d.sigma, a);
-        row[std::size_t(7 + a)] = c.centre[std::size_t(a)] - predict(prev_centre[a], dm);
-        prev_centre[a] = double(d.center[a]);
-      }
-    }
-    rows.push_back(row);
-  }
+  Prediction p;
+  for (const Gaussian& g : functions) rows.push_back(row_after(p, g, q));
   return rows;
+}
+
+SymbolRow function_row(const Gaussian* previous, const Gaussian& g, const Quantiser& q) {
+  Prediction p = prediction_after(previous, q);
+  return row_after(p, g, q);
+}
+
+Gaussian function_of_row(const Gaussian* previous, const SymbolRow& row, const Quantiser& q) {
+  const Prediction p = prediction_after(previous, q);
+  QuantCodes c;
+  c.lambda = row[0];
+  if (c.lambda == 0) throw std::logic_error("function_of_row: a row with λ = 0");
+  const double abs_lambda = double(std::abs(c.lambda)) * q.lambda_step();
+  const double ds = q.log_sigma_step(abs_lambda);
+  c.sigma[0] = predict(p.prev_log_sigma1, ds) + row[1];
+  c.sigma[1] = c.sigma[0] + row[2];
+  c.sigma[2] = c.sigma[1] + row[3];
+  if (q.rotated())
+    for (int a = 0; a < 3; ++a) c.rotation[std::size_t(a)] = row[std::size_t(4 + a)];
+  const Gaussian d = q.dequantise(c);
+  for (int a = 0; a < 3; ++a)
+    c.centre[std::size_t(a)] =
+        predict(p.prev_centre[a], q.centre_step(abs_lambda, d.sigma, a)) + row[std::size_t(7 + a)];
+  return q.dequantise(c);
 }
 
 FunctionChange replacement(std::uint32_t index, const Gaussian& old, const Gaussian& now,

@@ -57,6 +57,12 @@ void sort_for_coding(std::vector<Gaussian>& functions);
 inline constexpr int kSymbolColumns = 10;
 using SymbolRow = std::array<std::int64_t, kSymbolColumns>;
 std::vector<SymbolRow> function_symbols(std::span<const Gaussian> functions, const Quantiser& q);
+// One function's row after `previous` (nullptr: g is the first of its frame), as
+// function_symbols gives it, and the function a row decodes to after `previous` (what
+// decode_functions makes of it): the stream's prediction, for an encoder that weighs a function's
+// codes by their cost (codec/code_economy).
+SymbolRow function_row(const Gaussian* previous, const Gaussian& g, const Quantiser& q);
+Gaussian function_of_row(const Gaussian* previous, const SymbolRow& row, const Quantiser& q);
 // The range-coded stream of `rows` (what encode_functions writes for function_symbols' rows).
 std::vector<std::uint8_t> encode_symbols(std::span<const SymbolRow> rows, bool rotated,
                                          StreamModels* models = nullptr);

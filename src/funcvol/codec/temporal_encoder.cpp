@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "funcvol/codec/code_economy.h"
 #include "funcvol/codec/frame_bytes.h"
 #include "funcvol/codec/function_coding.h"
 #include "funcvol/codec/function_list.h"
@@ -25,11 +26,14 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 // Quantised frames (format version 3) record their budget and hold their functions in the order
 // the function stream codes best; this is the order they are evaluated in, here and by decoders.
-void order_for_coding(Frame& frame, const FitOptions& fit) {
+// With `economise`, their codes are then moved to cheaper ones where the residual of `fitter`
+// (holding them) allows (codec/code_economy).
+void order_for_coding(Frame& frame, const FitOptions& fit, Fitter& fitter, bool economise) {
   const std::optional<Quantiser> q = fit.quantiser();
   if (!q) return;
   frame.budget = q->budget();
   sort_for_coding(frame.functions);
+  if (economise) (void)economise_codes(frame.functions, *q, fitter);
 }
 
 }  // namespace
@@ -125,6 +129,7 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report, FitProfile* p
   bool forced = t_ == 0 || set.temporal == Temporal::IE || t_ % std::size_t(set.gof) == 0 ||
                 !(q * e_th < 0.5) || !(q * e_th > 4 * set.cutoff);
   const bool rate = set.modes == Modes::Rate;
+  const bool economise = options_.economise_codes;
   Frame frame;
   frame.time = samples.time;
   std::optional<Candidate> best;  // rate: the best P-frame, against which mode 3 is tried
@@ -157,8 +162,8 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report, FitProfile* p
       a.frame.mode = Mode::Residual;
       a.fit = residual->run(a.frame.functions, profile);
       a.met = residual->converged();
+      order_for_coding(a.frame, pfit, *residual, economise);
       residual.reset();
-      order_for_coding(a.frame, pfit);
       a.list = next_list(previous_, a.frame, rotated, "residual frame");
       a.bytes = bytes_of(a);
       best = std::move(a);
@@ -195,7 +200,7 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report, FitProfile* p
         }
         b.fit = fitter.run(b.frame.functions, profile);
         b.met = fitter.converged();
-        order_for_coding(b.frame, pfit);
+        order_for_coding(b.frame, pfit, fitter, economise);
         if (b.frame.changes.empty()) {
           b.frame.mode = Mode::Residual;  // nothing changed: a residual frame
           b.frame.base = 0;
@@ -239,7 +244,7 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report, FitProfile* p
         if (!dropped[j]) frame.functions.push_back(current[j]);
       // Re-optimising every function may still leave points over e_th: insert as usual.
       rep.fit = fitter.run(frame.functions, profile);
-      order_for_coding(frame, fit);
+      order_for_coding(frame, fit, fitter, economise);
       previous_ = frame.functions;
     } else if (frame.stats.e_rms_prev < set.alpha * e_th) {
       // Mode 1 (P-frame): encode only the residual; the frame stores only its new functions.
@@ -248,7 +253,7 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report, FitProfile* p
       unit = UnitStep{};  // the residual fitter holds its own copy (memory of large steps)
       std::vector<Vec3f>().swap(samples.gradients);
       rep.fit = residual->run(frame.functions, profile);
-      order_for_coding(frame, pfit);
+      order_for_coding(frame, pfit, *residual, economise);
       previous_.insert(previous_.end(), frame.functions.begin(), frame.functions.end());
     } else {
       forced = true;  // mode 3 below; keep the measured e^prev
@@ -266,7 +271,7 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report, FitProfile* p
                   unit.grid_dims);
     c.fit = fitter.run(c.frame.functions, profile);
     c.met = fitter.converged();
-    order_for_coding(c.frame, fit);
+    order_for_coding(c.frame, fit, fitter, economise);
     c.list = c.frame.functions;
     c.bytes = bytes_of(c);
     if (!best || !best->better_than(c)) {

@@ -76,6 +76,15 @@ Fitter::Replacement Fitter::try_replace(const Gaussian& old) {
   return {};
 }
 
+bool Fitter::try_swap(const Gaussian& old, const Gaussian& candidate, double allowance) {
+  // Points neither function reaches keep their residual, which is all the test needs of them.
+  const ResidualField::Term terms[2] = {{old, -1.0}, {candidate, 1.0}};
+  const ResidualField::Trial t = field_.trial(terms);
+  if (!(t.max_abs < threshold_ && t.sum_sq_change <= allowance)) return false;
+  field_.apply(terms);
+  return true;
+}
+
 Gaussian Fitter::refine(const Gaussian& start) {
   return snap(fit_single(field_, warm_start(start, options_.cutoff, options_.tuning.window_scale),
                          options_, window_)

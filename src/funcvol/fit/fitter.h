@@ -67,6 +67,11 @@ class Fitter {
     Gaussian g;  // the replacement (Replace)
   };
   Replacement try_replace(const Gaussian& old);
+  // Replaces `old` (already added) by `candidate` in the residual where that keeps |residual|
+  // under e_th on every point either reaches and raises Σ r² over those points by at most
+  // `allowance` (the rest is untouched, so a fitter that has converged stays so); returns whether
+  // it did. Otherwise the residual is exactly as before.
+  bool try_swap(const Gaussian& old, const Gaussian& candidate, double allowance);
   std::size_t size() const { return field_.size(); }
   // The residual, its points and their order (read-only).
   const ResidualField& field() const { return field_; }

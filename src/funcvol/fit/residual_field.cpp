@@ -129,63 +129,107 @@ void ResidualField::apply(const Gaussian& g, double sign) {
   apply(std::span<const Term>(&term, 1));
 }
 
-void ResidualField::apply(std::span<const Term> terms) {
-  // One pass over the union of the supports; at each point the terms are applied in their order
-  // (∇r summed in double and stored as float once).
+// The supports of a set of terms, the buckets their union reaches and one TermEval per term.
+struct ResidualField::Pass {
   std::vector<Box3> supports;
+  std::vector<std::size_t> buckets;
+  std::size_t points = 0;  // in those buckets
+  std::vector<TermEval> eval;
+};
+
+bool ResidualField::prepare(std::span<const Term> terms, Pass& pass) const {
   Box3 all;
   for (const Term& t : terms) {
-    supports.push_back(t.g.support(cutoff_));
+    pass.supports.push_back(t.g.support(cutoff_));
     // A support that is not finite holds no point (as Box3::contains would say point by point).
-    const Box3& b = supports.back();
+    const Box3& b = pass.supports.back();
     if (!(std::isfinite(b.lo.x) && std::isfinite(b.lo.y) && std::isfinite(b.lo.z) &&
           std::isfinite(b.hi.x) && std::isfinite(b.hi.y) && std::isfinite(b.hi.z)))
-      supports.back() = Box3{};
-    if (supports.back().empty()) continue;
-    all.expand(supports.back().lo);
-    all.expand(supports.back().hi);
+      pass.supports.back() = Box3{};
+    if (pass.supports.back().empty()) continue;
+    all.expand(pass.supports.back().lo);
+    all.expand(pass.supports.back().hi);
   }
-  if (all.empty()) return;
-  std::vector<std::size_t> buckets;
-  std::size_t points = 0;
+  if (all.empty()) return false;
   index_.for_each_bucket(all, [&](std::size_t b) {
-    buckets.push_back(b);
-    points += index_.bucket_end(b) - index_.bucket_begin(b);
+    pass.buckets.push_back(b);
+    pass.points += index_.bucket_end(b) - index_.bucket_begin(b);
   });
-  std::vector<TermEval> eval;
   for (std::size_t t = 0; t < terms.size(); ++t)
-    eval.emplace_back(terms[t].g, terms[t].sign, supports[t], on_grid() ? &grid_ : nullptr);
+    pass.eval.emplace_back(terms[t].g, terms[t].sign, pass.supports[t],
+                           on_grid() ? &grid_ : nullptr);
+  return true;
+}
+
+template <class Visit>
+void ResidualField::visit(const Pass& pass, std::size_t i0, std::size_t i1, bool with_gradient,
+                          Visit&& at) const {
+  // Per bucket, the terms that reach its cell (a test per point only where a support's edge
+  // crosses the cell); at each point reached, the terms in their order: r −= sign·φ(x),
+  // ∇r −= sign·∇φ(x) (summed in double). at(k, r, ∇r) gets the new values.
+  std::vector<PointIndex::Reach> active;
+  for (std::size_t i = i0; i < i1; ++i) {
+    const std::size_t b = pass.buckets[i];
+    index_.reaching(b, pass.supports, active);
+    if (active.empty()) continue;
+    for (std::size_t k = index_.bucket_begin(b); k < index_.bucket_end(b); ++k) {
+      const Vec3 x = x_[k];
+      double r = r_[k];
+      Vec3 gr = with_gradient ? to_double(gr_[k]) : Vec3{};
+      bool reached = false;
+      for (const auto& [t, test] : active) {
+        if (test && !pass.supports[t].contains(x)) continue;
+        const double v = pass.eval[t].value(x, on_grid() ? &cell_[k] : nullptr);
+        r += v;
+        if (with_gradient) gr = gr + pass.eval[t].gradient(x, v);
+        reached = true;
+      }
+      if (reached) at(k, r, gr);
+    }
+  }
+}
+
+void ResidualField::apply(std::span<const Term> terms) {
+  // One pass over the union of the supports (∇r stored as float once per point).
+  Pass pass;
+  if (!prepare(terms, pass)) return;
   const bool h1 = !gr_.empty();
   auto update = [&](std::size_t i0, std::size_t i1, std::size_t) {
-    // Per bucket, the terms that reach its cell (a test per point only where a support's edge
-    // crosses the cell).
-    std::vector<PointIndex::Reach> active;
-    for (std::size_t i = i0; i < i1; ++i) {
-      const std::size_t b = buckets[i];
-      index_.reaching(b, supports, active);
-      if (active.empty()) continue;
-      for (std::size_t k = index_.bucket_begin(b); k < index_.bucket_end(b); ++k) {
-        const Vec3 x = x_[k];
-        double r = r_[k];
-        Vec3 gr = h1 ? to_double(gr_[k]) : Vec3{};
-        for (const auto& [t, test] : active) {
-          if (test && !supports[t].contains(x)) continue;
-          // r −= sign·φ(x), ∇r −= sign·∇φ(x).
-          const double v = eval[t].value(x, on_grid() ? &cell_[k] : nullptr);
-          r += v;
-          if (h1) gr = gr + eval[t].gradient(x, v);
-        }
-        r_[k] = r;
-        if (h1) gr_[k] = to_float(gr);
-      }
-    }
+    visit(pass, i0, i1, h1, [&](std::size_t k, double r, const Vec3& gr) {
+      r_[k] = r;
+      if (h1) gr_[k] = to_float(gr);
+    });
   };
   // Small supports are not worth waking threads for.
-  if (points > 20000)
-    parallel_blocks(buckets.size(), update, 64);
+  if (pass.points > 20000)
+    parallel_blocks(pass.buckets.size(), update, 64);
   else
-    update(0, buckets.size(), 0);
-  for (std::size_t b : buckets) refresh_bucket(b);
+    update(0, pass.buckets.size(), 0);
+  for (std::size_t b : pass.buckets) refresh_bucket(b);
+}
+
+ResidualField::Trial ResidualField::trial(std::span<const Term> terms) const {
+  Pass pass;
+  if (!prepare(terms, pass)) return {};
+  auto map = [&](std::size_t i0, std::size_t i1) {
+    Trial t;
+    visit(pass, i0, i1, false, [&](std::size_t k, double r, const Vec3&) {
+      t.max_abs = std::max(t.max_abs, std::abs(r));
+      t.sum_sq_change += r * r - r_[k] * r_[k];
+    });
+    return t;
+  };
+  auto fold = [](Trial a, const Trial& b) {
+    a.max_abs = std::max(a.max_abs, b.max_abs);
+    a.sum_sq_change += b.sum_sq_change;
+    return a;
+  };
+  // Blocks of 64 buckets whatever the size, so the sum runs in one order for any thread count.
+  if (pass.points > 20000) return parallel_reduce(pass.buckets.size(), Trial{}, map, fold, 64);
+  Trial t;
+  for (std::size_t i0 = 0; i0 < pass.buckets.size(); i0 += 64)
+    t = fold(t, map(i0, std::min(pass.buckets.size(), i0 + 64)));
+  return t;
 }
 
 double ResidualField::gather(const Box3& window, std::vector<WindowPoint>& points) const {

@@ -65,6 +65,14 @@ class ResidualField {
   // All terms in one pass over the union of their supports (same result as one by one: at each
   // point the terms are applied in their order).
   void apply(std::span<const Term> terms);
+  // What apply(terms) would make of the points the terms reach, without changing anything (the
+  // same arithmetic, so the values are those apply would store): their largest |r| and how much
+  // Σ r² over them would change.
+  struct Trial {
+    double max_abs = 0;
+    double sum_sq_change = 0;
+  };
+  Trial trial(std::span<const Term> terms) const;
 
   // The points inside `window` with their r and ∇r, in bucket order, into points (cleared first);
   // returns their max |r|. The single-function LM's window.
@@ -95,6 +103,11 @@ class ResidualField {
              std::vector<Vec3>* own_positions, std::vector<double>* own_targets,
              std::vector<Vec3f>* own_gradients);
   void refresh_bucket(std::size_t bucket);
+  struct Pass;
+  bool prepare(std::span<const Term> terms, Pass& pass) const;  // false: no term reaches a point
+  template <class Visit>
+  void visit(const Pass& pass, std::size_t i0, std::size_t i1, bool with_gradient,
+             Visit&& at) const;
 
   double cutoff_;
   PointIndex index_;
