@@ -20,23 +20,8 @@ namespace {
 
 using test::Problem;
 
-struct Residual {
-  double max = 0, sum_sq = 0;
-};
-Residual brute_force(const Problem& p, const std::vector<Gaussian>& fns, double cutoff) {
-  Residual r;
-  std::vector<Box3> support;
-  for (const Gaussian& g : fns) support.push_back(g.support(cutoff));
-  for (std::size_t i = 0; i < p.x.size(); ++i) {
-    double f = 0;
-    for (std::size_t j = 0; j < fns.size(); ++j)
-      if (support[j].contains(p.x[i])) f += fns[j].value(p.x[i]);
-    const double e = p.y[i] - f;
-    r.max = std::max(r.max, std::abs(e));
-    r.sum_sq += e * e;
-  }
-  return r;
-}
+using test::brute_force;
+using Residual = test::Errors;
 
 bool same(const Gaussian& a, const Gaussian& b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 

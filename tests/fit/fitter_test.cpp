@@ -31,26 +31,8 @@ Problem turbulence(int n) {
   });
 }
 
-struct Errors {
-  double max = 0, rms = 0;
-};
-
-Errors brute_force(const Problem& p, const std::vector<Gaussian>& fns, double cutoff) {
-  Errors e;
-  double sum = 0;
-  std::vector<Box3> support;
-  for (const Gaussian& g : fns) support.push_back(g.support(cutoff));
-  for (std::size_t i = 0; i < p.x.size(); ++i) {
-    double f = 0;
-    for (std::size_t j = 0; j < fns.size(); ++j)
-      if (support[j].contains(p.x[i])) f += fns[j].value(p.x[i]);
-    const double r = p.y[i] - f;
-    e.max = std::max(e.max, std::abs(r));
-    sum += r * r;
-  }
-  e.rms = std::sqrt(sum / double(p.x.size()));
-  return e;
-}
+using test::brute_force;
+using test::Errors;
 
 std::vector<Gaussian> fit(const Problem& p, const FitOptions& o, FitReport* report = nullptr,
                           double* tracked_max = nullptr, double* tracked_rms = nullptr,
