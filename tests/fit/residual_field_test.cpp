@@ -1,8 +1,9 @@
 // ResidualField: the residual it keeps equals target − Σφ summed by brute force (Gaussian::value
 // on every point, input order) after adds and removals, on grids (separable updates) and scattered
 // points; several terms in one pass give the same r as one by one; save/restore puts back the
-// exact bits; residual_max and the window gathering agree with a scan of all points; the grid
-// layout is used only where it holds; FitOptions rejects absurd settings by name.
+// exact bits; a trial predicts what apply stores; residual_max and the window gathering agree with
+// a scan of all points; the grid layout is used only where it holds; FitOptions rejects absurd
+// settings by name.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -123,6 +124,43 @@ TEST(ResidualField, SeveralTermsInOnePassGiveTheSameResidualAsOneByOne) {
     for (std::size_t k = 0; k < one.size(); ++k)
       for (int a = 0; a < 3; ++a) ASSERT_NEAR(one.gradients()[k][a], all.gradients()[k][a], 1e-5);
     EXPECT_EQ(one.residual_max(), all.residual_max());
+  }
+}
+
+TEST(ResidualField, ATrialPredictsWhatApplyStoresAndChangesNothing) {
+  for (bool grid : {true, false}) {
+    // 32³ points: the swap of a wide function reaches more than 20,000 of them (the parallel
+    // path); the narrow one's fewer (the serial path).
+    const Points p = make_points(32, grid);
+    ResidualField f(p.x, p.y, p.grad, Norm::H1, kDefaultCutoff, p.dims);
+    const std::vector<Gaussian> fns = some_functions();
+    for (const Gaussian& g : fns) f.add(g);
+    Gaussian wide = fns[2];
+    wide.sigma = {0.5f, 0.5f, 0.5f};
+    Gaussian moved = fns[0];
+    moved.center = {0.32f, 0.41f, 0.47f};
+    for (const auto& [old, now] : {std::pair{fns[2], wide}, std::pair{fns[0], moved}}) {
+      const std::vector<double> before(f.residual().begin(), f.residual().end());
+      const ResidualField::Term terms[2] = {{old, -1.0}, {now, 1.0}};
+      const ResidualField::Trial t = f.trial(terms);
+      EXPECT_EQ(std::memcmp(f.residual().data(), before.data(), before.size() * sizeof(double)), 0);
+      f.apply(terms);
+      // Over the points either reaches (the only ones apply changes): the same max and Σ r².
+      const Box3 a = old.support(kDefaultCutoff), b = now.support(kDefaultCutoff);
+      double max = 0, change = 0;
+      for (std::size_t k = 0; k < f.size(); ++k) {
+        const Vec3 x = f.positions()[k];
+        if (!a.contains(x) && !b.contains(x)) {
+          EXPECT_EQ(f.residual()[k], before[k]);
+          continue;
+        }
+        max = std::max(max, std::abs(f.residual()[k]));
+        change += f.residual()[k] * f.residual()[k] - before[k] * before[k];
+      }
+      EXPECT_EQ(t.max_abs, max) << grid;
+      EXPECT_NEAR(t.sum_sq_change, change, 1e-9 * (1 + std::abs(change))) << grid;
+      EXPECT_GT(std::abs(change), 1e-6) << grid;  // the swap did change the residual
+    }
   }
 }
 
