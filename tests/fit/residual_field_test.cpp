@@ -143,6 +143,9 @@ TEST(ResidualField, ATrialPredictsWhatApplyStoresAndChangesNothing) {
       const std::vector<double> before(f.residual().begin(), f.residual().end());
       const ResidualField::Term terms[2] = {{old, -1.0}, {now, 1.0}};
       const ResidualField::Trial t = f.trial(terms);
+      // Asked to stop below the max, it says so (max_abs ≥ the limit) and changes nothing either.
+      EXPECT_GE(f.trial(terms, 0.5 * t.max_abs).max_abs, 0.5 * t.max_abs);
+      EXPECT_EQ(f.trial(terms, 2 * t.max_abs).max_abs, t.max_abs);
       EXPECT_EQ(std::memcmp(f.residual().data(), before.data(), before.size() * sizeof(double)), 0);
       f.apply(terms);
       // Over the points either reaches (the only ones apply changes): the same max and Σ r².

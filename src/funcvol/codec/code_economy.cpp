@@ -62,7 +62,7 @@ CodeEconomyReport economise_codes(std::span<Gaussian> functions, const Quantiser
       const std::int64_t targets[3] = {0, v / 2, v - sign};
       std::int64_t last = v;
       for (const std::int64_t target : targets) {
-        if (target == last || (target != 0 && target == v)) continue;
+        if (target == last) continue;  // (v = ±1: 0 once; v = ±2: 0, then ±1 once)
         last = target;
         SymbolRow moved = row;
         moved[std::size_t(column)] = target;

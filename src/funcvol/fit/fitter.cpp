@@ -79,7 +79,7 @@ Fitter::Replacement Fitter::try_replace(const Gaussian& old) {
 bool Fitter::try_swap(const Gaussian& old, const Gaussian& candidate, double allowance) {
   // Points neither function reaches keep their residual, which is all the test needs of them.
   const ResidualField::Term terms[2] = {{old, -1.0}, {candidate, 1.0}};
-  const ResidualField::Trial t = field_.trial(terms);
+  const ResidualField::Trial t = field_.trial(terms, threshold_);
   if (!(t.max_abs < threshold_ && t.sum_sq_change <= allowance)) return false;
   field_.apply(terms);
   return true;

@@ -2,6 +2,7 @@
 #include "funcvol/fit/residual_field.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 
 #include "funcvol/core/error.h"
@@ -162,11 +163,12 @@ bool ResidualField::prepare(std::span<const Term> terms, Pass& pass) const {
 }
 
 template <class Visit>
-void ResidualField::visit(const Pass& pass, std::size_t i0, std::size_t i1, bool with_gradient,
+bool ResidualField::visit(const Pass& pass, std::size_t i0, std::size_t i1, bool with_gradient,
                           Visit&& at) const {
   // Per bucket, the terms that reach its cell (a test per point only where a support's edge
   // crosses the cell); at each point reached, the terms in their order: r −= sign·φ(x),
-  // ∇r −= sign·∇φ(x) (summed in double). at(k, r, ∇r) gets the new values.
+  // ∇r −= sign·∇φ(x) (summed in double). at(k, r, ∇r) gets the new values and returns whether to
+  // go on; false stops the pass (and visit returns false).
   std::vector<PointIndex::Reach> active;
   for (std::size_t i = i0; i < i1; ++i) {
     const std::size_t b = pass.buckets[i];
@@ -184,9 +186,10 @@ void ResidualField::visit(const Pass& pass, std::size_t i0, std::size_t i1, bool
         if (with_gradient) gr = gr + pass.eval[t].gradient(x, v);
         reached = true;
       }
-      if (reached) at(k, r, gr);
+      if (reached && !at(k, r, gr)) return false;
     }
   }
+  return true;
 }
 
 void ResidualField::apply(std::span<const Term> terms) {
@@ -198,6 +201,7 @@ void ResidualField::apply(std::span<const Term> terms) {
     visit(pass, i0, i1, h1, [&](std::size_t k, double r, const Vec3& gr) {
       r_[k] = r;
       if (h1) gr_[k] = to_float(gr);
+      return true;
     });
   };
   // Small supports are not worth waking threads for.
@@ -208,14 +212,21 @@ void ResidualField::apply(std::span<const Term> terms) {
   for (std::size_t b : pass.buckets) refresh_bucket(b);
 }
 
-ResidualField::Trial ResidualField::trial(std::span<const Term> terms) const {
+ResidualField::Trial ResidualField::trial(std::span<const Term> terms, double stop_at) const {
   Pass pass;
   if (!prepare(terms, pass)) return {};
+  std::atomic<bool> stopped{false};  // some point reached stop_at: the other blocks may skip
   auto map = [&](std::size_t i0, std::size_t i1) {
     Trial t;
+    if (stopped.load(std::memory_order_relaxed)) return t;
     visit(pass, i0, i1, false, [&](std::size_t k, double r, const Vec3&) {
       t.max_abs = std::max(t.max_abs, std::abs(r));
       t.sum_sq_change += r * r - r_[k] * r_[k];
+      if (!(t.max_abs < stop_at)) {
+        stopped.store(true, std::memory_order_relaxed);
+        return false;
+      }
+      return true;
     });
     return t;
   };
@@ -227,7 +238,7 @@ ResidualField::Trial ResidualField::trial(std::span<const Term> terms) const {
   // Blocks of 64 buckets whatever the size, so the sum runs in one order for any thread count.
   if (pass.points > 20000) return parallel_reduce(pass.buckets.size(), Trial{}, map, fold, 64);
   Trial t;
-  for (std::size_t i0 = 0; i0 < pass.buckets.size(); i0 += 64)
+  for (std::size_t i0 = 0; i0 < pass.buckets.size() && t.max_abs < stop_at; i0 += 64)
     t = fold(t, map(i0, std::min(pass.buckets.size(), i0 + 64)));
   return t;
 }

@@ -8,6 +8,7 @@
 #pragma once
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -67,12 +68,14 @@ class ResidualField {
   void apply(std::span<const Term> terms);
   // What apply(terms) would make of the points the terms reach, without changing anything (the
   // same arithmetic, so the values are those apply would store): their largest |r| and how much
-  // Σ r² over them would change.
+  // Σ r² over them would change. Stops early once some |r| would reach stop_at: then max_abs ≥
+  // stop_at and sum_sq_change is partial (which points were seen depends on the threads).
   struct Trial {
     double max_abs = 0;
     double sum_sq_change = 0;
   };
-  Trial trial(std::span<const Term> terms) const;
+  Trial trial(std::span<const Term> terms,
+              double stop_at = std::numeric_limits<double>::infinity()) const;
 
   // The points inside `window` with their r and ∇r, in bucket order, into points (cleared first);
   // returns their max |r|. The single-function LM's window.
@@ -106,7 +109,7 @@ class ResidualField {
   struct Pass;
   bool prepare(std::span<const Term> terms, Pass& pass) const;  // false: no term reaches a point
   template <class Visit>
-  void visit(const Pass& pass, std::size_t i0, std::size_t i1, bool with_gradient,
+  bool visit(const Pass& pass, std::size_t i0, std::size_t i1, bool with_gradient,
              Visit&& at) const;
 
   double cutoff_;
