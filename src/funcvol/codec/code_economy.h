@@ -3,8 +3,8 @@
 // codes need not be the nearest to what LM found. In stream order, each function's σ, rotation and
 // μ symbols (codec/function_coding: differences from the prediction the function before it gives)
 // are moved one at a time towards zero — to 0, to half, one step less — and a move is kept where
-// saves bits, the residual stays under e_th on every point the old and the new function reach,
-// and Σ r² over those points grows by at most `rate`·b² per bit saved (b the quantisation
+// it saves bits, the residual stays under e_th on every point the old and the new function reach,
+// and Σ r² over those points grows by at most ν·b² per bit saved (ν = `rate`, b the quantisation
 // budget; Fitter::try_swap) — the J = D + ν·R of video coding: the slack a move uses is slack
 // the next frames do not have, and a move bought with it costs them functions. So the bound
 // still holds on every input point, measured on exactly the functions a decoder reads, and the
