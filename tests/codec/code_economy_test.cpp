@@ -55,10 +55,10 @@ TEST_P(CodeEconomy, KeepsTheBoundOnEveryPointAndShortensTheStream) {
   const Residual after = brute_force(p, fns, o.cutoff);
   EXPECT_LT(after.max, o.e_th);
   EXPECT_NEAR(fitter.residual_max(), after.max, 1e-9);  // the fitter followed every move
-  // Σ r² grows by at most ν·b² per bit saved (the estimate's bits).
+  // Σ r² grows by at most ν·b² per bit saved (the estimates the moves were taken by).
   const double b = double(q.budget());
-  EXPECT_LE(after.sum_sq - before.sum_sq,
-            kEconomyRate * b * b * double(report.bits_before - report.bits_after) + 1e-9);
+  EXPECT_GT(report.bits_saved, 0);
+  EXPECT_LE(after.sum_sq - before.sum_sq, kEconomyRate * b * b * double(report.bits_saved) + 1e-9);
   const std::size_t plain = encode_functions(nearest, q).size();
   const std::size_t economised = encode_functions(fns, q).size();
   EXPECT_LT(double(economised), 0.97 * double(plain)) << plain << " → " << economised;

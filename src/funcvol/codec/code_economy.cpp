@@ -16,8 +16,10 @@ int estimated_bits(std::int64_t v) {
 }
 
 std::string CodeEconomyReport::summary() const {
-  return fmt::format("code economy: {} of {} functions moved, {} tries, ~{} → ~{} bits", changed,
-                     functions, tries, bits_before, bits_after);
+  return fmt::format(
+      "code economy: {} of {} functions moved, {} tries, ~{} → ~{} bits (~{} saved "
+      "by the moves' own estimates)",
+      changed, functions, tries, bits_before, bits_after, bits_saved);
 }
 
 namespace {
@@ -29,6 +31,12 @@ int row_bits(const SymbolRow& row, bool rotated) {
   return bits;
 }
 
+std::int64_t stream_bits(std::span<const Gaussian> functions, const Quantiser& q) {
+  std::int64_t bits = 0;
+  for (const SymbolRow& row : function_symbols(functions, q)) bits += row_bits(row, q.rotated());
+  return bits;
+}
+
 bool same(const Gaussian& a, const Gaussian& b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
 }  // namespace
@@ -36,6 +44,8 @@ bool same(const Gaussian& a, const Gaussian& b) { return std::memcmp(&a, &b, siz
 CodeEconomyReport economise_codes(std::span<Gaussian> functions, const Quantiser& q, Fitter& fitter,
                                   double rate) {
   CodeEconomyReport report;
+  report.functions = std::uint32_t(functions.size());
+  report.bits_before = report.bits_after = stream_bits(functions, q);
   if (!fitter.converged()) return report;
   const bool rotated = q.rotated();
   const double per_bit = rate * double(q.budget()) * double(q.budget());  // Σ r² per bit saved
@@ -47,12 +57,10 @@ CodeEconomyReport economise_codes(std::span<Gaussian> functions, const Quantiser
     return bits;
   };
   for (std::size_t i = 0; i < functions.size(); ++i) {
-    ++report.functions;
     const Gaussian* prev = i > 0 ? &functions[i - 1] : nullptr;
     Gaussian& g = functions[i];
     const Gaussian original = g;
     int bits = bits_with(i, g);
-    report.bits_before += row_bits(function_row(prev, g, q), rotated);
     for (int column = 1; column < kSymbolColumns; ++column) {
       if (!rotated && column >= 4 && column <= 6) continue;
       const SymbolRow row = function_row(prev, g, q);
@@ -78,14 +86,15 @@ CodeEconomyReport economise_codes(std::span<Gaussian> functions, const Quantiser
         if (candidate_bits >= bits) continue;
         ++report.tries;
         if (!fitter.try_swap(g, candidate, per_bit * (bits - candidate_bits))) continue;
+        report.bits_saved += bits - candidate_bits;
         g = candidate;
         bits = candidate_bits;
         break;
       }
     }
-    report.bits_after += row_bits(function_row(prev, g, q), rotated);
     if (!same(g, original)) ++report.changed;
   }
+  report.bits_after = stream_bits(functions, q);
   return report;
 }
 

@@ -27,8 +27,9 @@ struct CodeEconomyReport {
   std::uint32_t functions = 0;                   // functions looked at
   std::uint32_t changed = 0;                     // functions whose codes moved
   std::uint32_t tries = 0;                       // swaps tried (each a pass over two supports)
-  std::int64_t bits_before = 0, bits_after = 0;  // estimated, over the stream's rows
-  std::string summary() const;                   // one line
+  std::int64_t bits_before = 0, bits_after = 0;  // estimated, over all the frame's rows
+  std::int64_t bits_saved = 0;  // the estimates the moves were allowed by (rows i and i + 1 each)
+  std::string summary() const;  // one line
 };
 
 // The estimated bits of one integer of the function stream (see the header comment).

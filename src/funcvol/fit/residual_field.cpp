@@ -163,12 +163,12 @@ bool ResidualField::prepare(std::span<const Term> terms, Pass& pass) const {
 }
 
 template <class Visit>
-bool ResidualField::visit(const Pass& pass, std::size_t i0, std::size_t i1, bool with_gradient,
+void ResidualField::visit(const Pass& pass, std::size_t i0, std::size_t i1, bool with_gradient,
                           Visit&& at) const {
   // Per bucket, the terms that reach its cell (a test per point only where a support's edge
   // crosses the cell); at each point reached, the terms in their order: r −= sign·φ(x),
   // ∇r −= sign·∇φ(x) (summed in double). at(k, r, ∇r) gets the new values and returns whether to
-  // go on; false stops the pass (and visit returns false).
+  // go on (false ends the pass).
   std::vector<PointIndex::Reach> active;
   for (std::size_t i = i0; i < i1; ++i) {
     const std::size_t b = pass.buckets[i];
@@ -186,10 +186,9 @@ bool ResidualField::visit(const Pass& pass, std::size_t i0, std::size_t i1, bool
         if (with_gradient) gr = gr + pass.eval[t].gradient(x, v);
         reached = true;
       }
-      if (reached && !at(k, r, gr)) return false;
+      if (reached && !at(k, r, gr)) return;
     }
   }
-  return true;
 }
 
 void ResidualField::apply(std::span<const Term> terms) {

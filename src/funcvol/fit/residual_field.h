@@ -109,7 +109,7 @@ class ResidualField {
   struct Pass;
   bool prepare(std::span<const Term> terms, Pass& pass) const;  // false: no term reaches a point
   template <class Visit>
-  bool visit(const Pass& pass, std::size_t i0, std::size_t i1, bool with_gradient,
+  void visit(const Pass& pass, std::size_t i0, std::size_t i1, bool with_gradient,
              Visit&& at) const;
 
   double cutoff_;
