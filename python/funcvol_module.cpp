@@ -330,11 +330,13 @@ PySequence encode_numpy(const Points& points, const py::object& values, const st
       request.min_points_per_function = py::cast<double>(value);
     else if (k == "code_economy")
       request.economise_codes = py::cast<bool>(value);
+    else if (k == "smooth_iframes")
+      request.smooth_iframes = py::cast<bool>(value);
     else
       throw py::value_error("encode: unknown option '" + k +
                             "' (alpha, norm, pframe_norm, basis, max_functions, coarse_to_fine, "
                             "format_version, quant_budget, axis_scale, min_points_per_function, "
-                            "code_economy)");
+                            "code_economy, smooth_iframes)");
   }
   EncodeOptions encode_options;
   try {
@@ -452,7 +454,8 @@ PYBIND11_MODULE(funcvol, m) {
         "normalize, temporal, modes, gof, and as keywords alpha, norm, pframe_norm, basis, "
         "max_functions, coarse_to_fine, format_version, quant_budget, axis_scale (x, y, z), "
         "min_points_per_function (a UserWarning when the axes' spacing differs >10×), "
-        "code_economy (False: as --no-code-economy). "
+        "code_economy (False: as --no-code-economy), smooth_iframes (False: as "
+        "--no-smooth-iframes). "
         "threads: as --threads "
         "(default: OMP_NUM_THREADS, else all cores); progress: called as progress(done, total) "
         "after each step (an exception it raises stops the encoding). Returns the Sequence "

@@ -36,6 +36,7 @@ struct Args {
   double error = 0.05, abs_error = 0;
   double quant_budget = kDefaultQuantBudget;
   bool no_code_economy = false;
+  bool no_smooth_iframes = false;
   std::array<double, 3> axis_scale{1, 1, 1};
   bool reproducible = false;
   std::string assignment = "round-robin";
@@ -198,6 +199,11 @@ void add_encode(CLI::App& app, const Globals& globals) {
   sub->add_flag("--no-code-economy", args->no_code_economy,
                 "formats 3–6: keep every function's nearest codes instead of moving them to "
                 "cheaper ones where the error bound allows (larger files; for comparison)");
+  sub->add_flag("--no-smooth-iframes", args->no_smooth_iframes,
+                "fit I-frames to their step alone: without it, a few small functions make an "
+                "I-frame's error continue the step before's where they differ most, so the field "
+                "does not jump at group boundaries (not with several MPI ranks, which encode "
+                "groups apart: there, as this flag)");
   sub->add_option("--stats", args->stats,
                   "write per-step statistics (.csv or .json; default: none)");
   sub->add_flag("--reproducible", args->reproducible,
@@ -212,6 +218,7 @@ void add_encode(CLI::App& app, const Globals& globals) {
   sub->callback([args, &globals, sub] {
     if (sub->count("--quant-budget") > 0) args->request.quant_budget = args->quant_budget;
     args->request.economise_codes = !args->no_code_economy;
+    args->request.smooth_iframes = !args->no_smooth_iframes;
     if (sub->count("--error") > 0) args->request.error = args->error;
     if (sub->count("--abs") > 0) args->request.abs_error = args->abs_error;
     if (sub->count("--modes") > 0) args->request.modes = args->modes;

@@ -155,6 +155,7 @@ EncodeOptions small_options(Temporal temporal, int gof) {
   o.settings.temporal = temporal;
   o.settings.gof = gof;
   o.settings.normalize = Normalize::Max;
+  o.smooth_iframes = false;  // a distributed encode never smooths (it needs the step before)
   return o;
 }
 

@@ -33,11 +33,14 @@ std::uint64_t u64_of(const RankTransport::Message& m) {
 }
 
 // Encodes the steps of one group with a fresh TemporalEncoder (the group starts at a forced
-// mode-3 step, so this is what an encoder that ran through the earlier steps would make).
+// mode-3 step, so this is what an encoder that ran through the earlier steps would make, I-frame
+// smoothing aside: it needs the step before the group, which another rank encodes).
 template <class Emit>
 void encode_group(Series& series, const StepGroup& group, const Domain& domain,
                   const EncodeOptions& options, std::optional<Samples>& first, Emit&& emit) {
-  TemporalEncoder encoder(domain, options, group.begin);
+  EncodeOptions alone = options;
+  alone.smooth_iframes = false;
+  TemporalEncoder encoder(domain, alone, group.begin);
   for (std::size_t t = group.begin; t < group.end; ++t) {
     Samples samples;
     if (t == 0 && first) {

@@ -3,7 +3,9 @@
 // its forced mode-3 steps into independent groups (codec/group_plan); each rank encodes its groups
 // with a TemporalEncoder started at the group's first step, reading only those steps, and sends
 // the frames to rank 0, which hands them to the callbacks in step order — so the caller writes one
-// .fvol, byte-identical to a single-process encode. The transport is a small interface; this
+// .fvol, byte-identical to a single-process encode with EncodeOptions::smooth_iframes off (an
+// I-frame's smoothing needs the step before it, which another rank encodes: a distributed encode
+// never smooths, whatever the option says). The transport is a small interface; this
 // module knows nothing of MPI, files or the CLI.
 //
 // Memory: a rank starts group g only when fewer than `lookahead_groups` groups separate g from the

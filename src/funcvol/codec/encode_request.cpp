@@ -68,6 +68,7 @@ EncodeOptions EncodeRequest::options() const {
   s.format_version = layout;
   o.min_points_per_function = min_points_per_function;
   o.economise_codes = economise_codes;
+  o.smooth_iframes = smooth_iframes;
   o.validate();
   return o;
 }

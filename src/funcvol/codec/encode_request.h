@@ -31,6 +31,7 @@ struct EncodeRequest {
   std::optional<std::array<double, 3>> axis_scale;
   double min_points_per_function = EncodeOptions{}.min_points_per_function;
   bool economise_codes = EncodeOptions{}.economise_codes;  // formats 3–6 (codec/code_economy)
+  bool smooth_iframes = EncodeOptions{}.smooth_iframes;    // codec/iframe_smoothing
 
   // Throws OptionError (or Error for a name that is not a choice) on the first problem.
   EncodeOptions options() const;

@@ -25,6 +25,11 @@ struct EncodeOptions {
   // Rate-distortion quantisation of every quantised frame's new functions (codec/code_economy):
   // codes moved to cheaper ones where the residual stays under e_th on every point.
   bool economise_codes = true;
+  // I-frames made to continue the error of the step before them where it had the same points
+  // (codec/iframe_smoothing), so that the decoded field does not jump at group boundaries. Serial
+  // encoding only: a distributed encode (codec/distributed_encode) codes each group without the
+  // step before it, as this were false.
+  bool smooth_iframes = true;
   // Weights of the axes (x, y, z) before the one unit scale (core/domain.h: --axis-scale), for
   // axes in different units; stored as the file's domain.axis_scale. nullopt: 1, 1, 1, and the
   // encoder warns when the sample spacing differs more than 10× between axes (axis_spacing.h).

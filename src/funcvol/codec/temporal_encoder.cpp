@@ -13,6 +13,7 @@
 #include "funcvol/codec/frame_bytes.h"
 #include "funcvol/codec/function_coding.h"
 #include "funcvol/codec/function_list.h"
+#include "funcvol/codec/iframe_smoothing.h"
 #include "funcvol/codec/unit_step.h"
 #include "funcvol/core/error.h"
 
@@ -36,7 +37,36 @@ void order_for_coding(Frame& frame, const FitOptions& fit, Fitter& fitter, bool 
   if (economise) (void)economise_codes(frame.functions, *q, fitter);
 }
 
+// The most functions an I-frame's smoothing may add, as a share of the frame's own: on the tornado
+// it needs ~1.6 % to bring D(t) at I-frames to the P-frames' mean; data whose I-frames differ
+// from the step before at many points would otherwise buy a function per point.
+constexpr double kSmoothingShare = 0.02;
+
+bool same_points(const std::shared_ptr<const PointSet>& a, const PointSet& b) {
+  return a && (a.get() == &b || a->positions == b.positions);
+}
+
 }  // namespace
+
+void TemporalEncoder::smooth(Frame& frame, Fitter& fitter, const Samples& samples, double fit_scale,
+                             double own_scale) const {
+  if (!options_.smooth_iframes || p_frame_d_count_ == 0 || previous_error_.empty() ||
+      !same_points(previous_points_, *samples.points))
+    return;
+  std::vector<float> previous(previous_error_.size());
+  for (std::size_t i = 0; i < previous.size(); ++i)
+    previous[i] = float(double(previous_error_[i]) / fit_scale);
+  // The P-frames' mean D(t), from step t's own units to the fit's.
+  const double target = p_frame_d_sum_ / double(p_frame_d_count_) * own_scale / fit_scale;
+  if (!(target > 0)) return;
+  std::vector<Gaussian> added;
+  // A frame's smoothing costs at most kSmoothingShare of its functions.
+  const auto cap = std::size_t(std::ceil(kSmoothingShare * double(frame.functions.size())));
+  (void)smooth_iframe(fitter, previous, target, cap, added);
+  if (added.empty()) return;
+  frame.functions.insert(frame.functions.end(), added.begin(), added.end());
+  sort_for_coding(frame.functions);
+}
 
 TemporalEncoder::TemporalEncoder(const Domain& domain, const EncodeOptions& options,
                                  std::size_t first_step)
@@ -245,6 +275,7 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report, FitProfile* p
       // Re-optimising every function may still leave points over e_th: insert as usual.
       rep.fit = fitter.run(frame.functions, profile);
       order_for_coding(frame, fit, fitter, economise);
+      smooth(frame, fitter, samples, group_.scale, own.scale);
       previous_ = frame.functions;
     } else if (frame.stats.e_rms_prev < set.alpha * e_th) {
       // Mode 1 (P-frame): encode only the residual; the frame stores only its new functions.
@@ -272,6 +303,7 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report, FitProfile* p
     c.fit = fitter.run(c.frame.functions, profile);
     c.met = fitter.converged();
     order_for_coding(c.frame, fit, fitter, economise);
+    smooth(c.frame, fitter, samples, own.scale, own.scale);
     c.list = c.frame.functions;
     c.bytes = bytes_of(c);
     if (!best || !best->better_than(c)) {
@@ -311,6 +343,22 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report, FitProfile* p
         "tight for the data (give a larger --error or --abs); --min-points-per-function 0 lets "
         "the encoder go on",
         guard, samples.size(), options_.min_points_per_function, m.e_max, set.bound_text()));
+  if (options_.smooth_iframes) {
+    // e(t) for the next I-frame's smoothing, and D(t) = max |e(t) − e(t − 1)| for its target.
+    std::vector<float> error(samples.values.size());
+    for (std::size_t i = 0; i < error.size(); ++i)
+      error[i] = float(double(samples.values[i]) - decoded[i]);
+    if (frame.type == FrameType::P && !previous_error_.empty() &&
+        same_points(previous_points_, *samples.points)) {
+      double d = 0;
+      for (std::size_t i = 0; i < error.size(); ++i)
+        d = std::max(d, std::abs(double(error[i]) - double(previous_error_[i])));
+      p_frame_d_sum_ += d / own.scale;
+      ++p_frame_d_count_;
+    }
+    previous_error_ = std::move(error);
+    previous_points_ = samples.points;
+  }
   frame.stats.seconds = seconds_since(t0);
   if (format.version >= 6) (void)encode_frame(frame, std::uint32_t(t_), format, &context_);
   ++t_;

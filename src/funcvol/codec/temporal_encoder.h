@@ -11,10 +11,13 @@
 // that only hurt, then insert for what is left) are both encoded and the one of fewer bytes is
 // kept (bytes as the file holds them: in format version 6, coded after the group's frames before);
 // mode 3 is tried when that costs more than the group's last independent frame. Mode 2 is never
-// chosen (a skip is always fewer bytes). With settings.temporal == Temporal::IE every step is
+// chosen (a skip is always fewer bytes). An I-frame (mode 2 or 3) that follows a step on the same
+// points is smoothed towards that step's error (codec/iframe_smoothing) unless
+// EncodeOptions::smooth_iframes is off. With settings.temporal == Temporal::IE every step is
 // mode 3. Holds only f(t−1) between steps: memory O(N + functions of the current group), never
 // O(N·T). Knows nothing of files.
 #pragma once
+#include <memory>
 #include <vector>
 
 #include "funcvol/codec/encoder.h"
@@ -42,6 +45,17 @@ class TemporalEncoder {
   ValueScaling group_;              // the current I-frame's normalisation (P-frames add in it)
   std::uint64_t last_independent_bytes_ = 0;  // bytes of the group's last mode-3 frame (rate)
   FrameContext context_;  // format version 6: the coders' state after step t − 1
+  // I-frame smoothing (EncodeOptions::smooth_iframes): e(t − 1) = f(t − 1) − f̂(t − 1) in data
+  // units at the points of step t − 1 (empty: none), and the sum and count of the P-frames' D(t)
+  // (in their own normalised units), whose mean is the I-frames' target.
+  std::vector<float> previous_error_;
+  std::shared_ptr<const PointSet> previous_points_;
+  double p_frame_d_sum_ = 0;
+  std::size_t p_frame_d_count_ = 0;
+  // Smooths the I-frame `frame` fitted by `fitter` in normalised units of `fit_scale` (step t's
+  // own scale `own_scale`), where the rules above allow; re-sorts its functions for coding.
+  void smooth(Frame& frame, Fitter& fitter, const Samples& samples, double fit_scale,
+              double own_scale) const;
 };
 
 }  // namespace funcvol

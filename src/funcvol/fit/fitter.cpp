@@ -85,6 +85,13 @@ bool Fitter::try_swap(const Gaussian& old, const Gaussian& candidate, double all
   return true;
 }
 
+bool Fitter::try_add(const Gaussian& g) {
+  const ResidualField::Term term[1] = {{g, 1.0}};
+  if (!(field_.trial(term, threshold_).max_abs < threshold_)) return false;
+  field_.apply(term);
+  return true;
+}
+
 Gaussian Fitter::refine(const Gaussian& start) {
   return snap(fit_single(field_, warm_start(start, options_.cutoff, options_.tuning.window_scale),
                          options_, window_)

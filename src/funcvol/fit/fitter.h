@@ -49,6 +49,8 @@ class Fitter {
   double residual_max() const { return field_.residual_max(); }
   // Every |residual| under e_th (the loop condition of run()).
   bool converged() const { return residual_max() < threshold_; }
+  // The bound |residual| must stay under: a hair under e_th (see threshold_).
+  double threshold() const { return threshold_; }
   // Root mean square of the residual over all points (one pass; for reports).
   double residual_rms() const { return field_.residual_rms(); }
   // Greedy insertion until residual_max() < e_th or the cap; appends the new functions to out.
@@ -72,6 +74,9 @@ class Fitter {
   // `allowance` (the rest is untouched, so a fitter that has converged stays so); returns whether
   // it did. Otherwise the residual is exactly as before.
   bool try_swap(const Gaussian& old, const Gaussian& candidate, double allowance);
+  // Adds `g` where that keeps |residual| under e_th on every point it reaches; returns whether it
+  // did. Otherwise the residual is exactly as before.
+  bool try_add(const Gaussian& g);
   std::size_t size() const { return field_.size(); }
   // The residual, its points and their order (read-only).
   const ResidualField& field() const { return field_; }

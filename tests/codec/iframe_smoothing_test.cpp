@@ -1,0 +1,178 @@
+// I-frame smoothing: on a tornado step fitted alone, with the error the step before left, the
+// added functions keep every point under e_th by brute-force summation, lower max |e(t) − e(t − 1)|
+// (measured by brute force too) and never raise any point's above the max before; the cap and a
+// fit that missed e_th are honoured. In the encoder, the I-frame after a group of P-frames jumps
+// less with smoothing than without, and everything before it is unchanged.
+#include "funcvol/codec/iframe_smoothing.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "fit/unit_problem.h"
+#include "funcvol/codec/temporal_encoder.h"
+#include "funcvol/data/generators.h"
+#include "funcvol/fit/fitter.h"
+
+namespace funcvol {
+namespace {
+
+using test::brute_force;
+using test::Problem;
+
+FitOptions quantised() {
+  FitOptions o;
+  o.quant_budget = 0.5;
+  return o;
+}
+
+// r at every point of p (input order) after the truncated sum of fns.
+std::vector<double> residual(const Problem& p, const std::vector<Gaussian>& fns, double cutoff) {
+  std::vector<double> r(p.x.size());
+  for (std::size_t i = 0; i < p.x.size(); ++i) {
+    double f = 0;
+    for (const Gaussian& g : fns)
+      if (g.support(cutoff).contains(p.x[i])) f += g.value(p.x[i]);
+    r[i] = p.y[i] - f;
+  }
+  return r;
+}
+
+struct Case {
+  Problem step;
+  std::vector<float> previous;  // e(t − 1) at the same points
+  std::vector<Gaussian> fit;    // step t fitted alone
+};
+
+// Tornado steps 0 and 1 on 18³, each fitted alone: e(0) is the error step 1's I-frame follows.
+Case tornado_case(const FitOptions& o) {
+  Case c;
+  const Problem before =
+      test::on_unit_grid(18, [](const Grid& g) { return tornado_magnitude(g.dims[0], 0); });
+  c.step = test::on_unit_grid(18, [](const Grid& g) { return tornado_magnitude(g.dims[0], 1); });
+  Fitter first(before.x, before.y, before.grad, o);
+  std::vector<Gaussian> fns;
+  first.run(fns);
+  for (double r : residual(before, fns, o.cutoff)) c.previous.push_back(float(r));
+  return c;
+}
+
+double max_difference(const std::vector<double>& r, const std::vector<float>& previous) {
+  double d = 0;
+  for (std::size_t i = 0; i < r.size(); ++i) d = std::max(d, std::abs(r[i] - previous[i]));
+  return d;
+}
+
+TEST(IFrameSmoothing, LowersTheJumpAndKeepsTheBoundOnEveryPoint) {
+  const FitOptions o = quantised();
+  Case c = tornado_case(o);
+  Fitter fitter(c.step.x, c.step.y, c.step.grad, o);
+  fitter.run(c.fit);
+  ASSERT_TRUE(fitter.converged());
+  const std::vector<double> before = residual(c.step, c.fit, o.cutoff);
+  const double d_before = max_difference(before, c.previous);
+  const double target = 0.7 * d_before;
+  std::vector<Gaussian> added;
+  const SmoothingReport report = smooth_iframe(fitter, c.previous, target, 1000, added);
+  EXPECT_NEAR(report.d_before, d_before, 1e-6);
+  ASSERT_GT(report.functions, 0u) << report.summary();
+  EXPECT_EQ(report.functions, added.size());
+  EXPECT_LT(report.over_after, report.over_before);
+  for (const Gaussian& g : added) EXPECT_EQ(fitter.snap(g).weight, g.weight);
+  std::vector<Gaussian> all = c.fit;
+  all.insert(all.end(), added.begin(), added.end());
+  EXPECT_LT(brute_force(c.step, all, o.cutoff).max, o.e_th);
+  const std::vector<double> after = residual(c.step, all, o.cutoff);
+  const double d_after = max_difference(after, c.previous);
+  EXPECT_NEAR(report.d_after, d_after, 1e-6);
+  EXPECT_LT(d_after, d_before);
+  std::size_t over = 0;
+  for (std::size_t i = 0; i < after.size(); ++i)
+    over += std::abs(after[i] - c.previous[i]) > target;
+  EXPECT_EQ(over, report.over_after);
+  EXPECT_NEAR(fitter.residual_max(), brute_force(c.step, all, o.cutoff).max, 1e-9);
+}
+
+TEST(IFrameSmoothing, AddsAtMostTheCapAndNothingToAFitThatMissedTheBound) {
+  const FitOptions o = quantised();
+  Case c = tornado_case(o);
+  Fitter fitter(c.step.x, c.step.y, c.step.grad, o);
+  fitter.run(c.fit);
+  std::vector<Gaussian> added;
+  const double d = smooth_iframe(fitter, c.previous, 1e-3, 0, added).d_before;
+  EXPECT_TRUE(added.empty());
+  (void)smooth_iframe(fitter, c.previous, 0.5 * d, 2, added);
+  EXPECT_LE(added.size(), 2u);
+  FitOptions capped = o;
+  capped.max_functions = 3;  // stops far over e_th
+  Fitter short_fit(c.step.x, c.step.y, c.step.grad, capped);
+  std::vector<Gaussian> few;
+  short_fit.run(few);
+  ASSERT_FALSE(short_fit.converged());
+  added.clear();
+  const SmoothingReport none = smooth_iframe(short_fit, c.previous, 1e-3, 1000, added);
+  EXPECT_TRUE(added.empty());
+  EXPECT_EQ(none.functions, 0u);
+  EXPECT_EQ(none.d_after, none.d_before);
+}
+
+// The tornado 16³ over steps 0–5 with GOF 4: step 4's I-frame follows e(3), the same with and
+// without smoothing (the frames before it are equal), and jumps less with it; every step still
+// meets e_th from the frames alone.
+TEST(IFrameSmoothing, TheEncoderSmoothsAnIFrameAfterPFramesOnly) {
+  auto points = std::make_shared<PointSet>(PointSet::from_grid(unit_grid(16)));
+  const Domain domain = Domain::fit(points->bounds());
+  std::vector<Samples> steps;
+  for (int t = 0; t < 6; ++t) {
+    Samples s;
+    s.points = points;
+    s.time = t;
+    s.values = tornado_magnitude(16, t);
+    steps.push_back(s);
+  }
+  auto encode = [&](bool smooth) {
+    EncodeOptions options;
+    options.settings.normalize = Normalize::Max;
+    options.settings.gof = 4;
+    options.smooth_iframes = smooth;
+    TemporalEncoder encoder(domain, options);
+    Sequence seq;
+    seq.info.domain = domain;
+    seq.info.settings = options.settings;
+    for (const Samples& s : steps) seq.frames.push_back(encoder.encode(s));
+    return seq;
+  };
+  const Sequence on = encode(true), off = encode(false);
+  // e(t) in units of step t's max, from the frames alone.
+  auto errors = [&](const Sequence& seq, std::size_t t) {
+    const std::vector<double> f = seq.evaluate(t, points->positions);
+    const double m = *std::max_element(steps[t].values.begin(), steps[t].values.end());
+    std::vector<double> e(f.size());
+    for (std::size_t i = 0; i < f.size(); ++i) e[i] = (steps[t].values[i] - f[i]) / m;
+    return e;
+  };
+  auto jump = [&](const Sequence& seq, std::size_t t) {
+    const std::vector<double> a = errors(seq, t - 1), b = errors(seq, t);
+    double d = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) d = std::max(d, std::abs(b[i] - a[i]));
+    return d;
+  };
+  for (std::size_t t = 0; t < 4; ++t) {
+    ASSERT_EQ(on.frames[t].functions.size(), off.frames[t].functions.size()) << "step " << t;
+    for (std::size_t j = 0; j < on.frames[t].functions.size(); ++j)
+      EXPECT_EQ(on.frames[t].functions[j].center, off.frames[t].functions[j].center);
+  }
+  ASSERT_EQ(on.frames[4].type, FrameType::I);
+  EXPECT_GT(on.frames[4].functions.size(), off.frames[4].functions.size());
+  EXPECT_LT(jump(on, 4), jump(off, 4));
+  for (const Sequence* seq : {&on, &off})
+    for (std::size_t t = 0; t < steps.size(); ++t) {
+      double worst = 0;
+      for (double e : errors(*seq, t)) worst = std::max(worst, std::abs(e));
+      EXPECT_LT(worst, seq->info.settings.e_th) << "step " << t;
+    }
+}
+
+}  // namespace
+}  // namespace funcvol
