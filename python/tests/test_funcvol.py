@@ -216,6 +216,14 @@ def test_cli_options_threads_and_progress(encoded, tmp_path):
                            quant_budget=0.25, coarse_to_fine=1, code_economy=False)
     assert any(not np.array_equal(plain.functions(t), one.functions(t)) for t in range(4))
     assert all(e_max < 0.05 for e_max, _ in funcvol.verify(plain, points, values))
+    # I-frame smoothing off (as --no-smooth-iframes): the same steps before the first I-frame
+    # that follows a P-frame, the same bound everywhere.
+    rough = funcvol.encode(points, values, str(tmp_path / "r.fvol"), gof=2, smooth_iframes=False)
+    smooth = funcvol.encode(points, values, str(tmp_path / "m.fvol"), gof=2)
+    for t in range(2):
+        assert np.array_equal(rough.functions(t), smooth.functions(t))
+    for seq in (rough, smooth):
+        assert all(e_max < 0.05 for e_max, _ in funcvol.verify(seq, points, values))
     v1 = funcvol.encode(points, values, str(tmp_path / "v1.fvol"), format_version=1)
     assert (v1.info["format_version"], v1.info["modes"]) == (1, "paper")
 
@@ -225,7 +233,8 @@ def test_cli_options_threads_and_progress(encoded, tmp_path):
     with pytest.raises(KeyboardInterrupt):
         funcvol.encode(points, values, str(tmp_path / "s.fvol"), progress=stop)
     assert not (tmp_path / "s.fvol").exists()
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["n.fvol", "o.fvol", "t.fvol", "v1.fvol"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["m.fvol", "n.fvol", "o.fvol", "r.fvol",
+                                                          "t.fvol", "v1.fvol"]
 
 
 def test_bad_arguments_raise_value_error(encoded, tmp_path):

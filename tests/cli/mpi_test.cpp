@@ -1,6 +1,7 @@
-// `mpirun -n 2 funcvol encode`: the file rank 0 writes is the file one process writes, byte for
-// byte, with the same summary and per-step statistics (timings aside); a rank that fails ends the
-// whole job with one line naming the file and leaves no output. Skipped in builds without MPI.
+// `mpirun -n 2 funcvol encode`: the file rank 0 writes is the file one process writes (with
+// --no-smooth-iframes, as ranks encode groups apart), byte for byte, with the same summary and
+// per-step statistics (timings aside); a rank that fails ends the whole job with one line naming
+// the file and leaves no output. Skipped in builds without MPI.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -60,8 +61,9 @@ class MpiEncode : public funcvol::testing::TempDirTest {
     return out;
   }
   void expect_same_encode(const std::string& input, const std::string& options) {
+    // (Several ranks encode groups apart, so they never smooth I-frames: one process without.)
     const Result one = run("--threads 1 encode " + input + " -o " + p("one.fvol") + " --stats " +
-                           p("one.csv") + " --reproducible " + options);
+                           p("one.csv") + " --reproducible --no-smooth-iframes " + options);
     ASSERT_EQ(one.code, 0) << one.err;
     const Result two = mpirun("encode " + input + " -o " + p("two.fvol") + " --stats " +
                               p("two.csv") + " --reproducible " + options);
