@@ -201,9 +201,10 @@ void add_encode(CLI::App& app, const Globals& globals) {
                 "cheaper ones where the error bound allows (larger files; for comparison)");
   sub->add_flag("--no-smooth-iframes", args->no_smooth_iframes,
                 "fit I-frames to their step alone: without it, a few small functions make an "
-                "I-frame's error continue the step before's where they differ most, so the field "
-                "does not jump at group boundaries (not with several MPI ranks, which encode "
-                "groups apart: there, as this flag)");
+                "I-frame's error continue the step before's where they differ most, and an "
+                "I-frame re-optimises the step before's functions where that jumps less for at "
+                "most 25 % more bytes, so the field does not jump at group boundaries (not with "
+                "several MPI ranks, which encode groups apart: there, as this flag)");
   sub->add_option("--stats", args->stats,
                   "write per-step statistics (.csv or .json; default: none)");
   sub->add_flag("--reproducible", args->reproducible,

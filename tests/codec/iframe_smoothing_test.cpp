@@ -2,7 +2,8 @@
 // added functions keep every point under e_th by brute-force summation, lower max |e(t) − e(t − 1)|
 // (measured by brute force too) and never raise any point's above the max before; the cap and a
 // fit that missed e_th are honoured. In the encoder, the I-frame after a group of P-frames jumps
-// less with smoothing than without, and everything before it is unchanged.
+// less with smoothing than without, and everything before it is unchanged; on slowly moving
+// Gaussians an I-frame continues its group (mode 2), still decodable alone.
 #include "funcvol/codec/iframe_smoothing.h"
 
 #include <gtest/gtest.h>
@@ -117,47 +118,65 @@ TEST(IFrameSmoothing, AddsAtMostTheCapAndNothingToAFitThatMissedTheBound) {
   EXPECT_EQ(none.d_after, none.d_before);
 }
 
-// The tornado 16³ over steps 0–5 with GOF 4: step 4's I-frame follows e(3), the same with and
-// without smoothing (the frames before it are equal), and jumps less with it; every step still
-// meets e_th from the frames alone.
-TEST(IFrameSmoothing, TheEncoderSmoothsAnIFrameAfterPFramesOnly) {
-  auto points = std::make_shared<PointSet>(PointSet::from_grid(unit_grid(16)));
-  const Domain domain = Domain::fit(points->bounds());
-  std::vector<Samples> steps;
-  for (int t = 0; t < 6; ++t) {
-    Samples s;
-    s.points = points;
-    s.time = t;
-    s.values = tornado_magnitude(16, t);
-    steps.push_back(s);
+// A series on 16³ encoded by a TemporalEncoder with smoothing on or off, and what its frames
+// decode to.
+class SmoothedSeries : public ::testing::Test {
+ protected:
+  void make(int count, std::vector<float> (*values)(const PointSet&, int)) {
+    for (int t = 0; t < count; ++t) {
+      Samples s;
+      s.points = points_;
+      s.time = t;
+      s.values = values(*points_, t);
+      steps_.push_back(s);
+    }
   }
-  auto encode = [&](bool smooth) {
+  Sequence encode(int gof, bool smooth) const {
     EncodeOptions options;
     options.settings.normalize = Normalize::Max;
-    options.settings.gof = 4;
+    options.settings.gof = gof;
     options.smooth_iframes = smooth;
-    TemporalEncoder encoder(domain, options);
+    TemporalEncoder encoder(domain_, options);
     Sequence seq;
-    seq.info.domain = domain;
+    seq.info.domain = domain_;
     seq.info.settings = options.settings;
-    for (const Samples& s : steps) seq.frames.push_back(encoder.encode(s));
+    for (const Samples& s : steps_) seq.frames.push_back(encoder.encode(s));
     return seq;
-  };
-  const Sequence on = encode(true), off = encode(false);
+  }
   // e(t) in units of step t's max, from the frames alone.
-  auto errors = [&](const Sequence& seq, std::size_t t) {
-    const std::vector<double> f = seq.evaluate(t, points->positions);
-    const double m = *std::max_element(steps[t].values.begin(), steps[t].values.end());
+  std::vector<double> errors(const Sequence& seq, std::size_t t) const {
+    const std::vector<double> f = seq.evaluate(t, points_->positions);
+    const double m = *std::max_element(steps_[t].values.begin(), steps_[t].values.end());
     std::vector<double> e(f.size());
-    for (std::size_t i = 0; i < f.size(); ++i) e[i] = (steps[t].values[i] - f[i]) / m;
+    for (std::size_t i = 0; i < f.size(); ++i) e[i] = (steps_[t].values[i] - f[i]) / m;
     return e;
-  };
-  auto jump = [&](const Sequence& seq, std::size_t t) {
+  }
+  // D(t) = max |e(t) − e(t − 1)|.
+  double jump(const Sequence& seq, std::size_t t) const {
     const std::vector<double> a = errors(seq, t - 1), b = errors(seq, t);
     double d = 0;
     for (std::size_t i = 0; i < a.size(); ++i) d = std::max(d, std::abs(b[i] - a[i]));
     return d;
-  };
+  }
+  void expect_every_step_meets_the_bound(const Sequence& seq) const {
+    for (std::size_t t = 0; t < steps_.size(); ++t) {
+      double worst = 0;
+      for (double e : errors(seq, t)) worst = std::max(worst, std::abs(e));
+      EXPECT_LT(worst, seq.info.settings.e_th) << "step " << t;
+    }
+  }
+  std::shared_ptr<PointSet> points_ =
+      std::make_shared<PointSet>(PointSet::from_grid(unit_grid(16)));
+  Domain domain_ = Domain::fit(points_->bounds());
+  std::vector<Samples> steps_;
+};
+
+// The tornado over steps 0–5 with GOF 4: step 4's I-frame follows e(3), the same with and
+// without smoothing (the frames before it are equal), and jumps less with it; every step still
+// meets e_th from the frames alone.
+TEST_F(SmoothedSeries, TheEncoderSmoothsAnIFrameAfterPFramesOnly) {
+  make(6, [](const PointSet& p, int t) { return tornado_magnitude(p.grid->dims[0], t); });
+  const Sequence on = encode(4, true), off = encode(4, false);
   for (std::size_t t = 0; t < 4; ++t) {
     ASSERT_EQ(on.frames[t].functions.size(), off.frames[t].functions.size()) << "step " << t;
     for (std::size_t j = 0; j < on.frames[t].functions.size(); ++j)
@@ -166,12 +185,31 @@ TEST(IFrameSmoothing, TheEncoderSmoothsAnIFrameAfterPFramesOnly) {
   ASSERT_EQ(on.frames[4].type, FrameType::I);
   EXPECT_GT(on.frames[4].functions.size(), off.frames[4].functions.size());
   EXPECT_LT(jump(on, 4), jump(off, 4));
-  for (const Sequence* seq : {&on, &off})
-    for (std::size_t t = 0; t < steps.size(); ++t) {
-      double worst = 0;
-      for (double e : errors(*seq, t)) worst = std::max(worst, std::abs(e));
-      EXPECT_LT(worst, seq->info.settings.e_th) << "step " << t;
-    }
+  expect_every_step_meets_the_bound(on);
+  expect_every_step_meets_the_bound(off);
+}
+
+// `gen gaussians` with GOF 3: an I-frame at step 3 or 6 continues f(t − 1) (mode 2 in the group's
+// units) where that jumps less for at most 25 % more bytes; with smoothing off both are fresh
+// (mode 3). Every step meets e_th from the frames alone, and each I-frame decodes alone.
+TEST_F(SmoothedSeries, ASlowSeriesMayContinueItsGroupAtAnIFrame) {
+  make(7, gaussians_field);
+  const Sequence on = encode(3, true), off = encode(3, false);
+  bool continued = false;
+  for (std::size_t t : {3u, 6u}) {
+    ASSERT_EQ(on.frames[t].type, FrameType::I);
+    EXPECT_EQ(off.frames[t].mode, Mode::Independent);
+    continued = continued || on.frames[t].mode == Mode::Reoptimise;
+  }
+  EXPECT_TRUE(continued);
+  expect_every_step_meets_the_bound(on);
+  expect_every_step_meets_the_bound(off);
+  for (std::size_t t : {3u, 6u}) {  // the sequence of just that frame evaluates the same
+    Sequence alone;
+    alone.info = on.info;
+    alone.frames = {on.frames[t]};
+    EXPECT_EQ(alone.evaluate(0, points_->positions), on.evaluate(t, points_->positions));
+  }
 }
 
 }  // namespace

@@ -26,7 +26,8 @@ struct EncodeOptions {
   // codes moved to cheaper ones where the residual stays under e_th on every point.
   bool economise_codes = true;
   // I-frames made to continue the error of the step before them where it had the same points
-  // (codec/iframe_smoothing), so that the decoded field does not jump at group boundaries. Serial
+  // (codec/iframe_smoothing; in rate modes also by re-optimising its functions, codec/
+  // temporal_encoder), so that the decoded field does not jump at group boundaries. Serial
   // encoding only: a distributed encode (codec/distributed_encode) codes each group without the
   // step before it, as this were false.
   bool smooth_iframes = true;

@@ -41,6 +41,37 @@ void order_for_coding(Frame& frame, const FitOptions& fit, Fitter& fitter, bool 
 // it needs ~1.6 % to bring D(t) at I-frames to the P-frames' mean; data whose I-frames differ
 // from the step before at many points would otherwise buy a function per point.
 constexpr double kSmoothingShare = 0.02;
+// How many more bytes than a fresh I-frame a continuation I-frame may cost where it jumps less.
+constexpr double kContinuationAllowance = 0.25;
+
+// Mode 2: f(t−1) (`previous`) on this frame's quantisation grid, all of it in `fitter`'s residual;
+// then its functions re-optimised one at a time, in order, until e_max^curr < e_th: each refitted
+// against the residual without it where a point it reaches is over e_th (Fitter::try_replace),
+// dropped where it only hurts; then insertion as usual for what is left. Appends the frame's
+// functions to `out`. (Refitting each against Y minus only the ones before it, as a fresh build
+// would, let an early small function absorb its neighbours' features: on a still tornado every
+// step then doubled the functions.)
+FitReport reoptimise(const std::vector<Gaussian>& previous, Fitter& fitter, const FitOptions& fit,
+                     std::vector<Gaussian>& out, FitProfile* profile) {
+  const std::optional<Quantiser> grid = fit.quantiser();
+  std::vector<Gaussian> current;
+  for (const Gaussian& g : previous) {
+    const Gaussian snapped = grid ? grid->snap(g) : g;
+    if (snapped.support(fit.cutoff).empty()) continue;  // quantised to nothing
+    fitter.add(snapped);
+    current.push_back(snapped);
+  }
+  std::vector<bool> dropped(current.size(), false);
+  for (std::size_t j = 0; j < current.size() && !fitter.converged(); ++j) {
+    const Fitter::Replacement r = fitter.try_replace(current[j]);
+    if (r.kind == Fitter::Replacement::Kind::Replace) current[j] = r.g;
+    dropped[j] = r.kind == Fitter::Replacement::Kind::Remove;
+  }
+  for (std::size_t j = 0; j < current.size(); ++j)
+    if (!dropped[j]) out.push_back(current[j]);
+  // Re-optimising every function may still leave points over e_th: insert as usual.
+  return fitter.run(out, profile);
+}
 
 bool same_points(const std::shared_ptr<const PointSet>& a, const PointSet& b) {
   return a && (a.get() == &b || a->positions == b.positions);
@@ -48,24 +79,26 @@ bool same_points(const std::shared_ptr<const PointSet>& a, const PointSet& b) {
 
 }  // namespace
 
-void TemporalEncoder::smooth(Frame& frame, Fitter& fitter, const Samples& samples, double fit_scale,
-                             double own_scale) const {
+std::optional<double> TemporalEncoder::smooth(Frame& frame, Fitter& fitter, const Samples& samples,
+                                              double fit_scale, double own_scale) const {
   if (!options_.smooth_iframes || p_frame_d_count_ == 0 || previous_error_.empty() ||
       !same_points(previous_points_, *samples.points))
-    return;
+    return std::nullopt;
   std::vector<float> previous(previous_error_.size());
   for (std::size_t i = 0; i < previous.size(); ++i)
     previous[i] = float(double(previous_error_[i]) / fit_scale);
   // The P-frames' mean D(t), from step t's own units to the fit's.
   const double target = p_frame_d_sum_ / double(p_frame_d_count_) * own_scale / fit_scale;
-  if (!(target > 0)) return;
+  if (!(target > 0)) return std::nullopt;
   std::vector<Gaussian> added;
   // A frame's smoothing costs at most kSmoothingShare of its functions.
   const auto cap = std::size_t(std::ceil(kSmoothingShare * double(frame.functions.size())));
-  (void)smooth_iframe(fitter, previous, target, cap, added);
-  if (added.empty()) return;
-  frame.functions.insert(frame.functions.end(), added.begin(), added.end());
-  sort_for_coding(frame.functions);
+  const SmoothingReport report = smooth_iframe(fitter, previous, target, cap, added);
+  if (!added.empty()) {
+    frame.functions.insert(frame.functions.end(), added.begin(), added.end());
+    sort_for_coding(frame.functions);
+  }
+  return report.d_after * fit_scale / own_scale;
 }
 
 TemporalEncoder::TemporalEncoder(const Domain& domain, const EncodeOptions& options,
@@ -115,11 +148,15 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report, FitProfile* p
   }
   const bool h1 = fit.norm == Norm::H1;
   const bool any_h1 = h1 || set.pframe_norm == Norm::H1;
-  if (any_h1 && samples.gradients.empty()) {
+  // The samples' gradients where an H1 fit needs them and the input has none (again after they
+  // were freed, for a second fit of the step).
+  auto ensure_gradients = [&] {
+    if (!samples.gradients.empty()) return;
     GradientOptions gradients = options_.gradients;
     gradients.axis_scale = domain_.axis_scale;
     estimate_gradients(samples, gradients);
-  }
+  };
+  if (any_h1) ensure_gradients();
   ValueScaling own = value_scaling_of(samples.values, set.normalize);
   if (fit.quant_budget > 0) {
     // Formats 3 and 4 store a frame's offset and scale as float32: evaluate with those.
@@ -250,32 +287,9 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report, FitProfile* p
                     unit.grid_dims);
       frame.type = FrameType::I;
       frame.mode = Mode::Reoptimise;
-      // f(t−1) on this frame's quantisation grid, all of it in the residual; then its functions
-      // re-optimised one at a time, in order, until e_max^curr < e_th: each refitted against the
-      // residual without it where a point it reaches is over e_th (Fitter::try_replace), dropped
-      // where it only hurts. (Refitting each against Y minus only the ones before it, as a
-      // fresh build would, let an early small function absorb its neighbours' features: on a
-      // still tornado every step then doubled the functions.)
-      const std::optional<Quantiser> grid = fit.quantiser();
-      std::vector<Gaussian> current;
-      for (const Gaussian& g : previous_) {
-        const Gaussian snapped = grid ? grid->snap(g) : g;
-        if (snapped.support(fit.cutoff).empty()) continue;  // quantised to nothing
-        fitter.add(snapped);
-        current.push_back(snapped);
-      }
-      std::vector<bool> dropped(current.size(), false);
-      for (std::size_t j = 0; j < current.size() && !fitter.converged(); ++j) {
-        const Fitter::Replacement r = fitter.try_replace(current[j]);
-        if (r.kind == Fitter::Replacement::Kind::Replace) current[j] = r.g;
-        dropped[j] = r.kind == Fitter::Replacement::Kind::Remove;
-      }
-      for (std::size_t j = 0; j < current.size(); ++j)
-        if (!dropped[j]) frame.functions.push_back(current[j]);
-      // Re-optimising every function may still leave points over e_th: insert as usual.
-      rep.fit = fitter.run(frame.functions, profile);
+      rep.fit = reoptimise(previous_, fitter, fit, frame.functions, profile);
       order_for_coding(frame, fit, fitter, economise);
-      smooth(frame, fitter, samples, group_.scale, own.scale);
+      (void)smooth(frame, fitter, samples, group_.scale, own.scale);
       previous_ = frame.functions;
     } else if (frame.stats.e_rms_prev < set.alpha * e_th) {
       // Mode 1 (P-frame): encode only the residual; the frame stores only its new functions.
@@ -297,19 +311,59 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report, FitProfile* p
     c.frame.mode = Mode::Independent;
     fit.e_th = e_th;
     UnitStep unit = make_unit_step(samples, domain_, own, h1);
+    // Rate modes: the continuation (mode 2 from f(t − 1), in the group's units, smoothed too)
+    // where smoothing applies and the group's units still hold; kept instead of the fresh
+    // I-frame when it jumps less and costs at most kContinuationAllowance more bytes.
+    const bool try_continuation = rate && options_.smooth_iframes && !previous_.empty() &&
+                                  p_frame_d_count_ > 0 && q * e_th < 0.5 &&
+                                  q * e_th > 4 * set.cutoff;
     std::vector<Vec3f>().swap(samples.gradients);  // copied into unit (memory of large steps)
-    Fitter fitter(std::move(unit.x), std::move(unit.y), std::move(unit.gradient), fit,
-                  unit.grid_dims);
-    c.fit = fitter.run(c.frame.functions, profile);
-    c.met = fitter.converged();
-    order_for_coding(c.frame, fit, fitter, economise);
-    smooth(c.frame, fitter, samples, own.scale, own.scale);
+    std::optional<double> c_jump;
+    {  // (one fitter of the step at a time: the memory of large steps)
+      Fitter fitter(std::move(unit.x), std::move(unit.y), std::move(unit.gradient), fit,
+                    unit.grid_dims);
+      c.fit = fitter.run(c.frame.functions, profile);
+      c.met = fitter.converged();
+      order_for_coding(c.frame, fit, fitter, economise);
+      c_jump = smooth(c.frame, fitter, samples, own.scale, own.scale);
+    }
     c.list = c.frame.functions;
     c.bytes = bytes_of(c);
+    const std::uint64_t fresh_bytes = c.bytes;
+    bool continued = false;
+    // (It re-stores f(t − 1)'s functions, but for those it drops: not tried where they alone
+    // are more than the allowance over the fresh frame's.)
+    if (try_continuation && c_jump && c.met &&
+        double(previous_.size()) <=
+            (1 + kContinuationAllowance) * double(c.frame.functions.size())) {
+      Candidate m;
+      m.frame = frame;
+      m.frame.type = FrameType::I;
+      m.frame.mode = Mode::Reoptimise;
+      FitOptions mfit = fit;
+      mfit.e_th = q * e_th;
+      if (h1) ensure_gradients();
+      UnitStep munit = make_unit_step(samples, domain_, group_, h1);
+      std::vector<Vec3f>().swap(samples.gradients);
+      Fitter mfitter(std::move(munit.x), std::move(munit.y), std::move(munit.gradient), mfit,
+                     munit.grid_dims);
+      m.fit = reoptimise(previous_, mfitter, mfit, m.frame.functions, profile);
+      m.met = mfitter.converged();
+      order_for_coding(m.frame, mfit, mfitter, economise);
+      const std::optional<double> m_jump =
+          smooth(m.frame, mfitter, samples, group_.scale, own.scale);
+      m.list = m.frame.functions;
+      m.bytes = bytes_of(m);
+      if (m.met && m_jump && *m_jump < *c_jump &&
+          double(m.bytes) <= (1 + kContinuationAllowance) * double(c.bytes)) {
+        c = std::move(m);
+        continued = true;
+      }
+    }
     if (!best || !best->better_than(c)) {
       best = std::move(c);
-      group_ = own;
-      last_independent_bytes_ = best->bytes;
+      if (!continued) group_ = own;  // a continuation stays in the group's units
+      last_independent_bytes_ = fresh_bytes;
     }
   }
   if (best) {

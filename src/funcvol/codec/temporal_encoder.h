@@ -13,11 +13,15 @@
 // mode 3 is tried when that costs more than the group's last independent frame. Mode 2 is never
 // chosen (a skip is always fewer bytes). An I-frame (mode 2 or 3) that follows a step on the same
 // points is smoothed towards that step's error (codec/iframe_smoothing) unless
-// EncodeOptions::smooth_iframes is off. With settings.temporal == Temporal::IE every step is
+// EncodeOptions::smooth_iframes is off; then, in rate modes, a mode-3 step is also tried as the
+// continuation of its group (mode 2 from f(t−1), smoothed too) and coded so where that jumps less
+// (D(t)) for at most 25 % more bytes: an I-frame that starts from the functions of the step before
+// it, decodable alone all the same. With settings.temporal == Temporal::IE every step is
 // mode 3. Holds only f(t−1) between steps: memory O(N + functions of the current group), never
 // O(N·T). Knows nothing of files.
 #pragma once
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "funcvol/codec/encoder.h"
@@ -54,8 +58,9 @@ class TemporalEncoder {
   std::size_t p_frame_d_count_ = 0;
   // Smooths the I-frame `frame` fitted by `fitter` in normalised units of `fit_scale` (step t's
   // own scale `own_scale`), where the rules above allow; re-sorts its functions for coding.
-  void smooth(Frame& frame, Fitter& fitter, const Samples& samples, double fit_scale,
-              double own_scale) const;
+  // Returns D(t) after it, in step t's own units; nullopt where no smoothing applies.
+  std::optional<double> smooth(Frame& frame, Fitter& fitter, const Samples& samples,
+                               double fit_scale, double own_scale) const;
 };
 
 }  // namespace funcvol
