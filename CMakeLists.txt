@@ -64,7 +64,7 @@ funcvol_module(data PRIVATE Eigen3::Eigen)
 target_include_directories(funcvol_data SYSTEM PRIVATE ${NANOFLANN_INCLUDE_DIR})
 funcvol_module(spatial)
 funcvol_module(fit PUBLIC Eigen3::Eigen)  # fit/gaussian_cost.h holds Eigen types
-funcvol_module(codec PRIVATE fmt::fmt)
+funcvol_module(codec PRIVATE fmt::fmt PkgConfig::XXHASH)
 funcvol_module(render PRIVATE fmt::fmt)
 funcvol_module(render_cpu PRIVATE fmt::fmt)
 if(FUNCVOL_GL)

@@ -189,6 +189,27 @@ TEST_F(SmoothedSeries, TheEncoderSmoothsAnIFrameAfterPFramesOnly) {
   expect_every_step_meets_the_bound(off);
 }
 
+// Equal points in another object each step (as a reader that makes one per step) are still the
+// same points; points that moved are not, and their I-frame is fitted alone.
+TEST_F(SmoothedSeries, StepsWithTheirOwnPointObjectsAreComparedByPosition) {
+  make(6, [](const PointSet& p, int t) { return tornado_magnitude(p.grid->dims[0], t); });
+  const Sequence shared = encode(4, true);
+  for (Samples& s : steps_) s.points = std::make_shared<PointSet>(*points_);
+  const Sequence own = encode(4, true);
+  ASSERT_EQ(own.frames[4].functions.size(), shared.frames[4].functions.size());
+  for (std::size_t j = 0; j < own.frames[4].functions.size(); ++j)
+    EXPECT_EQ(own.frames[4].functions[j].center, shared.frames[4].functions[j].center);
+  // Step 4 on points moved by up to a sixth of the spacing: not step 3's, so no smoothing.
+  auto moved = std::make_shared<PointSet>(*points_);
+  for (Vec3& x : moved->positions) x.x = 0.99 * x.x + 0.005;
+  moved->grid.reset();
+  steps_[4].points = moved;
+  const Sequence on = encode(4, true), off = encode(4, false);
+  ASSERT_EQ(on.frames[4].functions.size(), off.frames[4].functions.size());
+  for (std::size_t j = 0; j < on.frames[4].functions.size(); ++j)
+    EXPECT_EQ(on.frames[4].functions[j].center, off.frames[4].functions[j].center);
+}
+
 // `gen gaussians` with GOF 3: an I-frame at step 3 or 6 continues f(t − 1) (mode 2 in the group's
 // units) where that jumps less for at most 25 % more bytes; with smoothing off both are fresh
 // (mode 3). Every step meets e_th from the frames alone, and each I-frame decodes alone.

@@ -1,6 +1,7 @@
 #include "funcvol/codec/temporal_encoder.h"
 
 #include <fmt/format.h>
+#include <xxhash.h>
 
 #include <algorithm>
 #include <chrono>
@@ -73,16 +74,21 @@ FitReport reoptimise(const std::vector<Gaussian>& previous, Fitter& fitter, cons
   return fitter.run(out, profile);
 }
 
-bool same_points(const std::shared_ptr<const PointSet>& a, const PointSet& b) {
-  return a && (a.get() == &b || a->positions == b.positions);
+std::uint64_t hash_of(const PointSet& points) {
+  return XXH3_64bits(points.positions.data(), points.positions.size() * sizeof(Vec3));
 }
 
 }  // namespace
 
+bool TemporalEncoder::same_points_as_before(const std::shared_ptr<const PointSet>& points) const {
+  if (previous_error_.empty() || previous_error_.size() != points->size()) return false;
+  const std::shared_ptr<const PointSet> before = previous_points_.lock();
+  return before == points || hash_of(*points) == previous_points_hash_;
+}
+
 std::optional<double> TemporalEncoder::smooth(Frame& frame, Fitter& fitter, const Samples& samples,
                                               double fit_scale, double own_scale) const {
-  if (!options_.smooth_iframes || p_frame_d_count_ == 0 || previous_error_.empty() ||
-      !same_points(previous_points_, *samples.points))
+  if (!options_.smooth_iframes || p_frame_d_count_ == 0 || !same_points_as_before(samples.points))
     return std::nullopt;
   std::vector<float> previous(previous_error_.size());
   for (std::size_t i = 0; i < previous.size(); ++i)
@@ -402,8 +408,8 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report, FitProfile* p
     std::vector<float> error(samples.values.size());
     for (std::size_t i = 0; i < error.size(); ++i)
       error[i] = float(double(samples.values[i]) - decoded[i]);
-    if (frame.type == FrameType::P && !previous_error_.empty() &&
-        same_points(previous_points_, *samples.points)) {
+    const bool same = same_points_as_before(samples.points);
+    if (frame.type == FrameType::P && same) {
       double d = 0;
       for (std::size_t i = 0; i < error.size(); ++i)
         d = std::max(d, std::abs(double(error[i]) - double(previous_error_[i])));
@@ -411,6 +417,7 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report, FitProfile* p
       ++p_frame_d_count_;
     }
     previous_error_ = std::move(error);
+    if (!same) previous_points_hash_ = hash_of(*samples.points);
     previous_points_ = samples.points;
   }
   frame.stats.seconds = seconds_since(t0);

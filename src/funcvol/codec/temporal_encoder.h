@@ -53,7 +53,12 @@ class TemporalEncoder {
   // units at the points of step t − 1 (empty: none), and the sum and count of the P-frames' D(t)
   // (in their own normalised units), whose mean is the I-frames' target.
   std::vector<float> previous_error_;
-  std::shared_ptr<const PointSet> previous_points_;
+  // Step t − 1's points: the object (not kept alive: a reader may make one per step) and a hash of
+  // the positions, for steps whose equal points are another object.
+  std::weak_ptr<const PointSet> previous_points_;
+  std::uint64_t previous_points_hash_ = 0;
+  // Whether `points` are step t − 1's (false when none were kept).
+  bool same_points_as_before(const std::shared_ptr<const PointSet>& points) const;
   double p_frame_d_sum_ = 0;
   std::size_t p_frame_d_count_ = 0;
   // Smooths the I-frame `frame` fitted by `fitter` in normalised units of `fit_scale` (step t's
