@@ -29,7 +29,7 @@ struct EncodeOptions {
   // (codec/iframe_smoothing; in rate modes also by re-optimising its functions, codec/
   // temporal_encoder), so that the decoded field does not jump at group boundaries. Serial
   // encoding only: a distributed encode (codec/distributed_encode) codes each group without the
-  // step before it, as this were false.
+  // step before it, as if this were false.
   bool smooth_iframes = true;
   // Weights of the axes (x, y, z) before the one unit scale (core/domain.h: --axis-scale), for
   // axes in different units; stored as the file's domain.axis_scale. nullopt: 1, 1, 1, and the

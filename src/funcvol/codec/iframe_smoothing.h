@@ -5,13 +5,15 @@
 // is larger at I-frames than at P-frames, whose few new functions leave e(t − 1) in place almost
 // everywhere. After the I-frame's fit (and its code economy) this adds small functions where
 // |e(t) − e(t − 1)| is over a target — in the encoder, the mean D(t) of the P-frames so far — each
-// centred on the worst such point, λ taking e(t) there to e(t − 1), σ the size (among a few
-// multiples of the point spacing) that leaves the smallest |e(t) − e(t − 1)| over its support,
-// and kept only where every point it reaches stays under e_th (Fitter::try_add) and none of them
-// ends up worse than the point it was placed for. So the bound still holds on every input point
-// and the frame stays decodable alone; it only costs the bytes of those functions (on the tornado,
-// 4–10 points per I-frame are over the target). Needs e(t − 1) at this step's own points: the
-// encoder smooths only where step t − 1 had the same points. Sequential and deterministic.
+// centred on the worst such point, λ taking e(t) there to e(t − 1) (or only to the target's
+// edge), σ the size (among a few multiples of the point spacing) and λ that leave the smallest
+// |e(t) − e(t − 1)| over its support, and kept only where every point it reaches stays under e_th
+// (Fitter::try_add) and none of them ends up worse than the point it was placed for — so the
+// frame's max D(t) never rises. The bound still holds on every input point and the frame stays
+// decodable alone; it only costs the bytes of those functions (on the tornado 15–37 points per
+// I-frame are over the target; ~9 functions bring most under it). Needs e(t − 1) at this step's
+// own points: the encoder smooths only where step t − 1 had the same points. Sequential and
+// deterministic.
 #pragma once
 #include <cstdint>
 #include <span>
