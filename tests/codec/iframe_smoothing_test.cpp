@@ -1,8 +1,9 @@
 // I-frame smoothing: on a tornado step fitted alone, with the error the step before left, the
 // added functions keep every point under e_th by brute-force summation, lower max |e(t) − e(t − 1)|
 // (measured by brute force too) and never raise any point's above the max before; the cap and a
-// fit that missed e_th are honoured. In the encoder, the I-frame after a group of P-frames jumps
-// less with smoothing than without, and everything before it is unchanged; on slowly moving
+// fit that missed e_th are honoured. In the encoder, the I-frame after a group of P-frames on the
+// same points jumps less with smoothing than without, and everything before it is unchanged;
+// points that moved are not smoothed against; on slowly moving
 // Gaussians an I-frame continues its group (mode 2), still decodable alone.
 #include "funcvol/codec/iframe_smoothing.h"
 
@@ -47,7 +48,8 @@ struct Case {
 };
 
 // Tornado steps 0 and 1 on 18³, each fitted alone: e(0) is the error step 1's I-frame follows.
-Case tornado_case(const FitOptions& o) {
+Case tornado_case() {
+  const FitOptions o = quantised();
   Case c;
   const Problem before =
       test::on_unit_grid(18, [](const Grid& g) { return tornado_magnitude(g.dims[0], 0); });
@@ -67,7 +69,7 @@ double max_difference(const std::vector<double>& r, const std::vector<float>& pr
 
 TEST(IFrameSmoothing, LowersTheJumpAndKeepsTheBoundOnEveryPoint) {
   const FitOptions o = quantised();
-  Case c = tornado_case(o);
+  Case c = tornado_case();
   Fitter fitter(c.step.x, c.step.y, c.step.grad, o);
   fitter.run(c.fit);
   ASSERT_TRUE(fitter.converged());
@@ -97,7 +99,7 @@ TEST(IFrameSmoothing, LowersTheJumpAndKeepsTheBoundOnEveryPoint) {
 
 TEST(IFrameSmoothing, AddsAtMostTheCapAndNothingToAFitThatMissedTheBound) {
   const FitOptions o = quantised();
-  Case c = tornado_case(o);
+  Case c = tornado_case();
   Fitter fitter(c.step.x, c.step.y, c.step.grad, o);
   fitter.run(c.fit);
   std::vector<Gaussian> added;
@@ -171,43 +173,34 @@ class SmoothedSeries : public ::testing::Test {
   std::vector<Samples> steps_;
 };
 
-// The tornado over steps 0–5 with GOF 4: step 4's I-frame follows e(3), the same with and
+// The tornado over steps 0–4 with GOF 4: step 4's I-frame follows e(3), the same with and
 // without smoothing (the frames before it are equal), and jumps less with it; every step still
-// meets e_th from the frames alone.
-TEST_F(SmoothedSeries, TheEncoderSmoothsAnIFrameAfterPFramesOnly) {
-  make(6, [](const PointSet& p, int t) { return tornado_magnitude(p.grid->dims[0], t); });
+// meets e_th from the frames alone. Equal points in another object each step (as a reader that
+// makes one per step) are still the same points; points that moved are not, and their I-frame is
+// fitted alone.
+TEST_F(SmoothedSeries, TheEncoderSmoothsAnIFrameAfterPFramesOnTheSamePoints) {
+  make(5, [](const PointSet& p, int t) { return tornado_magnitude(p.grid->dims[0], t); });
   const Sequence on = encode(4, true), off = encode(4, false);
-  for (std::size_t t = 0; t < 4; ++t) {
-    ASSERT_EQ(on.frames[t].functions.size(), off.frames[t].functions.size()) << "step " << t;
-    for (std::size_t j = 0; j < on.frames[t].functions.size(); ++j)
-      EXPECT_EQ(on.frames[t].functions[j].center, off.frames[t].functions[j].center);
-  }
+  auto expect_same_frame = [](const Frame& a, const Frame& b) {
+    ASSERT_EQ(a.functions.size(), b.functions.size());
+    for (std::size_t j = 0; j < a.functions.size(); ++j)
+      EXPECT_EQ(a.functions[j].center, b.functions[j].center);
+  };
+  for (std::size_t t = 0; t < 4; ++t) expect_same_frame(on.frames[t], off.frames[t]);
   ASSERT_EQ(on.frames[4].type, FrameType::I);
   EXPECT_GT(on.frames[4].functions.size(), off.frames[4].functions.size());
   EXPECT_LT(jump(on, 4), jump(off, 4));
   expect_every_step_meets_the_bound(on);
   expect_every_step_meets_the_bound(off);
-}
 
-// Equal points in another object each step (as a reader that makes one per step) are still the
-// same points; points that moved are not, and their I-frame is fitted alone.
-TEST_F(SmoothedSeries, StepsWithTheirOwnPointObjectsAreComparedByPosition) {
-  make(6, [](const PointSet& p, int t) { return tornado_magnitude(p.grid->dims[0], t); });
-  const Sequence shared = encode(4, true);
   for (Samples& s : steps_) s.points = std::make_shared<PointSet>(*points_);
-  const Sequence own = encode(4, true);
-  ASSERT_EQ(own.frames[4].functions.size(), shared.frames[4].functions.size());
-  for (std::size_t j = 0; j < own.frames[4].functions.size(); ++j)
-    EXPECT_EQ(own.frames[4].functions[j].center, shared.frames[4].functions[j].center);
+  expect_same_frame(encode(4, true).frames[4], on.frames[4]);
   // Step 4 on points moved by up to a sixth of the spacing: not step 3's, so no smoothing.
   auto moved = std::make_shared<PointSet>(*points_);
   for (Vec3& x : moved->positions) x.x = 0.99 * x.x + 0.005;
   moved->grid.reset();
   steps_[4].points = moved;
-  const Sequence on = encode(4, true), off = encode(4, false);
-  ASSERT_EQ(on.frames[4].functions.size(), off.frames[4].functions.size());
-  for (std::size_t j = 0; j < on.frames[4].functions.size(); ++j)
-    EXPECT_EQ(on.frames[4].functions[j].center, off.frames[4].functions[j].center);
+  expect_same_frame(encode(4, true).frames[4], encode(4, false).frames[4]);
 }
 
 // `gen gaussians` with GOF 3: an I-frame at step 3 or 6 continues f(t − 1) (mode 2 in the group's
