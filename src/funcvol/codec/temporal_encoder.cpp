@@ -403,8 +403,9 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report, FitProfile* p
         "tight for the data (give a larger --error or --abs); --min-points-per-function 0 lets "
         "the encoder go on",
         guard, samples.size(), options_.min_points_per_function, m.e_max, set.bound_text()));
-  if (options_.smooth_iframes) {
-    // e(t) for the next I-frame's smoothing, and D(t) = max |e(t) − e(t − 1)| for its target.
+  if (options_.smooth_iframes && set.temporal != Temporal::IE) {
+    // e(t) for the next I-frame's smoothing, and D(t) = max |e(t) − e(t − 1)| for its target
+    // (with --temporal ie there are no P-frames, so no target: nothing to keep).
     std::vector<float> error(samples.values.size());
     for (std::size_t i = 0; i < error.size(); ++i)
       error[i] = float(double(samples.values[i]) - decoded[i]);
