@@ -11,14 +11,14 @@
 // that only hurt, then insert for what is left) are both encoded and the one of fewer bytes is
 // kept (bytes as the file holds them: in format version 6, coded after the group's frames before);
 // mode 3 is tried when that costs more than the group's last independent frame. Mode 2 is never
-// chosen (a skip is always fewer bytes). An I-frame (mode 2 or 3) that follows a step on the same
-// points is smoothed towards that step's error (codec/iframe_smoothing) unless
-// EncodeOptions::smooth_iframes is off; then, in rate modes, a mode-3 step is also tried as the
-// continuation of its group (mode 2 from f(t−1), smoothed too) and coded so where that jumps less
-// (D(t)) for at most 25 % more bytes: an I-frame that starts from the functions of the step before
-// it, decodable alone all the same. With settings.temporal == Temporal::IE every step is
-// mode 3. Holds only f(t−1) between steps: memory O(N + functions of the current group), never
-// O(N·T). Knows nothing of files.
+// chosen where a P-frame could be (a skip is always fewer bytes). Unless
+// EncodeOptions::smooth_iframes is off, an I-frame (mode 2 or 3) that follows a step on the same
+// points is smoothed towards that step's error (codec/iframe_smoothing), and in rate modes a mode-3
+// step is also tried as the continuation of its group (mode 2 from f(t−1), smoothed too), kept
+// where that jumps less (D(t)) for at most 25 % more bytes: an I-frame that starts from the
+// functions of the step before it, decodable alone all the same. With settings.temporal ==
+// Temporal::IE every step is mode 3. Holds only f(t−1) between steps: memory O(N + functions of the
+// current group), never O(N·T). Knows nothing of files.
 #pragma once
 #include <memory>
 #include <optional>
@@ -50,8 +50,7 @@ class TemporalEncoder {
   std::uint64_t last_independent_bytes_ = 0;  // bytes of the group's last mode-3 frame (rate)
   FrameContext context_;  // format version 6: the coders' state after step t − 1
   // I-frame smoothing (EncodeOptions::smooth_iframes): e(t − 1) = f(t − 1) − f̂(t − 1) in data
-  // units at the points of step t − 1 (empty: none), and the sum and count of the P-frames' D(t)
-  // (in their own normalised units), whose mean is the I-frames' target.
+  // units at the points of step t − 1 (empty: none).
   std::vector<float> previous_error_;
   // Step t − 1's points: the object (not kept alive: a reader may make one per step) and a hash of
   // the positions, for steps whose equal points are another object.
@@ -59,6 +58,8 @@ class TemporalEncoder {
   std::uint64_t previous_points_hash_ = 0;
   // Whether `points` are step t − 1's (false when none were kept).
   bool same_points_as_before(const std::shared_ptr<const PointSet>& points) const;
+  // The sum and count of the P-frames' D(t) (each in its own normalised units): their mean is the
+  // I-frames' target.
   double p_frame_d_sum_ = 0;
   std::size_t p_frame_d_count_ = 0;
   // Smooths the I-frame `frame` fitted by `fitter` in normalised units of `fit_scale` (step t's
