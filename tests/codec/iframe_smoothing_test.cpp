@@ -77,7 +77,7 @@ TEST(IFrameSmoothing, LowersTheJumpAndKeepsTheBoundOnEveryPoint) {
   const double d_before = max_difference(before, c.previous);
   const double target = 0.7 * d_before;
   std::vector<Gaussian> added;
-  const SmoothingReport report = smooth_iframe(fitter, c.previous, target, 1000, added);
+  const SmoothingReport report = smooth_iframe(fitter, c.previous, 1.0, target, 1000, added);
   EXPECT_NEAR(report.d_before, d_before, 1e-6);
   ASSERT_GT(report.functions, 0u) << report.summary();
   EXPECT_EQ(report.functions, added.size());
@@ -95,6 +95,16 @@ TEST(IFrameSmoothing, LowersTheJumpAndKeepsTheBoundOnEveryPoint) {
     over += std::abs(after[i] - c.previous[i]) > target;
   EXPECT_EQ(over, report.over_after);
   EXPECT_NEAR(fitter.residual_max(), brute_force(c.step, all, o.cutoff).max, 1e-9);
+  // e(t − 1) given in other units (twice the fit's, as 2·e): the same functions.
+  Fitter again(c.step.x, c.step.y, c.step.grad, o);
+  std::vector<Gaussian> fit_again;
+  again.run(fit_again);
+  std::vector<float> doubled;
+  for (float e : c.previous) doubled.push_back(2 * e);
+  std::vector<Gaussian> added_again;
+  (void)smooth_iframe(again, doubled, 2.0, target, 1000, added_again);
+  ASSERT_EQ(added_again.size(), added.size());
+  for (std::size_t j = 0; j < added.size(); ++j) EXPECT_EQ(added_again[j].center, added[j].center);
 }
 
 TEST(IFrameSmoothing, AddsAtMostTheCapAndNothingToAFitThatMissedTheBound) {
@@ -103,9 +113,9 @@ TEST(IFrameSmoothing, AddsAtMostTheCapAndNothingToAFitThatMissedTheBound) {
   Fitter fitter(c.step.x, c.step.y, c.step.grad, o);
   fitter.run(c.fit);
   std::vector<Gaussian> added;
-  const double d = smooth_iframe(fitter, c.previous, 1e-3, 0, added).d_before;
+  const double d = smooth_iframe(fitter, c.previous, 1.0, 1e-3, 0, added).d_before;
   EXPECT_TRUE(added.empty());
-  (void)smooth_iframe(fitter, c.previous, 0.5 * d, 2, added);
+  (void)smooth_iframe(fitter, c.previous, 1.0, 0.5 * d, 2, added);
   EXPECT_LE(added.size(), 2u);
   FitOptions capped = o;
   capped.max_functions = 3;  // stops far over e_th
@@ -114,7 +124,7 @@ TEST(IFrameSmoothing, AddsAtMostTheCapAndNothingToAFitThatMissedTheBound) {
   short_fit.run(few);
   ASSERT_FALSE(short_fit.converged());
   added.clear();
-  const SmoothingReport none = smooth_iframe(short_fit, c.previous, 1e-3, 1000, added);
+  const SmoothingReport none = smooth_iframe(short_fit, c.previous, 1.0, 1e-3, 1000, added);
   EXPECT_TRUE(added.empty());
   EXPECT_EQ(none.functions, 0u);
   EXPECT_EQ(none.d_after, none.d_before);

@@ -38,19 +38,22 @@ void for_each_point(const ResidualField& field, const Gaussian& g, At&& at) {
 
 }  // namespace
 
-SmoothingReport smooth_iframe(Fitter& fitter, std::span<const float> previous_error, double target,
-                              std::size_t max_added, std::vector<Gaussian>& out) {
+SmoothingReport smooth_iframe(Fitter& fitter, std::span<const float> previous_error,
+                              double error_scale, double target, std::size_t max_added,
+                              std::vector<Gaussian>& out) {
   const ResidualField& field = fitter.field();
   const std::size_t n = field.size();
   if (previous_error.size() != n)
     throw std::logic_error("smooth_iframe: e(t − 1) has " + std::to_string(previous_error.size()) +
                            " points, the fit " + std::to_string(n));
-  if (!(target > 0)) throw std::logic_error("smooth_iframe: the target must be > 0");
+  if (!(target > 0) || !(error_scale > 0))
+    throw std::logic_error("smooth_iframe: the target and the error's scale must be > 0");
   const std::vector<std::uint32_t>& order = field.index().order();
   const std::span<const double> r = field.residual();  // e(t), updated in place by try_add
   const std::span<const Vec3> x = field.positions();
-  std::vector<float> previous(n);  // e(t − 1) in bucket order
-  for (std::size_t k = 0; k < n; ++k) previous[k] = previous_error[order[k]];
+  std::vector<float> previous(n);  // e(t − 1) in bucket order, normalised units
+  for (std::size_t k = 0; k < n; ++k)
+    previous[k] = float(double(previous_error[order[k]]) / error_scale);
   auto d_at = [&](std::size_t k) { return std::abs(r[k] - double(previous[k])); };
 
   SmoothingReport report;

@@ -34,12 +34,13 @@ struct SmoothingReport {
 };
 
 // fitter: the I-frame's fit (every function added; the residual r = e(t) in its normalised
-// units). previous_error: e(t − 1) at the same points, in the fitter's input order and normalised
-// units. target: the D(t) to bring every point under (normalised units, > 0). Adds at most
-// max_added functions, and stops at the first worst point no function helps (the frame's D(t)
-// cannot fall below it). Appends the added functions (snapped to the fitter's grid) to `out`.
-// Does nothing unless fitter.converged().
-SmoothingReport smooth_iframe(Fitter& fitter, std::span<const float> previous_error, double target,
-                              std::size_t max_added, std::vector<Gaussian>& out);
+// units). previous_error: e(t − 1) at the same points, in the fitter's input order, in units of
+// error_scale (the fit's normalisation: e(t − 1) / error_scale is in its units). target: the D(t)
+// to bring every point under (normalised units, > 0). Adds at most max_added functions, and stops
+// at the first worst point no function helps (the frame's D(t) cannot fall below it). Appends the
+// added functions (snapped to the fitter's grid) to `out`. Does nothing unless fitter.converged().
+SmoothingReport smooth_iframe(Fitter& fitter, std::span<const float> previous_error,
+                              double error_scale, double target, std::size_t max_added,
+                              std::vector<Gaussian>& out);
 
 }  // namespace funcvol

@@ -80,26 +80,17 @@ std::uint64_t hash_of(const PointSet& points) {
 
 }  // namespace
 
-bool TemporalEncoder::same_points_as_before(const std::shared_ptr<const PointSet>& points) const {
-  if (previous_error_.empty() || previous_error_.size() != points->size()) return false;
-  const std::shared_ptr<const PointSet> before = previous_points_.lock();
-  return before == points || hash_of(*points) == previous_points_hash_;
-}
-
-std::optional<double> TemporalEncoder::smooth(Frame& frame, Fitter& fitter, const Samples& samples,
+std::optional<double> TemporalEncoder::smooth(Frame& frame, Fitter& fitter, bool same_points,
                                               double fit_scale, double own_scale) const {
-  if (!options_.smooth_iframes || p_frame_d_count_ == 0 || !same_points_as_before(samples.points))
-    return std::nullopt;
-  std::vector<float> previous(previous_error_.size());
-  for (std::size_t i = 0; i < previous.size(); ++i)
-    previous[i] = float(double(previous_error_[i]) / fit_scale);
+  if (!same_points || p_frame_d_count_ == 0) return std::nullopt;
   // The P-frames' mean D(t), from step t's own units to the fit's.
   const double target = p_frame_d_sum_ / double(p_frame_d_count_) * own_scale / fit_scale;
   if (!(target > 0)) return std::nullopt;
   std::vector<Gaussian> added;
   // A frame's smoothing costs at most kSmoothingShare of its functions.
   const auto cap = std::size_t(std::ceil(kSmoothingShare * double(frame.functions.size())));
-  const SmoothingReport report = smooth_iframe(fitter, previous, target, cap, added);
+  const SmoothingReport report =
+      smooth_iframe(fitter, previous_error_, fit_scale, target, cap, added);
   if (!added.empty()) {
     frame.functions.insert(frame.functions.end(), added.begin(), added.end());
     sort_for_coding(frame.functions);
@@ -163,6 +154,18 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report, FitProfile* p
     estimate_gradients(samples, gradients);
   };
   if (any_h1) ensure_gradients();
+  // I-frame smoothing (with --temporal ie there are no P-frames, so no target: nothing to keep).
+  // Step t's points against step t − 1's: the same object, or equal positions by their hash (one
+  // hash a step, only where the object is another).
+  const bool smoothing = options_.smooth_iframes && set.temporal != Temporal::IE;
+  std::uint64_t points_hash = previous_points_hash_;
+  bool same_points = false;
+  if (smoothing) {
+    const std::shared_ptr<const PointSet> before = previous_points_.lock();
+    if (before != samples.points) points_hash = hash_of(*samples.points);
+    same_points = previous_error_.size() == samples.size() &&
+                  (before == samples.points || points_hash == previous_points_hash_);
+  }
   ValueScaling own = value_scaling_of(samples.values, set.normalize);
   if (fit.quant_budget > 0) {
     // Formats 3 and 4 store a frame's offset and scale as float32: evaluate with those.
@@ -295,7 +298,7 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report, FitProfile* p
       frame.mode = Mode::Reoptimise;
       rep.fit = reoptimise(previous_, fitter, fit, frame.functions, profile);
       order_for_coding(frame, fit, fitter, economise);
-      (void)smooth(frame, fitter, samples, group_.scale, own.scale);
+      (void)smooth(frame, fitter, same_points, group_.scale, own.scale);
       previous_ = frame.functions;
     } else if (frame.stats.e_rms_prev < set.alpha * e_th) {
       // Mode 1 (P-frame): encode only the residual; the frame stores only its new functions.
@@ -317,12 +320,6 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report, FitProfile* p
     c.frame.mode = Mode::Independent;
     fit.e_th = e_th;
     UnitStep unit = make_unit_step(samples, domain_, own, h1);
-    // Rate modes: the continuation (mode 2 from f(t − 1), in the group's units, smoothed too)
-    // where smoothing applies and the group's units still hold; kept instead of the fresh
-    // I-frame when it jumps less and costs at most kContinuationAllowance more bytes.
-    const bool try_continuation = rate && options_.smooth_iframes && !previous_.empty() &&
-                                  p_frame_d_count_ > 0 && q * e_th < 0.5 &&
-                                  q * e_th > 4 * set.cutoff;
     std::vector<Vec3f>().swap(samples.gradients);  // copied into unit (memory of large steps)
     std::optional<double> c_jump;
     {  // (one fitter of the step at a time: the memory of large steps)
@@ -331,17 +328,21 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report, FitProfile* p
       c.fit = fitter.run(c.frame.functions, profile);
       c.met = fitter.converged();
       order_for_coding(c.frame, fit, fitter, economise);
-      c_jump = smooth(c.frame, fitter, samples, own.scale, own.scale);
+      c_jump = smooth(c.frame, fitter, same_points, own.scale, own.scale);
     }
     c.list = c.frame.functions;
     c.bytes = bytes_of(c);
     const std::uint64_t fresh_bytes = c.bytes;
+    // Rate modes: the continuation (mode 2 from f(t − 1), in the group's units, smoothed too)
+    // where the fresh frame was smoothed and the group's units still hold; kept instead of the
+    // fresh I-frame when it jumps less and costs at most kContinuationAllowance more bytes.
+    const bool try_continuation = rate && c_jump && c.met && !previous_.empty() && q * e_th < 0.5 &&
+                                  q * e_th > 4 * set.cutoff;
     bool continued = false;
     // (It re-stores f(t − 1)'s functions, but for those it drops: not tried where they alone
     // are more than the allowance over the fresh frame's.)
-    if (try_continuation && c_jump && c.met &&
-        double(previous_.size()) <=
-            (1 + kContinuationAllowance) * double(c.frame.functions.size())) {
+    if (try_continuation && double(previous_.size()) <=
+                                (1 + kContinuationAllowance) * double(c.frame.functions.size())) {
       Candidate m;
       m.frame = frame;
       m.frame.type = FrameType::I;
@@ -357,7 +358,7 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report, FitProfile* p
       m.met = mfitter.converged();
       order_for_coding(m.frame, mfit, mfitter, economise);
       const std::optional<double> m_jump =
-          smooth(m.frame, mfitter, samples, group_.scale, own.scale);
+          smooth(m.frame, mfitter, same_points, group_.scale, own.scale);
       m.list = m.frame.functions;
       m.bytes = bytes_of(m);
       if (m.met && m_jump && *m_jump < *c_jump &&
@@ -403,14 +404,12 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report, FitProfile* p
         "tight for the data (give a larger --error or --abs); --min-points-per-function 0 lets "
         "the encoder go on",
         guard, samples.size(), options_.min_points_per_function, m.e_max, set.bound_text()));
-  if (options_.smooth_iframes && set.temporal != Temporal::IE) {
-    // e(t) for the next I-frame's smoothing, and D(t) = max |e(t) − e(t − 1)| for its target
-    // (with --temporal ie there are no P-frames, so no target: nothing to keep).
+  if (smoothing) {
+    // e(t) for the next I-frame's smoothing, and D(t) = max |e(t) − e(t − 1)| for its target.
     std::vector<float> error(samples.values.size());
     for (std::size_t i = 0; i < error.size(); ++i)
       error[i] = float(double(samples.values[i]) - decoded[i]);
-    const bool same = same_points_as_before(samples.points);
-    if (frame.type == FrameType::P && same) {
+    if (frame.type == FrameType::P && same_points) {
       double d = 0;
       for (std::size_t i = 0; i < error.size(); ++i)
         d = std::max(d, std::abs(double(error[i]) - double(previous_error_[i])));
@@ -418,7 +417,7 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report, FitProfile* p
       ++p_frame_d_count_;
     }
     previous_error_ = std::move(error);
-    if (!same) previous_points_hash_ = hash_of(*samples.points);
+    previous_points_hash_ = points_hash;
     previous_points_ = samples.points;
   }
   frame.stats.seconds = seconds_since(t0);

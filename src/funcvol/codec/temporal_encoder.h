@@ -56,17 +56,16 @@ class TemporalEncoder {
   // the positions, for steps whose equal points are another object.
   std::weak_ptr<const PointSet> previous_points_;
   std::uint64_t previous_points_hash_ = 0;
-  // Whether `points` are step t − 1's (false when none were kept).
-  bool same_points_as_before(const std::shared_ptr<const PointSet>& points) const;
   // The sum and count of the P-frames' D(t) (each in its own normalised units): their mean is the
   // I-frames' target.
   double p_frame_d_sum_ = 0;
   std::size_t p_frame_d_count_ = 0;
   // Smooths the I-frame `frame` fitted by `fitter` in normalised units of `fit_scale` (step t's
-  // own scale `own_scale`), where the rules above allow; re-sorts its functions for coding.
-  // Returns D(t) after it, in step t's own units; nullopt where no smoothing applies.
-  std::optional<double> smooth(Frame& frame, Fitter& fitter, const Samples& samples,
-                               double fit_scale, double own_scale) const;
+  // own scale `own_scale`) where step t's points are step t − 1's (`same_points`) and a P-frame
+  // gave a target; re-sorts its functions for coding. Returns D(t) after it, in step t's own
+  // units; nullopt where no smoothing applies.
+  std::optional<double> smooth(Frame& frame, Fitter& fitter, bool same_points, double fit_scale,
+                               double own_scale) const;
 };
 
 }  // namespace funcvol
