@@ -49,7 +49,22 @@ foreach(dir ${FUNCVOL_TEST_MODULES})
           target_link_libraries(test_${module} PRIVATE funcvol_viewer)  # defines FUNCVOL_HAVE_VIEWER
         endif()
       endif()
-      gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+      if(module STREQUAL "render")
+        # The RenderCli tests' encoded tornado, once for all of them (under a sanitizer the encode
+        # is most of each test's time); run alone, the test program encodes its own.
+        set(render_data ${CMAKE_CURRENT_BINARY_DIR}/render_cli_data)
+        add_test(NAME RenderCli.Setup.EncodeTheTornado
+                 COMMAND sh -c "rm -rf '${render_data}' && mkdir -p '${render_data}' && \
+'$<TARGET_FILE:funcvol_cli>' gen tornado --size 16 --steps 5 -o '${render_data}/t' >/dev/null && \
+'$<TARGET_FILE:funcvol_cli>' encode '${render_data}/t' -o '${render_data}/t.fvol' --normalize max \
+--gof 4 >/dev/null")
+        set_tests_properties(RenderCli.Setup.EncodeTheTornado PROPERTIES
+          FIXTURES_SETUP render_cli_data TIMEOUT 600)
+        gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600
+          FIXTURES_REQUIRED render_cli_data ENVIRONMENT "FUNCVOL_RENDER_CLI_DATA=${render_data}")
+      else()
+        gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+      endif()
     endif()
   endif()
 endforeach()

@@ -41,8 +41,11 @@ void add_info(CLI::App& app, const Globals& /*globals*/) {
     if (r.format_version >= 3)
       std::printf(
           "quantised: budget b = %g·e_th per function (Δλ = 2b/%d; Δ ln σ, Δμ and the rotation's "
-          "step follow from b, |λ| and σ: docs/FORMAT.md)\n",
-          info.settings.quant_budget, rotated ? 10 : 7);
+          "step follow from b, |λ| and σ: docs/FORMAT.md)%s\n",
+          info.settings.quant_budget, rotated ? 10 : 7,
+          r.format_version >= 7
+              ? "; a P-frame keeps its group's last b where its own is within 10 %"
+              : "");
     std::printf("%s", fmt::format("{:>5} {:>10} {:>2} {:>4} {:>11} {:>9} {:>7} {:>7} {:>9} {:>7} "
                                   "{:>6} {:>10} {:>10} {:>9} {:>9} {:>8}\n",
                                   "step", "time", "IP", "mode", "kind", "functions", "updated",

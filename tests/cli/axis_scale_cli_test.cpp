@@ -56,18 +56,24 @@ class AxisScaleCli : public funcvol::testing::TempDirTest {
 
 TEST_F(AxisScaleCli, WarnsWithoutWeightsAndWeightsAreStoredAndApplied) {
   write_atlas("atlas.vtp");
-  const Result plain = run("encode " + p("atlas.vtp") + " -o " + p("plain.fvol"));
-  EXPECT_NE(plain.err.find("warning: " + p("atlas.vtp") + ": the samples' spacing differs 100×"),
-            std::string::npos)
-      << plain.err;
-  EXPECT_NE(plain.err.find("--axis-scale 1,1,0.01"), std::string::npos) << plain.err;
-
   const Result weighted =
       run("encode " + p("atlas.vtp") + " --axis-scale 1,1,0.01 -o " + p("w.fvol"));
   ASSERT_EQ(weighted.code, 0) << weighted.err;
   EXPECT_EQ(weighted.err.find("warning"), std::string::npos) << weighted.err;
   const auto info = nlohmann::json::parse(run("info --json " + p("w.fvol")).out);
-  EXPECT_EQ(info["format_version"], 6);  // the default layout, weighted or not
+  // Unweighted, the fit needs more than twice the functions for the same bound: capped at twice,
+  // it misses the bound (exit 1, the file written). The warning comes before the fit.
+  const std::uint64_t twice = 2 * info["functions"].get<std::uint64_t>();
+  const Result plain = run("encode " + p("atlas.vtp") + " -o " + p("plain.fvol") +
+                           " --max-functions " + std::to_string(twice));
+  EXPECT_NE(plain.err.find("warning: " + p("atlas.vtp") + ": the samples' spacing differs 100×"),
+            std::string::npos)
+      << plain.err;
+  EXPECT_NE(plain.err.find("--axis-scale 1,1,0.01"), std::string::npos) << plain.err;
+  EXPECT_EQ(plain.code, 1) << plain.err;
+  EXPECT_NE(plain.err.find("did not meet"), std::string::npos) << plain.err;
+
+  EXPECT_EQ(info["format_version"], 7);  // the default layout, weighted or not
   EXPECT_EQ(info["axis_scale"], nlohmann::json::parse("[1.0, 1.0, 0.01]"));
   EXPECT_NE(run("info " + p("w.fvol")).out.find("axes weighted by 1, 1, 0.01"), std::string::npos);
   const Result verify = run("verify " + p("w.fvol") + " " + p("atlas.vtp"));
@@ -79,11 +85,6 @@ TEST_F(AxisScaleCli, WarnsWithoutWeightsAndWeightsAreStoredAndApplied) {
             0);
   EXPECT_EQ(nlohmann::json::parse(run("info --json " + p("w5.fvol")).out)["format_version"], 5);
   EXPECT_EQ(run("verify " + p("w5.fvol") + " " + p("atlas.vtp")).code, 0);
-  if (plain.code == 0) {
-    // Unweighted, the fit needs more functions for the same bound (or the guard stops it).
-    const auto plain_info = nlohmann::json::parse(run("info --json " + p("plain.fvol")).out);
-    EXPECT_GT(plain_info["functions"].get<double>(), 2 * info["functions"].get<double>());
-  }
   // A render of the weighted file frames the weighted box.
   const Result render =
       run("render " + p("w.fvol") + " --step 0 --size 32 --samples 32 -o " + p("w.png"));

@@ -455,7 +455,7 @@ TEST_F(Cli, CoarseToFineEncodeVerifiesOnEveryPoint) {
 TEST_F(Cli, OrientedBasisWritesVersion2AndVerifiesOnEveryPoint) {
   // A DE series (I- and P-frames) with rotated ellipsoids: a version-2 file (--format-version 2)
   // that verify, info, eval and export read back; --format-version 1 gives version 1, and the
-  // default is version 3 for either basis.
+  // default is version 7 for either basis.
   ASSERT_EQ(run("gen tornado --size 16 --steps 3 -o " + p("t")).code, 0);
   const Result enc = run("encode " + p("t") + " -o " + p("o.fvol") +
                          " --basis oriented --norm l2 --format-version 2");
@@ -480,7 +480,7 @@ TEST_F(Cli, OrientedBasisWritesVersion2AndVerifiesOnEveryPoint) {
   EXPECT_EQ(version(p("a.fvol")), 1u);
   ASSERT_EQ(run("encode " + p("t") + " -o " + p("o3.fvol") + " --basis oriented --norm l2").code,
             0);
-  EXPECT_EQ(version(p("o3.fvol")), 6u);
+  EXPECT_EQ(version(p("o3.fvol")), 7u);
   EXPECT_EQ(run("verify " + p("o3.fvol") + " " + p("t")).code, 0);
   // Each older layout holds one basis only.
   const Result wrong = run("encode " + p("t") + " -o " + p("b.fvol") + " --format-version 2");

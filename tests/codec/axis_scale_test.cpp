@@ -154,7 +154,10 @@ TEST(AxisScaleEncode, UnweightedAxesInDifferentUnitsAreWarnedOfWithTheFix) {
   LayeredSeries metres(1.0);
   EncodeRequest r;
   r.min_points_per_function = 0;  // this test is about the warning, not the guard
+  r.max_functions = 8;            // nor the fit (reported over e_th): the warning comes before it
   const Encoded e = encode(metres, r.options());
+  ASSERT_EQ(e.frames.size(), 1u);
+  EXPECT_FALSE(e.frames[0].stats.met_threshold);
   ASSERT_EQ(e.warnings.size(), 1u);
   EXPECT_NE(e.warnings[0].find("layered: the samples' spacing differs 100×"), std::string::npos)
       << e.warnings[0];

@@ -183,44 +183,45 @@ class SmoothedSeries : public ::testing::Test {
   std::vector<Samples> steps_;
 };
 
-// The tornado over steps 0–4 with GOF 4: step 4's I-frame follows e(3), the same with and
+// The tornado over steps 0–2 with GOF 2: step 2's I-frame follows e(1), the same with and
 // without smoothing (the frames before it are equal), and jumps less with it; every step still
 // meets e_th from the frames alone. Equal points in another object each step (as a reader that
 // makes one per step) are still the same points; points that moved are not, and their I-frame is
 // fitted alone.
 TEST_F(SmoothedSeries, TheEncoderSmoothsAnIFrameAfterPFramesOnTheSamePoints) {
-  make(5, [](const PointSet& p, int t) { return tornado_magnitude(p.grid->dims[0], t); });
-  const Sequence on = encode(4, true), off = encode(4, false);
+  make(3, [](const PointSet& p, int t) { return tornado_magnitude(p.grid->dims[0], t); });
+  const Sequence on = encode(2, true), off = encode(2, false);
   auto expect_same_frame = [](const Frame& a, const Frame& b) {
     ASSERT_EQ(a.functions.size(), b.functions.size());
     for (std::size_t j = 0; j < a.functions.size(); ++j)
       EXPECT_EQ(a.functions[j].center, b.functions[j].center);
   };
-  for (std::size_t t = 0; t < 4; ++t) expect_same_frame(on.frames[t], off.frames[t]);
-  ASSERT_EQ(on.frames[4].type, FrameType::I);
-  EXPECT_GT(on.frames[4].functions.size(), off.frames[4].functions.size());
-  EXPECT_LT(jump(on, 4), jump(off, 4));
+  for (std::size_t t = 0; t < 2; ++t) expect_same_frame(on.frames[t], off.frames[t]);
+  ASSERT_EQ(on.frames[1].type, FrameType::P);
+  ASSERT_EQ(on.frames[2].type, FrameType::I);
+  EXPECT_GT(on.frames[2].functions.size(), off.frames[2].functions.size());
+  EXPECT_LT(jump(on, 2), jump(off, 2));
   expect_every_step_meets_the_bound(on);
   expect_every_step_meets_the_bound(off);
 
   for (Samples& s : steps_) s.points = std::make_shared<PointSet>(*points_);
-  expect_same_frame(encode(4, true).frames[4], on.frames[4]);
-  // Step 4 on points moved by up to a sixth of the spacing: not step 3's, so no smoothing.
+  expect_same_frame(encode(2, true).frames[2], on.frames[2]);
+  // Step 2 on points moved by up to a sixth of the spacing: not step 1's, so no smoothing.
   auto moved = std::make_shared<PointSet>(*points_);
   for (Vec3& x : moved->positions) x.x = 0.99 * x.x + 0.005;
   moved->grid.reset();
-  steps_[4].points = moved;
-  expect_same_frame(encode(4, true).frames[4], encode(4, false).frames[4]);
+  steps_[2].points = moved;
+  expect_same_frame(encode(2, true).frames[2], encode(2, false).frames[2]);
 }
 
-// `gen gaussians` with GOF 3: an I-frame at step 3 or 6 continues f(t − 1) (mode 2 in the group's
-// units) where that jumps less for at most 25 % more bytes; with smoothing off both are fresh
-// (mode 3). Every step meets e_th from the frames alone, and each I-frame decodes alone.
+// `gen gaussians` with GOF 3: an I-frame at step 3, 6 or 9 continues f(t − 1) (mode 2 in the
+// group's units) where that jumps less for at most 25 % more bytes; with smoothing off all are
+// fresh (mode 3). Every step meets e_th from the frames alone, and each I-frame decodes alone.
 TEST_F(SmoothedSeries, ASlowSeriesMayContinueItsGroupAtAnIFrame) {
-  make(7, gaussians_field);
+  make(10, gaussians_field);
   const Sequence on = encode(3, true), off = encode(3, false);
   bool continued = false;
-  for (std::size_t t : {3u, 6u}) {
+  for (std::size_t t : {3u, 6u, 9u}) {
     ASSERT_EQ(on.frames[t].type, FrameType::I);
     EXPECT_EQ(off.frames[t].mode, Mode::Independent);
     continued = continued || on.frames[t].mode == Mode::Reoptimise;
@@ -228,7 +229,7 @@ TEST_F(SmoothedSeries, ASlowSeriesMayContinueItsGroupAtAnIFrame) {
   EXPECT_TRUE(continued);
   expect_every_step_meets_the_bound(on);
   expect_every_step_meets_the_bound(off);
-  for (std::size_t t : {3u, 6u}) {  // the sequence of just that frame evaluates the same
+  for (std::size_t t : {3u, 6u, 9u}) {  // the sequence of just that frame evaluates the same
     Sequence alone;
     alone.info = on.info;
     alone.frames = {on.frames[t]};

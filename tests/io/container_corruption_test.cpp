@@ -124,10 +124,10 @@ TEST_F(ContainerCorruption, TextModeCopyIsRecognised) {
 
 TEST_F(ContainerCorruption, NewerFormatVersionIsNamed) {
   Bytes b = good;
-  store_le(b, 8, 7, 4);
-  EXPECT_TRUE(contains(reject(b), "format version 7 is newer than this funcvol reads (up to 6)"));
-  // Versions 3 to 6 frame their sections differently: the version-1 META does not read as one.
-  for (std::uint64_t v : {3, 4, 5, 6}) {
+  store_le(b, 8, 8, 4);
+  EXPECT_TRUE(contains(reject(b), "format version 8 is newer than this funcvol reads (up to 7)"));
+  // Versions 3 to 7 frame their sections differently: the version-1 META does not read as one.
+  for (std::uint64_t v : {3, 4, 5, 6, 7}) {
     store_le(b, 8, v, 4);
     EXPECT_TRUE(contains(reject(b), "section META")) << "version " << v;
   }
@@ -281,7 +281,9 @@ namespace {
 
 // The same on files the encoder wrote (fuzz/corpus/container/): t4q.fvol, format 3 (3 steps of a
 // 4³ tornado, varint framing, XXH32, range-coded functions); t5v6.fvol, format 6 (12 steps of a
-// slowed 5³ tornado, two groups with skip, residual and update frames, models carried in each).
+// slowed 5³ tornado, two groups with skip, residual and update frames, models carried in each);
+// t5v7.fvol, format 7 (the same kind of series, its two groups one GRUP section each; the second
+// group's I-frame re-optimises the first's functions).
 class ContainerCorruptionV3
     : public ::testing::TestWithParam<std::pair<const char*, std::uint32_t>> {
  protected:
@@ -326,7 +328,8 @@ TEST_P(ContainerCorruptionV3, EverySingleBitFlipIsRejected) {
 
 INSTANTIATE_TEST_SUITE_P(Files, ContainerCorruptionV3,
                          ::testing::Values(std::pair<const char*, std::uint32_t>{"t4q.fvol", 3},
-                                           std::pair<const char*, std::uint32_t>{"t5v6.fvol", 6}),
+                                           std::pair<const char*, std::uint32_t>{"t5v6.fvol", 6},
+                                           std::pair<const char*, std::uint32_t>{"t5v7.fvol", 7}),
                          [](const auto& info) {
                            return "Version" + std::to_string(info.param.second);
                          });

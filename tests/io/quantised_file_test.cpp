@@ -1,9 +1,10 @@
-// Format versions 3 to 6 end to end: a series encoded with quantisation, written, read back, and
+// Format versions 3 to 7 end to end: a series encoded with quantisation, written, read back, and
 // its e_max measured on every input point by an independent brute-force decode of the file's
 // functions (the truncated sum of gaussian.h over the list each step's frames make). Grid and
 // scattered inputs, both bases, both mode rules, every kind of frame: the bound holds for what the
-// decoder reads, and the file reports what it measured. Version 6 (models carried within a
-// group): reading the frames in any order gives what reading them in order gives.
+// decoder reads, and the file reports what it measured. Versions 6 and 7 (models carried within a
+// group; 7: a group in one section): reading the frames in any order gives what reading them in
+// order gives.
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -89,7 +90,7 @@ int encode_and_check(const Case& c) {
     }
   }
   EXPECT_EQ(back.frames.size(), seq.frames.size());
-  if (c.format_version == 6) {
+  if (c.format_version >= 6) {
     // Random access: backwards, then every other frame, from one reader (each P-frame decodes
     // its group from the I-frame; a frame read right after its predecessor does not).
     ContainerReader reader(dir / "q.fvol");
@@ -153,10 +154,10 @@ TEST(QuantisedFile, BoundHoldsOnEveryPointFromTheFileAlone) {
              {4, 1, 1}},
         Case{"scattered, oriented, version 3", true, Basis::Oriented, 3, Modes::Paper},
         Case{"grid, axis, version 6", false, Basis::Axis, 6},
-        Case{"scattered, oriented, version 6", true, Basis::Oriented, 6},
+        Case{"scattered, oriented, version 7", true, Basis::Oriented, 7},
         Case{"grid, axis, paper modes, version 6", false, Basis::Axis, 6, Modes::Paper},
         Case{
-            "grid, axis, z weighted, version 6", false, Basis::Axis, 6, Modes::Rate, {1, 1, 0.01}}})
+            "grid, axis, z weighted, version 7", false, Basis::Axis, 7, Modes::Rate, {1, 1, 0.01}}})
     p_frames += encode_and_check(c);
   EXPECT_GT(p_frames, 0) << "no P-frame: the test would not cover the residual frames";
 }

@@ -4,6 +4,7 @@
 #include <png.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
@@ -16,12 +17,18 @@ namespace {
 
 using funcvol::testing::Result;
 
-// Frames 0 I, 1–3 P, 4 I (GOF 4) of a 16³ tornado, encoded once per process (ctest runs each
-// test in a process of its own, in parallel: the directory is the process's own).
+// Frames 0 I, 1–3 P, 4 I (GOF 4) of a 16³ tornado: under ctest the one its setup test encoded
+// (FUNCVOL_RENDER_CLI_DATA, tests/CMakeLists.txt; only read here), else encoded once per process
+// (in a directory of the process's own).
 class RenderCli : public funcvol::testing::TempDirTest {
  protected:
   void SetUp() override {
     TempDirTest::SetUp();
+    if (const char* shared = std::getenv("FUNCVOL_RENDER_CLI_DATA");
+        data_.empty() && shared && fs::exists(fs::path(shared) / "t.fvol")) {
+      data_ = shared;
+      shared_ = true;
+    }
     if (data_.empty()) {
       const fs::path dir =
           fs::temp_directory_path() / ("funcvol_RenderCli_data_" + std::to_string(::getpid()));
@@ -36,7 +43,7 @@ class RenderCli : public funcvol::testing::TempDirTest {
     }
   }
   static void TearDownTestSuite() {
-    if (!data_.empty()) fs::remove_all(data_);
+    if (!data_.empty() && !shared_) fs::remove_all(data_);
     data_.clear();
   }
   static std::string file() { return (data_ / "t.fvol").string(); }
@@ -62,8 +69,10 @@ class RenderCli : public funcvol::testing::TempDirTest {
     return out;
   }
   static fs::path data_;
+  static bool shared_;  // data_ is the setup test's: not ours to remove
 };
 fs::path RenderCli::data_;
+bool RenderCli::shared_ = false;
 
 TEST_F(RenderCli, RendersAStepToAPngThatShowsTheFunnel) {
   const Result r = run("render --no-annotations " + file() +

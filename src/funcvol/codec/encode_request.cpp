@@ -28,17 +28,17 @@ EncodeOptions EncodeRequest::options() const {
   s.norm = choice<Norm>(norm, "norm");
   s.pframe_norm = choice<Norm>(pframe_norm, "pframe_norm");
   s.temporal = choice<Temporal>(temporal, "temporal");
-  if (format_version < 1 || format_version > 6)
+  if (format_version < 1 || format_version > 7)
     throw OptionError("format_version",
-                      "must be 1, 2, 3, 4, 5 or 6, got " + std::to_string(format_version));
+                      "must be 1, 2, 3, 4, 5, 6 or 7, got " + std::to_string(format_version));
   if (axis_scale) o.axis_scale = Vec3{(*axis_scale)[0], (*axis_scale)[1], (*axis_scale)[2]};
   const bool weighted = o.axis_scale && !(*o.axis_scale == Vec3{1, 1, 1});
   // Version 5 is version 4 with axis weights in META: the writer picks it for a weighted domain.
   if (format_version == 5 && !weighted)
     throw OptionError("format_version",
-                      "5 holds axis weights: give axis_scale too (or use 4 or 6)");
+                      "5 holds axis weights: give axis_scale too (or use 4, 6 or 7)");
   if (weighted && format_version < 4)
-    throw OptionError("axis_scale", "needs format version 4, 5 (4 is written as 5) or 6, not " +
+    throw OptionError("axis_scale", "needs format version 4, 5 (4 is written as 5), 6 or 7, not " +
                                         std::to_string(format_version));
   const std::uint32_t layout = format_version == 5 ? 4 : format_version;
   // Older layouts keep the paper's rules unless asked (their files then match older funcvol's).
@@ -60,11 +60,11 @@ EncodeOptions EncodeRequest::options() const {
   const bool quantised = format_version >= 3;
   if (!quantised && quant_budget)
     throw OptionError("quant_budget",
-                      "applies to format versions 3 to 6 only (formats 1 and 2 store "
+                      "applies to format versions 3 to 7 only (formats 1 and 2 store "
                       "float32 parameters)");
   s.quant_budget = quantised ? quant_budget.value_or(kDefaultQuantBudget) : 0;
   if (quantised && !(s.quant_budget > 0))
-    throw OptionError("quant_budget", "must be > 0 in format versions 3 to 6");
+    throw OptionError("quant_budget", "must be > 0 in format versions 3 to 7");
   s.format_version = layout;
   o.min_points_per_function = min_points_per_function;
   o.economise_codes = economise_codes;

@@ -145,16 +145,26 @@ void read_compact_stats(ByteReader& r, FrameStats& s, bool has_prev, bool has_po
     fail("stores a point count equal to META's points_per_step (which the layout leaves out)");
 }
 
-// Versions 4 and 6 after the header: the budget (when something is quantised), the change stream
-// (mode 4, to f.base functions) and the function stream of `count`, which ends the payload.
+// How a frame's budget is given: stored where something is quantised (versions 4, 6, and 7's
+// I-frames), or as a version-7 P-frame's flag bit 7 says: stored, or the group's carried one.
+enum class BudgetIs { StoredIfQuantised, Stored, Carried };
+
+// Versions 4, 6 and 7 after the header: the budget (when something is quantised: read, or in
+// version 7 the group's `carried` one when not stored), the change stream (mode 4, to f.base
+// functions) and the function stream of `count`, which ends the payload.
 template <class Fail>
 void read_streams(ByteReader& r, Frame& f, std::uint64_t count, FrameFormat format,
-                  const std::string& where, StreamModels* models, const Fail& fail) {
+                  const std::string& where, StreamModels* models, const Fail& fail,
+                  BudgetIs budget = BudgetIs::StoredIfQuantised, float carried = 0) {
   const bool update = f.mode == Mode::Update;
   if (count > 0 || update) {
-    f.budget = r.f32();
+    if (budget == BudgetIs::Carried && !(carried > 0))
+      fail("leaves out its quantisation budget, but no frame of its group before it stored one");
+    f.budget = budget == BudgetIs::Carried ? carried : r.f32();
     if (!(std::isfinite(f.budget) && f.budget > 0))
       fail(fmt::format("quantisation budget {} must be finite and > 0", f.budget));
+  } else if (budget == BudgetIs::Stored) {
+    fail("stores a quantisation budget, but nothing of it is quantised");
   }
   if (update) {
     const std::uint64_t length = r.varint();
@@ -239,9 +249,9 @@ Frame decode_frame_v4(std::span<const std::uint8_t> payload, std::size_t index, 
 
 // Version 6 flags: bit 0 P-frame, bit 1 the other mode of the type (P: update; I: independent),
 // bit 2 met_threshold, bit 3 time stored, bit 4 e^prev stored, bit 5 points stored, bit 6 offset
-// stored; bit 7 reserved.
+// stored; bit 7 reserved (version 7: a P-frame's budget stored).
 constexpr std::uint8_t kV6Other = 2, kV6Met = 4, kV6Time = 8, kV6Prev = 16, kV6Points = 32,
-                       kV6Offset = 64, kV6Reserved = 128;
+                       kV6Offset = 64, kV6Reserved = 128, kV7Budget = 128;
 
 // Equal as stored: the same float32 bit pattern (so −0 is not 0).
 bool same_float32(double a, double b) {
@@ -280,6 +290,11 @@ void encode_frame_v6(ByteWriter& w, const Frame& frame, std::uint32_t index, Fra
   const bool has_time = !time_is_index(frame.time, index);
   const bool has_points = frame.stats.points != format.points_per_step;
   const bool has_offset = !p || !same_float32(frame.offset, context.offset);
+  // Version 7: a P-frame stores its budget only where it is not the group's last.
+  const bool quantised = !frame.functions.empty() || update;
+  const bool v7 = format.version >= 7;
+  const bool has_budget = quantised && !(v7 && p && same_float32(frame.budget, context.budget));
+  if (quantised) next.budget = float(frame.budget);
   std::uint8_t flags = 0;
   if (p) flags |= kFlagP;
   if (frame.mode == Mode::Update || frame.mode == Mode::Independent) flags |= kV6Other;
@@ -288,13 +303,14 @@ void encode_frame_v6(ByteWriter& w, const Frame& frame, std::uint32_t index, Fra
   if (has_prev) flags |= kV6Prev;
   if (has_points) flags |= kV6Points;
   if (has_offset) flags |= kV6Offset;
+  if (v7 && p && has_budget) flags |= kV7Budget;
   w.u8(flags);
   if (has_time) w.f64(frame.time);
   if (has_offset) w.f32(float(frame.offset));
   w.f32(float(frame.scale));
   write_compact_stats(w, frame.stats, has_prev, has_points);
   w.varint(frame.functions.size());
-  if (!frame.functions.empty() || update) w.f32(frame.budget);
+  if (has_budget) w.f32(frame.budget);
   if (update) {
     const std::vector<std::uint8_t> changes =
         encode_changes(frame.changes, frame.base, format.rotated, &next.models);
@@ -312,8 +328,10 @@ Frame decode_frame_v6(std::span<const std::uint8_t> payload, std::size_t index, 
   ByteReader r(payload, where);
   Frame f;
   const std::uint8_t flags = r.u8();
-  if (flags & kV6Reserved) fail(fmt::format("flags 0x{:02x} set the reserved bit 7", flags));
   const bool p = (flags & kFlagP) != 0;
+  const bool v7 = format.version >= 7;
+  if ((flags & kV6Reserved) && !(v7 && p))
+    fail(fmt::format("flags 0x{:02x} set the reserved bit 7", flags));
   const bool other = (flags & kV6Other) != 0;
   f.type = p ? FrameType::P : FrameType::I;
   f.mode =
@@ -339,7 +357,14 @@ Frame decode_frame_v6(std::span<const std::uint8_t> payload, std::size_t index, 
                        context.list_size));
     f.base = std::uint32_t(context.list_size);
   }
-  read_streams(r, f, count, format, where, &next.models, fail);
+  // Version 7: a P-frame's budget is stored exactly when bit 7 says so, else the group's last.
+  const BudgetIs budget = !(v7 && p)                 ? BudgetIs::StoredIfQuantised
+                          : (flags & kV7Budget) != 0 ? BudgetIs::Stored
+                                                     : BudgetIs::Carried;
+  read_streams(r, f, count, format, where, &next.models, fail, budget, context.budget);
+  if (v7 && p && (flags & kV7Budget) && same_float32(f.budget, context.budget))
+    fail("stores a quantisation budget equal to its group's last (which the layout leaves out)");
+  if (count > 0 || update) next.budget = float(f.budget);
   next.list_size = list_size_after(f, context.list_size);
   if (next.list_size > std::numeric_limits<std::uint32_t>::max())
     fail(fmt::format("L(t) holds {} functions (more than 32 bits count)", next.list_size));

@@ -5,7 +5,9 @@
 // as a range-coded stream of quantisation codes (codec/function_coding). Version 4: the same with
 // binary16 statistics and, for mode-4 frames, the change stream. Version 6: version 4 coded
 // within a group — the streams' models carry from frame to frame, and a P-frame's header leaves
-// out what the frames before it fix (FrameContext). The one serialisation of
+// out what the frames before it fix (FrameContext). Version 7: version 6's payload, a P-frame's
+// budget left out where it is its group's last (the container puts a group in one section). The
+// one serialisation of
 // a Frame: the container writes and reads it, and the frame messages between MPI ranks
 // (codec/frame_message) carry it, so the two cannot drift apart. No file I/O; decoders check
 // every count against the bytes present before sizing anything by it.
@@ -43,10 +45,10 @@ struct FrameFormat {
 };
 
 // The format version a sequence with these settings is written in: settings.format_version when
-// set, else 6 when its functions are quantised, else 1 (axis-aligned) or 2 (oriented).
+// set, else 7 when its functions are quantised, else 1 (axis-aligned) or 2 (oriented).
 constexpr std::uint32_t format_version_for(const EncoderSettings& s) {
   if (s.format_version != 0) return s.format_version;
-  if (s.quant_budget > 0) return 6;
+  if (s.quant_budget > 0) return 7;
   return s.basis == Basis::Oriented ? 2 : 1;
 }
 constexpr FrameFormat frame_format_for(const EncoderSettings& s,
@@ -55,8 +57,9 @@ constexpr FrameFormat frame_format_for(const EncoderSettings& s,
 }
 
 // What a version-6 frame takes from the frames before it in its group (docs/FORMAT.md "Version
-// 6"): the streams' models as the previous frame left them, its offset and |L(t−1)|. An I-frame
-// starts afresh; a writer and a reader each keep one and advance it frame by frame.
+// 6"): the streams' models as the previous frame left them, its offset and |L(t−1)| (version 7:
+// and the last budget). An I-frame starts afresh; a writer and a reader each keep one and advance
+// it frame by frame.
 struct FrameContext {
   FrameContext() {
     models.adapt_shift = kAdaptShiftV6;
@@ -65,7 +68,9 @@ struct FrameContext {
   StreamModels models;
   double offset = 0;
   std::uint64_t list_size = 0;  // |L(t)| of the last frame coded
-  bool started = false;         // a frame of the group has been coded (a P-frame needs one)
+  float budget =
+      0;  // the last quantisation budget of the group (0: none yet; version 7 carries it)
+  bool started = false;  // a frame of the group has been coded (a P-frame needs one)
 };
 
 // Appends frame `index` as a FRAM payload (version 1: the rotation is not stored). Version 6

@@ -44,6 +44,10 @@ void order_for_coding(Frame& frame, const FitOptions& fit, Fitter& fitter, bool 
 constexpr double kSmoothingShare = 0.02;
 // How many more bytes than a fresh I-frame a continuation I-frame may cost where it jumps less.
 constexpr double kContinuationAllowance = 0.25;
+// How far a P-frame's own budget (β times its e_th in the group's units) may be from its group's
+// last for it to quantise with that one instead (format version 7 then stores none: 4 bytes):
+// its steps are then at most 10 % finer or coarser than its own.
+constexpr double kBudgetCarry = 0.1;
 
 // Mode 2: f(t−1) (`previous`) on this frame's quantisation grid, all of it in `fitter`'s residual;
 // then its functions re-optimised one at a time, in order, until e_max^curr < e_th: each refitted
@@ -217,6 +221,12 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report, FitProfile* p
     pfit.norm = set.pframe_norm;
     pfit.tuning.joint_neighbours = options_.pframe_joint_neighbours;
     pfit.coarse_levels = 0;  // r(t) is small, separate corrections: no coarse level to fit
+    // Version 7 leaves a P-frame's budget out where it is the group's last: quantise with that
+    // one where this step's own is within kBudgetCarry of it. (b / e_th · e_th rounds back to
+    // the float32 b exactly: b is a float32.)
+    if (format.version >= 7 && context_.budget > 0 && pfit.quant_budget > 0 &&
+        std::abs(pfit.quant_budget * pfit.e_th / context_.budget - 1) <= kBudgetCarry)
+      pfit.quant_budget = context_.budget / pfit.e_th;
     const bool p_h1 = pfit.norm == Norm::H1;
     UnitStep unit = make_unit_step(samples, domain_, group_, h1 || p_h1);
     // (A fitter with the L2 norm ignores the gradients.)

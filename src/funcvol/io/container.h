@@ -1,10 +1,11 @@
 // io/container: the .fvol file — an encoded Sequence on disk (layout byte by byte in
-// docs/FORMAT.md). The writer streams: it holds one frame at a time plus 8 bytes per frame of
-// index, writes to a temporary beside the target and renames it into place on finish(), so no
-// partial file ever appears under the target name. The reader checks magic, format version, every
-// checksum, and every count and length against the file's size before allocating; anything wrong
-// is a funcvol::Error of one line naming the file. This module must not encode, evaluate or
-// render, must not trust any number read from a file before checking it, and must not include VTK.
+// docs/FORMAT.md). The writer streams: it holds one frame (version 7: one group of frames) at a
+// time plus 8 bytes per frame of index, writes to a temporary beside the target and renames it into
+// place on finish(), so no partial file ever appears under the target name. The reader checks
+// magic, format version, every checksum, and every count and length against the file's size before
+// allocating; anything wrong is a funcvol::Error of one line naming the file. This module must not
+// encode, evaluate or render, must not trust any number read from a file before checking it, and
+// must not include VTK.
 #pragma once
 #include <cstdint>
 #include <filesystem>
@@ -22,13 +23,14 @@ namespace funcvol {
 
 // The container layout's own version, independent of the program version (as in zfp): it
 // changes only when the bytes on disk change meaning. A reader refuses newer versions by name.
-inline constexpr std::uint32_t kContainerFormatVersion = 6;  // the newest this build reads
+inline constexpr std::uint32_t kContainerFormatVersion = 7;  // the newest this build reads
 // Version 1 holds axis-aligned functions only (7 floats each); version 2 adds each function's
 // orientation (11 floats); version 3 holds quantised, range-coded functions of either basis;
 // version 4 adds update frames and compact statistics; version 5 is 4 with axis weights; version
-// 6 (the default) shares the coders' models and what a P-frame's header repeats within a group,
-// so reading frame i decodes its group from the I-frame (kept for the next frame). A file is
-// version 3 or 4 exactly when settings.quant_budget > 0; otherwise version 2 exactly when
+// 6 shares the coders' models and what a P-frame's header repeats within a group, so reading
+// frame i decodes its group from the I-frame (kept for the next frame); version 7 (the default)
+// is version 6 with a group's frames in one section (one tag, length and checksum per group). A
+// file is version 3 to 7 exactly when settings.quant_budget > 0; otherwise version 2 exactly when
 // settings.basis is oriented, so `encode --format-version 1` files stay readable by builds that
 // know only version 1.
 
@@ -50,14 +52,22 @@ class ContainerWriter {
   // Writes the index and footer, fsyncs and renames the file into place. Call once.
   void finish();
 
-  std::size_t frames_written() const { return frame_offsets_.size(); }
-  std::uint64_t bytes_written() const { return file_.size(); }
+  std::size_t frames_written() const { return frames_; }
+  // So far, a version-7 group's frames not yet written included (without their section framing).
+  std::uint64_t bytes_written() const { return file_.size() + group_.size(); }
 
  private:
   void write_section(std::uint32_t tag, const std::vector<std::uint8_t>& payload);
+  void write_group();  // version 7: the pending group as one GRUP section (none pending: nothing)
 
   AtomicFile file_;
-  std::vector<std::uint64_t> frame_offsets_;
+  std::size_t frames_ = 0;
+  std::vector<std::uint64_t> frame_offsets_;  // versions 1–6: each FRAM section's
+  // Version 7: the frame payloads of the group being gathered and their lengths, and the lengths
+  // of the groups written (for INDX).
+  std::vector<std::uint8_t> group_;
+  std::vector<std::uint64_t> group_lengths_;
+  std::vector<std::vector<std::uint64_t>> groups_;
   bool finished_ = false;
   FrameFormat format_;
   container::SectionFraming framing_;
@@ -72,14 +82,15 @@ class ContainerReader {
   explicit ContainerReader(std::filesystem::path file);
 
   const SequenceInfo& info() const { return info_; }
-  std::size_t frame_count() const { return frames_.size(); }
+  std::size_t frame_count() const { return grouped_ ? slots_.size() : frames_.size(); }
   std::uint64_t file_size() const { return file_size_; }
   // From the section length, without reading the frame (for `funcvol info`).
   std::uint64_t function_count(std::size_t i);
   std::uint32_t format_version() const { return version_; }
   // 28 (version 1) or 44 (version 2); version 3 codes functions in varying lengths (0 here).
   std::uint64_t bytes_per_function() const;
-  // Bytes of frame i's FRAM section (header, payload and checksum), without reading it.
+  // Bytes of frame i's FRAM section (header, payload and checksum; version 7: its payload in its
+  // GRUP section), without reading it.
   std::uint64_t frame_bytes(std::size_t i) const;
   // Reads, checksums and validates frame i; throws Error naming the file and the frame.
   Frame read_frame(std::size_t i);
@@ -106,13 +117,29 @@ class ContainerReader {
   void read_index_v1(const SectionHeader& index);
   void read_footer(const SectionHeader& index);
   Frame read_frame_v6(std::size_t i);
+  void read_index_v7(const SectionHeader& index);
+  Frame read_frame_v7(std::size_t i);
+  // Version 7: frame i's payload, from its group's section (checksummed when first read).
+  std::span<const std::uint8_t> slot_payload(std::size_t i);
 
   std::filesystem::path path_;
   std::string name_;  // path as the user gave it, for messages
   std::ifstream in_;
   std::uint64_t file_size_ = 0;
   SequenceInfo info_;
-  std::vector<SectionHeader> frames_;
+  std::vector<SectionHeader> frames_;  // versions 1–6: one FRAM section per frame
+  // Version 7: the GRUP sections, and where each frame's payload lies in its group's (from INDX).
+  struct Slot {
+    std::size_t group = 0;
+    std::size_t first = 0;    // the group's first frame
+    std::uint64_t start = 0;  // in the group's payload
+    std::uint64_t length = 0;
+  };
+  bool grouped_ = false;
+  std::vector<SectionHeader> groups_;
+  std::vector<Slot> slots_;
+  std::size_t cached_group_ = std::size_t(-1);  // the group whose payload group_bytes_ holds
+  std::vector<std::uint8_t> group_bytes_;
   std::uint32_t version_ = 0;
   FrameFormat format_;
   container::SectionFraming framing_;

@@ -46,6 +46,9 @@ constexpr std::uint32_t make_tag(const char (&name)[5]) {
 inline constexpr std::uint32_t kTagMeta = make_tag("META");
 inline constexpr std::uint32_t kTagFrame = make_tag("FRAM");
 inline constexpr std::uint32_t kTagIndex = make_tag("INDX");
+inline constexpr std::uint32_t kTagGroup = make_tag("GRUP");  // version 7: a group's frames
+// Version 7 holds a group's frames in one GRUP section (docs/FORMAT.md, "Version 7").
+constexpr bool grouped_sections(std::uint32_t version) { return version >= 7; }
 
 // "FRAM", or "0x12345678" when the bytes are not printable (a corrupt tag).
 std::string tag_name(std::uint32_t tag);

@@ -97,6 +97,7 @@ void ContainerReader::read_header() {
   if (version < 1) fail(fmt::format("unsupported format version {}", version));
   version_ = version;
   framing_ = section_framing(version);
+  grouped_ = grouped_sections(version);
 }
 
 std::uint64_t ContainerReader::end_of(const SectionHeader& s) const {
@@ -157,7 +158,7 @@ void ContainerReader::read_sections() {
   if (quantised != (version_ >= 3))
     fail(
         fmt::format("section META: settings.quant_budget is {} but the file is format version {} "
-                    "(versions 3 to 6 are exactly the quantised files; file corrupt)",
+                    "(versions 3 to 7 are exactly the quantised files; file corrupt)",
                     info_.settings.quant_budget, version_));
   if (version_ < 3 && (version_ == 2) != (info_.settings.basis == Basis::Oriented)) {
     fail(
@@ -175,17 +176,32 @@ void ContainerReader::read_sections() {
 
   std::uint64_t position = end_of(meta);
   for (;;) {
-    const std::size_t k = frames_.size();
+    const std::size_t k = grouped_ ? groups_.size() : frames_.size();
+    const char* unit = grouped_ ? "GRUP" : "FRAM";
     if (position == file_size_)
       fail(
-          fmt::format("truncated: the file ends after {} frames with no INDX section "
+          fmt::format("truncated: the file ends after {} {} with no INDX section "
                       "(the writer did not finish)",
-                      k));
-    const std::string after = k == 0 ? "META" : fmt::format("FRAM {}", k - 1);
+                      k, grouped_ ? "groups of frames" : "frames"));
+    const std::string after = k == 0 ? "META" : fmt::format("{} {}", unit, k - 1);
     SectionHeader s = read_section_header(position, "the section header after " + after);
     if (s.tag == kTagIndex) {
       read_index(s);
       return;
+    }
+    if (grouped_) {
+      // Version 7: one section per group; its frames are found from INDX.
+      if (s.tag != kTagGroup)
+        fail(fmt::format("unexpected section '{}' at offset {} after {} (file corrupt)",
+                         tag_name(s.tag), position, after));
+      const std::string what = fmt::format("section GRUP {}", k);
+      if (s.length < kMinFrameBytesV6)
+        fail(fmt::format("{} is {} bytes; a group is at least one frame of {} bytes (file corrupt)",
+                         what, s.length, kMinFrameBytesV6));
+      require(position + s.header_bytes, with_checksum(s.length, framing_.checksum_bytes()), what);
+      groups_.push_back(s);
+      position = end_of(s);
+      continue;
     }
     if (s.tag != kTagFrame)
       fail(fmt::format("unexpected section '{}' at offset {} after {} (file corrupt)",
@@ -210,7 +226,9 @@ void ContainerReader::read_sections() {
 }
 
 void ContainerReader::read_index(const SectionHeader& index) {
-  if (framing_.compact) {
+  if (grouped_) {
+    read_index_v7(index);
+  } else if (framing_.compact) {
     // Version 3: the count and each FRAM section's size, checked against the walk.
     auto payload = read_payload(index, "section INDX");
     ByteReader r(payload, name_ + ": section INDX");
@@ -229,6 +247,44 @@ void ContainerReader::read_index(const SectionHeader& index) {
     read_index_v1(index);
   }
   read_footer(index);
+}
+
+void ContainerReader::read_index_v7(const SectionHeader& index) {
+  // Per group: its frame count and each frame's payload length, checked against the walk. Every
+  // entry takes a byte of the checksummed payload, so the slots are bounded by the file.
+  auto payload = read_payload(index, "section INDX");
+  ByteReader r(payload, name_ + ": section INDX");
+  const std::uint64_t count = r.varint();
+  if (count != groups_.size())
+    fail(fmt::format("section INDX lists {} groups of frames, the file holds {} (file corrupt)",
+                     count, groups_.size()));
+  for (std::size_t g = 0; g < groups_.size(); ++g) {
+    const std::uint64_t frames = r.varint();
+    if (frames == 0 || frames > groups_[g].length / kMinFrameBytesV6)
+      fail(
+          fmt::format("section INDX gives GRUP {} {} frames; its {} bytes hold 1 to {} (file "
+                      "corrupt)",
+                      g, frames, groups_[g].length, groups_[g].length / kMinFrameBytesV6));
+    const std::size_t first = slots_.size();
+    std::uint64_t start = 0;
+    for (std::uint64_t k = 0; k < frames; ++k) {
+      const std::uint64_t length = r.varint();
+      if (length < kMinFrameBytesV6 || length > groups_[g].length - start)
+        fail(
+            fmt::format("section INDX gives frame {} of GRUP {} {} bytes; {} of the group's are "
+                        "left and a frame is at least {} (file corrupt)",
+                        k, g, length, groups_[g].length - start, kMinFrameBytesV6));
+      slots_.push_back({g, first, start, length});
+      start += length;
+    }
+    if (start != groups_[g].length)
+      fail(
+          fmt::format("section INDX gives GRUP {} frames of {} bytes, its payload is {} (file "
+                      "corrupt)",
+                      g, start, groups_[g].length));
+  }
+  if (r.remaining() != 0)
+    fail(fmt::format("section INDX has {} bytes after its entries (file corrupt)", r.remaining()));
 }
 
 void ContainerReader::read_index_v1(const SectionHeader& index) {
@@ -268,22 +324,67 @@ std::uint64_t ContainerReader::bytes_per_function() const {
 }
 
 std::uint64_t ContainerReader::frame_bytes(std::size_t i) const {
-  if (i >= frames_.size())
-    fail(fmt::format("frame {} out of range (the file has {} frames)", i, frames_.size()));
+  if (i >= frame_count())
+    fail(fmt::format("frame {} out of range (the file has {} frames)", i, frame_count()));
+  if (grouped_) return slots_[i].length;
   return end_of(frames_[i]) - frames_[i].offset;
 }
 
 std::uint64_t ContainerReader::function_count(std::size_t i) {
-  if (i >= frames_.size())
-    fail(fmt::format("frame {} out of range (the file has {} frames)", i, frames_.size()));
+  if (i >= frame_count())
+    fail(fmt::format("frame {} out of range (the file has {} frames)", i, frame_count()));
+  if (grouped_)
+    return frame_function_count(slot_payload(i), format_, fmt::format("{}: frame {}", name_, i));
   if (version_ < 3) return (frames_[i].length - kFrameFixedBytes) / function_bytes(version_);
   const std::string what = fmt::format("section FRAM {}", i);
   return frame_function_count(read_payload(frames_[i], what), format_, name_ + ": " + what);
 }
 
+std::span<const std::uint8_t> ContainerReader::slot_payload(std::size_t i) {
+  const Slot& slot = slots_[i];
+  if (cached_group_ != slot.group) {
+    cached_group_ = std::size_t(-1);
+    group_bytes_ = read_payload(groups_[slot.group], fmt::format("section GRUP {}", slot.group));
+    cached_group_ = slot.group;
+  }
+  return std::span<const std::uint8_t>(group_bytes_).subspan(slot.start, slot.length);
+}
+
+Frame ContainerReader::read_frame_v7(std::size_t i) {
+  const std::size_t first = slots_[i].first;
+  auto what = [&](std::size_t k) {
+    return fmt::format("{}: frame {} (GRUP {})", name_, k, slots_[k].group);
+  };
+  const std::size_t next = context_next_;
+  context_next_ = kNoContext;  // until this read succeeds
+  // In order, frame i − 1 of the same group left the context; else decode from the I-frame.
+  std::size_t k = next == i && i != first ? i : first;
+  for (; k <= i; ++k) {
+    const std::span<const std::uint8_t> payload = slot_payload(k);
+    if (k == first && !frame_is_intra(payload))
+      fail(
+          fmt::format("frame {} opens GRUP {} but is a P-frame (a group starts with its "
+                      "I-frame; file corrupt)",
+                      k, slots_[k].group));
+    if (k != first && frame_is_intra(payload))
+      fail(
+          fmt::format("frame {} is an I-frame inside GRUP {} (a group's frames after its first "
+                      "are P-frames; file corrupt)",
+                      k, slots_[k].group));
+    if (k == first) context_ = FrameContext{};
+    Frame f = decode_frame(payload, k, format_, what(k), &context_);
+    if (k == i) {
+      context_next_ = i + 1;
+      return f;
+    }
+  }
+  throw std::logic_error("read_frame_v7: frame not reached");
+}
+
 Frame ContainerReader::read_frame(std::size_t i) {
-  if (i >= frames_.size())
-    fail(fmt::format("frame {} out of range (the file has {} frames)", i, frames_.size()));
+  if (i >= frame_count())
+    fail(fmt::format("frame {} out of range (the file has {} frames)", i, frame_count()));
+  if (grouped_) return read_frame_v7(i);
   if (version_ >= 6) return read_frame_v6(i);
   const std::string what = fmt::format("section FRAM {}", i);
   return decode_frame(read_payload(frames_[i], what), i, format_, name_ + ": " + what);

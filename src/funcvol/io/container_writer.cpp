@@ -45,12 +45,11 @@ void ContainerWriter::write_section(std::uint32_t tag, const std::vector<std::ui
 
 void ContainerWriter::write_frame(const Frame& frame) {
   if (finished_) throw std::logic_error("ContainerWriter::write_frame after finish()");
-  const std::size_t index = frame_offsets_.size();
+  const std::size_t index = frames_;
   // Refuse here what the reader would refuse, so that a file we write is always a file we read.
   if (std::string problem = frame_problem(frame, index, format_); !problem.empty())
     throw Error(
         fmt::format("{}: cannot write frame {}: {}", file_.target().string(), index, problem));
-  const std::uint64_t offset = file_.size();
   std::vector<std::uint8_t> payload;
   try {
     // (Version 6 advances context_ only when the frame is coded.)
@@ -59,15 +58,40 @@ void ContainerWriter::write_frame(const Frame& frame) {
     throw Error(
         fmt::format("{}: cannot write frame {}: {}", file_.target().string(), index, e.what()));
   }
+  if (grouped_sections(format_.version)) {
+    // Version 7: the group's frames wait for the next I-frame (or finish) and go out as one GRUP.
+    if (frame.type == FrameType::I) write_group();
+    group_lengths_.push_back(payload.size());
+    group_.insert(group_.end(), payload.begin(), payload.end());
+    ++frames_;
+    return;
+  }
+  frame_offsets_.push_back(file_.size());
   write_section(kTagFrame, payload);
-  frame_offsets_.push_back(offset);
+  ++frames_;
+}
+
+void ContainerWriter::write_group() {
+  if (group_lengths_.empty()) return;
+  write_section(kTagGroup, group_);
+  groups_.push_back(std::move(group_lengths_));
+  group_lengths_.clear();
+  group_.clear();
 }
 
 void ContainerWriter::finish() {
   if (finished_) throw std::logic_error("ContainerWriter::finish called twice");
+  write_group();
   const std::uint64_t index_offset = file_.size();
   ByteWriter index;
-  if (framing_.compact) {
+  if (grouped_sections(format_.version)) {
+    // Version 7: per group its frame count and each frame's payload length.
+    index.varint(groups_.size());
+    for (const std::vector<std::uint64_t>& lengths : groups_) {
+      index.varint(lengths.size());
+      for (std::uint64_t length : lengths) index.varint(length);
+    }
+  } else if (framing_.compact) {
     // Version 3: the count and each FRAM section's size; offsets follow from META's end.
     index.varint(frame_offsets_.size());
     for (std::size_t k = 0; k < frame_offsets_.size(); ++k)

@@ -1,0 +1,313 @@
+// Format version 7 read and written by hand from docs/FORMAT.md ("Version 7"): the version-6 file
+// of the fuzz corpus (12 steps in two groups: skip, residual and update frames) written again as
+// version 7 holds exactly its FRAM payloads, a group's one after another in a GRUP section, and
+// INDX gives their lengths; the frames read back bit for bit. Files put together by hand (valid
+// checksums) whose groups do not start with their I-frame, or whose INDX disagrees with them, are
+// refused with one line naming the frame or the section.
+#include <gtest/gtest.h>
+#include <xxhash.h>
+
+#include <cstring>
+
+#include "io/container_fixture.h"
+
+namespace funcvol::test {
+namespace {
+
+bool contains(const std::string& s, const std::string& part) {
+  return s.find(part) != std::string::npos;
+}
+
+// Version 3's framing, by hand: tag, LEB128 length, payload, XXH32.
+struct Compact {
+  std::uint32_t tag = 0;
+  Bytes payload;
+};
+
+std::uint64_t read_varint(const Bytes& b, std::size_t& at) {
+  std::uint64_t v = 0;
+  for (int shift = 0;; shift += 7) {
+    const std::uint8_t byte = b.at(at++);
+    v |= std::uint64_t(byte & 0x7f) << shift;
+    if (!(byte & 0x80)) return v;
+  }
+}
+
+void put_varint(Bytes& b, std::uint64_t v) {
+  for (; v >= 0x80; v >>= 7) b.push_back(std::uint8_t(v | 0x80));
+  b.push_back(std::uint8_t(v));
+}
+
+std::uint32_t tag(const char (&name)[5]) {
+  return std::uint32_t(std::uint8_t(name[0])) | std::uint32_t(std::uint8_t(name[1])) << 8 |
+         std::uint32_t(std::uint8_t(name[2])) << 16 | std::uint32_t(std::uint8_t(name[3])) << 24;
+}
+
+// The sections between the 12-byte header and the 16-byte footer, each checksum checked.
+std::vector<Compact> compact_sections(const Bytes& b) {
+  std::vector<Compact> out;
+  std::size_t at = 12;
+  while (at + 16 < b.size()) {
+    Compact s;
+    s.tag = load_u32(b, at);
+    at += 4;
+    const std::uint64_t length = read_varint(b, at);
+    s.payload.assign(b.begin() + std::ptrdiff_t(at), b.begin() + std::ptrdiff_t(at + length));
+    at += length;
+    EXPECT_EQ(load_u32(b, at), XXH32(s.payload.data(), s.payload.size(), 0));
+    at += 4;
+    out.push_back(std::move(s));
+  }
+  EXPECT_EQ(at + 16, b.size());
+  return out;
+}
+
+// A whole file: header of `version`, the sections, the footer (INDX is the last section).
+Bytes file_of(std::uint32_t version, const std::vector<Compact>& sections) {
+  Bytes b = {'F', 'V', 'O', 'L', '\r', '\n', 0x1a, '\n', 0, 0, 0, 0};
+  store_le(b, 8, version, 4);
+  std::uint64_t index_at = 0;
+  for (const Compact& s : sections) {
+    index_at = b.size();
+    for (int k = 0; k < 4; ++k) b.push_back(std::uint8_t(s.tag >> (8 * k)));
+    put_varint(b, s.payload.size());
+    b.insert(b.end(), s.payload.begin(), s.payload.end());
+    const std::uint32_t h = XXH32(s.payload.data(), s.payload.size(), 0);
+    for (int k = 0; k < 4; ++k) b.push_back(std::uint8_t(h >> (8 * k)));
+  }
+  for (int k = 0; k < 8; ++k) b.push_back(std::uint8_t(index_at >> (8 * k)));
+  for (char c : std::string("FVOLEND\n")) b.push_back(std::uint8_t(c));
+  return b;
+}
+
+// Where a version-6 FRAM payload stores its budget (docs/FORMAT.md, "FRAM — one frame (version
+// 6)"), or npos where it quantises nothing and stores none.
+std::size_t budget_at(const Bytes& f) {
+  const std::uint8_t flags = f.at(0);
+  std::size_t at = 1;
+  if (flags & 8) at += 8;                    // time
+  if (flags & 64) at += 4;                   // offset
+  at += 4 + 4 + 2;                           // scale, e_max_curr, e_rms_curr
+  if (flags & 16) at += 4;                   // e^prev
+  (void)read_varint(f, at);                  // milliseconds
+  if (flags & 32) (void)read_varint(f, at);  // points
+  const std::uint64_t n = read_varint(f, at);
+  const bool update = (flags & 1) && (flags & 2);
+  return n > 0 || update ? at : std::string::npos;
+}
+
+// A group's version-6 payloads as version 7 holds them: a P-frame's budget left out where it
+// equals the group's last (bit for bit), else flagged by bit 7.
+std::vector<Bytes> as_version7(std::vector<Bytes> frames) {
+  std::uint32_t last = 0;
+  bool have = false;
+  for (Bytes& f : frames) {
+    const std::size_t at = budget_at(f);
+    if (at == std::string::npos) continue;
+    const std::uint32_t budget = load_u32(f, at);
+    if (f[0] & 1) {
+      if (have && budget == last)
+        f.erase(f.begin() + std::ptrdiff_t(at), f.begin() + std::ptrdiff_t(at + 4));
+      else
+        f[0] |= 0x80;
+    }
+    last = budget;
+    have = true;
+  }
+  return frames;
+}
+
+// Groups of frame payloads as a version-7 file: META, a GRUP per group, INDX.
+Bytes version7(const Bytes& meta, const std::vector<std::vector<Bytes>>& groups) {
+  std::vector<Compact> sections = {{tag("META"), meta}};
+  Compact index{tag("INDX"), {}};
+  put_varint(index.payload, groups.size());
+  for (const std::vector<Bytes>& frames : groups) {
+    Compact g{tag("GRUP"), {}};
+    put_varint(index.payload, frames.size());
+    for (const Bytes& f : frames) {
+      g.payload.insert(g.payload.end(), f.begin(), f.end());
+      put_varint(index.payload, f.size());
+    }
+    sections.push_back(std::move(g));
+  }
+  sections.push_back(std::move(index));
+  return file_of(7, sections);
+}
+
+class FormatV7 : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const fs::path v6 = fs::path(FUNCVOL_SOURCE_DIR) / "fuzz/corpus/container/t5v6.fvol";
+    const Bytes b6 = read_bytes(v6);
+    ASSERT_EQ(load_u32(b6, 8), 6u);
+    for (Compact& s : compact_sections(b6)) {
+      if (s.tag == tag("META")) meta = s.payload;
+      if (s.tag != tag("FRAM")) continue;
+      // A group starts at each I-frame (flags bit 0 clear).
+      if ((s.payload.at(0) & 1) == 0) groups.emplace_back();
+      groups.back().push_back(std::move(s.payload));
+    }
+    ASSERT_EQ(groups.size(), 2u);
+    for (std::vector<Bytes>& g : groups) g = as_version7(g);
+    original = read_sequence(v6);
+    Sequence again = original;
+    again.info.settings.format_version = 7;
+    write_sequence(dir / "v7.fvol", again, false);
+  }
+  TempDir dir;
+  Bytes meta;
+  std::vector<std::vector<Bytes>> groups;  // the version-6 file's FRAM payloads as version 7's
+  Sequence original;
+};
+
+TEST_F(FormatV7, AGroupIsItsFramePayloadsInOneSectionAndIndexGivesTheirLengths) {
+  const Bytes b = read_bytes(dir / "v7.fvol");
+  EXPECT_EQ(load_u32(b, 8), 7u);
+  const std::vector<Compact> s = compact_sections(b);
+  ASSERT_EQ(s.size(), 1 + groups.size() + 1);
+  EXPECT_EQ(s[0].tag, tag("META"));
+  EXPECT_EQ(s[0].payload, meta);  // META does not change with the version
+  for (std::size_t g = 0; g < groups.size(); ++g) {
+    EXPECT_EQ(s[1 + g].tag, tag("GRUP"));
+    Bytes joined;
+    for (const Bytes& f : groups[g]) joined.insert(joined.end(), f.begin(), f.end());
+    EXPECT_EQ(s[1 + g].payload, joined) << "group " << g;
+  }
+  const Compact& index = s.back();
+  EXPECT_EQ(index.tag, tag("INDX"));
+  std::size_t at = 0;
+  EXPECT_EQ(read_varint(index.payload, at), groups.size());
+  for (const std::vector<Bytes>& frames : groups) {
+    EXPECT_EQ(read_varint(index.payload, at), frames.size());
+    for (const Bytes& f : frames) EXPECT_EQ(read_varint(index.payload, at), f.size());
+  }
+  EXPECT_EQ(at, index.payload.size());
+  // The footer points at INDX.
+  EXPECT_EQ(load_u64(b, b.size() - 16), b.size() - 16 - 4 - 1 - index.payload.size() - 4);
+  // What a file built by hand from the page holds is what the writer wrote.
+  EXPECT_EQ(version7(meta, groups), b);
+  // 10 bytes or more of framing per frame, less a section per group: smaller.
+  EXPECT_LT(b.size() + 8 * (original.frames.size() - groups.size()),
+            read_bytes(fs::path(FUNCVOL_SOURCE_DIR) / "fuzz/corpus/container/t5v6.fvol").size());
+}
+
+// The encoder quantises a P-frame with its group's last budget where its own is near it, so the
+// file leaves most P-frames' budgets out: t5v7.fvol, written by `funcvol encode`.
+TEST_F(FormatV7, TheEncoderCarriesTheBudgetAndItReadsBack) {
+  const fs::path file = fs::path(FUNCVOL_SOURCE_DIR) / "fuzz/corpus/container/t5v7.fvol";
+  const Bytes b = read_bytes(file);
+  ASSERT_EQ(load_u32(b, 8), 7u);
+  const std::vector<Compact> s = compact_sections(b);
+  const Compact& index = s.back();
+  std::size_t at = 0;
+  const std::uint64_t group_count = read_varint(index.payload, at);
+  ASSERT_EQ(s.size(), group_count + 2);
+  const Sequence seq = read_sequence(file);
+  std::size_t t = 0, carried = 0, stored = 0;
+  for (std::size_t g = 0; g < group_count; ++g) {
+    const std::uint64_t frames = read_varint(index.payload, at);
+    std::size_t start = 0;
+    for (std::uint64_t k = 0; k < frames; ++k, ++t) {
+      const std::uint64_t length = read_varint(index.payload, at);
+      const Bytes f(s[1 + g].payload.begin() + std::ptrdiff_t(start),
+                    s[1 + g].payload.begin() + std::ptrdiff_t(start + length));
+      start += length;
+      const Frame& frame = seq.frames.at(t);
+      const bool quantises = !frame.functions.empty() || frame.mode == Mode::Update;
+      if (!(f[0] & 1) || !quantises) {
+        EXPECT_EQ(f[0] & 0x80, 0) << "frame " << t;
+        continue;
+      }
+      if (f[0] & 0x80) {
+        ++stored;
+        continue;
+      }
+      ++carried;  // its budget is the one of the frame before that quantised
+      std::size_t before = t;
+      while (seq.frames[--before].functions.empty() && seq.frames[before].mode != Mode::Update) {
+      }
+      EXPECT_EQ(frame.budget, seq.frames[before].budget) << "frame " << t;
+    }
+  }
+  EXPECT_GT(carried, 0u);
+  EXPECT_EQ(t, seq.frames.size());
+  (void)stored;
+}
+
+TEST_F(FormatV7, FramesReadBackBitForBitInAnyOrder) {
+  ContainerReader reader(dir / "v7.fvol");
+  ASSERT_EQ(reader.frame_count(), original.frames.size());
+  EXPECT_EQ(reader.format_version(), 7u);
+  std::vector<std::size_t> order;
+  for (std::size_t t = 0; t < original.frames.size(); ++t) order.push_back(t);
+  for (std::size_t t = original.frames.size(); t-- > 0;) order.push_back(t);
+  for (std::size_t t : {7u, 3u, 9u, 10u, 0u, 11u}) order.push_back(t);
+  for (std::size_t t : order) {
+    const Frame f = reader.read_frame(t);
+    const Frame& want = original.frames[t];
+    EXPECT_EQ(f.type, want.type) << t;
+    EXPECT_EQ(f.mode, want.mode) << t;
+    EXPECT_EQ(f.stats.evaluated, want.stats.evaluated) << t;
+    EXPECT_EQ(f.changes.size(), want.changes.size()) << t;
+    ASSERT_EQ(f.functions.size(), want.functions.size()) << t;
+    for (std::size_t j = 0; j < f.functions.size(); ++j)
+      EXPECT_EQ(std::memcmp(&f.functions[j], &want.functions[j], sizeof(Gaussian)), 0) << t;
+  }
+  // frame_bytes: each frame's payload.
+  std::size_t at = 0;
+  for (const std::vector<Bytes>& frames : groups)
+    for (const Bytes& payload : frames) EXPECT_EQ(reader.frame_bytes(at++), payload.size());
+}
+
+TEST_F(FormatV7, GroupsThatDoNotStartAtTheirIFrameOrDisagreeWithTheIndexAreRefused) {
+  auto message = [&](const Bytes& b) {
+    write_bytes(dir / "bad.fvol", b);
+    std::string m = read_error(dir / "bad.fvol");
+    EXPECT_TRUE(m.empty() || m.rfind((dir / "bad.fvol").string() + ": ", 0) == 0) << m;
+    return m;
+  };
+  // The two groups in one section: the second I-frame is inside it.
+  std::vector<std::vector<Bytes>> one = {groups[0]};
+  one[0].insert(one[0].end(), groups[1].begin(), groups[1].end());
+  const std::size_t second = groups[0].size();
+  EXPECT_TRUE(contains(message(version7(meta, one)),
+                       "frame " + std::to_string(second) + " is an I-frame inside GRUP 0"));
+  // The first group cut after its I-frame: the next section opens with a P-frame.
+  std::vector<std::vector<Bytes>> cut = {
+      {groups[0][0]}, {groups[0].begin() + 1, groups[0].end()}, groups[1]};
+  EXPECT_TRUE(contains(message(version7(meta, cut)), "frame 1 opens GRUP 1 but is a P-frame"));
+  // INDX (checksum made right) with a frame's length one byte short, and with a group too many.
+  const Bytes good = read_bytes(dir / "v7.fvol");
+  const std::vector<Compact> s = compact_sections(good);
+  ASSERT_EQ(message(good), "");
+  auto with_index = [&](std::uint64_t group_count, std::uint64_t first_length_less) {
+    std::vector<Compact> patched = s;
+    Bytes& index = patched.back().payload;
+    index.clear();
+    put_varint(index, group_count);
+    for (std::size_t g = 0; g < groups.size(); ++g) {
+      put_varint(index, groups[g].size());
+      for (std::size_t k = 0; k < groups[g].size(); ++k)
+        put_varint(index, groups[g][k].size() - (g == 0 && k == 0 ? first_length_less : 0));
+    }
+    return file_of(7, patched);
+  };
+  EXPECT_EQ(with_index(groups.size(), 0), good);
+  EXPECT_TRUE(contains(message(with_index(groups.size(), 1)),
+                       "section INDX gives GRUP 0 frames of " +
+                           std::to_string(s[1].payload.size() - 1) + " bytes, its payload is " +
+                           std::to_string(s[1].payload.size())));
+  EXPECT_TRUE(contains(message(with_index(3, 0)),
+                       "section INDX lists 3 groups of frames, the file holds 2"));
+  // A FRAM section in a version-7 file, and a GRUP section in a version-6 one.
+  {
+    std::vector<Compact> patched = s;
+    patched[1].tag = tag("FRAM");
+    EXPECT_TRUE(contains(message(file_of(7, patched)), "unexpected section 'FRAM'"));
+    EXPECT_TRUE(contains(message(file_of(6, s)), "unexpected section 'GRUP'"));
+  }
+}
+
+}  // namespace
+}  // namespace funcvol::test
