@@ -71,9 +71,10 @@ void add_info(CLI::App& app, const Globals& /*globals*/) {
     }
     std::printf(
         "functions: %llu bytes, %.2f per function; frames: %.1f bytes each besides their "
-        "functions; header, META and index: %llu bytes\n",
+        "functions; header, META and index%s: %llu bytes\n",
         static_cast<unsigned long long>(r.function_bytes), r.bytes_per_function(),
-        r.bytes_per_frame(), static_cast<unsigned long long>(r.bytes - r.frame_bytes));
+        r.bytes_per_frame(), r.format_version >= 7 ? " (and the groups' section framing)" : "",
+        static_cast<unsigned long long>(r.bytes - r.frame_bytes));
     std::printf(
         "steps=%zu functions=%llu bytes=%llu input_bytes=%llu ratio=%.4g emax=%.6g "
         "emax_abs=%.6g\n",

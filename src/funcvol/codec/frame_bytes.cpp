@@ -385,7 +385,8 @@ bool frame_is_intra(std::span<const std::uint8_t> payload) {
 void encode_frame(ByteWriter& w, const Frame& frame, std::uint32_t index, FrameFormat format,
                   FrameContext* context) {
   if (format.version >= 6) {
-    if (!context) throw std::logic_error("encode_frame: format version 6 needs a FrameContext");
+    if (!context)
+      throw std::logic_error("encode_frame: format versions 6 and 7 need a FrameContext");
     return encode_frame_v6(w, frame, index, format, *context);
   }
   if (format.version >= 4) return encode_frame_v4(w, frame, index, format);
@@ -427,7 +428,7 @@ std::vector<std::uint8_t> encode_frame(const Frame& frame, std::uint32_t index, 
 Frame decode_frame(std::span<const std::uint8_t> payload, std::size_t index, FrameFormat format,
                    const std::string& context, FrameContext* group) {
   if (format.version >= 6) {
-    if (!group) throw std::logic_error("decode_frame: format version 6 needs a FrameContext");
+    if (!group) throw std::logic_error("decode_frame: format versions 6 and 7 need a FrameContext");
     return decode_frame_v6(payload, index, format, context, *group);
   }
   if (format.version >= 4) return decode_frame_v4(payload, index, format, context);

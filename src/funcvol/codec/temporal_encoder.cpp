@@ -193,7 +193,7 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report, FitProfile* p
     rep.value_min = *lo;
     rep.value_max = *hi;
   }
-  // A candidate's bytes as the file will hold them (version 6: after the frames before it).
+  // A candidate's bytes as the file will hold them (versions 6–7: after the frames before it).
   auto bytes_of = [&](Candidate& c) {
     c.frame.stats.evaluated = std::uint32_t(c.list.size());
     FrameContext context = context_;

@@ -9,9 +9,9 @@
 // already meets is a skip frame (no functions); otherwise the residual frame (mode 1) and the
 // update frame (mode 4: refit the functions of f(t−1) that reach a point over e_th, remove those
 // that only hurt, then insert for what is left) are both encoded and the one of fewer bytes is
-// kept (bytes as the file holds them: in format version 6, coded after the group's frames before);
-// mode 3 is tried when that costs more than the group's last independent frame. Mode 2 is never
-// chosen where a P-frame could be (a skip is always fewer bytes). Unless
+// kept (bytes as the file holds them: in format versions 6–7, coded after the group's frames
+// before); mode 3 is tried when that costs more than the group's last independent frame. Mode 2 is
+// never chosen where a P-frame could be (a skip is always fewer bytes). Unless
 // EncodeOptions::smooth_iframes is off, an I-frame (mode 2 or 3) that follows a step on the same
 // points is smoothed towards that step's error (codec/iframe_smoothing), and in rate modes a mode-3
 // step is also tried as the continuation of its group (mode 2 from f(t−1), smoothed too), kept
@@ -48,7 +48,7 @@ class TemporalEncoder {
   std::vector<Gaussian> previous_;  // f(t−1): the current group's functions, I-frame first
   ValueScaling group_;              // the current I-frame's normalisation (P-frames add in it)
   std::uint64_t last_independent_bytes_ = 0;  // bytes of the group's last mode-3 frame (rate)
-  FrameContext context_;  // format version 6: the coders' state after step t − 1
+  FrameContext context_;  // format versions 6–7: the coders' state after step t − 1
   // I-frame smoothing (EncodeOptions::smooth_iframes): e(t − 1) = f(t − 1) − f̂(t − 1) in data
   // units at the points of step t − 1 (empty: none).
   std::vector<float> previous_error_;

@@ -21,7 +21,7 @@ struct FrameReport {
   Mode mode = Mode::Independent;
   std::string kind;  // frame_kind(): independent, residual, update, skip, …
   std::size_t functions = 0, updated = 0, removed = 0, evaluated = 0;
-  std::uint64_t bytes = 0;           // the frame's whole section
+  std::uint64_t bytes = 0;           // the frame's whole section (version 7: its payload)
   std::uint64_t function_bytes = 0;  // of it, the coded functions
   std::uint64_t change_bytes = 0;    // of it, an update frame's change stream
   double budget = 0, lambda_step = 0, offset = 0, scale = 1;
