@@ -9,6 +9,7 @@
 
 #include <cstring>
 
+#include "codec/format_page.h"
 #include "io/container_fixture.h"
 
 namespace funcvol::test {
@@ -24,13 +25,12 @@ struct Compact {
   Bytes payload;
 };
 
+// A varint at `at` (moved past it), read as the format page's own reading does.
 std::uint64_t read_varint(const Bytes& b, std::size_t& at) {
-  std::uint64_t v = 0;
-  for (int shift = 0;; shift += 7) {
-    const std::uint8_t byte = b.at(at++);
-    v |= std::uint64_t(byte & 0x7f) << shift;
-    if (!(byte & 0x80)) return v;
-  }
+  page::Cursor c{b, at};
+  const std::uint64_t v = c.varint();
+  at = c.at;
+  return v;
 }
 
 void put_varint(Bytes& b, std::uint64_t v) {
@@ -204,7 +204,7 @@ TEST_F(FormatV7, TheEncoderCarriesTheBudgetAndItReadsBack) {
   const std::uint64_t group_count = read_varint(index.payload, at);
   ASSERT_EQ(s.size(), group_count + 2);
   const Sequence seq = read_sequence(file);
-  std::size_t t = 0, carried = 0, stored = 0;
+  std::size_t t = 0, carried = 0;
   for (std::size_t g = 0; g < group_count; ++g) {
     const std::uint64_t frames = read_varint(index.payload, at);
     std::size_t start = 0;
@@ -219,11 +219,8 @@ TEST_F(FormatV7, TheEncoderCarriesTheBudgetAndItReadsBack) {
         EXPECT_EQ(f[0] & 0x80, 0) << "frame " << t;
         continue;
       }
-      if (f[0] & 0x80) {
-        ++stored;
-        continue;
-      }
-      ++carried;  // its budget is the one of the frame before that quantised
+      if (f[0] & 0x80) continue;  // stored: a budget of its own
+      ++carried;                  // its budget is the one of the frame before that quantised
       std::size_t before = t;
       while (seq.frames[--before].functions.empty() && seq.frames[before].mode != Mode::Update) {
       }
@@ -232,7 +229,6 @@ TEST_F(FormatV7, TheEncoderCarriesTheBudgetAndItReadsBack) {
   }
   EXPECT_GT(carried, 0u);
   EXPECT_EQ(t, seq.frames.size());
-  (void)stored;
 }
 
 TEST_F(FormatV7, FramesReadBackBitForBitInAnyOrder) {

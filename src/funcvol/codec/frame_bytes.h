@@ -7,10 +7,9 @@
 // within a group — the streams' models carry from frame to frame, and a P-frame's header leaves
 // out what the frames before it fix (FrameContext). Version 7: version 6's payload, a P-frame's
 // budget left out where it is its group's last (the container puts a group in one section). The
-// one serialisation of
-// a Frame: the container writes and reads it, and the frame messages between MPI ranks
-// (codec/frame_message) carry it, so the two cannot drift apart. No file I/O; decoders check
-// every count against the bytes present before sizing anything by it.
+// one serialisation of a Frame: the container writes and reads it, and the frame messages between
+// MPI ranks (codec/frame_message) carry it, so the two cannot drift apart. No file I/O; decoders
+// check every count against the bytes present before sizing anything by it.
 #pragma once
 #include <cstdint>
 #include <span>
@@ -68,8 +67,8 @@ struct FrameContext {
   StreamModels models;
   double offset = 0;
   std::uint64_t list_size = 0;  // |L(t)| of the last frame coded
-  float budget =
-      0;  // the last quantisation budget of the group (0: none yet; version 7 carries it)
+  // The group's last quantisation budget (0: none yet); version 7 carries it to P-frames.
+  float budget = 0;
   bool started = false;  // a frame of the group has been coded (a P-frame needs one)
 };
 
