@@ -76,7 +76,7 @@ int main(int argc, char** argv) {
       // The change stream comes first and moves the group's models too (not counted here).
       if (f.mode == Mode::Update) (void)encode_changes(f.changes, f.base, rotated, &group.models);
       if (f.functions.empty()) continue;
-      const Quantiser q(f.budget, rotated);
+      const Quantiser q(f.budget, quant_rules_for(reader.info().settings));
       const std::vector<SymbolRow> rows = function_symbols(f.functions, q);
       functions += rows.size();
       range += encode_functions(f.functions, q).size();

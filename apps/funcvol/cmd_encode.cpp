@@ -171,14 +171,15 @@ void add_encode(CLI::App& app, const Globals& globals) {
       ->capture_default_str()
       ->check(CLI::IsMember(choices<Basis>()));
   sub->add_option("--format-version", args->request.format_version,
-                  "7: quantised, range-coded functions with update and skip frames, coded "
+                  "default 7, or 8 with --basis oriented. 8: as 7 with the oriented basis's "
+                  "rotations and centres on coarser steps that keep the same bound (oriented "
+                  "only); 7: quantised, range-coded functions with update and skip frames, coded "
                   "within each group of frames, one section per group (smallest files); 6: the "
                   "same with a section per frame, readable by funcvol 0.6; 4: frame by frame, "
                   "readable by funcvol 0.3–0.5 (5 with --axis-scale: 4 with axis weights); 3: "
                   "without update frames; 1 (axis) or 2 (oriented): float32 parameters, readable "
                   "by funcvol 0.1")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 7));
+      ->check(CLI::Range(1, 8));
   sub->add_option("--axis-scale", args->axis_scale,
                   "SX,SY,SZ: weigh the axes before fitting, for axes in different units "
                   "(longitude, latitude in degrees, depth in metres: e.g. 1,1,0.01); stored in "
@@ -193,12 +194,12 @@ void add_encode(CLI::App& app, const Globals& globals) {
                               EncodeOptions{}.min_guarded_functions))
       ->capture_default_str();
   sub->add_option("--quant-budget", args->quant_budget,
-                  "β, formats 3–7: quantising one function may cost at most β·e_th in e_max; later "
+                  "β, formats 3–8: quantising one function may cost at most β·e_th in e_max; later "
                   "functions correct it (larger: fewer bytes per function, more functions)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1.0));
   sub->add_flag("--no-code-economy", args->no_code_economy,
-                "formats 3–7: keep every function's nearest codes instead of moving them to "
+                "formats 3–8: keep every function's nearest codes instead of moving them to "
                 "cheaper ones where the error bound allows (larger files; for comparison)");
   sub->add_flag("--no-smooth-iframes", args->no_smooth_iframes,
                 "fit I-frames to their step alone: without it, a few small functions make an "

@@ -257,7 +257,7 @@ def test_bad_arguments_raise_value_error(encoded, tmp_path):
         funcvol.encode(points, values, str(tmp_path / "x.fvol"), colour="red")
     with pytest.raises(ValueError, match="format_version 2 holds the oriented basis only"):
         funcvol.encode(points, values, str(tmp_path / "x.fvol"), format_version=2)
-    with pytest.raises(ValueError, match="quant_budget applies to format versions 3 to 7"):
+    with pytest.raises(ValueError, match="quant_budget applies to format versions 3 to 8"):
         funcvol.encode(points, values, str(tmp_path / "x.fvol"), format_version=1,
                        quant_budget=0.2)
     with pytest.raises(ValueError, match="progress must be callable"):

@@ -480,8 +480,18 @@ TEST_F(Cli, OrientedBasisWritesVersion2AndVerifiesOnEveryPoint) {
   EXPECT_EQ(version(p("a.fvol")), 1u);
   ASSERT_EQ(run("encode " + p("t") + " -o " + p("o3.fvol") + " --basis oriented --norm l2").code,
             0);
-  EXPECT_EQ(version(p("o3.fvol")), 7u);
+  EXPECT_EQ(version(p("o3.fvol")), 8u);  // the oriented basis's default
   EXPECT_EQ(run("verify " + p("o3.fvol") + " " + p("t")).code, 0);
+  ASSERT_EQ(run("encode " + p("t") + " -o " + p("o7.fvol") +
+                " --basis oriented --norm l2 --format-version 7")
+                .code,
+            0);
+  EXPECT_EQ(version(p("o7.fvol")), 7u);
+  EXPECT_EQ(run("verify " + p("o7.fvol") + " " + p("t")).code, 0);
+  // Version 8 is the oriented basis's only.
+  const Result axis8 = run("encode " + p("t") + " -o " + p("b.fvol") + " --format-version 8");
+  EXPECT_EQ(axis8.code, 1) << axis8.err;
+  EXPECT_NE(axis8.err.find("8 holds the oriented basis only"), std::string::npos) << axis8.err;
   // Each older layout holds one basis only.
   const Result wrong = run("encode " + p("t") + " -o " + p("b.fvol") + " --format-version 2");
   EXPECT_EQ(wrong.code, 1) << wrong.err;

@@ -114,8 +114,11 @@ TEST(CodeEconomy, EstimatedBitsFollowTheIntegerCode) {
 TEST(FunctionStream, OneRowIsFunctionSymbolsRowAndDecodesBack) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(0, 1);
-  for (const bool rotated : {false, true}) {
-    const Quantiser q(0.004f, rotated);
+  for (const QuantRules rules :
+       {QuantRules{false, RotatedSteps::Principal}, QuantRules{true, RotatedSteps::Legacy},
+        QuantRules{true, RotatedSteps::Principal}}) {
+    const bool rotated = rules.rotated;
+    const Quantiser q(0.004f, rules);
     std::vector<Gaussian> fns;
     for (int i = 0; i < 200; ++i) {
       Gaussian g;

@@ -137,7 +137,7 @@ TEST(ContinuousTime, AppendedFunctionsFadeInAndIFramesBlend) {
 // and the new one fades in where it is, after the list.
 TEST(ContinuousTime, AReplacementThatJumpsIsCrossFaded) {
   const float budget = 0.02f;
-  const Quantiser q(budget, false);
+  const Quantiser q(budget, QuantRules{});
   const std::vector<Gaussian> list = {q.snap({0.8f, {0.3f, 0.5f, 0.5f}, {0.05f, 0.05f, 0.05f}}),
                                       q.snap({0.4f, {0.6f, 0.5f, 0.5f}, {0.05f, 0.05f, 0.05f}})};
   const Gaussian near = q.snap({0.8f, {0.31f, 0.5f, 0.5f}, {0.05f, 0.05f, 0.05f}});
@@ -150,7 +150,7 @@ TEST(ContinuousTime, AReplacementThatJumpsIsCrossFaded) {
   next.budget = budget;
   next.base = 2;
   next.changes = {replacement(0, list[0], near, q), replacement(1, list[1], far, q)};
-  const std::vector<Gaussian> mid = interpolated_list(list, next, 0.25, false, "test");
+  const std::vector<Gaussian> mid = interpolated_list(list, next, 0.25, QuantRules{}, "test");
   ASSERT_EQ(mid.size(), 3u);
   EXPECT_NEAR(mid[0].center.x, 0.25 * near.center.x + 0.75 * list[0].center.x, 1e-6);
   EXPECT_EQ(mid[1].center.x, list[1].center.x);

@@ -25,7 +25,7 @@ using namespace page;  // NOLINT: the test reads the page
 Frame quantised_frame(std::uint32_t seed, std::size_t n, float budget) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(0, 1);
-  const Quantiser q(budget, false);
+  const Quantiser q(budget, QuantRules{});
   Frame f;
   f.type = FrameType::P;
   f.mode = Mode::Residual;
@@ -167,7 +167,7 @@ TEST(RangeCoder, RoundTripsIntegersOfEveryMagnitudeAndBits) {
 
 TEST(FunctionStream, AShortStreamOrAnImpossibleCountIsRefused) {
   const Frame f = quantised_frame(4, 200, 0.05f);
-  const Quantiser q(f.budget, false);
+  const Quantiser q(f.budget, QuantRules{});
   const Bytes stream = encode_functions(f.functions, q);
   EXPECT_EQ(decode_functions(stream, 200, q, "s").size(), 200u);
   const Bytes half(stream.begin(), stream.begin() + std::ptrdiff_t(stream.size() / 2));

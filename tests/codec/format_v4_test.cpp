@@ -29,7 +29,7 @@ bool same(const Gaussian& a, const Gaussian& b) { return std::memcmp(&a, &b, siz
 // three appended.
 struct UpdateCase {
   float budget = 0.025f;
-  Quantiser q{budget, false};
+  Quantiser q{budget, QuantRules{}};
   std::vector<Gaussian> before = random_functions(1, 12, q);
   std::vector<Gaussian> now = before;  // what L(t) is, by construction
   Frame frame;
@@ -125,7 +125,7 @@ TEST(FormatV4, AnUpdateFrameDecodedByHandFromTheFormatPage) {
   const Frame back = decode_frame(payload, 7, kAxis, "frame");
   ASSERT_EQ(back.changes.size(), 4u);
   EXPECT_TRUE(back.changes[2].removed);
-  const std::vector<Gaussian> built = next_list(c.before, back, false, "frame");
+  const std::vector<Gaussian> built = next_list(c.before, back, QuantRules{}, "frame");
   ASSERT_EQ(built.size(), c.now.size());
   for (std::size_t j = 0; j < built.size(); ++j) EXPECT_TRUE(same(built[j], c.now[j])) << j;
 }
@@ -191,7 +191,7 @@ TEST(FormatV4, EveryCutAndFlipOfAnUpdateFrameIsOneErrorOrAnotherValidFrame) {
     try {
       const Frame f = decode_frame(b, 7, kAxis, "flip");
       // A frame that decodes either builds a list from L(t−1) or says why it cannot.
-      (void)next_list(c.before, f, false, "flip");
+      (void)next_list(c.before, f, QuantRules{}, "flip");
       ++valid;
     } catch (const Error&) {
     }
@@ -223,7 +223,7 @@ TEST(FormatV4, TheFrameRulesOfMode4) {
   Frame wrong = c.frame;
   wrong.base = 11;
   try {
-    (void)next_list(c.before, wrong, false, "frame 1");
+    (void)next_list(c.before, wrong, QuantRules{}, "frame 1");
     ADD_FAILURE() << "a base of 11 applied to a list of 12";
   } catch (const Error& e) {
     EXPECT_TRUE(has(e.what(), "changes a list of 11 functions, but the step before has 12"))

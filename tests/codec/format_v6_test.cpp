@@ -31,7 +31,7 @@ bool same(const Gaussian& a, const Gaussian& b) { return std::memcmp(&a, &b, siz
 // The group: frames 0–3 and the I-frame 4, with the list L(t) each leaves.
 struct Group {
   float budget = 0.025f;
-  Quantiser q{budget, false};
+  Quantiser q{budget, QuantRules{}};
   std::vector<Frame> frames;
   std::vector<std::vector<Gaussian>> lists;
 
@@ -204,8 +204,8 @@ TEST(FormatV6, AGroupDecodedByHandFromTheFormatPage) {
     EXPECT_EQ(back.base, g.frames[t].base) << t;
     EXPECT_EQ(back.offset, g.frames[t].offset) << t;
     EXPECT_EQ(back.mode, g.frames[t].mode) << t;
-    built =
-        t == 0 || back.type == FrameType::I ? back.functions : next_list(built, back, false, "f");
+    built = t == 0 || back.type == FrameType::I ? back.functions
+                                                : next_list(built, back, QuantRules{}, "f");
     ASSERT_EQ(built.size(), g.lists[t].size());
     for (std::size_t j = 0; j < built.size(); ++j) EXPECT_TRUE(same(built[j], g.lists[t][j]));
   }
@@ -287,7 +287,7 @@ TEST(FormatV6, EveryCutAndFlipOfAnUpdateFrameIsOneErrorOrAnotherValidFrame) {
     FrameContext c = after0;
     try {
       const Frame f = decode_frame(b, 1, kV6, "flip", &c);
-      if (f.type == FrameType::P) (void)next_list(g.lists[0], f, false, "flip");
+      if (f.type == FrameType::P) (void)next_list(g.lists[0], f, QuantRules{}, "flip");
       ++valid;
     } catch (const Error&) {
     }

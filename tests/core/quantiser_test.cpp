@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -31,6 +32,17 @@ Gaussian random_function(std::mt19937& rng, bool rotated) {
   return g;
 }
 
+// The three rule sets: the axis basis (alike in every version), the oriented basis in versions
+// 3–7 and in version 8 (rotation steps from the eigenvalue bound, μ on the function's own axes).
+struct Rules {
+  const char* name;
+  QuantRules rules;
+  unsigned seed;
+};
+const Rules kRules[] = {{"axis", {false, RotatedSteps::Principal}, 3},
+                        {"oriented, versions 3-7", {true, RotatedSteps::Legacy}, 7},
+                        {"oriented, version 8", {true, RotatedSteps::Principal}, 9}};
+
 bool same_bits(const Gaussian& a, const Gaussian& b) {
   return a.weight == b.weight && a.center == b.center && a.sigma == b.sigma &&
          a.rotation == b.rotation && std::signbit(a.weight) == std::signbit(b.weight);
@@ -48,9 +60,11 @@ double angle_between(Quatf a, Quatf b) {
 }
 
 TEST(Quantiser, EveryParameterIsWithinHalfItsStep) {
-  for (bool rotated : {false, true}) {
-    std::mt19937 rng(rotated ? 7 : 3);
-    const Quantiser q(0.5 * 0.05, rotated);
+  for (const Rules& rules : kRules) {
+    SCOPED_TRACE(rules.name);
+    const bool rotated = rules.rules.rotated;
+    std::mt19937 rng(rules.seed);
+    const Quantiser q(0.5 * 0.05, rules.rules);
     for (int i = 0; i < 5000; ++i) {
       const Gaussian g = random_function(rng, rotated);
       const QuantCodes c = q.quantise(g);
@@ -65,9 +79,12 @@ TEST(Quantiser, EveryParameterIsWithinHalfItsStep) {
       for (int a = 0; a < 3; ++a)
         EXPECT_LE(std::abs(std::log(double(s.sigma[a])) - std::log(double(g.sigma[a]))),
                   0.5 * ds * (1 + 1e-4) + 1e-7);
+      // μ's codes lie on the world axes, or (version 8, rotated) on the function's own.
+      const Vec3 moved = to_double(s.center) - to_double(g.center);
+      const bool own = rules.rules.steps == RotatedSteps::Principal && !s.axis_aligned();
+      const Vec3 along = own ? s.axes().to_local(moved) : moved;
       for (int a = 0; a < 3; ++a)
-        EXPECT_LE(std::abs(double(s.center[a]) - g.center[a]),
-                  0.5 * q.centre_step(lambda, s.sigma, a) * (1 + 1e-4) + 1e-7);
+        EXPECT_LE(std::abs(along[a]), 0.5 * q.centre_step(lambda, s.sigma, a) * (1 + 1e-4) + 1e-7);
       if (rotated) {  // ε ≤ ‖δr‖ ≤ (√3/2)·Δ_r
         EXPECT_LE(angle_between(s.rotation, g.rotation),
                   0.5 * std::sqrt(3.0) * q.rotation_step(lambda, s.sigma) * (1 + 1e-3) + 1e-6);
@@ -77,10 +94,12 @@ TEST(Quantiser, EveryParameterIsWithinHalfItsStep) {
 }
 
 TEST(Quantiser, SnappingTwiceChangesNothing) {
-  for (bool rotated : {false, true}) {
-    std::mt19937 rng(rotated ? 11 : 5);
+  for (const Rules& rules : kRules) {
+    SCOPED_TRACE(rules.name);
+    const bool rotated = rules.rules.rotated;
+    std::mt19937 rng(rules.seed + 100);
     for (double budget : {1e-4, 0.025, 0.5}) {
-      const Quantiser q(budget, rotated);
+      const Quantiser q(budget, rules.rules);
       for (int i = 0; i < 3000; ++i) {
         const Gaussian s = q.snap(random_function(rng, rotated));
         ASSERT_TRUE(same_bits(q.snap(s), s)) << "budget " << budget << " function " << i;
@@ -90,8 +109,81 @@ TEST(Quantiser, SnappingTwiceChangesNothing) {
   }
 }
 
+// Far out and wide (an encoder's clamps at work: μ beyond [−4, 4], σ up to 10): snapping is still
+// idempotent, and the decoded centre stays inside what a decoder accepts (|μ_a| ≤ 8).
+TEST(Quantiser, FarAndWideFunctionsSnapOnce) {
+  for (const Rules& rules : kRules) {
+    SCOPED_TRACE(rules.name);
+    std::mt19937 rng(rules.seed + 200);
+    std::uniform_real_distribution<double> u(0, 1);
+    const Quantiser q(0.025, rules.rules);
+    for (int i = 0; i < 3000; ++i) {
+      Gaussian g = random_function(rng, rules.rules.rotated);
+      for (int a = 0; a < 3; ++a) {
+        g.center[a] = float(-6 + 12 * u(rng));
+        g.sigma[a] = float(std::exp(std::log(0.01) + u(rng) * std::log(1000.0)));  // … 10
+      }
+      const Gaussian s = q.snap(g);
+      ASSERT_TRUE(same_bits(q.snap(s), s)) << "function " << i;
+      for (int a = 0; a < 3; ++a) EXPECT_LE(std::abs(s.center[a]), 8.f);
+    }
+  }
+}
+
+// Version 8's decoding of a rotated function, written out from docs/FORMAT.md ("Quantisation",
+// "Version 8") without core/quantiser: the same float32 function, bit for bit.
+Gaussian decode_v8_by_hand(const QuantCodes& c, float budget) {
+  const double e = 2.718281828459045, s = double(budget) / 10, sqrt3 = std::sqrt(3.0);
+  const double dl = 2 * s;
+  Gaussian g;
+  g.weight = float(double(c.lambda) * dl);
+  const double l = double(std::abs(c.lambda)) * dl;
+  const double ds = std::clamp(3 * e * s / l, 1.0 / 65536, 0.25);
+  for (int a = 0; a < 3; ++a) g.sigma[a] = float(std::exp(double(c.sigma[std::size_t(a)]) * ds));
+  const double lo = std::min({g.sigma.x, g.sigma.y, g.sigma.z});
+  const double hi = std::max({g.sigma.x, g.sigma.y, g.sigma.z});
+  const double rho = hi / lo;
+  const double gr = std::min(rho * rho - 1, 2 / sqrt3 * (rho - 1 / rho));
+  const double dr = gr > 0 ? std::clamp(6 * e * s / (sqrt3 * l * gr), 1.0 / 65536, 0.25) : 0.25;
+  double m[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  if (c.rotation[0] || c.rotation[1] || c.rotation[2]) {
+    const double r[3] = {double(c.rotation[0]) * dr, double(c.rotation[1]) * dr,
+                         double(c.rotation[2]) * dr};
+    const double theta = std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
+    const double k = std::sin(0.5 * theta) / theta;
+    g.rotation = {float(std::cos(0.5 * theta)), float(r[0] * k), float(r[1] * k), float(r[2] * k)};
+    double w = g.rotation.w, x = g.rotation.x, y = g.rotation.y, z = g.rotation.z;
+    const double n = std::sqrt(w * w + x * x + y * y + z * z);
+    w /= n, x /= n, y /= n, z /= n;
+    const double r3[3][3] = {{1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)},
+                             {2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)},
+                             {2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)}};
+    std::copy(&r3[0][0], &r3[0][0] + 9, &m[0][0]);
+  }
+  const double cm = std::min(1.0, 6 * std::sqrt(e) * s / (sqrt3 * l));
+  double u[3];
+  for (int a = 0; a < 3; ++a)
+    u[a] = double(c.centre[std::size_t(a)]) * std::max(cm * g.sigma[a], 1.0 / 1048576);
+  for (int a = 0; a < 3; ++a) g.center[a] = float(m[a][0] * u[0] + m[a][1] * u[1] + m[a][2] * u[2]);
+  return g;
+}
+
+TEST(Quantiser, Version8DecodesAsTheFormatPageSays) {
+  std::mt19937 rng(21);
+  const Quantiser q(0.025, {true, RotatedSteps::Principal});
+  int rotated = 0;
+  for (int i = 0; i < 3000; ++i) {
+    const Gaussian g = random_function(rng, i % 4 != 0);  // some stay axis-aligned
+    const QuantCodes c = q.quantise(g);
+    if (c.lambda == 0) continue;
+    rotated += !q.dequantise(c).axis_aligned();
+    ASSERT_TRUE(same_bits(decode_v8_by_hand(c, q.budget()), q.dequantise(c))) << "function " << i;
+  }
+  EXPECT_GT(rotated, 1500);
+}
+
 TEST(Quantiser, AFunctionUnderHalfALambdaStepVanishes) {
-  const Quantiser q(0.01, false);
+  const Quantiser q(0.01, {});
   const Gaussian tiny{float(0.49 * q.lambda_step()), {0.5f, 0.5f, 0.5f}, {0.1f, 0.1f, 0.1f}};
   EXPECT_EQ(q.quantise(tiny).lambda, 0);
   EXPECT_EQ(q.snap(tiny).weight, 0.f);
@@ -101,7 +193,7 @@ TEST(Quantiser, AFunctionUnderHalfALambdaStepVanishes) {
 TEST(Quantiser, NonFiniteParametersCodeToBoundedValues) {
   // A diverged LM fit may hand NaN or ∞ to snap before the fitter discards it: no undefined
   // conversion, and the codes stay within what a decoder accepts.
-  const Quantiser q(0.025, true);
+  const Quantiser q(0.025, {true, RotatedSteps::Principal});
   const float nan = std::numeric_limits<float>::quiet_NaN(),
               inf = std::numeric_limits<float>::infinity();
   for (const Gaussian& g :
@@ -119,21 +211,22 @@ TEST(Quantiser, NonFiniteParametersCodeToBoundedValues) {
 }
 
 TEST(Quantiser, TheBudgetIsFloat32SoEncoderAndDecoderAgree) {
-  const Quantiser a(0.1, false), b(double(float(0.1)), false);
+  const Quantiser a(0.1, {}), b(double(float(0.1)), {});
   EXPECT_EQ(a.budget(), b.budget());
   EXPECT_EQ(a.lambda_step(), b.lambda_step());
-  EXPECT_THROW(Quantiser(0, false), std::invalid_argument);
-  EXPECT_THROW(Quantiser(std::nan(""), true), std::invalid_argument);
+  EXPECT_THROW(Quantiser(0, {}), std::invalid_argument);
+  EXPECT_THROW(Quantiser(std::nan(""), {true, RotatedSteps::Principal}), std::invalid_argument);
 }
 
 // The stated fraction: max over space of |φ_q − φ| is at most ≈ b (first order; the measured
 // worst ratio is printed). Sampled on a grid of 41³ points over ±4σ of each function's axes, so
 // the sample sees the extremes of every term (t = 0, 1, √2).
 TEST(Quantiser, QuantisingAFunctionCostsAtMostItsBudget) {
-  for (bool rotated : {false, true}) {
-    std::mt19937 rng(rotated ? 17 : 13);
+  for (const Rules& rules : kRules) {
+    const bool rotated = rules.rules.rotated;
+    std::mt19937 rng(rules.seed + 10);
     const double budget = 0.025;
-    const Quantiser q(budget, rotated);
+    const Quantiser q(budget, rules.rules);
     double worst_ratio = 0;
     for (int i = 0; i < 150; ++i) {
       const Gaussian g = random_function(rng, rotated);
@@ -151,8 +244,8 @@ TEST(Quantiser, QuantisingAFunctionCostsAtMostItsBudget) {
           }
       worst_ratio = std::max(worst_ratio, worst / budget);
     }
-    std::printf("[ measured ] %s basis: max |φ_q − φ| = %.3f·b over 150 random functions\n",
-                rotated ? "oriented" : "axis", worst_ratio);
+    std::printf("[ measured ] %s: max |φ_q − φ| = %.3f·b over 150 random functions\n", rules.name,
+                worst_ratio);
     EXPECT_LE(worst_ratio, 1.1);
     EXPECT_GT(worst_ratio, 0.2);  // the steps are not needlessly fine either
   }

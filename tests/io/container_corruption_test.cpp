@@ -124,10 +124,10 @@ TEST_F(ContainerCorruption, TextModeCopyIsRecognised) {
 
 TEST_F(ContainerCorruption, NewerFormatVersionIsNamed) {
   Bytes b = good;
-  store_le(b, 8, 8, 4);
-  EXPECT_TRUE(contains(reject(b), "format version 8 is newer than this funcvol reads (up to 7)"));
-  // Versions 3 to 7 frame their sections differently: the version-1 META does not read as one.
-  for (std::uint64_t v : {3, 4, 5, 6, 7}) {
+  store_le(b, 8, 9, 4);
+  EXPECT_TRUE(contains(reject(b), "format version 9 is newer than this funcvol reads (up to 8)"));
+  // Versions 3 to 8 frame their sections differently: the version-1 META does not read as one.
+  for (std::uint64_t v : {3, 4, 5, 6, 7, 8}) {
     store_le(b, 8, v, 4);
     EXPECT_TRUE(contains(reject(b), "section META")) << "version " << v;
   }
@@ -329,7 +329,8 @@ TEST_P(ContainerCorruptionV3, EverySingleBitFlipIsRejected) {
 INSTANTIATE_TEST_SUITE_P(Files, ContainerCorruptionV3,
                          ::testing::Values(std::pair<const char*, std::uint32_t>{"t4q.fvol", 3},
                                            std::pair<const char*, std::uint32_t>{"t5v6.fvol", 6},
-                                           std::pair<const char*, std::uint32_t>{"t5v7.fvol", 7}),
+                                           std::pair<const char*, std::uint32_t>{"t5v7.fvol", 7},
+                                           std::pair<const char*, std::uint32_t>{"t5o8.fvol", 8}),
                          [](const auto& info) {
                            return "Version" + std::to_string(info.param.second);
                          });

@@ -303,6 +303,9 @@ TEST_F(FormatV7, GroupsThatDoNotStartAtTheirIFrameOrDisagreeWithTheIndexAreRefus
     EXPECT_TRUE(contains(message(file_of(7, patched)), "unexpected section 'FRAM'"));
     EXPECT_TRUE(contains(message(file_of(6, s)), "unexpected section 'GRUP'"));
   }
+  // Version 8 is version 7 for the oriented basis only: this axis-aligned file called 8 is refused.
+  EXPECT_TRUE(
+      contains(message(file_of(8, s)), "settings.basis is axis but the file is format version 8"));
 }
 
 }  // namespace

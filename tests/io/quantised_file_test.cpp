@@ -155,6 +155,13 @@ TEST(QuantisedFile, BoundHoldsOnEveryPointFromTheFileAlone) {
         Case{"scattered, oriented, version 3", true, Basis::Oriented, 3, Modes::Paper},
         Case{"grid, axis, version 6", false, Basis::Axis, 6},
         Case{"scattered, oriented, version 7", true, Basis::Oriented, 7},
+        Case{"scattered, oriented, version 8", true, Basis::Oriented, 8},
+        Case{"grid, oriented, x weighted, version 8",
+             false,
+             Basis::Oriented,
+             8,
+             Modes::Rate,
+             {4, 1, 1}},
         Case{"grid, axis, paper modes, version 6", false, Basis::Axis, 6, Modes::Paper},
         Case{
             "grid, axis, z weighted, version 7", false, Basis::Axis, 7, Modes::Rate, {1, 1, 0.01}}})

@@ -55,7 +55,7 @@ TEST(PFrameCache, SteppingForwardExtendsAndEqualsARebuild) {
 TEST(PFrameCache, UpdateFramesLeaveTheGridAFreshEvaluationWouldMake) {
   Sequence s = testing::synthetic_sequence(40, 0, 0, 8);
   const float budget = 0.02f;
-  const Quantiser q(budget, false);
+  const Quantiser q(budget, QuantRules{});
   Frame& i = s.frames[0];
   for (Gaussian& g : i.functions) g = q.snap(g);
   i.budget = budget;
@@ -79,15 +79,16 @@ TEST(PFrameCache, UpdateFramesLeaveTheGridAFreshEvaluationWouldMake) {
     f.changes.push_back(removal);
     f.functions = {q.snap(Gaussian{0.3f, {0.5f, 0.4f, 0.6f}, {0.1f, 0.1f, 0.1f}})};
     s.frames.push_back(f);
-    list = next_list(list, f, false, "test");
+    list = next_list(list, f, QuantRules{}, "test");
   }
   PFrameCache walking;
   for (std::size_t t = 1; t < s.frames.size(); ++t) {
     const CacheUpdate u = walking.prepare(s, t);
     if (t >= 2) {  // extended by frame t − 1: its old functions out, the new in
       EXPECT_EQ(u.kind, CacheUpdate::Kind::Extended);
-      EXPECT_EQ(u.functions_added,
-                list_difference(s.functions_for(t - 2), s.frames[t - 1], false, "test").size());
+      EXPECT_EQ(
+          u.functions_added,
+          list_difference(s.functions_for(t - 2), s.frames[t - 1], QuantRules{}, "test").size());
     }
     const std::vector<double> expected = s.evaluate_grid(t - 1, walking.world_grid());
     const ValueGrid& g = *walking.grid();

@@ -75,10 +75,11 @@ CodeEconomyReport economise_codes(std::span<Gaussian> functions, const Quantiser
         SymbolRow moved = row;
         moved[std::size_t(column)] = target;
         Gaussian candidate = function_of_row(prev, moved, q);
-        if (column <= 3) {
-          // A new σ: keep μ and the rotation where they were, on the steps the new σ sets.
+        if (column <= 6) {
+          // A new σ or rotation: keep μ (and with a new σ the rotation) where it was, on the
+          // steps the new shape sets (version 8 codes a rotated μ on the function's own axes).
           for (int a = 0; a < 3; ++a) candidate.center[a] = g.center[a];
-          candidate.rotation = g.rotation;
+          if (column <= 3) candidate.rotation = g.rotation;
           candidate = q.snap(candidate);
         }
         if (!same(q.snap(candidate), candidate)) continue;  // not a code the stream can hold

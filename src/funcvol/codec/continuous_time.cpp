@@ -84,13 +84,13 @@ bool moves_smoothly(const Gaussian& a, const Gaussian& b) {
 }
 
 std::vector<Gaussian> interpolated_list(const std::vector<Gaussian>& list, const Frame& next,
-                                        double s, bool rotated, const std::string& context) {
+                                        double s, QuantRules rules, const std::string& context) {
   if (next.type != FrameType::P)
     throw std::logic_error("interpolated_list: step t + 1 is an I-frame (blend the steps)");
   std::vector<Gaussian> out = list;
   std::vector<Gaussian> faded_in;  // replacements that do not move smoothly (appended below)
   if (next.mode == Mode::Update) {
-    for (const AppliedChange& c : applied_changes(list, next, rotated, context)) {
+    for (const AppliedChange& c : applied_changes(list, next, rules, context)) {
       Gaussian& g = out[c.index];
       if (c.removed) {
         g.weight = float(double(g.weight) * (1 - s));
@@ -127,9 +127,8 @@ TimeField field_at_time(const Sequence& sequence, double time) {
   if (s == 0) return out;
   const Frame& next = sequence.frames[t + 1];
   if (next.type == FrameType::P) {
-    out.functions =
-        interpolated_list(out.functions, next, s, sequence.info.settings.basis == Basis::Oriented,
-                          "step " + std::to_string(t + 1));
+    out.functions = interpolated_list(out.functions, next, s, sequence.quant_rules(),
+                                      "step " + std::to_string(t + 1));
     return out;
   }
   for (Gaussian& g : out.functions) g.weight = float(double(g.weight) * (1 - s));

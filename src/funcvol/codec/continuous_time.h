@@ -38,7 +38,7 @@ bool moves_smoothly(const Gaussian& a, const Gaussian& b);
 // the appended ones, with λ·s. Throws Error (starting with `context`) when next's changes do not
 // apply.
 std::vector<Gaussian> interpolated_list(const std::vector<Gaussian>& list, const Frame& next,
-                                        double s, bool rotated, const std::string& context);
+                                        double s, QuantRules rules, const std::string& context);
 
 // The field at `time` as one sum: f(time, x) = offset + scale · Σ φ_j(unit(x)) over `functions`.
 // Within a group: the interpolated list in the I-frame's normalisation. Across an I-frame: both

@@ -28,43 +28,50 @@ EncodeOptions EncodeRequest::options() const {
   s.norm = choice<Norm>(norm, "norm");
   s.pframe_norm = choice<Norm>(pframe_norm, "pframe_norm");
   s.temporal = choice<Temporal>(temporal, "temporal");
-  if (format_version < 1 || format_version > 7)
+  s.basis = choice<Basis>(basis, "basis");
+  const bool oriented = s.basis == Basis::Oriented;
+  // Version 8 is version 7 with the oriented basis's steps from tighter bounds: exactly the
+  // quantised oriented files.
+  const std::uint32_t version = format_version != 0 ? format_version : oriented ? 8 : 7;
+  if (version > 8)
     throw OptionError("format_version",
-                      "must be 1, 2, 3, 4, 5, 6 or 7, got " + std::to_string(format_version));
+                      "must be 1, 2, 3, 4, 5, 6, 7 or 8, got " + std::to_string(version));
+  if (version == 8 && !oriented)
+    throw OptionError("format_version",
+                      "8 holds the oriented basis only; use 7 for the axis basis");
   if (axis_scale) o.axis_scale = Vec3{(*axis_scale)[0], (*axis_scale)[1], (*axis_scale)[2]};
   const bool weighted = o.axis_scale && !(*o.axis_scale == Vec3{1, 1, 1});
   // Version 5 is version 4 with axis weights in META: the writer picks it for a weighted domain.
-  if (format_version == 5 && !weighted)
+  if (version == 5 && !weighted)
     throw OptionError("format_version",
-                      "5 holds axis weights: give axis_scale too (or use 4, 6 or 7)");
-  if (weighted && format_version < 4)
-    throw OptionError("axis_scale", "needs format version 4, 5 (4 is written as 5), 6 or 7, not " +
-                                        std::to_string(format_version));
-  const std::uint32_t layout = format_version == 5 ? 4 : format_version;
+                      "5 holds axis weights: give axis_scale too (or use 4, 6, 7 or 8)");
+  if (weighted && version < 4)
+    throw OptionError(
+        "axis_scale",
+        "needs format version 4, 5 (4 is written as 5), 6, 7 or 8, not " + std::to_string(version));
+  const std::uint32_t layout = version == 5 ? 4 : version;
   // Older layouts keep the paper's rules unless asked (their files then match older funcvol's).
   s.modes = modes ? choice<Modes>(*modes, "modes") : layout >= 4 ? Modes::Rate : Modes::Paper;
   s.alpha = alpha;
   s.gof = gof;
   s.max_functions = max_functions;
   s.coarse_levels = coarse_levels;
-  s.basis = choice<Basis>(basis, "basis");
-  // Versions 3 and 4 quantise (β); 1 and 2 store float32 parameters, 2 exactly for the oriented
-  // basis (docs/FORMAT.md).
-  const bool oriented = s.basis == Basis::Oriented;
-  if (format_version == 1 && oriented)
+  // Versions 3 and later quantise (β); 1 and 2 store float32 parameters, 2 exactly for the
+  // oriented basis (docs/FORMAT.md).
+  if (version == 1 && oriented)
     throw OptionError("format_version",
                       "1 holds the axis basis only; use 2 for the oriented basis");
-  if (format_version == 2 && !oriented)
+  if (version == 2 && !oriented)
     throw OptionError("format_version",
                       "2 holds the oriented basis only; use 1 for the axis basis");
-  const bool quantised = format_version >= 3;
+  const bool quantised = version >= 3;
   if (!quantised && quant_budget)
     throw OptionError("quant_budget",
-                      "applies to format versions 3 to 7 only (formats 1 and 2 store "
+                      "applies to format versions 3 to 8 only (formats 1 and 2 store "
                       "float32 parameters)");
   s.quant_budget = quantised ? quant_budget.value_or(kDefaultQuantBudget) : 0;
   if (quantised && !(s.quant_budget > 0))
-    throw OptionError("quant_budget", "must be > 0 in format versions 3 to 7");
+    throw OptionError("quant_budget", "must be > 0 in format versions 3 to 8");
   s.format_version = layout;
   o.min_points_per_function = min_points_per_function;
   o.economise_codes = economise_codes;

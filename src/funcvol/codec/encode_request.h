@@ -25,12 +25,12 @@ struct EncodeRequest {
   std::uint32_t max_functions = 0;
   int coarse_levels = 0;
   std::string basis = "axis";
-  std::uint32_t format_version = 7;
-  std::optional<double> quant_budget;  // β; none: kDefaultQuantBudget in versions 3–7
+  std::uint32_t format_version = 0;    // 0: the newest for the basis (7 axis, 8 oriented)
+  std::optional<double> quant_budget;  // β; none: kDefaultQuantBudget in versions 3–8
   // Axis weights x, y, z (EncodeOptions::axis_scale); version 7, 6 or 5 (version 4 with them).
   std::optional<std::array<double, 3>> axis_scale;
   double min_points_per_function = EncodeOptions{}.min_points_per_function;
-  bool economise_codes = EncodeOptions{}.economise_codes;  // formats 3–7 (codec/code_economy)
+  bool economise_codes = EncodeOptions{}.economise_codes;  // formats 3–8 (codec/code_economy)
   bool smooth_iframes = EncodeOptions{}.smooth_iframes;    // codec/iframe_smoothing
 
   // Throws OptionError (or Error for a name that is not a choice) on the first problem.

@@ -64,6 +64,7 @@ FitOptions EncodeOptions::fit_options() const {
   f.coarse_levels = settings.coarse_levels;
   f.basis = settings.basis;
   f.quant_budget = settings.quant_budget;
+  f.rotated_steps = quant_rules_for(settings).steps;
   f.tuning = tuning;
   return f;
 }

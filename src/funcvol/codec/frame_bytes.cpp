@@ -52,7 +52,8 @@ void encode_frame_v3(ByteWriter& w, const Frame& frame, std::uint32_t index, boo
   w.varint(frame.functions.size());
   if (frame.functions.empty()) return;
   w.f32(frame.budget);
-  w.raw(encode_functions(frame.functions, Quantiser(frame.budget, rotated)));
+  w.raw(
+      encode_functions(frame.functions, Quantiser(frame.budget, {rotated, RotatedSteps::Legacy})));
 }
 
 Frame decode_frame_v3(std::span<const std::uint8_t> payload, std::size_t index, bool rotated,
@@ -93,7 +94,8 @@ Frame decode_frame_v3(std::span<const std::uint8_t> payload, std::size_t index, 
     if (!(std::isfinite(f.budget) && f.budget > 0))
       fail(fmt::format("quantisation budget {} must be finite and > 0", f.budget));
     // decode_functions bounds the count by the stream's length before allocating.
-    f.functions = decode_functions(r.rest(), count, Quantiser(f.budget, rotated), context);
+    f.functions = decode_functions(r.rest(), count,
+                                   Quantiser(f.budget, {rotated, RotatedSteps::Legacy}), context);
   } else if (r.remaining() != 0) {
     fail(fmt::format("{} bytes follow a frame of no functions", r.remaining()));
   }
@@ -173,8 +175,8 @@ void read_streams(ByteReader& r, Frame& f, std::uint64_t count, FrameFormat form
     f.changes = decode_changes(r.bytes(std::size_t(length)), f.base, format.rotated, where, models);
   }
   if (count > 0) {
-    f.functions =
-        decode_functions(r.rest(), count, Quantiser(f.budget, format.rotated), where, models);
+    f.functions = decode_functions(r.rest(), count, Quantiser(f.budget, quant_rules_for(format)),
+                                   where, models);
   } else if (r.remaining() != 0) {
     fail(fmt::format("{} bytes follow a frame of no new functions", r.remaining()));
   }
@@ -209,7 +211,7 @@ void encode_frame_v4(ByteWriter& w, const Frame& frame, std::uint32_t index, Fra
     w.raw(changes);
   }
   if (!frame.functions.empty())
-    w.raw(encode_functions(frame.functions, Quantiser(frame.budget, format.rotated)));
+    w.raw(encode_functions(frame.functions, Quantiser(frame.budget, quant_rules_for(format))));
 }
 
 Frame decode_frame_v4(std::span<const std::uint8_t> payload, std::size_t index, FrameFormat format,
@@ -318,7 +320,8 @@ void encode_frame_v6(ByteWriter& w, const Frame& frame, std::uint32_t index, Fra
     w.raw(changes);
   }
   if (!frame.functions.empty())
-    w.raw(encode_functions(frame.functions, Quantiser(frame.budget, format.rotated), &next.models));
+    w.raw(encode_functions(frame.functions, Quantiser(frame.budget, quant_rules_for(format)),
+                           &next.models));
   context = std::move(next);
 }
 
@@ -573,7 +576,7 @@ std::string frame_problem(const Frame& f, std::size_t index, FrameFormat format)
                        f.budget);
   // The budget was checked above; one quantiser for the frame's grid.
   std::optional<Quantiser> quantiser;
-  if (version >= 3 && !f.functions.empty()) quantiser.emplace(f.budget, format.rotated);
+  if (version >= 3 && !f.functions.empty()) quantiser.emplace(f.budget, quant_rules_for(format));
   for (std::size_t j = 0; j < f.functions.size(); ++j) {
     const Gaussian& g = f.functions[j];
     bool finite = std::isfinite(g.weight);

@@ -44,15 +44,23 @@ struct FrameFormat {
 };
 
 // The format version a sequence with these settings is written in: settings.format_version when
-// set, else 7 when its functions are quantised, else 1 (axis-aligned) or 2 (oriented).
+// set, else (quantised functions) 8 for the oriented basis and 7 for the axis basis, else 1
+// (axis-aligned) or 2 (oriented).
 constexpr std::uint32_t format_version_for(const EncoderSettings& s) {
   if (s.format_version != 0) return s.format_version;
-  if (s.quant_budget > 0) return 7;
+  if (s.quant_budget > 0) return s.basis == Basis::Oriented ? 8 : 7;
   return s.basis == Basis::Oriented ? 2 : 1;
 }
 constexpr FrameFormat frame_format_for(const EncoderSettings& s,
                                        std::uint64_t points_per_step = 0) {
   return {format_version_for(s), s.basis == Basis::Oriented, points_per_step};
+}
+// The quantisation rules of a layout (versions 3 and later) and of a sequence's settings.
+constexpr QuantRules quant_rules_for(const FrameFormat& f) {
+  return {f.rotated, rotated_steps_for(f.version)};
+}
+constexpr QuantRules quant_rules_for(const EncoderSettings& s) {
+  return quant_rules_for(frame_format_for(s));
 }
 
 // What a version-6 frame takes from the frames before it in its group (docs/FORMAT.md "Version

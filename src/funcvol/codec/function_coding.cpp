@@ -36,8 +36,8 @@ std::uint64_t morton_key(const Gaussian& g) {
 
 // The state the predictions carry from function to function (fresh in every frame).
 struct Prediction {
-  double prev_log_sigma1 = 0;  // ln σ₁ of the previous function (0 before the first)
-  double prev_centre[3] = {0.5, 0.5, 0.5};  // μ of the previous function
+  double prev_log_sigma1 = 0;       // ln σ₁ of the previous function (0 before the first)
+  Vec3 prev_centre{0.5, 0.5, 0.5};  // μ of the previous function
 };
 
 // The models a stream codes with: the caller's (version 6) or fresh ones.
@@ -56,6 +56,15 @@ std::int64_t predict(double value, double step) {
   return std::int64_t(std::nearbyint(value / step));
 }
 
+// The centre codes predicted from the point m for a function of λ code magnitude abs_lambda
+// and shape (σ, rotation) as decoded (docs/FORMAT.md "Function stream", item 4).
+std::array<std::int64_t, 3> predict_centre(Vec3 m, double abs_lambda, const Gaussian& shape,
+                                           const Quantiser& q) {
+  const Vec3 k = q.centre_in_steps(m, abs_lambda, shape);
+  return {std::int64_t(std::nearbyint(k.x)), std::int64_t(std::nearbyint(k.y)),
+          std::int64_t(std::nearbyint(k.z))};
+}
+
 // A prediction from a function of another frame, whose value may be far off this frame's grid:
 // the quotient must stay a code (a corrupt or extreme budget must not overflow the integer).
 std::int64_t predict_from(double value, double step, const std::string& context, const char* what) {
@@ -64,6 +73,15 @@ std::int64_t predict_from(double value, double step, const std::string& context,
     throw Error(fmt::format("{}: {} of the changed function is {} steps away ({} / {})", context,
                             what, k, value, step));
   return std::int64_t(k);
+}
+
+// predict_from for the centre codes (as predict_centre).
+std::array<std::int64_t, 3> predict_centre_from(Vec3 m, double abs_lambda, const Gaussian& shape,
+                                                const Quantiser& q, const std::string& context) {
+  const Vec3 k = q.centre_in_steps(m, abs_lambda, shape);
+  std::array<std::int64_t, 3> out{};
+  for (int a = 0; a < 3; ++a) out[std::size_t(a)] = predict_from(k[a], 1, context, "μ");
+  return out;
 }
 
 // The codes of `old` changed by `d` (docs/FORMAT.md "Change stream"); the one derivation the
@@ -99,11 +117,9 @@ ChangeCodes change_codes(const Gaussian& old, const std::array<std::int64_t, 10>
     if (!(std::isfinite(g.sigma[a]) && g.sigma[a] > 0))
       throw Error(fmt::format("{}: σ of the changed function is {}, not finite and > 0", context,
                               g.sigma[a]));
-  for (int a = 0; a < 3; ++a) {
-    const double dm = q.centre_step(abs_lambda, g.sigma, a);
-    c.centre[std::size_t(a)] =
-        code(predict_from(double(old.center[a]), dm, context, "μ"), d[std::size_t(7 + a)], "μ");
-  }
+  const auto centre = predict_centre_from(to_double(old.center), abs_lambda, g, q, context);
+  for (int a = 0; a < 3; ++a)
+    c.centre[std::size_t(a)] = code(centre[std::size_t(a)], d[std::size_t(7 + a)], "μ");
   g = q.dequantise(c);
   for (int a = 0; a < 3; ++a)
     if (!(std::abs(g.center[a]) <= kCentreBound))
@@ -148,11 +164,10 @@ SymbolRow row_after(Prediction& p, const Gaussian& g, const Quantiser& q) {
   p.prev_log_sigma1 = double(c.sigma[0]) * ds;
   for (int a = 0; a < 3; ++a) row[std::size_t(4 + a)] = c.rotation[std::size_t(a)];
   const Gaussian d = q.dequantise(c);
-  for (int a = 0; a < 3; ++a) {
-    const double dm = q.centre_step(abs_lambda, d.sigma, a);
-    row[std::size_t(7 + a)] = c.centre[std::size_t(a)] - predict(p.prev_centre[a], dm);
-    p.prev_centre[a] = double(d.center[a]);
-  }
+  const auto centre = predict_centre(p.prev_centre, abs_lambda, d, q);
+  for (int a = 0; a < 3; ++a)
+    row[std::size_t(7 + a)] = c.centre[std::size_t(a)] - centre[std::size_t(a)];
+  p.prev_centre = to_double(d.center);
   return row;
 }
 
@@ -190,9 +205,9 @@ Gaussian function_of_row(const Gaussian* previous, const SymbolRow& row, const Q
   if (q.rotated())
     for (int a = 0; a < 3; ++a) c.rotation[std::size_t(a)] = row[std::size_t(4 + a)];
   const Gaussian d = q.dequantise(c);
+  const auto centre = predict_centre(p.prev_centre, abs_lambda, d, q);
   for (int a = 0; a < 3; ++a)
-    c.centre[std::size_t(a)] =
-        predict(p.prev_centre[a], q.centre_step(abs_lambda, d.sigma, a)) + row[std::size_t(7 + a)];
+    c.centre[std::size_t(a)] = centre[std::size_t(a)] + row[std::size_t(7 + a)];
   return q.dequantise(c);
 }
 
@@ -215,10 +230,9 @@ FunctionChange replacement(std::uint32_t index, const Gaussian& old, const Gauss
   if (q.rotated())
     for (int a = 0; a < 3; ++a) d[std::size_t(4 + a)] = target.rotation[std::size_t(a)];
   const Gaussian shape = q.dequantise(target);
+  const auto centre = predict_centre_from(to_double(old.center), abs_lambda, shape, q, context);
   for (int a = 0; a < 3; ++a)
-    d[std::size_t(7 + a)] = target.centre[std::size_t(a)] -
-                            predict_from(double(old.center[a]),
-                                         q.centre_step(abs_lambda, shape.sigma, a), context, "μ");
+    d[std::size_t(7 + a)] = target.centre[std::size_t(a)] - centre[std::size_t(a)];
   ch.delta = d;
   if (change_codes(old, ch.delta, q, context).codes != target)
     throw std::logic_error("replacement: the change does not reproduce the function's codes");
@@ -356,24 +370,23 @@ std::vector<Gaussian> decode_functions(std::span<const std::uint8_t> bytes, std:
     if (q.rotated())
       for (int a = 0; a < 3; ++a)
         c.rotation[std::size_t(a)] = checked(dec.integer(s.rotation[a]), "rotation", j);
-    // μ's steps need the decoded σ (and rotation does not enter them). A corrupt code must not
+    // μ's steps need the decoded σ (and its codes' axes the rotation). A corrupt code must not
     // reach the next prediction as an infinity or a value whose quotient overflows an integer.
     Gaussian d = q.dequantise(c);
     for (int a = 0; a < 3; ++a)
       if (!(std::isfinite(d.sigma[a]) && d.sigma[a] > 0))
         throw Error(fmt::format("{}: function {}: σ decodes to {}, not finite and > 0", context, j,
                                 d.sigma[a]));
-    for (int a = 0; a < 3; ++a) {
-      const double dm = q.centre_step(abs_lambda, d.sigma, a);
+    const auto predicted = predict_centre(p.prev_centre, abs_lambda, d, q);
+    for (int a = 0; a < 3; ++a)
       c.centre[std::size_t(a)] =
-          checked(predict(p.prev_centre[a], dm) + checked(dec.integer(centre[a]), "μ", j), "μ", j);
-    }
+          checked(predicted[std::size_t(a)] + checked(dec.integer(centre[a]), "μ", j), "μ", j);
     d = q.dequantise(c);
     for (int a = 0; a < 3; ++a)
       if (!(std::abs(d.center[a]) <= kCentreBound))
         throw Error(fmt::format("{}: function {}: μ decodes to {}, outside [−{}, {}]", context, j,
                                 d.center[a], kCentreBound, kCentreBound));
-    for (int a = 0; a < 3; ++a) p.prev_centre[a] = double(d.center[a]);
+    p.prev_centre = to_double(d.center);
     out.push_back(d);
   }
   if (dec.overrun() > 4)

@@ -8,12 +8,12 @@
 namespace funcvol {
 
 std::vector<AppliedChange> applied_changes(const std::vector<Gaussian>& previous,
-                                           const Frame& frame, bool rotated,
+                                           const Frame& frame, QuantRules rules,
                                            const std::string& context) {
   if (frame.base != previous.size())
     throw Error(fmt::format("{}: changes a list of {} functions, but the step before has {}",
                             context, frame.base, previous.size()));
-  const Quantiser q(frame.budget, rotated);
+  const Quantiser q(frame.budget, rules);
   std::vector<AppliedChange> out;
   out.reserve(frame.changes.size());
   for (const FunctionChange& c : frame.changes) {
@@ -30,12 +30,12 @@ std::vector<AppliedChange> applied_changes(const std::vector<Gaussian>& previous
   return out;
 }
 
-std::vector<Gaussian> next_list(std::vector<Gaussian> previous, const Frame& frame, bool rotated,
-                                const std::string& context) {
+std::vector<Gaussian> next_list(std::vector<Gaussian> previous, const Frame& frame,
+                                QuantRules rules, const std::string& context) {
   if (frame.type == FrameType::I) return frame.functions;
   if (frame.mode == Mode::Update) {
     std::vector<bool> gone(previous.size(), false);
-    for (const AppliedChange& c : applied_changes(previous, frame, rotated, context)) {
+    for (const AppliedChange& c : applied_changes(previous, frame, rules, context)) {
       if (c.removed)
         gone[c.index] = true;
       else
@@ -51,10 +51,10 @@ std::vector<Gaussian> next_list(std::vector<Gaussian> previous, const Frame& fra
 }
 
 std::vector<Gaussian> list_difference(const std::vector<Gaussian>& previous, const Frame& frame,
-                                      bool rotated, const std::string& context) {
+                                      QuantRules rules, const std::string& context) {
   std::vector<Gaussian> terms;
   if (frame.mode == Mode::Update) {
-    for (const AppliedChange& c : applied_changes(previous, frame, rotated, context)) {
+    for (const AppliedChange& c : applied_changes(previous, frame, rules, context)) {
       Gaussian gone = previous[c.index];
       gone.weight = -gone.weight;
       terms.push_back(gone);

@@ -8,20 +8,22 @@
 #include <vector>
 
 #include "funcvol/codec/frame.h"
+#include "funcvol/core/quantiser.h"
 
 namespace funcvol {
 
-// L(t) from L(t − 1) (`previous`, unused for an I-frame) and frame t. rotated: the file's basis
-// is oriented. Throws Error starting with `context` when a mode-4 frame's base is not
-// |L(t − 1)| or a change decodes to an invalid function.
-std::vector<Gaussian> next_list(std::vector<Gaussian> previous, const Frame& frame, bool rotated,
-                                const std::string& context);
+// L(t) from L(t − 1) (`previous`, unused for an I-frame) and frame t. rules: the file's basis and
+// its version's quantisation (codec/frame_bytes.h quant_rules_for). Throws Error starting with
+// `context` when a mode-4 frame's base is not |L(t − 1)| or a change decodes to an invalid
+// function.
+std::vector<Gaussian> next_list(std::vector<Gaussian> previous, const Frame& frame,
+                                QuantRules rules, const std::string& context);
 
 // Functions whose sum is Σ L(t) − Σ L(t − 1) for a P-frame t: each changed function of
 // `previous` = L(t − 1) with λ negated, each replacement, then the appended functions. What the
 // renderers' P-frame cache adds to f(t − 1) ("subtract old, add new"). Throws as next_list.
 std::vector<Gaussian> list_difference(const std::vector<Gaussian>& previous, const Frame& frame,
-                                      bool rotated, const std::string& context);
+                                      QuantRules rules, const std::string& context);
 
 // A mode-4 frame's changes applied to L(t − 1) = `previous`, one per change in order: the index,
 // whether it is removed, else the function it becomes. Checks the base and the indices; throws
@@ -34,7 +36,7 @@ struct AppliedChange {
   Gaussian now;  // when not removed
 };
 std::vector<AppliedChange> applied_changes(const std::vector<Gaussian>& previous,
-                                           const Frame& frame, bool rotated,
+                                           const Frame& frame, QuantRules rules,
                                            const std::string& context);
 
 // What a frame did to the list, for reports: functions added, replaced and removed.

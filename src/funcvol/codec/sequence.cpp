@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "funcvol/codec/frame_bytes.h"
 #include "funcvol/codec/function_list.h"
 #include "funcvol/core/error.h"
 #include "funcvol/core/parallel.h"
@@ -38,11 +39,13 @@ std::size_t Sequence::iframe_of(std::size_t t) const {
 
 std::vector<Gaussian> Sequence::functions_for(std::size_t t) const {
   std::vector<Gaussian> all;
-  const bool rotated = info.settings.basis == Basis::Oriented;
+  const QuantRules rules = quant_rules();
   for (std::size_t i = iframe_of(t); i <= t; ++i)
-    all = next_list(std::move(all), frames[i], rotated, "step " + std::to_string(i));
+    all = next_list(std::move(all), frames[i], rules, "step " + std::to_string(i));
   return all;
 }
+
+QuantRules Sequence::quant_rules() const { return quant_rules_for(info.settings); }
 
 double EncoderSettings::e_th_for(double scale) const {
   if (!(abs_error > 0)) return e_th;

@@ -10,6 +10,7 @@
 #include "funcvol/core/domain.h"
 #include "funcvol/core/encoding.h"
 #include "funcvol/core/gaussian.h"
+#include "funcvol/core/quantiser.h"
 #include "funcvol/core/size_limits.h"
 #include "funcvol/data/samples.h"
 
@@ -89,6 +90,8 @@ class Sequence {
   // L(t): the functions step t is evaluated from, in evaluation order (codec/function_list.h;
   // the I-frame's first). Throws Error when a frame's changes do not apply.
   std::vector<Gaussian> functions_for(std::size_t t) const;
+  // The basis and quantisation rules of info.settings (its format version's).
+  QuantRules quant_rules() const;
   // f(t, x) in the data's units at a world point (paper Eq. 2). Throws Error on bad t.
   double evaluate(std::size_t t, Vec3 world) const;
   // Values of step t at many world points (threads; deterministic).

@@ -250,7 +250,7 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report, FitProfile* p
       a.met = residual->converged();
       order_for_coding(a.frame, pfit, *residual, economise);
       residual.reset();
-      a.list = next_list(previous_, a.frame, rotated, "residual frame");
+      a.list = next_list(previous_, a.frame, quant_rules_for(format), "residual frame");
       a.bytes = bytes_of(a);
       best = std::move(a);
       if (format.version >= 4 && !previous_.empty()) {
@@ -293,7 +293,7 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report, FitProfile* p
         } else {
           b.frame.budget = quantiser.budget();  // also when nothing is added
         }
-        b.list = next_list(previous_, b.frame, rotated, "update frame");
+        b.list = next_list(previous_, b.frame, quant_rules_for(format), "update frame");
         b.bytes = bytes_of(b);
         if (!best->better_than(b)) best = std::move(b);
       }

@@ -19,6 +19,10 @@ constexpr double kMaxCentreRatio = 1.0;
 constexpr double kMinRelativeStep = 1.0 / 65536;  // 2⁻¹⁶ for ln σ and the rotation
 constexpr double kMinCentreStep = 1.0 / 1048576;  // 2⁻²⁰ for μ (|μ| ≤ 4: float ulp ≤ 2⁻²¹)
 constexpr double kCentreLimit = 4;                // μ is clamped to [−4, 4] (unit cube: [0, 1])
+// Version 8, a rotated function: |(Rᵀμ)_a| ≤ 4.6 instead, on its own axes (with the codes
+// floored, so decoding stays there and quantising again is idempotent); then |μ| ≤ √3·4.6 < 8,
+// inside what a decoder accepts.
+constexpr double kOwnAxesCentreLimit = 4.6;
 constexpr std::int64_t kMaxLambdaCode = std::int64_t(1) << 22;  // float(k·Δλ) is exact to k
 constexpr double kLogSigmaLimit = 40;                           // σ ∈ [e⁻⁴⁰, e⁴⁰]
 
@@ -30,18 +34,22 @@ std::int64_t code_of(double v, double step, double limit) {
   return std::int64_t(std::nearbyint(std::clamp(ratio, -limit, limit)));
 }
 
-double sigma_ratio_sq(Vec3f sigma) {
-  const double lo = std::min({sigma.x, sigma.y, sigma.z});
-  const double hi = std::max({sigma.x, sigma.y, sigma.z});
-  return (hi / lo) * (hi / lo);
+// g(ρ) of the rotation's bound (the header comment), ρ = σ_max/σ_min.
+double anisotropy(Vec3f sigma, RotatedSteps steps) {
+  const double rho =
+      double(std::max({sigma.x, sigma.y, sigma.z})) / double(std::min({sigma.x, sigma.y, sigma.z}));
+  const double legacy = rho * rho - 1;
+  if (steps == RotatedSteps::Legacy) return legacy;
+  return std::min(legacy, (2 / kSqrt3) * (rho - 1 / rho));
 }
 
 }  // namespace
 
-Quantiser::Quantiser(double budget, bool rotated) : budget_(float(budget)), rotated_(rotated) {
+Quantiser::Quantiser(double budget, QuantRules rules)
+    : budget_(float(budget)), rotated_(rules.rotated), steps_(rules.steps) {
   if (!(std::isfinite(budget_) && budget_ > 0))
     throw std::invalid_argument("Quantiser: the error budget must be finite and > 0");
-  share_ = double(budget_) / (rotated ? 10 : 7);
+  share_ = double(budget_) / (rotated_ ? 10 : 7);
   lambda_step_ = 2 * share_;
 }
 
@@ -50,16 +58,26 @@ double Quantiser::log_sigma_step(double abs_lambda) const {
 }
 
 double Quantiser::rotation_step(double abs_lambda, Vec3f sigma) const {
-  const double anisotropy = sigma_ratio_sq(sigma) - 1;
-  if (!(anisotropy > 0)) return kMaxRotationStep;
-  return std::clamp(2 * kE * 3 * share_ / (kSqrt3 * abs_lambda * anisotropy), kMinRelativeStep,
+  const double g = anisotropy(sigma, steps_);
+  if (!(g > 0)) return kMaxRotationStep;
+  return std::clamp(2 * kE * 3 * share_ / (kSqrt3 * abs_lambda * g), kMinRelativeStep,
                     kMaxRotationStep);
 }
 
 double Quantiser::centre_step(double abs_lambda, Vec3f sigma, int axis) const {
   const double c = std::min(kMaxCentreRatio, 2 * kSqrtE * 3 * share_ / (kSqrt3 * abs_lambda));
-  const double s = rotated_ ? double(std::min({sigma.x, sigma.y, sigma.z})) : double(sigma[axis]);
+  const double s = rotated_ && steps_ == RotatedSteps::Legacy
+                       ? double(std::min({sigma.x, sigma.y, sigma.z}))
+                       : double(sigma[axis]);
   return std::max(c * s, kMinCentreStep);
+}
+
+Vec3 Quantiser::centre_in_steps(Vec3 m, double abs_lambda, const Gaussian& shape) const {
+  const Vec3 u =
+      centre_on_own_axes(shape.rotation) ? rotation_matrix(shape.rotation).to_local(m) : m;
+  Vec3 k;
+  for (int a = 0; a < 3; ++a) k[a] = u[a] / centre_step(abs_lambda, shape.sigma, a);
+  return k;
 }
 
 QuantCodes Quantiser::quantise(const Gaussian& g) const {
@@ -70,8 +88,8 @@ QuantCodes Quantiser::quantise(const Gaussian& g) const {
   const double ds = log_sigma_step(abs_lambda);
   for (int a = 0; a < 3; ++a)
     c.sigma[a] = code_of(std::log(double(g.sigma[a])), ds, kLogSigmaLimit / ds);
-  // The steps that follow use the decoded σ, as a decoder has it.
-  const Gaussian decoded = dequantise(c);
+  // The steps that follow use the decoded σ (and μ's the decoded rotation), as a decoder has them.
+  Gaussian decoded = dequantise(c);
   if (rotated_ && !g.axis_aligned()) {
     // r = θ·v/|v| with θ = 2 atan2(|v|, w) ∈ [0, 2π]: no sign flip of q, so that decoding and
     // quantising again gives the same codes even where θ rounds past π.
@@ -85,6 +103,15 @@ QuantCodes Quantiser::quantise(const Gaussian& g) const {
       const double dr = rotation_step(abs_lambda, decoded.sigma);
       for (int a = 0; a < 3; ++a) c.rotation[a] = code_of(theta * v[a] / vn, dr, 8 / dr);
     }
+  }
+  decoded = dequantise(c);
+  if (centre_on_own_axes(decoded.rotation)) {
+    const Vec3 u = rotation_matrix(decoded.rotation).to_local(to_double(g.center));
+    for (int a = 0; a < 3; ++a) {
+      const double dm = centre_step(abs_lambda, decoded.sigma, a);
+      c.centre[a] = code_of(u[a], dm, std::floor(kOwnAxesCentreLimit / dm));
+    }
+    return c;
   }
   for (int a = 0; a < 3; ++a) {
     const double dm = centre_step(abs_lambda, decoded.sigma, a);
@@ -109,8 +136,9 @@ Gaussian Quantiser::dequantise(const QuantCodes& c) const {
     const double s = std::sin(0.5 * theta) / theta;
     g.rotation = {float(std::cos(0.5 * theta)), float(r[0] * s), float(r[1] * s), float(r[2] * s)};
   }
-  for (int a = 0; a < 3; ++a)
-    g.center[a] = float(double(c.centre[a]) * centre_step(abs_lambda, g.sigma, a));
+  Vec3 u;
+  for (int a = 0; a < 3; ++a) u[a] = double(c.centre[a]) * centre_step(abs_lambda, g.sigma, a);
+  g.center = to_float(centre_on_own_axes(g.rotation) ? rotation_matrix(g.rotation).to_world(u) : u);
   return g;
 }
 

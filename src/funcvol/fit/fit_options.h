@@ -71,11 +71,13 @@ struct FitOptions {
   // later functions correct what quantising cost (a video encoder's reconstruction loop).
   // 0: functions stay float32 (format versions 1 and 2).
   double quant_budget = 0;
+  // The format version's rules for rotated functions' steps (core/quantiser.h).
+  RotatedSteps rotated_steps = RotatedSteps::Principal;
   FitTuning tuning;
   // The quantiser of quant_budget, or none when it is 0.
   std::optional<Quantiser> quantiser() const {
     if (!(quant_budget > 0)) return std::nullopt;
-    return Quantiser(quant_budget * e_th, basis == Basis::Oriented);
+    return Quantiser(quant_budget * e_th, {basis == Basis::Oriented, rotated_steps});
   }
   // Throws OptionError naming the field when a value is absurd (the settings, then the tuning).
   void validate() const;

@@ -51,18 +51,23 @@ AtomicFile::AtomicFile(fs::path target, bool overwrite)
   base += target_.filename().string();
   base += ".tmp.";
   base += std::to_string(::getpid());
+  int open_errno = 0;  // fopen's, kept past the registry's lock
   for (int attempt = 0; attempt < 1000 && !file_; ++attempt) {
     temporary_ =
         target_.parent_path() / (attempt == 0 ? base : base + "." + std::to_string(attempt));
-    file_.reset(std::fopen(temporary_.c_str(), "wbx"));
-    if (!file_ && errno != EEXIST) break;
+    on_interrupt_ = RemoveOnInterrupt::created_by(temporary_, [&] {
+      file_.reset(std::fopen(temporary_.c_str(), "wbx"));
+      open_errno = errno;
+      return file_ != nullptr;
+    });
+    if (!file_ && open_errno != EEXIST) break;
   }
   if (!file_) {
+    errno = open_errno;
     std::string why = errno_text();
     temporary_.clear();  // not ours: the destructor must not remove it
     throw Error(target_.string() + ": cannot create a temporary file beside it: " + why);
   }
-  on_interrupt_ = RemoveOnInterrupt(temporary_);
 }
 
 AtomicFile::AtomicFile(AtomicFile&& other) noexcept

@@ -100,7 +100,10 @@ CreatedDirectories::CreatedDirectories(const fs::path& target) {
     if (dir == dir.parent_path()) break;
   }
   for (auto it = missing.rbegin(); it != missing.rend(); ++it) {
-    const bool made = fs::create_directory(*it, ec);
+    bool made = false;
+    RemoveOnInterrupt registered = RemoveOnInterrupt::created_by(
+        *it, [&] { return made = fs::create_directory(*it, ec); },
+        RemoveOnInterrupt::Removal::IfEmpty);
     if (ec) {
       const std::string problem = it->string() + ": cannot create directory: " + ec.message();
       on_interrupt_.clear();
@@ -110,7 +113,7 @@ CreatedDirectories::CreatedDirectories(const fs::path& target) {
     }
     if (!made) continue;  // someone else made it meanwhile: not ours to remove
     created_.push_back(*it);
-    on_interrupt_.emplace_back(*it, RemoveOnInterrupt::Removal::IfEmpty);
+    on_interrupt_.push_back(std::move(registered));
   }
 }
 

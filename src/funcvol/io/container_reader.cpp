@@ -158,7 +158,7 @@ void ContainerReader::read_sections() {
   if (quantised != (version_ >= 3))
     fail(
         fmt::format("section META: settings.quant_budget is {} but the file is format version {} "
-                    "(versions 3 to 7 are exactly the quantised files; file corrupt)",
+                    "(versions 3 to 8 are exactly the quantised files; file corrupt)",
                     info_.settings.quant_budget, version_));
   if (version_ < 3 && (version_ == 2) != (info_.settings.basis == Basis::Oriented)) {
     fail(
@@ -166,6 +166,10 @@ void ContainerReader::read_sections() {
                     "(version 2 is exactly the oriented basis; file corrupt)",
                     info_.settings.basis == Basis::Oriented ? "oriented" : "axis", version_));
   }
+  if (version_ == 8 && info_.settings.basis != Basis::Oriented)
+    fail(
+        "section META: settings.basis is axis but the file is format version 8 (version 8 is "
+        "exactly the quantised oriented files; file corrupt)");
   if (version_ <= 5 && (version_ == 5) != info_.domain.weighted())
     fail(
         fmt::format("section META: domain.axis_scale is {} but the file is format version {} "

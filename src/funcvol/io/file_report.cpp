@@ -16,6 +16,7 @@ FileReport report_file(const std::string& path) {
   r.format_version = reader.format_version();
   r.bytes = reader.file_size();
   const bool rotated = r.info.settings.basis == Basis::Oriented;
+  const QuantRules rules = quant_rules_for(r.info.settings);  // settings.format_version: the file's
   FrameContext group;
   for (std::size_t t = 0; t < reader.frame_count(); ++t) {
     const Frame f = reader.read_frame(t);
@@ -41,10 +42,10 @@ FileReport report_file(const std::string& path) {
         reader.format_version() >= 3
             ? (f.functions.empty()
                    ? 0
-                   : encode_functions(f.functions, Quantiser(f.budget, rotated), models).size())
+                   : encode_functions(f.functions, Quantiser(f.budget, rules), models).size())
             : reader.bytes_per_function() * f.functions.size();
     fr.budget = f.budget;
-    fr.lambda_step = f.budget <= 0 ? 0.0 : Quantiser(f.budget, rotated).lambda_step();
+    fr.lambda_step = f.budget <= 0 ? 0.0 : Quantiser(f.budget, rules).lambda_step();
     fr.offset = f.offset;
     fr.scale = f.scale;
     fr.e_max = f.stats.e_max_curr;

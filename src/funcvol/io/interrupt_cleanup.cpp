@@ -90,6 +90,17 @@ RemoveOnInterrupt::RemoveOnInterrupt(fs::path path, Removal how)
   (how_ == Removal::Tree ? registry().paths : registry().empty_dirs).insert(path_);
 }
 
+RemoveOnInterrupt RemoveOnInterrupt::created_by(fs::path path, const std::function<bool()>& create,
+                                                Removal how) {
+  RemoveOnInterrupt out;
+  std::lock_guard lock(registry().mutex);
+  if (!create() || path.empty()) return out;
+  (how == Removal::Tree ? registry().paths : registry().empty_dirs).insert(path);
+  out.path_ = std::move(path);
+  out.how_ = how;
+  return out;
+}
+
 RemoveOnInterrupt::~RemoveOnInterrupt() { release(); }
 
 RemoveOnInterrupt::RemoveOnInterrupt(RemoveOnInterrupt&& other) noexcept

@@ -8,6 +8,7 @@
 // next writer to the same target: remove_stale_temporaries().
 #pragma once
 #include <filesystem>
+#include <functional>
 
 namespace funcvol {
 
@@ -30,6 +31,13 @@ class RemoveOnInterrupt {
   RemoveOnInterrupt& operator=(const RemoveOnInterrupt&) = delete;
   // Keeps the path (it is complete now); the registration ends.
   void release();
+  // Runs `create` (true: it made `path`, which is then ours) and registers the path in one step,
+  // under the registry's lock: an interrupt between creating and registering would leave the
+  // path behind (the watcher waits for the lock). Nothing is registered when `create` fails;
+  // `create` must not register anything itself.
+  static RemoveOnInterrupt created_by(std::filesystem::path path,
+                                      const std::function<bool()>& create,
+                                      Removal how = Removal::Tree);
 
  private:
   std::filesystem::path path_;

@@ -55,10 +55,10 @@ std::size_t PFrameCache::add_frame(const Sequence& sequence, std::size_t frame) 
   const Frame& f = sequence.frames[frame];
   // An update frame changes f(t − 1)'s functions: subtract the old ones, add the new.
   const std::vector<Gaussian> functions =
-      f.mode == Mode::Update ? list_difference(sequence.functions_for(frame - 1), f,
-                                               sequence.info.settings.basis == Basis::Oriented,
-                                               "step " + std::to_string(frame))
-                             : f.functions;
+      f.mode == Mode::Update
+          ? list_difference(sequence.functions_for(frame - 1), f, sequence.quant_rules(),
+                            "step " + std::to_string(frame))
+          : f.functions;
   const double cutoff = sequence.info.settings.cutoff;
   const ValueGrid& g = *grid_;
   struct Range {

@@ -60,8 +60,7 @@ StepField StepFieldBuilder::build(const Sequence& sequence, std::size_t t) {
     setup.base.grid = cache_.grid();
     const Frame& frame = sequence.frames[t];
     functions = frame.mode == Mode::Update
-                    ? list_difference(sequence.functions_for(t - 1), frame,
-                                      sequence.info.settings.basis == Basis::Oriented,
+                    ? list_difference(sequence.functions_for(t - 1), frame, sequence.quant_rules(),
                                       "step " + std::to_string(t))
                     : frame.functions;
   } else {
