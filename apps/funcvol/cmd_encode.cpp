@@ -170,15 +170,16 @@ void add_encode(CLI::App& app, const Globals& globals) {
                   "axis-aligned)")
       ->capture_default_str()
       ->check(CLI::IsMember(choices<Basis>()));
-  sub->add_option("--format-version", args->request.format_version,
-                  "default 7, or 8 with --basis oriented. 8: as 7 with the oriented basis's "
-                  "rotations and centres on coarser steps that keep the same bound (oriented "
-                  "only); 7: quantised, range-coded functions with update and skip frames, coded "
-                  "within each group of frames, one section per group (smallest files); 6: the "
-                  "same with a section per frame, readable by funcvol 0.6; 4: frame by frame, "
-                  "readable by funcvol 0.3–0.5 (5 with --axis-scale: 4 with axis weights); 3: "
-                  "without update frames; 1 (axis) or 2 (oriented): float32 parameters, readable "
-                  "by funcvol 0.1")
+  sub->add_option(
+         "--format-version", args->request.format_version,
+         "default 7, or 8 with --basis oriented. 8: as 7 with the oriented basis's "
+         "rotations and centres on coarser steps that keep the same bound (oriented "
+         "only); 7: quantised, range-coded functions with update and skip frames, coded "
+         "within each group of frames, one section per group (readable by funcvol 0.7); 6: the "
+         "same with a section per frame, readable by funcvol 0.6; 4: frame by frame, "
+         "readable by funcvol 0.3–0.5 (5 with --axis-scale: 4 with axis weights); 3: "
+         "without update frames; 1 (axis) or 2 (oriented): float32 parameters, readable "
+         "by funcvol 0.1")
       ->check(CLI::Range(1, 8));
   sub->add_option("--axis-scale", args->axis_scale,
                   "SX,SY,SZ: weigh the axes before fitting, for axes in different units "

@@ -130,6 +130,57 @@ TEST(Quantiser, FarAndWideFunctionsSnapOnce) {
   }
 }
 
+// Version 8's rotation bound against brute force: turning a function by a small ε about any axis
+// changes it by at most |λ|·ε·(2/√3)(ρ − 1/ρ)/e anywhere (the worst of 41³ points over ±4σ,
+// measured as a ratio to the bound and printed; version 3's (ρ² − 1)/e is looser by ≈ ρ·√3/2).
+TEST(Quantiser, Version8RotationBoundHoldsAgainstBruteForce) {
+  std::mt19937 rng(31);
+  std::normal_distribution<double> n(0, 1);
+  std::uniform_real_distribution<double> u(0, 1);
+  double worst = 0, legacy_slack = 1e300;
+  for (int i = 0; i < 60; ++i) {
+    Gaussian g = random_function(rng, true);
+    g.weight = 1;
+    const double lo = std::min({g.sigma.x, g.sigma.y, g.sigma.z});
+    const double hi = std::max({g.sigma.x, g.sigma.y, g.sigma.z});
+    const double rho = hi / lo;
+    if (rho < 1.2) continue;
+    // q·δq, δq a turn by ε about a random unit axis (body frame: the bound holds for any axis).
+    const double eps = 1e-5;
+    double axis[3] = {n(rng), n(rng), n(rng)};
+    const double len = std::sqrt(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]);
+    const double c = std::cos(eps / 2), sn = std::sin(eps / 2) / len;
+    const double dw = c, dx = axis[0] * sn, dy = axis[1] * sn, dz = axis[2] * sn;
+    const Quatf q = g.rotation;
+    Gaussian turned = g;
+    turned.rotation = {float(q.w * dw - q.x * dx - q.y * dy - q.z * dz),
+                       float(q.w * dx + q.x * dw + q.y * dz - q.z * dy),
+                       float(q.w * dy - q.x * dz + q.y * dw + q.z * dx),
+                       float(q.w * dz + q.x * dy - q.y * dx + q.z * dw)};
+    const double angle = angle_between(g.rotation, turned.rotation);  // after float rounding
+    if (!(angle > 0)) continue;
+    const Rot3 r = g.axes();
+    double change = 0;
+    const int m = 40;
+    for (int a = 0; a <= m; ++a)
+      for (int b = 0; b <= m; ++b)
+        for (int k = 0; k <= m; ++k) {
+          const Vec3 local{(a - m / 2) * 8.0 / m * g.sigma[0], (b - m / 2) * 8.0 / m * g.sigma[1],
+                           (k - m / 2) * 8.0 / m * g.sigma[2]};
+          const Vec3 x = to_double(g.center) + r.to_world(local);
+          change = std::max(change, std::abs(turned.value(x) - g.value(x)));
+        }
+    const double e = 2.718281828459045;
+    const double bound = angle * (2 / std::sqrt(3.0)) * (rho - 1 / rho) / e;
+    worst = std::max(worst, change / bound);
+    legacy_slack = std::min(legacy_slack, angle * (rho * rho - 1) / e / bound);
+  }
+  std::printf("[ measured ] turned functions: max |δφ| = %.3f of the version-8 bound\n", worst);
+  EXPECT_LE(worst, 1.02);          // first order: ε = 1e-5 leaves ~1e-5 relative
+  EXPECT_GT(worst, 0.5);           // and it is not loose
+  EXPECT_GE(legacy_slack, 0.999);  // version 3's bound is never the tighter one for ρ ≥ 1.2
+}
+
 // Version 8's decoding of a rotated function, written out from docs/FORMAT.md ("Quantisation",
 // "Version 8") without core/quantiser: the same float32 function, bit for bit.
 Gaussian decode_v8_by_hand(const QuantCodes& c, float budget) {

@@ -32,8 +32,8 @@ EncodeOptions EncodeRequest::options() const {
   const bool oriented = s.basis == Basis::Oriented;
   // Version 8 is version 7 with the oriented basis's steps from tighter bounds: exactly the
   // quantised oriented files.
-  const std::uint32_t version = format_version != 0 ? format_version : oriented ? 8 : 7;
-  if (version > 8)
+  const std::uint32_t version = format_version.value_or(oriented ? 8 : 7);
+  if (version < 1 || version > 8)
     throw OptionError("format_version",
                       "must be 1, 2, 3, 4, 5, 6, 7 or 8, got " + std::to_string(version));
   if (version == 8 && !oriented)

@@ -25,7 +25,8 @@ struct EncodeRequest {
   std::uint32_t max_functions = 0;
   int coarse_levels = 0;
   std::string basis = "axis";
-  std::uint32_t format_version = 0;    // 0: the newest for the basis (7 axis, 8 oriented)
+  std::optional<std::uint32_t>
+      format_version;                  // none: the newest for the basis (7 axis, 8 oriented)
   std::optional<double> quant_budget;  // β; none: kDefaultQuantBudget in versions 3–8
   // Axis weights x, y, z (EncodeOptions::axis_scale); version 7, 6 or 5 (version 4 with them).
   std::optional<std::array<double, 3>> axis_scale;
