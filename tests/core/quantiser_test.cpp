@@ -59,6 +59,23 @@ double angle_between(Quatf a, Quatf b) {
   return 2 * std::atan2(std::sqrt(x * x + y * y + z * z), std::abs(w));
 }
 
+// max |h(x) − g(x)| over 41³ points spanning ±4σ of g's own axes: the sample sees the extremes
+// of every first-order term (t = 0, 1, √2).
+double max_difference(const Gaussian& g, const Gaussian& h) {
+  const Rot3 r = g.axes();
+  double worst = 0;
+  const int n = 40;
+  for (int a = 0; a <= n; ++a)
+    for (int b = 0; b <= n; ++b)
+      for (int c = 0; c <= n; ++c) {
+        const Vec3 local{(a - n / 2) * 8.0 / n * g.sigma[0], (b - n / 2) * 8.0 / n * g.sigma[1],
+                         (c - n / 2) * 8.0 / n * g.sigma[2]};
+        const Vec3 x = to_double(g.center) + r.to_world(local);
+        worst = std::max(worst, std::abs(h.value(x) - g.value(x)));
+      }
+  return worst;
+}
+
 TEST(Quantiser, EveryParameterIsWithinHalfItsStep) {
   for (const Rules& rules : kRules) {
     SCOPED_TRACE(rules.name);
@@ -131,8 +148,8 @@ TEST(Quantiser, FarAndWideFunctionsSnapOnce) {
 }
 
 // Version 8's rotation bound against brute force: turning a function by a small ε about any axis
-// changes it by at most |λ|·ε·(2/√3)(ρ − 1/ρ)/e anywhere (the worst of 41³ points over ±4σ,
-// measured as a ratio to the bound and printed; version 3's (ρ² − 1)/e is looser by ≈ ρ·√3/2).
+// changes it by at most |λ|·ε·(2/√3)(ρ − 1/ρ)/e anywhere (max_difference, as a ratio to the
+// bound, printed; version 3's (ρ² − 1)/e is looser by ≈ ρ·√3/2).
 TEST(Quantiser, Version8RotationBoundHoldsAgainstBruteForce) {
   std::mt19937 rng(31);
   std::normal_distribution<double> n(0, 1);
@@ -159,17 +176,7 @@ TEST(Quantiser, Version8RotationBoundHoldsAgainstBruteForce) {
                        float(q.w * dz + q.x * dy - q.y * dx + q.z * dw)};
     const double angle = angle_between(g.rotation, turned.rotation);  // after float rounding
     if (!(angle > 0)) continue;
-    const Rot3 r = g.axes();
-    double change = 0;
-    const int m = 40;
-    for (int a = 0; a <= m; ++a)
-      for (int b = 0; b <= m; ++b)
-        for (int k = 0; k <= m; ++k) {
-          const Vec3 local{(a - m / 2) * 8.0 / m * g.sigma[0], (b - m / 2) * 8.0 / m * g.sigma[1],
-                           (k - m / 2) * 8.0 / m * g.sigma[2]};
-          const Vec3 x = to_double(g.center) + r.to_world(local);
-          change = std::max(change, std::abs(turned.value(x) - g.value(x)));
-        }
+    const double change = max_difference(g, turned);
     const double e = 2.718281828459045;
     const double bound = angle * (2 / std::sqrt(3.0)) * (rho - 1 / rho) / e;
     worst = std::max(worst, change / bound);
@@ -270,8 +277,7 @@ TEST(Quantiser, TheBudgetIsFloat32SoEncoderAndDecoderAgree) {
 }
 
 // The stated fraction: max over space of |φ_q − φ| is at most ≈ b (first order; the measured
-// worst ratio is printed). Sampled on a grid of 41³ points over ±4σ of each function's axes, so
-// the sample sees the extremes of every term (t = 0, 1, √2).
+// worst ratio is printed), sampled by max_difference.
 TEST(Quantiser, QuantisingAFunctionCostsAtMostItsBudget) {
   for (const Rules& rules : kRules) {
     const bool rotated = rules.rules.rotated;
@@ -281,19 +287,7 @@ TEST(Quantiser, QuantisingAFunctionCostsAtMostItsBudget) {
     double worst_ratio = 0;
     for (int i = 0; i < 150; ++i) {
       const Gaussian g = random_function(rng, rotated);
-      const Gaussian s = q.snap(g);
-      const Rot3 r = g.axes();
-      double worst = 0;
-      const int n = 40;
-      for (int a = 0; a <= n; ++a)
-        for (int b = 0; b <= n; ++b)
-          for (int c = 0; c <= n; ++c) {
-            const Vec3 local{(a - n / 2) * 8.0 / n * g.sigma[0], (b - n / 2) * 8.0 / n * g.sigma[1],
-                             (c - n / 2) * 8.0 / n * g.sigma[2]};
-            const Vec3 x = to_double(g.center) + r.to_world(local);
-            worst = std::max(worst, std::abs(s.value(x) - g.value(x)));
-          }
-      worst_ratio = std::max(worst_ratio, worst / budget);
+      worst_ratio = std::max(worst_ratio, max_difference(g, q.snap(g)) / budget);
     }
     std::printf("[ measured ] %s: max |φ_q − φ| = %.3f·b over 150 random functions\n", rules.name,
                 worst_ratio);
