@@ -226,6 +226,33 @@ TEST_F(Cli, GenTurbulenceIsDeterministicPerSeed) {
   EXPECT_EQ(std::memcmp(a.data(), expected.data(), a.size()), 0);
 }
 
+// --stats' bytes per step are the file's: each frame's payload (info's bytes), and for a group's
+// first frame the GRUP section around the group (tag, varint length, XXH32; docs/FORMAT.md).
+TEST_F(Cli, StatsBytesAddUpToTheFramesAndTheirGroupSections) {
+  ASSERT_EQ(run("gen tornado --size 8 --steps 5 -o " + p("t")).code, 0);
+  const Result enc =
+      run("encode " + p("t") + " -o " + p("t.fvol") + " --gof 2 --stats " + p("s.json"));
+  ASSERT_EQ(enc.code, 0) << enc.err;
+  const Result info = run("info --json " + p("t.fvol"));
+  ASSERT_EQ(info.code, 0) << info.err;
+  const auto frames = nlohmann::json::parse(info.out)["frames"];
+  const auto rows = nlohmann::json::parse(slurp(p("s.json")))["steps"];
+  ASSERT_EQ(rows.size(), 5u);
+  ASSERT_EQ(frames.size(), 5u);
+  for (std::size_t t = 0; t < 5; ++t) {
+    std::uint64_t expected = frames[t]["bytes"].get<std::uint64_t>();
+    if (t % 2 == 0) {  // GOF 2: groups {0, 1}, {2, 3}, {4}
+      std::uint64_t payload = 0;
+      for (std::size_t k = t; k < std::min<std::size_t>(t + 2, 5); ++k)
+        payload += frames[k]["bytes"].get<std::uint64_t>();
+      std::uint64_t varint = 1;
+      for (std::uint64_t v = payload; v >= 128; v >>= 7) ++varint;
+      expected += 4 + varint + 4;
+    }
+    EXPECT_EQ(rows[t]["bytes"].get<std::uint64_t>(), expected) << "step " << t;
+  }
+}
+
 TEST_F(Cli, GenEncodeInfoVerifyEvalExportOnTheTornado) {
   ASSERT_EQ(run("gen tornado --size 12 --steps 3 -o " + p("t")).code, 0);
   Result enc =

@@ -88,8 +88,9 @@ QuantCodes Quantiser::quantise(const Gaussian& g) const {
   const double ds = log_sigma_step(abs_lambda);
   for (int a = 0; a < 3; ++a)
     c.sigma[a] = code_of(std::log(double(g.sigma[a])), ds, kLogSigmaLimit / ds);
-  // The steps that follow use the decoded σ (and μ's the decoded rotation), as a decoder has them.
-  Gaussian decoded = dequantise(c);
+  // The steps that follow use the decoded σ (version 8's μ also the decoded rotation), as a
+  // decoder has them.
+  const Gaussian decoded = dequantise(c);
   if (rotated_ && !g.axis_aligned()) {
     // r = θ·v/|v| with θ = 2 atan2(|v|, w) ∈ [0, 2π]: no sign flip of q, so that decoding and
     // quantising again gives the same codes even where θ rounds past π.
@@ -104,14 +105,16 @@ QuantCodes Quantiser::quantise(const Gaussian& g) const {
       for (int a = 0; a < 3; ++a) c.rotation[a] = code_of(theta * v[a] / vn, dr, 8 / dr);
     }
   }
-  decoded = dequantise(c);
-  if (centre_on_own_axes(decoded.rotation)) {
-    const Vec3 u = rotation_matrix(decoded.rotation).to_local(to_double(g.center));
-    for (int a = 0; a < 3; ++a) {
-      const double dm = centre_step(abs_lambda, decoded.sigma, a);
-      c.centre[a] = code_of(u[a], dm, std::floor(kOwnAxesCentreLimit / dm));
+  if (rotated_ && steps_ == RotatedSteps::Principal) {
+    const Gaussian shape = dequantise(c);  // with its rotation
+    if (centre_on_own_axes(shape.rotation)) {
+      const Vec3 u = rotation_matrix(shape.rotation).to_local(to_double(g.center));
+      for (int a = 0; a < 3; ++a) {
+        const double dm = centre_step(abs_lambda, shape.sigma, a);
+        c.centre[a] = code_of(u[a], dm, std::floor(kOwnAxesCentreLimit / dm));
+      }
+      return c;
     }
-    return c;
   }
   for (int a = 0; a < 3; ++a) {
     const double dm = centre_step(abs_lambda, decoded.sigma, a);

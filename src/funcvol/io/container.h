@@ -55,8 +55,9 @@ class ContainerWriter {
   void finish();
 
   std::size_t frames_written() const { return frames_; }
-  // So far, a version-7 group's frames not yet written included (without their section framing).
-  std::uint64_t bytes_written() const { return file_.size() + group_.size(); }
+  // So far, a version-7 group's frames not yet written included with the section framing they
+  // will be written in (so a group's framing counts with its first frame, the I-frame).
+  std::uint64_t bytes_written() const;
 
  private:
   void write_section(std::uint32_t tag, const std::vector<std::uint8_t>& payload);

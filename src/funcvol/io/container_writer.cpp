@@ -71,6 +71,13 @@ void ContainerWriter::write_frame(const Frame& frame) {
   ++frames_;
 }
 
+std::uint64_t ContainerWriter::bytes_written() const {
+  if (group_lengths_.empty()) return file_.size();
+  ByteWriter head;
+  framing_.write_header(head, kTagGroup, group_.size());
+  return file_.size() + head.bytes().size() + group_.size() + framing_.checksum_bytes();
+}
+
 void ContainerWriter::write_group() {
   if (group_lengths_.empty()) return;
   write_section(kTagGroup, group_);
