@@ -9,7 +9,8 @@
 # moving Gaussians 32³ × 20, each with both bases and the oriented one again in version 7;
 # verifies every file against its input; prints one row per file (format version, functions,
 # bytes, file bytes per function, function-stream bytes per function as `info` counts them,
-# encode seconds, worst e_max) and a one-line summary. Outputs in DIR (default out/bases): the inputs, the .fvol files, bases.txt.
+# encode seconds, worst e_max) and a one-line summary. Outputs in DIR (default out/bases): the
+# inputs, the .fvol files, bases.txt.
 # FUNCVOL=path overrides the binary (default build/funcvol).
 set -euo pipefail
 trap 'echo "bases.sh: error: line $LINENO: $BASH_COMMAND failed" >&2' ERR
