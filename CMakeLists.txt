@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(funcvol VERSION 0.8.0 LANGUAGES CXX)
+project(funcvol VERSION 0.9.0 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -36,6 +36,11 @@ find_package(nanoflann QUIET)
 find_path(NANOFLANN_INCLUDE_DIR nanoflann.hpp REQUIRED)
 
 set(FUNCVOL_WARNINGS -Wall -Wextra -Wpedantic)
+# Extra compile options for the thin programs over the library — the CLI and the test programs —
+# after the build's own, so that they win. scripts/sanitize passes -O0:
+# under ASan + UBSan those programs' template-heavy code (CLI11, JSON, gtest, VTK readers) is most
+# of the compile time and little of the run time, while the library keeps -O1.
+set(FUNCVOL_DRIVER_FLAGS "" CACHE STRING "extra compile options for the CLI and the test programs")
 
 # The library: one static archive per module (a folder of src/funcvol), linked only along the
 # arrows of docs/DESIGN.md ("Layers"), which this reads; scripts/check-layers (test Layers.*)
@@ -128,7 +133,7 @@ add_subdirectory(apps/viewer)
 # the renderer chosen by name.
 add_library(funcvol_cli_render STATIC apps/funcvol/render_setup.cpp apps/funcvol/render_backend.cpp)
 target_include_directories(funcvol_cli_render PUBLIC apps/funcvol)
-target_compile_options(funcvol_cli_render PRIVATE ${FUNCVOL_WARNINGS})
+target_compile_options(funcvol_cli_render PRIVATE ${FUNCVOL_WARNINGS} ${FUNCVOL_DRIVER_FLAGS})
 target_link_libraries(funcvol_cli_render PUBLIC funcvol CLI11::CLI11 PRIVATE fmt::fmt)
 if(FUNCVOL_GL)
   target_link_libraries(funcvol_cli_render PRIVATE funcvol_render_gl)
@@ -139,7 +144,7 @@ list(REMOVE_ITEM FUNCVOL_CLI_SOURCES ${PROJECT_SOURCE_DIR}/apps/funcvol/render_s
      ${PROJECT_SOURCE_DIR}/apps/funcvol/render_backend.cpp)
 add_executable(funcvol_cli ${FUNCVOL_CLI_SOURCES})
 set_target_properties(funcvol_cli PROPERTIES OUTPUT_NAME funcvol)
-target_compile_options(funcvol_cli PRIVATE ${FUNCVOL_WARNINGS})
+target_compile_options(funcvol_cli PRIVATE ${FUNCVOL_WARNINGS} ${FUNCVOL_DRIVER_FLAGS})
 target_link_libraries(funcvol_cli PRIVATE funcvol funcvol_cli_render CLI11::CLI11 fmt::fmt
                       nlohmann_json::nlohmann_json)
 if(FUNCVOL_GL)

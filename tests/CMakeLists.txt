@@ -15,7 +15,7 @@ foreach(dir ${FUNCVOL_TEST_MODULES})
     endif()
     if(sources)
       add_executable(test_${module} ${sources})
-      target_compile_options(test_${module} PRIVATE ${FUNCVOL_WARNINGS})
+      target_compile_options(test_${module} PRIVATE ${FUNCVOL_WARNINGS} ${FUNCVOL_DRIVER_FLAGS})
       target_include_directories(test_${module} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
       target_compile_definitions(test_${module} PRIVATE
         FUNCVOL_CLI="$<TARGET_FILE:funcvol_cli>"

@@ -172,15 +172,16 @@ void add_encode(CLI::App& app, const Globals& globals) {
       ->check(CLI::IsMember(choices<Basis>()));
   sub->add_option(
          "--format-version", args->request.format_version,
-         "default 7, or 8 with --basis oriented. 8: as 7 with the oriented basis's "
+         "default 9: as 8 (oriented) or 7 (axis) with a P-frame's statistics stored as "
+         "differences from the frame before's. 8: as 7 with the oriented basis's "
          "rotations and centres on coarser steps that keep the same bound (oriented "
-         "only); 7: quantised, range-coded functions with update and skip frames, coded "
-         "within each group of frames, one section per group (readable by funcvol 0.7); 6: the "
-         "same with a section per frame, readable by funcvol 0.6; 4: frame by frame, "
-         "readable by funcvol 0.3–0.5 (5 with --axis-scale: 4 with axis weights); 3: "
+         "only; readable by funcvol 0.8); 7: quantised, range-coded functions with update and "
+         "skip frames, coded within each group of frames, one section per group (readable by "
+         "funcvol 0.7); 6: the same with a section per frame, readable by funcvol 0.6; 4: frame "
+         "by frame, readable by funcvol 0.3–0.5 (5 with --axis-scale: 4 with axis weights); 3: "
          "without update frames; 1 (axis) or 2 (oriented): float32 parameters, readable "
          "by funcvol 0.1")
-      ->check(CLI::Range(1, 8));
+      ->check(CLI::Range(1, 9));
   sub->add_option("--axis-scale", args->axis_scale,
                   "SX,SY,SZ: weigh the axes before fitting, for axes in different units "
                   "(longitude, latitude in degrees, depth in metres: e.g. 1,1,0.01); stored in "

@@ -43,7 +43,7 @@ void add_info(CLI::App& app, const Globals& /*globals*/) {
           "quantised: budget b = %g·e_th per function (Δλ = 2b/%d; Δ ln σ, Δμ and the rotation's "
           "step follow from b, |λ| and σ: docs/FORMAT.md%s)%s\n",
           info.settings.quant_budget, rotated ? 10 : 7,
-          r.format_version >= 8 ? "; a rotated function's μ on its own axes" : "",
+          rotated && r.format_version >= 8 ? "; a rotated function's μ on its own axes" : "",
           r.format_version >= 7
               ? "; a P-frame keeps its group's last b where its own is within 10 %"
               : "");

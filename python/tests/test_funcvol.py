@@ -190,7 +190,7 @@ def test_axis_scale_is_stored_and_applied_and_unweighted_units_warn(tmp_path):
         funcvol.encode(metres, values, str(tmp_path / "p.fvol"), min_points_per_function=0)
     seq = funcvol.encode(metres, values, str(tmp_path / "w.fvol"), axis_scale=(1, 1, 0.005))
     assert seq.info["axis_scale"] == [1.0, 1.0, 0.005]
-    assert seq.info["format_version"] == 7  # the default layout holds weights too
+    assert seq.info["format_version"] == 9  # the default layout holds weights too
     for t in range(len(values)):
         y = values[t].astype(np.float64)
         err = np.abs(seq.eval(metres, step=t) - y).max() / (y.max() - y.min())
@@ -257,7 +257,7 @@ def test_bad_arguments_raise_value_error(encoded, tmp_path):
         funcvol.encode(points, values, str(tmp_path / "x.fvol"), colour="red")
     with pytest.raises(ValueError, match="format_version 2 holds the oriented basis only"):
         funcvol.encode(points, values, str(tmp_path / "x.fvol"), format_version=2)
-    with pytest.raises(ValueError, match="quant_budget applies to format versions 3 to 8"):
+    with pytest.raises(ValueError, match="quant_budget applies to format versions 3 to 9"):
         funcvol.encode(points, values, str(tmp_path / "x.fvol"), format_version=1,
                        quant_budget=0.2)
     with pytest.raises(ValueError, match="progress must be callable"):

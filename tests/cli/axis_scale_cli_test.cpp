@@ -73,7 +73,7 @@ TEST_F(AxisScaleCli, WarnsWithoutWeightsAndWeightsAreStoredAndApplied) {
   EXPECT_EQ(plain.code, 1) << plain.err;
   EXPECT_NE(plain.err.find("did not meet"), std::string::npos) << plain.err;
 
-  EXPECT_EQ(info["format_version"], 7);  // the default layout, weighted or not
+  EXPECT_EQ(info["format_version"], 9);  // the default layout, weighted or not
   EXPECT_EQ(info["axis_scale"], nlohmann::json::parse("[1.0, 1.0, 0.01]"));
   EXPECT_NE(run("info " + p("w.fvol")).out.find("axes weighted by 1, 1, 0.01"), std::string::npos);
   const Result verify = run("verify " + p("w.fvol") + " " + p("atlas.vtp"));

@@ -36,6 +36,21 @@ class Cli : public funcvol::testing::TempDirTest {
   std::size_t entries() const {
     return std::size_t(std::distance(fs::directory_iterator(dir_), fs::directory_iterator{}));
   }
+  // `eval` of fuzz/corpus/container/NAME.fvol at `step` and `points` gives the bytes of
+  // REF/NAME_stepSTEP.f32 (200 float32 values), as an earlier release wrote them.
+  void expect_release_values(const std::string& name, int step, const fs::path& ref,
+                             const fs::path& points) {
+    const fs::path corpus = fs::path(FUNCVOL_SOURCE_DIR) / "fuzz/corpus/container";
+    const std::string stem = name + "_step" + std::to_string(step);
+    const Result r =
+        run("eval " + (corpus / (name + ".fvol")).string() + " --step " + std::to_string(step) +
+            " --points " + points.string() + " -o " + p(stem + ".f32"));
+    ASSERT_EQ(r.code, 0) << r.err;
+    const std::string expected = slurp(ref / (stem + ".f32"));
+    ASSERT_EQ(expected.size(), 200u * 4) << stem;
+    EXPECT_TRUE(slurp(p(stem + ".f32")) == expected)
+        << stem << ": values differ from the earlier release's";
+  }
 };
 
 TEST_F(Cli, ResultsDoNotDependOnTheThreadCount) {
@@ -505,16 +520,16 @@ TEST_F(Cli, OrientedBasisWritesVersion2AndVerifiesOnEveryPoint) {
   EXPECT_EQ(run("export " + p("o.fvol") + " --grid 8 -o " + p("o.pvd")).code, 0);
   ASSERT_EQ(run("encode " + p("t") + " -o " + p("a.fvol") + " --format-version 1").code, 0);
   EXPECT_EQ(version(p("a.fvol")), 1u);
-  ASSERT_EQ(run("encode " + p("t") + " -o " + p("o3.fvol") + " --basis oriented --norm l2").code,
-            0);
-  EXPECT_EQ(version(p("o3.fvol")), 8u);  // the oriented basis's default
-  EXPECT_EQ(run("verify " + p("o3.fvol") + " " + p("t")).code, 0);
-  ASSERT_EQ(run("encode " + p("t") + " -o " + p("o7.fvol") +
-                " --basis oriented --norm l2 --format-version 7")
-                .code,
-            0);
-  EXPECT_EQ(version(p("o7.fvol")), 7u);
-  EXPECT_EQ(run("verify " + p("o7.fvol") + " " + p("t")).code, 0);
+  // The quantised layouts of the oriented basis: 9 (the default of either basis), 8 and 7.
+  for (unsigned v : {9u, 8u, 7u}) {
+    const std::string f = p("o" + std::to_string(v) + ".fvol");
+    ASSERT_EQ(run("encode " + p("t") + " -o " + f + " --basis oriented --norm l2" +
+                  (v == 9 ? "" : " --format-version " + std::to_string(v)))
+                  .code,
+              0);
+    EXPECT_EQ(version(f), v);
+    EXPECT_EQ(run("verify " + f + " " + p("t")).code, 0) << v;
+  }
   // Version 8 is the oriented basis's only.
   const Result axis8 = run("encode " + p("t") + " -o " + p("b.fvol") + " --format-version 8");
   EXPECT_EQ(axis8.code, 1) << axis8.err;
@@ -529,6 +544,38 @@ TEST_F(Cli, OrientedBasisWritesVersion2AndVerifiesOnEveryPoint) {
   EXPECT_NE(budget.err.find("--quant-budget"), std::string::npos) << budget.err;
   EXPECT_NE(run("encode " + p("t") + " -o " + p("b.fvol") + " --basis tilted").code, 0);
   EXPECT_FALSE(fs::exists(p("b.fvol")));
+}
+
+// Version 9 (the default) is version 7 with a P-frame's scale and statistics as differences: the
+// same encode in both reports the same numbers for every frame, in fewer bytes.
+TEST_F(Cli, Version9ReportsWhatVersion7DoesInFewerBytes) {
+  ASSERT_EQ(run("gen tornado --size 8 --steps 10 --time-scale 0.2 -o " + p("t")).code, 0);
+  ASSERT_EQ(run("encode " + p("t") + " -o " + p("v9.fvol") + " --reproducible").code, 0);
+  ASSERT_EQ(
+      run("encode " + p("t") + " -o " + p("v7.fvol") + " --reproducible --format-version 7").code,
+      0);
+  const Result i9 = run("info " + p("v9.fvol") + " --json"),
+               i7 = run("info " + p("v7.fvol") + " --json");
+  ASSERT_EQ(i9.code, 0) << i9.err;
+  ASSERT_EQ(i7.code, 0) << i7.err;
+  const auto j9 = nlohmann::json::parse(i9.out), j7 = nlohmann::json::parse(i7.out);
+  EXPECT_EQ(j9["format_version"], 9);
+  EXPECT_EQ(j7["format_version"], 7);
+  ASSERT_EQ(j9["frames"].size(), 10u);
+  ASSERT_EQ(j7["frames"].size(), 10u);
+  int p_frames = 0;
+  for (std::size_t t = 0; t < 10; ++t) {
+    const auto &a = j9["frames"][t], &b = j7["frames"][t];
+    for (const char* key : {"scale", "e_max", "e_rms", "e_max_prev", "e_rms_prev", "seconds",
+                            "functions", "kind", "met_threshold"})
+      EXPECT_EQ(a[key], b[key]) << "frame " << t << ", " << key;
+    if (a["frame"] == "P") {
+      ++p_frames;
+      EXPECT_LT(a["bytes"].get<int>(), b["bytes"].get<int>()) << "frame " << t;
+    }
+  }
+  EXPECT_GT(p_frames, 0);
+  EXPECT_EQ(run("verify " + p("v9.fvol") + " " + p("t")).code, 0);
 }
 
 namespace {
@@ -556,18 +603,20 @@ TEST_F(Cli, FilesOfThePreviousReleaseEvaluateBitForBit) {
     }
   }
   for (const char* name : {"t4", "t4o", "t4e", "g4"})
-    for (int step : {0, 2}) {
-      const std::string stem = std::string(name) + "_step" + std::to_string(step);
-      const fs::path out = p(stem + ".f32");
-      const Result r = run(
-          "eval " + (source / "fuzz/corpus/container" / (std::string(name) + ".fvol")).string() +
-          " --step " + std::to_string(step) + " --points " + p("points.f32") + " -o " +
-          out.string());
-      ASSERT_EQ(r.code, 0) << r.err;
-      const std::string expected = slurp(ref / (stem + ".f32"));
-      ASSERT_EQ(expected.size(), 200u * 4) << stem;
-      EXPECT_TRUE(slurp(out) == expected) << stem << ": values differ from the previous release's";
-    }
+    for (int step : {0, 2}) expect_release_values(name, step, ref, p("points.f32"));
+}
+
+// Quantised files of format versions 3, 6 and 7 (fuzz/corpus/container: t4q axis and t4qo
+// oriented, version 3; t5v6 and t5v7 axis; t5o7 oriented, version 7, written by 0.7.0) evaluate
+// to exactly the float32 values funcvol 0.7.0's `eval` wrote at tests/reference/release_0.7.0/
+// points.f32 (commit 777bc8f: before version 8 changed the oriented basis's steps, so that the
+// older rules stay as they were, bit for bit).
+TEST_F(Cli, QuantisedFilesOfRelease070EvaluateBitForBit) {
+  const fs::path ref = fs::path(FUNCVOL_SOURCE_DIR) / "tests/reference/release_0.7.0";
+  for (const char* name : {"t4q", "t4qo"})
+    for (int step : {0, 2}) expect_release_values(name, step, ref, ref / "points.f32");
+  for (const char* name : {"t5v6", "t5v7", "t5o7"})
+    for (int step : {0, 7, 11}) expect_release_values(name, step, ref, ref / "points.f32");
 }
 
 // verify's temporal-difference error D(t) = max |(f̂(t) − f̂(t−1)) − (y(t) − y(t−1))| / scale(t):

@@ -188,11 +188,14 @@ TEST(Quantiser, Version8RotationBoundHoldsAgainstBruteForce) {
   EXPECT_GE(legacy_slack, 0.999);  // version 3's bound is never the tighter one for ρ ≥ 1.2
 }
 
-// Version 8's decoding of a rotated function, written out from docs/FORMAT.md ("Quantisation",
-// "Version 8") without core/quantiser: the same float32 function, bit for bit.
-Gaussian decode_v8_by_hand(const QuantCodes& c, float budget) {
-  const double e = 2.718281828459045, s = double(budget) / 10, sqrt3 = std::sqrt(3.0);
-  const double dl = 2 * s;
+// A function's codes decoded as docs/FORMAT.md says, without core/quantiser: "Quantisation" for
+// the axis basis and for the oriented basis of versions 3–7 (rotation step from ρ² − 1, μ on the
+// world axes at σ_min), "Version 8" for the oriented basis since (the bound (2/√3)(ρ − 1/ρ) where
+// it is the smaller, μ on the function's own axes at σ_a).
+Gaussian decode_by_hand(const QuantCodes& c, float budget, QuantRules rules) {
+  const bool v8 = rules.rotated && rules.steps == RotatedSteps::Principal;
+  const double e = 2.718281828459045, sqrt3 = std::sqrt(3.0);
+  const double s = double(budget) / (rules.rotated ? 10 : 7), dl = 2 * s;
   Gaussian g;
   g.weight = float(double(c.lambda) * dl);
   const double l = double(std::abs(c.lambda)) * dl;
@@ -201,10 +204,10 @@ Gaussian decode_v8_by_hand(const QuantCodes& c, float budget) {
   const double lo = std::min({g.sigma.x, g.sigma.y, g.sigma.z});
   const double hi = std::max({g.sigma.x, g.sigma.y, g.sigma.z});
   const double rho = hi / lo;
-  const double gr = std::min(rho * rho - 1, 2 / sqrt3 * (rho - 1 / rho));
+  const double gr = v8 ? std::min(rho * rho - 1, 2 / sqrt3 * (rho - 1 / rho)) : rho * rho - 1;
   const double dr = gr > 0 ? std::clamp(6 * e * s / (sqrt3 * l * gr), 1.0 / 65536, 0.25) : 0.25;
   double m[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
-  if (c.rotation[0] || c.rotation[1] || c.rotation[2]) {
+  if (rules.rotated && (c.rotation[0] || c.rotation[1] || c.rotation[2])) {
     const double r[3] = {double(c.rotation[0]) * dr, double(c.rotation[1]) * dr,
                          double(c.rotation[2]) * dr};
     const double theta = std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
@@ -216,28 +219,38 @@ Gaussian decode_v8_by_hand(const QuantCodes& c, float budget) {
     const double r3[3][3] = {{1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)},
                              {2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)},
                              {2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)}};
-    std::copy(&r3[0][0], &r3[0][0] + 9, &m[0][0]);
+    if (v8) std::copy(&r3[0][0], &r3[0][0] + 9, &m[0][0]);  // else μ stays on the world axes
   }
   const double cm = std::min(1.0, 6 * std::sqrt(e) * s / (sqrt3 * l));
   double u[3];
-  for (int a = 0; a < 3; ++a)
-    u[a] = double(c.centre[std::size_t(a)]) * std::max(cm * g.sigma[a], 1.0 / 1048576);
+  for (int a = 0; a < 3; ++a) {
+    const double sigma = rules.rotated && !v8 ? lo : double(g.sigma[a]);  // σ′_a
+    u[a] = double(c.centre[std::size_t(a)]) * std::max(cm * sigma, 1.0 / 1048576);
+  }
   for (int a = 0; a < 3; ++a) g.center[a] = float(m[a][0] * u[0] + m[a][1] * u[1] + m[a][2] * u[2]);
   return g;
 }
 
-TEST(Quantiser, Version8DecodesAsTheFormatPageSays) {
-  std::mt19937 rng(21);
-  const Quantiser q(0.025, {true, RotatedSteps::Principal});
-  int rotated = 0;
-  for (int i = 0; i < 3000; ++i) {
-    const Gaussian g = random_function(rng, i % 4 != 0);  // some stay axis-aligned
-    const QuantCodes c = q.quantise(g);
-    if (c.lambda == 0) continue;
-    rotated += !q.dequantise(c).axis_aligned();
-    ASSERT_TRUE(same_bits(decode_v8_by_hand(c, q.budget()), q.dequantise(c))) << "function " << i;
+TEST(Quantiser, EveryRuleSetDecodesAsTheFormatPageSays) {
+  for (const Rules& rules : kRules) {
+    std::mt19937 rng(rules.seed + 20);
+    const Quantiser q(0.025, rules.rules);
+    int rotated = 0, decoded = 0;
+    for (int i = 0; i < 3000; ++i) {
+      const Gaussian g = random_function(rng, rules.rules.rotated && i % 4 != 0);  // some aligned
+      const QuantCodes c = q.quantise(g);
+      if (c.lambda == 0) continue;
+      ++decoded;
+      rotated += !q.dequantise(c).axis_aligned();
+      ASSERT_TRUE(same_bits(decode_by_hand(c, q.budget(), rules.rules), q.dequantise(c)))
+          << rules.name << ", function " << i;
+    }
+    EXPECT_GT(decoded, 2500) << rules.name;
+    if (rules.rules.rotated)
+      EXPECT_GT(rotated, 1500) << rules.name;
+    else
+      EXPECT_EQ(rotated, 0) << rules.name;
   }
-  EXPECT_GT(rotated, 1500);
 }
 
 TEST(Quantiser, AFunctionUnderHalfALambdaStepVanishes) {

@@ -124,10 +124,10 @@ TEST_F(ContainerCorruption, TextModeCopyIsRecognised) {
 
 TEST_F(ContainerCorruption, NewerFormatVersionIsNamed) {
   Bytes b = good;
-  store_le(b, 8, 9, 4);
-  EXPECT_TRUE(contains(reject(b), "format version 9 is newer than this funcvol reads (up to 8)"));
-  // Versions 3 to 8 frame their sections differently: the version-1 META does not read as one.
-  for (std::uint64_t v : {3, 4, 5, 6, 7, 8}) {
+  store_le(b, 8, 10, 4);
+  EXPECT_TRUE(contains(reject(b), "format version 10 is newer than this funcvol reads (up to 9)"));
+  // Versions 3 to 9 frame their sections differently: the version-1 META does not read as one.
+  for (std::uint64_t v : {3, 4, 5, 6, 7, 8, 9}) {
     store_le(b, 8, v, 4);
     EXPECT_TRUE(contains(reject(b), "section META")) << "version " << v;
   }
@@ -283,7 +283,8 @@ namespace {
 // 4³ tornado, varint framing, XXH32, range-coded functions); t5v6.fvol, format 6 (12 steps of a
 // slowed 5³ tornado, two groups with skip, residual and update frames, models carried in each);
 // t5v7.fvol, format 7 (the same kind of series, its two groups one GRUP section each; the second
-// group's I-frame re-optimises the first's functions).
+// group's I-frame re-optimises the first's functions); t5o8.fvol, format 8 (oriented); t5v9.fvol,
+// format 9 (the t5v7 kind of series again: its P-frames' statistics are differences).
 class ContainerCorruptionV3
     : public ::testing::TestWithParam<std::pair<const char*, std::uint32_t>> {
  protected:
@@ -330,7 +331,8 @@ INSTANTIATE_TEST_SUITE_P(Files, ContainerCorruptionV3,
                          ::testing::Values(std::pair<const char*, std::uint32_t>{"t4q.fvol", 3},
                                            std::pair<const char*, std::uint32_t>{"t5v6.fvol", 6},
                                            std::pair<const char*, std::uint32_t>{"t5v7.fvol", 7},
-                                           std::pair<const char*, std::uint32_t>{"t5o8.fvol", 8}),
+                                           std::pair<const char*, std::uint32_t>{"t5o8.fvol", 8},
+                                           std::pair<const char*, std::uint32_t>{"t5v9.fvol", 9}),
                          [](const auto& info) {
                            return "Version" + std::to_string(info.param.second);
                          });

@@ -3,11 +3,15 @@
 // version 7 holds exactly its FRAM payloads, a group's one after another in a GRUP section, and
 // INDX gives their lengths; the frames read back bit for bit. Files put together by hand (valid
 // checksums) whose groups do not start with their I-frame, or whose INDX disagrees with them, are
-// refused with one line naming the frame or the section.
+// refused with one line naming the frame or the section. Version 9 ("Version 9"), the same way:
+// t5v7.fvol's frames rewritten by hand with each P-frame's scale and statistics as differences
+// are what the writer writes for version 9, they read back as the same numbers, and a difference
+// that leaves its bit pattern's range is refused.
 #include <gtest/gtest.h>
 #include <xxhash.h>
 
 #include <cstring>
+#include <functional>
 
 #include "codec/format_page.h"
 #include "io/container_fixture.h"
@@ -306,6 +310,164 @@ TEST_F(FormatV7, GroupsThatDoNotStartAtTheirIFrameOrDisagreeWithTheIndexAreRefus
   // Version 8 is version 7 for the oriented basis only: this axis-aligned file called 8 is refused.
   EXPECT_TRUE(
       contains(message(file_of(8, s)), "settings.basis is axis but the file is format version 8"));
+}
+
+// Version 9 by hand: a P-frame's scale (f32), e_max_curr (f32), e_rms_curr and e^prev (bf16) as
+// zigzag varints of their bit patterns' differences from the frame before's (e^prev: 0 where it
+// stored none); I-frames as in version 7.
+std::uint32_t load_u16(const Bytes& b, std::size_t at) {
+  return std::uint32_t(b.at(at)) | std::uint32_t(b.at(at + 1)) << 8;
+}
+
+void put_difference(Bytes& b, std::uint32_t now, std::uint32_t before) {
+  const std::int64_t d = std::int64_t(now) - std::int64_t(before);
+  put_varint(b, d >= 0 ? std::uint64_t(d) * 2 : std::uint64_t(-d) * 2 - 1);
+}
+
+std::vector<Bytes> as_version9(const std::vector<Bytes>& frames) {
+  std::vector<Bytes> out;
+  std::uint32_t before[5] = {};  // scale, e_max_curr, e_rms_curr, e_max_prev, e_rms_prev
+  for (const Bytes& f : frames) {
+    const std::uint8_t flags = f.at(0);
+    std::size_t at = 1;
+    if (flags & 8) at += 8;   // time
+    if (flags & 64) at += 4;  // offset
+    std::uint32_t now[5] = {load_u32(f, at), load_u32(f, at + 4), load_u16(f, at + 8), 0, 0};
+    std::size_t stats_end = at + 10;
+    if (flags & 16) {  // e^prev
+      now[3] = load_u16(f, at + 10);
+      now[4] = load_u16(f, at + 12);
+      stats_end += 4;
+    }
+    Bytes g(f.begin(), f.begin() + std::ptrdiff_t(at));
+    if (flags & 1) {
+      for (int k = 0; k < ((flags & 16) ? 5 : 3); ++k) put_difference(g, now[k], before[k]);
+    } else {
+      g.insert(g.end(), f.begin() + std::ptrdiff_t(at), f.begin() + std::ptrdiff_t(stats_end));
+    }
+    g.insert(g.end(), f.begin() + std::ptrdiff_t(stats_end), f.end());
+    std::copy(now, now + 5, before);
+    out.push_back(std::move(g));
+  }
+  return out;
+}
+
+class FormatV9 : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const fs::path v7 = fs::path(FUNCVOL_SOURCE_DIR) / "fuzz/corpus/container/t5v7.fvol";
+    const Bytes b7 = read_bytes(v7);
+    ASSERT_EQ(load_u32(b7, 8), 7u);
+    const std::vector<Compact> s = compact_sections(b7);
+    meta = s.front().payload;
+    const Bytes& index = s.back().payload;
+    std::size_t at = 0;
+    const std::uint64_t group_count = read_varint(index, at);
+    for (std::uint64_t g = 0; g < group_count; ++g) {
+      std::vector<Bytes>& frames = groups.emplace_back();
+      const std::uint64_t count = read_varint(index, at);
+      std::size_t start = 0;
+      for (std::uint64_t k = 0; k < count; ++k) {
+        const std::uint64_t length = read_varint(index, at);
+        const Bytes& group = s.at(1 + g).payload;
+        frames.emplace_back(group.begin() + std::ptrdiff_t(start),
+                            group.begin() + std::ptrdiff_t(start + length));
+        start += length;
+      }
+    }
+    original = read_sequence(v7);
+    Sequence again = original;
+    again.info.settings.format_version = 9;
+    write_sequence(dir / "v9.fvol", again, false);
+  }
+  // The groups as version 9 holds them, in a file put together by hand.
+  Bytes by_hand() const {
+    std::vector<std::vector<Bytes>> v9;
+    for (const std::vector<Bytes>& g : groups) v9.push_back(as_version9(g));
+    Bytes b = version7(meta, v9);
+    store_le(b, 8, 9, 4);
+    return b;
+  }
+  TempDir dir;
+  Bytes meta;
+  std::vector<std::vector<Bytes>> groups;  // t5v7.fvol's frame payloads
+  Sequence original;
+};
+
+TEST_F(FormatV9, APFramesStatisticsAreDifferencesFromTheFrameBefore) {
+  const Bytes b = read_bytes(dir / "v9.fvol");
+  EXPECT_EQ(load_u32(b, 8), 9u);
+  EXPECT_EQ(by_hand(), b);
+  // ~6 bytes fewer per P-frame (12 steps in two groups).
+  const std::size_t v7 =
+      read_bytes(fs::path(FUNCVOL_SOURCE_DIR) / "fuzz/corpus/container/t5v7.fvol").size();
+  std::printf("[ measured ] t5v7.fvol: %zu bytes in version 7, %zu in version 9\n", v7, b.size());
+  EXPECT_LT(b.size() + 4 * (original.frames.size() - groups.size()), v7);
+}
+
+TEST_F(FormatV9, FramesReadBackWithTheSameNumbers) {
+  ContainerReader reader(dir / "v9.fvol");
+  ASSERT_EQ(reader.frame_count(), original.frames.size());
+  EXPECT_EQ(reader.format_version(), 9u);
+  for (std::size_t t : {11u, 0u, 7u, 3u, 4u, 5u, 10u}) {
+    const Frame f = reader.read_frame(t);
+    const Frame& want = original.frames[t];
+    EXPECT_EQ(f.scale, want.scale) << t;
+    EXPECT_EQ(f.stats.e_max_curr, want.stats.e_max_curr) << t;
+    EXPECT_EQ(f.stats.e_rms_curr, want.stats.e_rms_curr) << t;
+    EXPECT_EQ(f.stats.e_max_prev, want.stats.e_max_prev) << t;
+    EXPECT_EQ(f.stats.e_rms_prev, want.stats.e_rms_prev) << t;
+    EXPECT_EQ(f.stats.seconds, want.stats.seconds) << t;
+    EXPECT_EQ(reader.function_count(t), want.functions.size()) << t;  // from the header alone
+    ASSERT_EQ(f.functions.size(), want.functions.size()) << t;
+    for (std::size_t j = 0; j < f.functions.size(); ++j)
+      EXPECT_EQ(std::memcmp(&f.functions[j], &want.functions[j], sizeof(Gaussian)), 0) << t;
+  }
+}
+
+TEST_F(FormatV9, ADifferenceOutsideItsBitPatternIsRefused) {
+  auto message = [&](const Bytes& b) {
+    write_bytes(dir / "bad.fvol", b);
+    return read_error(dir / "bad.fvol");
+  };
+  ASSERT_EQ(message(by_hand()), "");
+  // Frame 1 (a P-frame) with its scale's difference replaced to take the pattern below 0 or
+  // past 2³², or e_max_curr's to a NaN: each is one line naming the frame.
+  ASSERT_EQ(groups[0][1].at(0) & 1, 1);
+  auto with_frame1 = [&](const std::function<void(Bytes&, std::size_t)>& edit) {
+    std::vector<std::vector<Bytes>> v9;
+    for (const std::vector<Bytes>& g : groups) v9.push_back(as_version9(g));
+    Bytes& f = v9[0][1];
+    std::size_t at = 1 + ((f[0] & 8) ? 8 : 0) + ((f[0] & 64) ? 4 : 0);
+    edit(f, at);
+    Bytes b = version7(meta, v9);
+    store_le(b, 8, 9, 4);
+    return b;
+  };
+  const std::uint32_t scale0 = load_u32(groups[0][0], 1 + ((groups[0][0][0] & 8) ? 8 : 0) + 4);
+  auto replace_first_varint = [&](Bytes& f, std::size_t at, std::uint64_t z) {
+    std::size_t end = at;
+    (void)read_varint(f, end);
+    Bytes v;
+    put_varint(v, z);
+    f.erase(f.begin() + std::ptrdiff_t(at), f.begin() + std::ptrdiff_t(end));
+    f.insert(f.begin() + std::ptrdiff_t(at), v.begin(), v.end());
+  };
+  const std::string below = message(with_frame1([&](Bytes& f, std::size_t at) {
+    replace_first_varint(f, at, 2 * std::uint64_t(scale0) + 1);  // −(scale0 + 1)
+  }));
+  EXPECT_TRUE(contains(below, "frame 1")) << below;
+  EXPECT_TRUE(contains(below, "scale's difference")) << below;
+  const std::string wide = message(with_frame1(
+      [&](Bytes& f, std::size_t at) { replace_first_varint(f, at, std::uint64_t(1) << 33); }));
+  EXPECT_TRUE(contains(wide, "wider than its 32-bit pattern")) << wide;
+  const std::string nan = message(with_frame1([&](Bytes& f, std::size_t at) {
+    std::size_t next = at;
+    (void)read_varint(f, next);  // the scale's
+    const std::uint32_t e0 = load_u32(groups[0][0], 1 + ((groups[0][0][0] & 8) ? 8 : 0) + 8);
+    replace_first_varint(f, next, 2 * (std::uint64_t(0x7FC00000u) - e0));  // to a NaN
+  }));
+  EXPECT_TRUE(contains(nan, "e_max_curr nan must be finite and ≥ 0")) << nan;
 }
 
 }  // namespace

@@ -30,12 +30,12 @@ EncodeOptions EncodeRequest::options() const {
   s.temporal = choice<Temporal>(temporal, "temporal");
   s.basis = choice<Basis>(basis, "basis");
   const bool oriented = s.basis == Basis::Oriented;
-  // Version 8 is version 7 with the oriented basis's steps from tighter bounds: exactly the
-  // quantised oriented files.
-  const std::uint32_t version = format_version.value_or(oriented ? 8 : 7);
-  if (version < 1 || version > 8)
+  // Version 8 is version 7 with the oriented basis's steps from tighter bounds (oriented only);
+  // version 9 holds either basis, with a P-frame's statistics as differences.
+  const std::uint32_t version = format_version.value_or(9);
+  if (version < 1 || version > 9)
     throw OptionError("format_version",
-                      "must be 1, 2, 3, 4, 5, 6, 7 or 8, got " + std::to_string(version));
+                      "must be 1, 2, 3, 4, 5, 6, 7, 8 or 9, got " + std::to_string(version));
   if (version == 8 && !oriented)
     throw OptionError("format_version",
                       "8 holds the oriented basis only; use 7 for the axis basis");
@@ -44,11 +44,11 @@ EncodeOptions EncodeRequest::options() const {
   // Version 5 is version 4 with axis weights in META: the writer picks it for a weighted domain.
   if (version == 5 && !weighted)
     throw OptionError("format_version",
-                      "5 holds axis weights: give axis_scale too (or use 4, 6, 7 or 8)");
+                      "5 holds axis weights: give axis_scale too (or use 4, 6, 7, 8 or 9)");
   if (weighted && version < 4)
-    throw OptionError(
-        "axis_scale",
-        "needs format version 4, 5 (4 is written as 5), 6, 7 or 8, not " + std::to_string(version));
+    throw OptionError("axis_scale",
+                      "needs format version 4, 5 (4 is written as 5), 6, 7, 8 or 9, not " +
+                          std::to_string(version));
   const std::uint32_t layout = version == 5 ? 4 : version;
   // Older layouts keep the paper's rules unless asked (their files then match older funcvol's).
   s.modes = modes ? choice<Modes>(*modes, "modes") : layout >= 4 ? Modes::Rate : Modes::Paper;
@@ -67,11 +67,11 @@ EncodeOptions EncodeRequest::options() const {
   const bool quantised = version >= 3;
   if (!quantised && quant_budget)
     throw OptionError("quant_budget",
-                      "applies to format versions 3 to 8 only (formats 1 and 2 store "
+                      "applies to format versions 3 to 9 only (formats 1 and 2 store "
                       "float32 parameters)");
   s.quant_budget = quantised ? quant_budget.value_or(kDefaultQuantBudget) : 0;
   if (quantised && !(s.quant_budget > 0))
-    throw OptionError("quant_budget", "must be > 0 in format versions 3 to 8");
+    throw OptionError("quant_budget", "must be > 0 in format versions 3 to 9");
   s.format_version = layout;
   o.min_points_per_function = min_points_per_function;
   o.economise_codes = economise_codes;

@@ -122,6 +122,18 @@ void write_compact_stats(ByteWriter& w, const FrameStats& s, bool has_prev, bool
   if (has_points) w.varint(s.points);
 }
 
+// The encode time in milliseconds, and the point count where it is not META's.
+template <class Fail>
+void read_time_and_points(ByteReader& r, FrameStats& s, bool has_points,
+                          std::uint64_t points_per_step, const Fail& fail) {
+  const std::uint64_t ms = r.varint();
+  if (ms > (std::uint64_t(1) << 53)) fail(fmt::format("encode time {} ms is absurd", ms));
+  s.seconds = double(ms) / 1000;
+  s.points = has_points ? r.varint() : points_per_step;
+  if (has_points && s.points == points_per_step)
+    fail("stores a point count equal to META's points_per_step (which the layout leaves out)");
+}
+
 template <class Fail>
 void read_compact_stats(ByteReader& r, FrameStats& s, bool has_prev, bool has_points,
                         std::uint64_t points_per_step, const Fail& fail) {
@@ -139,12 +151,88 @@ void read_compact_stats(ByteReader& r, FrameStats& s, bool has_prev, bool has_po
     s.e_max_prev = stat("e_max_prev");
     s.e_rms_prev = stat("e_rms_prev");
   }
-  const std::uint64_t ms = r.varint();
-  if (ms > (std::uint64_t(1) << 53)) fail(fmt::format("encode time {} ms is absurd", ms));
-  s.seconds = double(ms) / 1000;
-  s.points = has_points ? r.varint() : points_per_step;
-  if (has_points && s.points == points_per_step)
-    fail("stores a point count equal to META's points_per_step (which the layout leaves out)");
+  read_time_and_points(r, s, has_points, points_per_step, fail);
+}
+
+// Version 9: a P-frame's scale and statistics as zigzag varints of their bit patterns'
+// differences from the frame before's (docs/FORMAT.md "Version 9").
+using ReportBits = FrameContext::ReportBits;
+
+ReportBits report_bits(const Frame& f, bool has_prev) {
+  ReportBits b;
+  b.scale = std::bit_cast<std::uint32_t>(float(f.scale));
+  b.e_max_curr = std::bit_cast<std::uint32_t>(float32_up(f.stats.e_max_curr));
+  b.e_rms_curr = bfloat16_up(f.stats.e_rms_curr);
+  if (has_prev) {
+    b.e_max_prev = bfloat16_up(f.stats.e_max_prev);
+    b.e_rms_prev = bfloat16_up(f.stats.e_rms_prev);
+  }
+  return b;
+}
+
+void write_difference(ByteWriter& w, std::uint32_t now, std::uint32_t before) {
+  const std::int64_t d = std::int64_t(now) - std::int64_t(before);
+  w.varint(d >= 0 ? std::uint64_t(d) << 1 : (std::uint64_t(-d) << 1) - 1);
+}
+
+void write_report_differences(ByteWriter& w, const Frame& frame, const ReportBits& now,
+                              const ReportBits& before, bool has_prev, bool has_points) {
+  write_difference(w, now.scale, before.scale);
+  write_difference(w, now.e_max_curr, before.e_max_curr);
+  write_difference(w, now.e_rms_curr, before.e_rms_curr);
+  if (has_prev) {
+    write_difference(w, now.e_max_prev, before.e_max_prev);
+    write_difference(w, now.e_rms_prev, before.e_rms_prev);
+  }
+  w.varint(milliseconds(frame.stats.seconds));
+  if (has_points) w.varint(frame.stats.points);
+}
+
+// A bit pattern of `bits` bits from its difference to `before`; fails outside [0, 2^bits).
+template <class Fail>
+std::uint32_t read_difference(ByteReader& r, std::uint32_t before, int bits, const char* name,
+                              const Fail& fail) {
+  const std::uint64_t z = r.varint();
+  if (z >> (bits + 1))
+    fail(
+        fmt::format("{}'s difference from the frame before's, zigzag {}, is "
+                    "wider than its {}-bit pattern",
+                    name, z, bits));
+  const std::int64_t d = (z & 1) ? -std::int64_t((z + 1) >> 1) : std::int64_t(z >> 1);
+  const std::int64_t v = std::int64_t(before) + d;
+  if (v < 0 || v >= (std::int64_t(1) << bits))
+    fail(fmt::format("{}'s difference {} from the frame before's ({}) leaves its {}-bit pattern",
+                     name, d, before, bits));
+  return std::uint32_t(v);
+}
+
+template <class Fail>
+ReportBits read_report_differences(ByteReader& r, Frame& f, const ReportBits& before, bool has_prev,
+                                   bool has_points, std::uint64_t points_per_step,
+                                   const Fail& fail) {
+  auto bf16 = [&](std::uint16_t reference, const char* name) {
+    const auto h = std::uint16_t(read_difference(r, reference, 16, name, fail));
+    if (h >= 0x7F80)
+      fail(fmt::format("{} is stored as bfloat16 0x{:04x}, not finite and ≥ 0", name, h));
+    return h;
+  };
+  ReportBits b;
+  b.scale = read_difference(r, before.scale, 32, "scale", fail);
+  f.scale = std::bit_cast<float>(b.scale);
+  b.e_max_curr = read_difference(r, before.e_max_curr, 32, "e_max_curr", fail);
+  f.stats.e_max_curr = std::bit_cast<float>(b.e_max_curr);
+  if (!(std::isfinite(f.stats.e_max_curr) && f.stats.e_max_curr >= 0))
+    fail(fmt::format("e_max_curr {} must be finite and ≥ 0", f.stats.e_max_curr));
+  b.e_rms_curr = bf16(before.e_rms_curr, "e_rms_curr");
+  f.stats.e_rms_curr = from_bfloat16(b.e_rms_curr);
+  if (has_prev) {
+    b.e_max_prev = bf16(before.e_max_prev, "e_max_prev");
+    b.e_rms_prev = bf16(before.e_rms_prev, "e_rms_prev");
+    f.stats.e_max_prev = from_bfloat16(b.e_max_prev);
+    f.stats.e_rms_prev = from_bfloat16(b.e_rms_prev);
+  }
+  read_time_and_points(r, f.stats, has_points, points_per_step, fail);
+  return b;
 }
 
 // How a frame's budget is given: stored where something is quantised (versions 4, 6, and 7's
@@ -309,8 +397,14 @@ void encode_frame_v6(ByteWriter& w, const Frame& frame, std::uint32_t index, Fra
   w.u8(flags);
   if (has_time) w.f64(frame.time);
   if (has_offset) w.f32(float(frame.offset));
-  w.f32(float(frame.scale));
-  write_compact_stats(w, frame.stats, has_prev, has_points);
+  // Version 9: a P-frame's report fields as differences from the frame before's.
+  next.report = report_bits(frame, has_prev);
+  if (format.version >= 9 && p) {
+    write_report_differences(w, frame, next.report, context.report, has_prev, has_points);
+  } else {
+    w.f32(float(frame.scale));
+    write_compact_stats(w, frame.stats, has_prev, has_points);
+  }
   w.varint(frame.functions.size());
   if (has_budget) w.f32(frame.budget);
   if (update) {
@@ -349,9 +443,15 @@ Frame decode_frame_v6(std::span<const std::uint8_t> payload, std::size_t index, 
   f.offset = (flags & kV6Offset) ? double(r.f32()) : context.offset;
   if (p && (flags & kV6Offset) && same_float32(f.offset, context.offset))
     fail("stores an offset equal to the previous frame's (which the layout leaves out)");
-  f.scale = r.f32();
-  read_compact_stats(r, f.stats, (flags & kV6Prev) != 0, (flags & kV6Points) != 0,
-                     format.points_per_step, fail);
+  const bool has_prev = (flags & kV6Prev) != 0, has_points = (flags & kV6Points) != 0;
+  if (format.version >= 9 && p) {
+    next.report = read_report_differences(r, f, context.report, has_prev, has_points,
+                                          format.points_per_step, fail);
+  } else {
+    f.scale = r.f32();
+    read_compact_stats(r, f.stats, has_prev, has_points, format.points_per_step, fail);
+    next.report = report_bits(f, has_prev);
+  }
   const std::uint64_t count = r.varint();
   const bool update = f.mode == Mode::Update;
   if (update) {
@@ -489,8 +589,13 @@ std::uint64_t frame_function_count(std::span<const std::uint8_t> payload, FrameF
   if (format.version >= 6) {
     if (flags & kV6Time) r.f64();
     if (flags & kV6Offset) r.f32();
-    r.f32(), r.f32(), r.u16();
-    if (flags & kV6Prev) r.u16(), r.u16();
+    if (format.version >= 9 && (flags & kFlagP)) {  // scale and statistics as differences
+      r.varint(), r.varint(), r.varint();
+      if (flags & kV6Prev) r.varint(), r.varint();
+    } else {
+      r.f32(), r.f32(), r.u16();
+      if (flags & kV6Prev) r.u16(), r.u16();
+    }
     r.varint();
     if (flags & kV6Points) r.varint();
     return r.varint();

@@ -29,6 +29,7 @@ inline constexpr std::uint64_t kOrientedFunctionBytes = 44;  // 11 × float32 (v
 inline constexpr std::uint64_t kMinFrameBytesV3 = 25;        // a version-3 FRAM with no functions
 inline constexpr std::uint64_t kMinFrameBytesV4 = 19;        // a version-4 FRAM with no functions
 inline constexpr std::uint64_t kMinFrameBytesV6 = 13;        // a version-6 FRAM with no functions
+inline constexpr std::uint64_t kMinFrameBytesV9 = 6;  // a version-9 P-frame with no functions
 inline constexpr int kAdaptShiftV6 = 5;  // the final adaptation shift of version 6's models
 constexpr std::uint64_t function_bytes(std::uint32_t version) {
   return version >= 2 ? kOrientedFunctionBytes : kFunctionBytes;
@@ -44,11 +45,10 @@ struct FrameFormat {
 };
 
 // The format version a sequence with these settings is written in: settings.format_version when
-// set, else (quantised functions) 8 for the oriented basis and 7 for the axis basis, else 1
-// (axis-aligned) or 2 (oriented).
+// set, else 9 (quantised functions), else 1 (axis-aligned) or 2 (oriented).
 constexpr std::uint32_t format_version_for(const EncoderSettings& s) {
   if (s.format_version != 0) return s.format_version;
-  if (s.quant_budget > 0) return s.basis == Basis::Oriented ? 8 : 7;
+  if (s.quant_budget > 0) return 9;
   return s.basis == Basis::Oriented ? 2 : 1;
 }
 constexpr FrameFormat frame_format_for(const EncoderSettings& s,
@@ -65,8 +65,8 @@ constexpr QuantRules quant_rules_for(const EncoderSettings& s) {
 
 // What a version-6 frame takes from the frames before it in its group (docs/FORMAT.md "Version
 // 6"): the streams' models as the previous frame left them, its offset and |L(t−1)| (version 7:
-// and the last budget). An I-frame starts afresh; a writer and a reader each keep one and advance
-// it frame by frame.
+// and the last budget; version 9: and its statistics). An I-frame starts afresh; a writer and a
+// reader each keep one and advance it frame by frame.
 struct FrameContext {
   FrameContext() {
     models.adapt_shift = kAdaptShiftV6;
@@ -77,6 +77,12 @@ struct FrameContext {
   std::uint64_t list_size = 0;  // |L(t)| of the last frame coded
   // The group's last quantisation budget (0: none yet); version 7 carries it to P-frames.
   float budget = 0;
+  // Version 9: the last frame's scale and statistics as stored (float32 and bfloat16 bit
+  // patterns; e^prev 0 where it stored none), which a P-frame's differences refer to.
+  struct ReportBits {
+    std::uint32_t scale = 0, e_max_curr = 0;
+    std::uint16_t e_rms_curr = 0, e_max_prev = 0, e_rms_prev = 0;
+  } report;
   bool started = false;  // a frame of the group has been coded (a P-frame needs one)
 };
 

@@ -23,16 +23,17 @@ namespace funcvol {
 
 // The container layout's own version, independent of the program version (as in zfp): it
 // changes only when the bytes on disk change meaning. A reader refuses newer versions by name.
-inline constexpr std::uint32_t kContainerFormatVersion = 8;  // the newest this build reads
+inline constexpr std::uint32_t kContainerFormatVersion = 9;  // the newest this build reads
 // Version 1 holds axis-aligned functions only (7 floats each); version 2 adds each function's
 // orientation (11 floats); version 3 holds quantised, range-coded functions of either basis;
 // version 4 adds update frames and compact statistics; version 5 is 4 with axis weights; version
 // 6 shares the coders' models and what a P-frame's header repeats within a group, so reading
-// frame i decodes its group from the I-frame (kept for the next frame); version 7 (the axis
-// basis's default) is version 6 with a group's frames in one section (one tag, length and
-// checksum per group); version 8 (the oriented basis's default) is version 7 with a rotated
-// function's rotation and centre steps from tighter bounds (core/quantiser.h). A file is version
-// 3 to 8 exactly when settings.quant_budget > 0, and version 8 only with the oriented basis;
+// frame i decodes its group from the I-frame (kept for the next frame); version 7 is version 6
+// with a group's frames in one section (one tag, length and checksum per group); version 8 is
+// version 7 with a rotated function's rotation and centre steps from tighter bounds
+// (core/quantiser.h); version 9 (the default) is version 8, or 7 for the axis basis, with a
+// P-frame's statistics as differences from the frame before's. A file is version 3 to 9 exactly
+// when settings.quant_budget > 0, and version 8 only with the oriented basis;
 // otherwise version 2 exactly when settings.basis is oriented, so `encode --format-version 1`
 // files stay readable by builds that know only version 1.
 

@@ -247,7 +247,7 @@ std::string info_problem(const SequenceInfo& info) {
       return fmt::format("domain.axis_scale is {}, must be > 0 on every axis",
                          info.domain.axis_scale[a]);
   if (info.domain.weighted() && (s.quant_budget <= 0 || s.format_version == 3))
-    return "domain.axis_scale needs format version 5 to 8 (a quantised layout), not " +
+    return "domain.axis_scale needs format version 5 to 9 (a quantised layout), not " +
            std::to_string(format_version_for(s));
   if (s.format_version == 5 && !info.domain.weighted())
     return "format version 5 holds a weighted domain (domain.axis_scale) only";

@@ -158,7 +158,7 @@ void ContainerReader::read_sections() {
   if (quantised != (version_ >= 3))
     fail(
         fmt::format("section META: settings.quant_budget is {} but the file is format version {} "
-                    "(versions 3 to 8 are exactly the quantised files; file corrupt)",
+                    "(versions 3 to 9 are exactly the quantised files; file corrupt)",
                     info_.settings.quant_budget, version_));
   if (version_ < 3 && (version_ == 2) != (info_.settings.basis == Basis::Oriented)) {
     fail(
@@ -262,22 +262,24 @@ void ContainerReader::read_index_v7(const SectionHeader& index) {
   if (count != groups_.size())
     fail(fmt::format("section INDX lists {} groups of frames, the file holds {} (file corrupt)",
                      count, groups_.size()));
+  // The shortest frame payload: version 9's P-frames store their statistics as differences.
+  const std::uint64_t least = version_ >= 9 ? kMinFrameBytesV9 : kMinFrameBytesV6;
   for (std::size_t g = 0; g < groups_.size(); ++g) {
     const std::uint64_t frames = r.varint();
-    if (frames == 0 || frames > groups_[g].length / kMinFrameBytesV6)
+    if (frames == 0 || frames > groups_[g].length / least)
       fail(
           fmt::format("section INDX gives GRUP {} {} frames; its {} bytes hold 1 to {} (file "
                       "corrupt)",
-                      g, frames, groups_[g].length, groups_[g].length / kMinFrameBytesV6));
+                      g, frames, groups_[g].length, groups_[g].length / least));
     const std::size_t first = slots_.size();
     std::uint64_t start = 0;
     for (std::uint64_t k = 0; k < frames; ++k) {
       const std::uint64_t length = r.varint();
-      if (length < kMinFrameBytesV6 || length > groups_[g].length - start)
+      if (length < least || length > groups_[g].length - start)
         fail(
             fmt::format("section INDX gives frame {} of GRUP {} {} bytes; {} of the group's are "
                         "left and a frame is at least {} (file corrupt)",
-                        k, g, length, groups_[g].length - start, kMinFrameBytesV6));
+                        k, g, length, groups_[g].length - start, least));
       slots_.push_back({g, first, start, length});
       start += length;
     }
