@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Which basis makes the smaller file at equal e_th: axis (H1, the default) against oriented (L2,
-# its best norm on the tornado), each in its default format (7 and 8), on the three built-in data
-# sets; and what version 8's steps save the oriented basis against version 7's.
+# its best norm on the tornado), each in the default format (9), on the three built-in data sets;
+# and what the default saves the oriented basis against version 7 (version 8's steps, then 9's
+# statistics as differences).
 #
 #   bench/bases.sh [-o DIR] [--error 0.05]
 #
@@ -28,12 +29,12 @@ done
 mkdir -p "$out"
 table=$out/bases.txt
 printf "%-11s %-9s %3s %9s %9s %8s %8s %8s %10s\n" data basis v functions bytes B/fn fn_B/fn s emax | tee "$table"
-wins=0 total=0 v7_total=0 v8_total=0
+wins=0 total=0 v7_total=0 default_total=0
 for spec in "tornado 100" "turbulence 20" "gaussians 20"; do
   read -r data steps <<< "$spec"
   [[ -f $out/$data/series.json ]] || "$fv" gen "$data" --size 32 --steps "$steps" -o "$out/$data" --force > /dev/null
   declare -A bytes=()
-  # The oriented basis in its default version (8) and in version 7 (its steps before 8).
+  # The oriented basis in the default version (9) and in version 7 (its steps before 8).
   for variant in "axis h1 default" "oriented l2 7" "oriented l2 default"; do
     read -r basis norm version <<< "$variant"
     f=$out/${data}_${basis}_v$version.fvol
@@ -56,8 +57,8 @@ for spec in "tornado 100" "turbulence 20" "gaussians 20"; do
   done
   total=$((total + 1))
   (( ${bytes[axisdefault]} <= ${bytes[orienteddefault]} )) && wins=$((wins + 1))
-  v7_total=$((v7_total + bytes[oriented7])) v8_total=$((v8_total + bytes[orienteddefault]))
+  v7_total=$((v7_total + bytes[oriented7])) default_total=$((default_total + bytes[orienteddefault]))
 done
-awk -v w="$wins" -v t="$total" -v e="$error" -v a="$v7_total" -v b="$v8_total" \
-  'BEGIN { printf "bases: axis is smaller on %d of %d data sets (e_th %s, verify ok on every file); oriented in version 8 %d bytes against version 7 %d (%.1f %% fewer)\n", w, t, e, b, a, 100 * (a - b) / a }' |
+awk -v w="$wins" -v t="$total" -v e="$error" -v a="$v7_total" -v b="$default_total" \
+  'BEGIN { printf "bases: axis is smaller on %d of %d data sets (e_th %s, verify ok on every file); oriented in the default version %d bytes against version 7 %d (%.1f %% fewer)\n", w, t, e, b, a, 100 * (a - b) / a }' |
   tee -a "$table"
