@@ -38,7 +38,7 @@ EncodeOptions EncodeRequest::options() const {
                       "must be 1, 2, 3, 4, 5, 6, 7, 8 or 9, got " + std::to_string(version));
   if (version == 8 && !oriented)
     throw OptionError("format_version",
-                      "8 holds the oriented basis only; use 7 for the axis basis");
+                      "8 holds the oriented basis only; use 9 (or 7) for the axis basis");
   if (axis_scale) o.axis_scale = Vec3{(*axis_scale)[0], (*axis_scale)[1], (*axis_scale)[2]};
   const bool weighted = o.axis_scale && !(*o.axis_scale == Vec3{1, 1, 1});
   // Version 5 is version 4 with axis weights in META: the writer picks it for a weighted domain.
