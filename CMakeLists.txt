@@ -37,9 +37,9 @@ find_path(NANOFLANN_INCLUDE_DIR nanoflann.hpp REQUIRED)
 
 set(FUNCVOL_WARNINGS -Wall -Wextra -Wpedantic)
 # Extra compile options for the thin programs over the library — the CLI and the test programs —
-# after the build's own, so that they win. scripts/sanitize passes -O0:
-# under ASan + UBSan those programs' template-heavy code (CLI11, JSON, gtest, VTK readers) is most
-# of the compile time and little of the run time, while the library keeps -O1.
+# after the build's own, so that they win. scripts/sanitize passes -O0: under ASan + UBSan those
+# programs' template-heavy code (CLI11, JSON, gtest, VTK readers) is most of the compile time and
+# little of the run time, while the library keeps -O1.
 set(FUNCVOL_DRIVER_FLAGS "" CACHE STRING "extra compile options for the CLI and the test programs")
 
 # The library: one static archive per module (a folder of src/funcvol), linked only along the
