@@ -139,6 +139,28 @@ Bytes version7(const Bytes& meta, const std::vector<std::vector<Bytes>>& groups)
   return file_of(7, sections);
 }
 
+// A version-7 or -9 file's frame payloads, group by group, cut out of its GRUP sections at the
+// lengths its INDX (the last section) gives.
+std::vector<std::vector<Bytes>> grouped_frames(const std::vector<Compact>& s) {
+  std::vector<std::vector<Bytes>> groups;
+  const Bytes& index = s.back().payload;
+  std::size_t at = 0;
+  const std::uint64_t group_count = read_varint(index, at);
+  for (std::uint64_t g = 0; g < group_count; ++g) {
+    std::vector<Bytes>& frames = groups.emplace_back();
+    const std::uint64_t count = read_varint(index, at);
+    std::size_t start = 0;
+    for (std::uint64_t k = 0; k < count; ++k) {
+      const std::uint64_t length = read_varint(index, at);
+      const Bytes& group = s.at(1 + g).payload;
+      frames.emplace_back(group.begin() + std::ptrdiff_t(start),
+                          group.begin() + std::ptrdiff_t(start + length));
+      start += length;
+    }
+  }
+  return groups;
+}
+
 class FormatV7 : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -203,20 +225,13 @@ TEST_F(FormatV7, TheEncoderCarriesTheBudgetAndItReadsBack) {
   const Bytes b = read_bytes(file);
   ASSERT_EQ(load_u32(b, 8), 7u);
   const std::vector<Compact> s = compact_sections(b);
-  const Compact& index = s.back();
-  std::size_t at = 0;
-  const std::uint64_t group_count = read_varint(index.payload, at);
-  ASSERT_EQ(s.size(), group_count + 2);
+  const std::vector<std::vector<Bytes>> groups = grouped_frames(s);
+  ASSERT_EQ(s.size(), groups.size() + 2);
   const Sequence seq = read_sequence(file);
   std::size_t t = 0, carried = 0;
-  for (std::size_t g = 0; g < group_count; ++g) {
-    const std::uint64_t frames = read_varint(index.payload, at);
-    std::size_t start = 0;
-    for (std::uint64_t k = 0; k < frames; ++k, ++t) {
-      const std::uint64_t length = read_varint(index.payload, at);
-      const Bytes f(s[1 + g].payload.begin() + std::ptrdiff_t(start),
-                    s[1 + g].payload.begin() + std::ptrdiff_t(start + length));
-      start += length;
+  for (const std::vector<Bytes>& frames : groups) {
+    for (std::size_t k = 0; k < frames.size(); ++k, ++t) {
+      const Bytes& f = frames[k];
       const Frame& frame = seq.frames.at(t);
       const bool quantises = !frame.functions.empty() || frame.mode == Mode::Update;
       if (!(f[0] & 1) || !quantises) {
@@ -360,21 +375,7 @@ class FormatV9 : public ::testing::Test {
     ASSERT_EQ(load_u32(b7, 8), 7u);
     const std::vector<Compact> s = compact_sections(b7);
     meta = s.front().payload;
-    const Bytes& index = s.back().payload;
-    std::size_t at = 0;
-    const std::uint64_t group_count = read_varint(index, at);
-    for (std::uint64_t g = 0; g < group_count; ++g) {
-      std::vector<Bytes>& frames = groups.emplace_back();
-      const std::uint64_t count = read_varint(index, at);
-      std::size_t start = 0;
-      for (std::uint64_t k = 0; k < count; ++k) {
-        const std::uint64_t length = read_varint(index, at);
-        const Bytes& group = s.at(1 + g).payload;
-        frames.emplace_back(group.begin() + std::ptrdiff_t(start),
-                            group.begin() + std::ptrdiff_t(start + length));
-        start += length;
-      }
-    }
+    groups = grouped_frames(s);
     original = read_sequence(v7);
     Sequence again = original;
     again.info.settings.format_version = 9;

@@ -134,29 +134,40 @@ void read_time_and_points(ByteReader& r, FrameStats& s, bool has_points,
     fail("stores a point count equal to META's points_per_step (which the layout leaves out)");
 }
 
+using ReportBits = FrameContext::ReportBits;
+
+// The statistics from their stored bit patterns (versions 4 and later), checked: e_max_curr
+// finite and ≥ 0, every bfloat16 finite and ≥ 0.
 template <class Fail>
-void read_compact_stats(ByteReader& r, FrameStats& s, bool has_prev, bool has_points,
-                        std::uint64_t points_per_step, const Fail& fail) {
-  auto stat = [&](const char* name) {
-    const std::uint16_t h = r.u16();
+void stats_from_bits(const ReportBits& b, bool has_prev, FrameStats& s, const Fail& fail) {
+  auto bf16 = [&](std::uint16_t h, const char* name) {
     if (h >= 0x7F80)
       fail(fmt::format("{} is stored as bfloat16 0x{:04x}, not finite and ≥ 0", name, h));
     return from_bfloat16(h);
   };
-  s.e_max_curr = r.f32();
+  s.e_max_curr = std::bit_cast<float>(b.e_max_curr);
   if (!(std::isfinite(s.e_max_curr) && s.e_max_curr >= 0))
     fail(fmt::format("e_max_curr {} must be finite and ≥ 0", s.e_max_curr));
-  s.e_rms_curr = stat("e_rms_curr");
+  s.e_rms_curr = bf16(b.e_rms_curr, "e_rms_curr");
   if (has_prev) {
-    s.e_max_prev = stat("e_max_prev");
-    s.e_rms_prev = stat("e_rms_prev");
+    s.e_max_prev = bf16(b.e_max_prev, "e_max_prev");
+    s.e_rms_prev = bf16(b.e_rms_prev, "e_rms_prev");
   }
+}
+
+template <class Fail>
+void read_compact_stats(ByteReader& r, FrameStats& s, bool has_prev, bool has_points,
+                        std::uint64_t points_per_step, const Fail& fail) {
+  ReportBits b;
+  b.e_max_curr = r.u32();
+  b.e_rms_curr = r.u16();
+  if (has_prev) b.e_max_prev = r.u16(), b.e_rms_prev = r.u16();
+  stats_from_bits(b, has_prev, s, fail);
   read_time_and_points(r, s, has_points, points_per_step, fail);
 }
 
 // Version 9: a P-frame's scale and statistics as zigzag varints of their bit patterns'
 // differences from the frame before's (docs/FORMAT.md "Version 9").
-using ReportBits = FrameContext::ReportBits;
 
 ReportBits report_bits(const Frame& f, bool has_prev) {
   ReportBits b;
@@ -211,26 +222,18 @@ ReportBits read_report_differences(ByteReader& r, Frame& f, const ReportBits& be
                                    bool has_points, std::uint64_t points_per_step,
                                    const Fail& fail) {
   auto bf16 = [&](std::uint16_t reference, const char* name) {
-    const auto h = std::uint16_t(read_difference(r, reference, 16, name, fail));
-    if (h >= 0x7F80)
-      fail(fmt::format("{} is stored as bfloat16 0x{:04x}, not finite and ≥ 0", name, h));
-    return h;
+    return std::uint16_t(read_difference(r, reference, 16, name, fail));
   };
   ReportBits b;
   b.scale = read_difference(r, before.scale, 32, "scale", fail);
   f.scale = std::bit_cast<float>(b.scale);
   b.e_max_curr = read_difference(r, before.e_max_curr, 32, "e_max_curr", fail);
-  f.stats.e_max_curr = std::bit_cast<float>(b.e_max_curr);
-  if (!(std::isfinite(f.stats.e_max_curr) && f.stats.e_max_curr >= 0))
-    fail(fmt::format("e_max_curr {} must be finite and ≥ 0", f.stats.e_max_curr));
   b.e_rms_curr = bf16(before.e_rms_curr, "e_rms_curr");
-  f.stats.e_rms_curr = from_bfloat16(b.e_rms_curr);
   if (has_prev) {
     b.e_max_prev = bf16(before.e_max_prev, "e_max_prev");
     b.e_rms_prev = bf16(before.e_rms_prev, "e_rms_prev");
-    f.stats.e_max_prev = from_bfloat16(b.e_max_prev);
-    f.stats.e_rms_prev = from_bfloat16(b.e_rms_prev);
   }
+  stats_from_bits(b, has_prev, f.stats, fail);
   read_time_and_points(r, f.stats, has_points, points_per_step, fail);
   return b;
 }
