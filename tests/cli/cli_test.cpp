@@ -546,6 +546,20 @@ TEST_F(Cli, OrientedBasisWritesVersion2AndVerifiesOnEveryPoint) {
   EXPECT_FALSE(fs::exists(p("b.fvol")));
 }
 
+// --quant-budget 1, the largest the help allows, encodes every step: a P-frame whose e_th is
+// below its group's does not carry the group's budget where that would make its β exceed 1 (the
+// encoder failed there with "quant_budget must be in [0, 1], got 1.0158", naming an option the
+// user had given within range).
+TEST_F(Cli, TheLargestQuantBudgetEncodesEveryStep) {
+  ASSERT_EQ(run("gen tornado --size 12 --steps 6 -o " + p("t")).code, 0);
+  for (const char* basis : {"axis", "oriented"}) {
+    const Result r = run("encode " + p("t") + " -o " + p("b.fvol") +
+                         " --normalize max --quant-budget 1 --force --basis " + basis);
+    ASSERT_EQ(r.code, 0) << basis << ": " << r.err;
+    EXPECT_EQ(run("verify " + p("b.fvol") + " " + p("t")).code, 0) << basis;
+  }
+}
+
 // Version 9 (the default) is version 7 with a P-frame's scale and statistics as differences: the
 // same encode in both reports the same numbers for every frame, in fewer bytes.
 TEST_F(Cli, Version9ReportsWhatVersion7DoesInFewerBytes) {

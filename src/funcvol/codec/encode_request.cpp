@@ -69,7 +69,9 @@ EncodeOptions EncodeRequest::options() const {
     throw OptionError("quant_budget",
                       "applies to format versions 3 to 9 only (formats 1 and 2 store "
                       "float32 parameters)");
-  s.quant_budget = quantised ? quant_budget.value_or(kDefaultQuantBudget) : 0;
+  s.quant_budget = quantised ? quant_budget.value_or(oriented ? kDefaultOrientedQuantBudget
+                                                              : kDefaultQuantBudget)
+                             : 0;
   if (quantised && !(s.quant_budget > 0))
     throw OptionError("quant_budget", "must be > 0 in format versions 3 to 9");
   s.format_version = layout;

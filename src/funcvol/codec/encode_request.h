@@ -27,7 +27,7 @@ struct EncodeRequest {
   std::string basis = "axis";
   std::optional<std::uint32_t>
       format_version;                  // none: the newest for the basis (7 axis, 8 oriented)
-  std::optional<double> quant_budget;  // β; none: kDefaultQuantBudget in versions 3–8
+  std::optional<double> quant_budget;  // β; none: kDefault(Oriented)QuantBudget in versions 3–9
   // Axis weights x, y, z (EncodeOptions::axis_scale); version 7, 6 or 5 (version 4 with them).
   std::optional<std::array<double, 3>> axis_scale;
   double min_points_per_function = EncodeOptions{}.min_points_per_function;

@@ -222,10 +222,12 @@ Frame TemporalEncoder::encode(Samples samples, StepReport* report, FitProfile* p
     pfit.tuning.joint_neighbours = options_.pframe_joint_neighbours;
     pfit.coarse_levels = 0;  // r(t) is small, separate corrections: no coarse level to fit
     // Version 7 leaves a P-frame's budget out where it is the group's last: quantise with that
-    // one where this step's own is within kBudgetCarry of it. (b / e_th · e_th rounds back to
-    // the float32 b exactly: b is a float32.)
+    // one where this step's own is within kBudgetCarry of it and β stays ≤ 1 (at β = 1 a step
+    // whose e_th is below the group's would otherwise be quantised with β > 1). (b / e_th · e_th
+    // rounds back to the float32 b exactly: b is a float32.)
     if (format.version >= 7 && context_.budget > 0 && pfit.quant_budget > 0 &&
-        std::abs(pfit.quant_budget * pfit.e_th / context_.budget - 1) <= kBudgetCarry)
+        std::abs(pfit.quant_budget * pfit.e_th / context_.budget - 1) <= kBudgetCarry &&
+        context_.budget / pfit.e_th <= 1)
       pfit.quant_budget = context_.budget / pfit.e_th;
     const bool p_h1 = pfit.norm == Norm::H1;
     UnitStep unit = make_unit_step(samples, domain_, group_, h1 || p_h1);

@@ -9,6 +9,7 @@
 // |φ| ≥ cutoff (paper §4.1, cutoff 0.001 of the normalisation). Encoder, evaluator, exporter and
 // renderers all use this same definition, so the encoder's residual is exactly what decoding gives.
 #pragma once
+#include <array>
 #include <cmath>
 #include <span>
 
@@ -102,6 +103,54 @@ struct Gaussian {
     return r.to_world(g);
   }
 };
+
+// The same ellipsoid in the frame of its axes that turns least. Relabelling the axes — σ
+// permuted, R's columns permuted and signed (det +1) — gives 24 frames of one function; this is
+// the one whose R has the largest trace (the smallest rotation angle θ, trace = 1 + 2 cos θ,
+// θ ≤ 62.8°), so that the rotation codes of a quantised function (core/quantiser.h), which grow
+// with θ, stay small and neighbours' σ_a measure similar world directions. g itself, bit for
+// bit, when axis-aligned or already least turned (another frame must beat it by 1e-9).
+inline Gaussian least_turned(const Gaussian& g) {
+  if (g.axis_aligned()) return g;
+  const Rot3 r = g.axes();
+  static constexpr int kPerms[6][3] = {{0, 1, 2}, {1, 2, 0}, {2, 0, 1},
+                                       {0, 2, 1}, {2, 1, 0}, {1, 0, 2}};
+  double best = r.m[0][0] + r.m[1][1] + r.m[2][2] + 1e-9;
+  int best_perm = -1;
+  std::array<double, 3> best_signs{};
+  for (int p = 0; p < 6; ++p) {
+    // Column a of R' is s_a · column π(a) of R; trace R' = Σ s_a R[a][π(a)]; det R' = +1 needs
+    // Π s_a = sign(π) (even permutations first). Best signs: each s_a = sign R[a][π(a)], then, if
+    // the product is wrong, the smallest term's sign flipped.
+    const int* pi = kPerms[p];
+    const double parity = p < 3 ? 1 : -1;
+    std::array<double, 3> s{};
+    double trace = 0, product = 1;
+    int smallest = 0;
+    for (int a = 0; a < 3; ++a) {
+      const double m = r.m[a][pi[a]];
+      s[std::size_t(a)] = m < 0 ? -1 : 1;
+      trace += std::abs(m);
+      product *= s[std::size_t(a)];
+      if (std::abs(m) < std::abs(r.m[smallest][pi[smallest]])) smallest = a;
+    }
+    if (product != parity) {
+      trace -= 2 * std::abs(r.m[smallest][pi[smallest]]);
+      s[std::size_t(smallest)] = -s[std::size_t(smallest)];
+    }
+    if (trace > best) best = trace, best_perm = p, best_signs = s;
+  }
+  if (best_perm < 0) return g;
+  Rot3 turned;
+  Vec3f sigma;
+  for (int a = 0; a < 3; ++a) {
+    const int from = kPerms[best_perm][a];
+    sigma[a] = g.sigma[from];
+    for (int row = 0; row < 3; ++row)
+      turned.m[row][a] = best_signs[std::size_t(a)] * r.m[row][from];
+  }
+  return Gaussian(g.weight, g.center, sigma, quaternion_of(turned));
+}
 
 // Truncated sum f(x) = Σ λ_j φ_j(x) over functions whose support contains x (paper Eq. 1).
 inline double evaluate_sum(std::span<const Gaussian> functions, Vec3 x,

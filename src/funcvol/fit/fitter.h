@@ -44,8 +44,12 @@ class Fitter {
   // Subtract φ from the residual at the points inside its support (truncated sum, see gaussian.h).
   void add(const Gaussian& g) { field_.add(g); }
   // g on the quantisation grid of options.quant_budget (g itself when it is 0): what run() and
-  // refine() hand out and apply, so that the residual is that of the decoded functions.
-  Gaussian snap(const Gaussian& g) const { return quantiser_ ? quantiser_->snap(g) : g; }
+  // refine() hand out and apply, so that the residual is that of the decoded functions. A rotated
+  // function is first put in its least-turned frame (core/gaussian.h): the same function, with
+  // smaller rotation codes.
+  Gaussian snap(const Gaussian& g) const {
+    return quantiser_ ? quantiser_->snap(least_turned(g)) : g;
+  }
   double residual_max() const { return field_.residual_max(); }
   // Every |residual| under e_th (the loop condition of run()).
   bool converged() const { return residual_max() < threshold_; }

@@ -150,7 +150,7 @@ bool JointRefiner::refit_group(std::vector<Gaussian>& fns, std::vector<std::size
                                          options_.tuning.joint_iterations, cutoff);
     changed = res.cost_after < res.cost_before;
     if (quantiser_)
-      for (Gaussian& g : fitted) g = quantiser_->snap(g);
+      for (Gaussian& g : fitted) g = quantiser_->snap(least_turned(g));
   }
   if (!removed) {
     if (!changed) return false;
