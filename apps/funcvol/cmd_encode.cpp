@@ -100,11 +100,12 @@ void encode_command(const Args& args, MpiJob* job) {
   if (!args.stats.empty()) write_stats(args.stats, rows, line, args.force);
   std::printf("%s\n", line.c_str());
   if (summary.steps_over_threshold > 0)
-    throw Error(
-        fmt::format("{}: {} of {} steps did not meet {} (function cap {}); the "
-                    "file is written, see the warnings above",
-                    args.out, summary.steps_over_threshold, summary.steps,
-                    options.settings.bound_text(), args.request.max_functions));
+    throw Error(fmt::format(
+        "{}: {} of {} steps did not meet {} (function cap {}); the "
+        "file is written, see the warnings above",
+        args.out, summary.steps_over_threshold, summary.steps, options.settings.bound_text(),
+        args.request.max_functions ? std::to_string(args.request.max_functions)
+                                   : std::string("one per point")));
 }
 
 }  // namespace

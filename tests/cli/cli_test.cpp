@@ -431,6 +431,17 @@ TEST_F(Cli, AbsurdOptionsAndExistingOutputsAreRefused) {
   EXPECT_NE(run("encode " + p("g") + " -o " + p("a.fvol") + " --error -1").code, 0);
   EXPECT_NE(run("encode " + p("g") + " -o " + p("a.fvol") + " --normalize median").code, 0);
   EXPECT_NE(run("encode " + p("g") + " -o " + p("a.fvol") + " --coarse-to-fine 9").code, 0);
+  // An e_th at or under the support cutoff names --error (not the cutoff, which no flag sets); a
+  // β too small for λ's codes to reach the data (it fitted no function at all) names its minimum.
+  const Result tiny = run("encode " + p("g") + " -o " + p("a.fvol") + " --error 1e-6");
+  EXPECT_EQ(tiny.code, 1);
+  EXPECT_NE(tiny.err.find("e_th must be above the support cutoff 0.001 ("), std::string::npos)
+      << tiny.err;
+  EXPECT_NE(tiny.err.find("(--error)"), std::string::npos) << tiny.err;
+  const Result beta = run("encode " + p("g") + " -o " + p("a.fvol") + " --quant-budget 1e-9");
+  EXPECT_EQ(beta.code, 1);
+  EXPECT_NE(beta.err.find("quant_budget must be at least 0.000305 at e_th 0.05"), std::string::npos)
+      << beta.err;
   EXPECT_NE(run("gen tornado --size 1 -o " + p("t")).code, 0);
   EXPECT_FALSE(fs::exists(p("a.fvol")));
   // gen again onto the same directory without --force.
@@ -558,6 +569,22 @@ TEST_F(Cli, TheLargestQuantBudgetEncodesEveryStep) {
     ASSERT_EQ(r.code, 0) << basis << ": " << r.err;
     EXPECT_EQ(run("verify " + p("b.fvol") + " " + p("t")).code, 0) << basis;
   }
+}
+
+// Without --quant-budget each basis quantises with its own β (codec/sequence.h): 0.5 axis, 0.8
+// oriented, stored in META; a β the user gives is kept for either.
+TEST_F(Cli, EachBasisHasItsOwnDefaultBudget) {
+  ASSERT_EQ(run("gen tornado --size 8 --steps 3 -o " + p("t")).code, 0);
+  auto budget = [&](const std::string& flags) {
+    const Result r = run("encode " + p("t") + " -o " + p("b.fvol") + " --force " + flags);
+    EXPECT_EQ(r.code, 0) << flags << ": " << r.err;
+    return nlohmann::json::parse(run("info --json " + p("b.fvol")).out)["quant_budget"]
+        .get<double>();
+  };
+  EXPECT_EQ(budget(""), 0.5);
+  EXPECT_EQ(budget("--basis oriented --norm l2"), 0.8);
+  EXPECT_EQ(budget("--basis oriented --norm l2 --quant-budget 0.3"), 0.3);
+  EXPECT_EQ(budget("--quant-budget 0.7"), 0.7);
 }
 
 // Version 9 (the default) is version 7 with a P-frame's scale and statistics as differences: the

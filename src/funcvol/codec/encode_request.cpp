@@ -1,5 +1,7 @@
 #include "funcvol/codec/encode_request.h"
 
+#include <fmt/format.h>
+
 #include <cmath>
 
 #include "funcvol/core/error.h"
@@ -7,6 +9,8 @@
 namespace funcvol {
 
 namespace {
+
+constexpr double kMinQuantBudgetTimesEth = 1.0 / 65536;  // b = β·e_th ≥ 2⁻¹⁶
 
 template <NamedEnum E>
 E choice(const std::string& name, const char* option) {
@@ -24,6 +28,11 @@ EncodeOptions EncodeRequest::options() const {
                       "must be a finite number > 0, got " + std::to_string(*abs_error));
   s.abs_error = abs_error.value_or(0);
   s.e_th = error ? *error : abs_error ? 0.0 : 0.05;
+  // (FitOptions checks the range again, naming the cutoff; a user sets e_th, not the cutoff.)
+  if (s.e_th > 0 && s.e_th < 1 && !(s.e_th > s.cutoff))
+    throw OptionError("e_th", fmt::format("must be above the support cutoff {:g} (every function "
+                                          "is truncated where |φ| < cutoff), got {:g}",
+                                          s.cutoff, s.e_th));
   s.normalize = choice<Normalize>(normalize, "normalize");
   s.norm = choice<Norm>(norm, "norm");
   s.pframe_norm = choice<Norm>(pframe_norm, "pframe_norm");
@@ -74,6 +83,13 @@ EncodeOptions EncodeRequest::options() const {
                              : 0;
   if (quantised && !(s.quant_budget > 0))
     throw OptionError("quant_budget", "must be > 0 in format versions 3 to 9");
+  // λ's codes are at most 2²² steps of 2b/7 (b = β·e_th, core/quantiser.h): under b = 2⁻¹⁶ they
+  // cannot reach λ ≈ 18 of the value scale, and every fitted function would be clamped to
+  // almost nothing (β = 10⁻⁹ fitted no function at all).
+  if (quantised && s.e_th > 0 && s.quant_budget * s.e_th < kMinQuantBudgetTimesEth)
+    throw OptionError("quant_budget",
+                      fmt::format("must be at least {:.3g} at e_th {:g} (β·e_th ≥ 2^-16), got {:g}",
+                                  kMinQuantBudgetTimesEth / s.e_th, s.e_th, s.quant_budget));
   s.format_version = layout;
   o.min_points_per_function = min_points_per_function;
   o.economise_codes = economise_codes;
