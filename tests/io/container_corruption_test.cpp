@@ -284,14 +284,19 @@ namespace {
 // slowed 5³ tornado, two groups with skip, residual and update frames, models carried in each);
 // t5v7.fvol, format 7 (the same kind of series, its two groups one GRUP section each; the second
 // group's I-frame re-optimises the first's functions); t5o8.fvol, format 8 (oriented); t5v9.fvol,
-// format 9 (the t5v7 kind of series again: its P-frames' statistics are differences).
-class ContainerCorruptionV3
-    : public ::testing::TestWithParam<std::pair<const char*, std::uint32_t>> {
+// format 9 (the t5v7 kind of series again: its P-frames' statistics are differences); t5o9.fvol,
+// format 9 of the oriented basis (least-turned rotations, β 0.8).
+struct CorpusFile {
+  const char* file;
+  std::uint32_t version;
+  const char* name;  // the test's suffix
+};
+class ContainerCorruptionV3 : public ::testing::TestWithParam<CorpusFile> {
  protected:
   void SetUp() override {
-    good = read_bytes(fs::path(FUNCVOL_SOURCE_DIR) / "fuzz/corpus/container" / GetParam().first);
+    good = read_bytes(fs::path(FUNCVOL_SOURCE_DIR) / "fuzz/corpus/container" / GetParam().file);
     ASSERT_GT(good.size(), 100u);
-    ASSERT_EQ(load_u32(good, 8), GetParam().second);
+    ASSERT_EQ(load_u32(good, 8), GetParam().version);
   }
   std::string message_for(const Bytes& bytes) {
     write_bytes(bad, bytes);
@@ -328,14 +333,13 @@ TEST_P(ContainerCorruptionV3, EverySingleBitFlipIsRejected) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Files, ContainerCorruptionV3,
-                         ::testing::Values(std::pair<const char*, std::uint32_t>{"t4q.fvol", 3},
-                                           std::pair<const char*, std::uint32_t>{"t5v6.fvol", 6},
-                                           std::pair<const char*, std::uint32_t>{"t5v7.fvol", 7},
-                                           std::pair<const char*, std::uint32_t>{"t5o8.fvol", 8},
-                                           std::pair<const char*, std::uint32_t>{"t5v9.fvol", 9}),
-                         [](const auto& info) {
-                           return "Version" + std::to_string(info.param.second);
-                         });
+                         ::testing::Values(CorpusFile{"t4q.fvol", 3, "Version3"},
+                                           CorpusFile{"t5v6.fvol", 6, "Version6"},
+                                           CorpusFile{"t5v7.fvol", 7, "Version7"},
+                                           CorpusFile{"t5o8.fvol", 8, "Version8"},
+                                           CorpusFile{"t5v9.fvol", 9, "Version9"},
+                                           CorpusFile{"t5o9.fvol", 9, "Version9Oriented"}),
+                         [](const auto& info) { return std::string(info.param.name); });
 
 }  // namespace
 }  // namespace funcvol::test

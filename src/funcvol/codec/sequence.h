@@ -19,7 +19,7 @@ namespace funcvol {
 // β by basis when the user gives none. The oriented basis's steps come from tighter bounds
 // (docs/FORMAT.md "Version 8": quantising a random function moves it by at most 0.52·b, the axis
 // basis's 0.72·b), so at one β it rounds finer than it may; at 0.8 its files are smaller (the
-// tornado, turbulence and moving Gaussians: bench/README "Least-turned frames").
+// tornado, turbulence and moving Gaussians: bench/README, "The oriented basis's β").
 inline constexpr double kDefaultQuantBudget = 0.5;
 inline constexpr double kDefaultOrientedQuantBudget = 0.8;
 
