@@ -97,7 +97,7 @@ TEST(Gaussian, LeastTurnedIsTheFrameOfLargestTraceAndTheSameFunction) {
     std::sort(b.begin(), b.end());
     EXPECT_EQ(a, b);
     for (int k = 0; k < 20; ++k) {
-      const Vec3 x{0.5 + 0.3 * n(rng) * 0.3, 0.4 + 0.3 * n(rng) * 0.3, 0.6 + 0.3 * n(rng) * 0.3};
+      const Vec3 x{0.5 + 0.1 * n(rng), 0.4 + 0.1 * n(rng), 0.6 + 0.1 * n(rng)};
       EXPECT_NEAR(h.value(x), g.value(x), 2e-6) << "trial " << trial;
     }
     turned += !(h.rotation == g.rotation);
