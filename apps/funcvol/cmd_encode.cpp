@@ -197,9 +197,11 @@ void add_encode(CLI::App& app, const Globals& globals) {
                               EncodeOptions{}.min_guarded_functions))
       ->capture_default_str();
   sub->add_option("--quant-budget", args->quant_budget,
-                  "β, formats 3–9: quantising one function may cost at most β·e_th in e_max; later "
-                  "functions correct it (larger: fewer bytes per function, more functions). "
-                  "Default: 0.5 for the axis basis, 0.8 for the oriented basis")
+                  fmt::format("β, formats 3–9: quantising one function may cost at most β·e_th "
+                              "in e_max; later functions correct it (larger: fewer bytes per "
+                              "function, more functions). Default: {} for the axis basis, {} for "
+                              "the oriented basis",
+                              kDefaultQuantBudget, kDefaultOrientedQuantBudget))
       ->check(CLI::Range(0.0, 1.0));
   sub->add_flag("--no-code-economy", args->no_code_economy,
                 "formats 3–9: keep every function's nearest codes instead of moving them to "
