@@ -4,6 +4,9 @@ include(GoogleTest)
 # One test executable per module folder (tests/core, tests/io, …), so a module's tests link only
 # what they need and a broken test file in one module does not hide the others.
 set(FUNCVOL_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
+# The test programs fit in-process and ctest -j runs several at once: their OpenMP threads spin as
+# briefly as the funcvol executable's do (apps/funcvol/omp_waits.h, kOmpSpinCount).
+set(FUNCVOL_TEST_OMP_WAITS "GOMP_SPINCOUNT=1000")
 file(GLOB FUNCVOL_TEST_MODULES LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir ${FUNCVOL_TEST_MODULES})
   if(IS_DIRECTORY ${dir})
@@ -35,6 +38,9 @@ foreach(dir ${FUNCVOL_TEST_MODULES})
       if(module STREQUAL "render" AND TARGET funcvol_render_gl)
         target_compile_definitions(test_${module} PRIVATE FUNCVOL_TEST_GL=1)
       endif()
+      if(module STREQUAL "cli")
+        target_include_directories(test_${module} PRIVATE ${PROJECT_SOURCE_DIR}/apps/funcvol)
+      endif()
       if(module STREQUAL "cli" OR module STREQUAL "render")
         add_dependencies(test_${module} funcvol_cli)
         if(FUNCVOL_MPI)
@@ -61,9 +67,11 @@ foreach(dir ${FUNCVOL_TEST_MODULES})
         set_tests_properties(RenderCli.Setup.EncodeTheTornado PROPERTIES
           FIXTURES_SETUP render_cli_data TIMEOUT 600)
         gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600
-          FIXTURES_REQUIRED render_cli_data ENVIRONMENT "FUNCVOL_RENDER_CLI_DATA=${render_data}")
+          FIXTURES_REQUIRED render_cli_data
+          ENVIRONMENT "FUNCVOL_RENDER_CLI_DATA=${render_data};${FUNCVOL_TEST_OMP_WAITS}")
       else()
-        gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+        gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600
+          ENVIRONMENT "${FUNCVOL_TEST_OMP_WAITS}")
       endif()
     endif()
   endif()

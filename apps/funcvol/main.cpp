@@ -13,6 +13,7 @@
 #include "funcvol/core/parallel.h"
 #include "funcvol/io/atomic_path.h"
 #include "funcvol/io/interrupt_cleanup.h"
+#include "omp_waits.h"
 
 namespace funcvol::cli {
 MemoryBudget Globals::memory() const {
@@ -141,6 +142,8 @@ std::string unknown_command(const CLI::App& app, int argc, char** argv) {
 
 int main(int argc, char** argv) {
   using namespace funcvol;
+  // Before anything else: it may start this program again (omp_waits.h).
+  cli::reexec_with_omp_waits(argv);
   // First, before OpenMP or MPI start threads: they inherit the blocked signals.
   install_interrupt_cleanup();
   CLI::App app{"funcvol " FUNCVOL_VERSION

@@ -182,7 +182,9 @@ TEST_F(Cli, EveryHelpShowsDefaultsAndChoices) {
                   e.find("is required") != std::string::npos)
           << c << ": " << e;
     }
-    if (c != "info") EXPECT_GT(with_value, 0) << c;  // info takes a file and --json alone
+    if (c != "info") {  // info takes a file and --json alone
+      EXPECT_GT(with_value, 0) << c;
+    }
   }
   EXPECT_NE(run("render --help").out.find("--method TEXT:{raycast,slice}=raycast"),
             std::string::npos);
@@ -205,9 +207,10 @@ TEST_F(Cli, AnAbsoluteBoundIsStoredVerifiedAndReported) {
   EXPECT_EQ(j["e_th"], 0.0);
   EXPECT_LE(j["e_max_abs"].get<double>(), 0.05);
   for (const auto& f : j["frames"])  // null only where a mode-2 frame stores its group's scale
-    if (f["mode"] != 2)
+    if (f["mode"] != 2) {
       EXPECT_DOUBLE_EQ(f["e_max_abs"].get<double>(),
                        f["e_max"].get<double>() * f["scale"].get<double>());
+    }
   // Without --abs, no absolute bound is stored: null.
   ASSERT_EQ(run("encode " + p("h") + " -o " + p("r.fvol")).code, 0);
   EXPECT_TRUE(nlohmann::json::parse(run("info --json " + p("r.fvol")).out)["abs_error"].is_null());
