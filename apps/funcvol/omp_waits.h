@@ -2,8 +2,9 @@
 // starts. libgomp's default spins ~300,000 times at every barrier before it sleeps: fastest on
 // cores nobody else uses, and many times slower on cores shared with another process — two
 // encodes of the tornado at once on 2 cores took 69 s each instead of 5 alone
-// (bench/shared_cores.sh), and MPI ranks × threads above the cores is the same case, since
-// funcvol's loops are many short parallel regions. Spinning 1,000 times and then sleeping costs
+// (bench/shared_cores.sh), since funcvol's loops are many short parallel regions. (mpirun binds
+// each rank to its cores, and libgomp spins briefly where it has more threads than those: 2 ranks
+// × 2 threads on 2 cores were not slowed.) Spinning 1,000 times and then sleeping costs
 // next to nothing alone and keeps two encodes near a fair share; sleeping at once
 // (OMP_WAIT_POLICY=passive) shares a little better and costs a few per cent alone.
 // The runtime reads its environment once, while the program loads, before main(); so where the

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "cli/cli_support.h"
+#include "funcvol/codec/distributed_encode.h"
 
 namespace fs = std::filesystem;
 
@@ -67,6 +68,9 @@ class MpiEncode : public funcvol::testing::TempDirTest {
     ASSERT_EQ(one.code, 0) << one.err;
     const Result two = mpirun("encode " + input + " -o " + p("two.fvol") + " --stats " +
                               p("two.csv") + " --reproducible " + options);
+    // and say so, since smoothing is the default
+    const std::string said =
+        "\rfuncvol: warning: " + std::string(funcvol::kUnsmoothedWarning) + "\n";
     ASSERT_EQ(two.code, 0) << two.err;
     const std::string a = slurp(p("one.fvol")), b = slurp(p("two.fvol"));
     ASSERT_GT(a.size(), 100u);
@@ -74,7 +78,7 @@ class MpiEncode : public funcvol::testing::TempDirTest {
     EXPECT_EQ(untimed(one.out), untimed(two.out));
     EXPECT_NE(two.out.find("steps=10 "), std::string::npos) << two.out;
     EXPECT_EQ(without_seconds(slurp(p("one.csv"))), without_seconds(slurp(p("two.csv"))));
-    EXPECT_EQ(two.err, "");
+    EXPECT_EQ(two.err, options.find("--temporal ie") == std::string::npos ? said : "");
     for (const char* f : {"one.fvol", "two.fvol", "one.csv", "two.csv"}) fs::remove(p(f));
   }
 };
@@ -94,7 +98,8 @@ TEST_F(MpiEncode, AFailingRankEndsTheJobWithOneLineAndNoOutput) {
   const fs::path bad = fs::path(p("v")) / "gaussians" / "gaussians_0006.vti";
   ASSERT_TRUE(fs::exists(bad));
   fs::resize_file(bad, 300);
-  const Result r = mpirun("encode " + p("v") + "/gaussians.pvd -o " + p("out.fvol") + " --gof 2");
+  const Result r = mpirun("encode " + p("v") + "/gaussians.pvd -o " + p("out.fvol") +
+                          " --gof 2 --no-smooth-iframes");
   EXPECT_NE(r.code, 0);
   EXPECT_EQ(r.err.rfind("funcvol: rank 1: " + bad.string() + ": ", 0), 0u) << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;

@@ -193,6 +193,43 @@ TEST_F(DistributedEncode, ThreeRanksMakeTheFramesOfOneProcessInOrder) {
   expect_same(one, three);
 }
 
+// Smoothing asked for but impossible across ranks: said once, and the frames are those of one
+// process without it.
+TEST_F(DistributedEncode, SmoothingAskedForIsReportedAsNotDone) {
+  EncodeOptions o = small_options(Temporal::DE, 3);
+  const Encoded one = run_single(o);
+  o.smooth_iframes = true;
+  Hub hub(1);
+  ThreadTransport t(hub, 0, 1);
+  Encoded out;
+  EncodeCallbacks c = recorder(out);
+  std::vector<std::string> warnings;
+  c.warning = [&](const std::string& w) { warnings.push_back(w); };
+  auto series = generated_series(Generator::Gaussians, 9, 11);
+  out.summary = encode_series_distributed(*series, o, c, t, {}).summary;
+  EXPECT_EQ(warnings, std::vector<std::string>{kUnsmoothedWarning});
+  expect_same(one, out);
+  // Not said where there is nothing to smooth (one group; IE, which one process does not smooth
+  // either) or nothing was asked.
+  struct Case {
+    int gof;
+    Temporal temporal;
+    bool smooth;
+  };
+  for (const Case& k :
+       {Case{16, Temporal::DE, true}, Case{3, Temporal::IE, true}, Case{3, Temporal::DE, false}}) {
+    warnings.clear();
+    o.settings.gof = k.gof;
+    o.settings.temporal = k.temporal;
+    o.smooth_iframes = k.smooth;
+    auto s = generated_series(Generator::Gaussians, 9, 11);
+    Hub h(1);
+    ThreadTransport tt(h, 0, 1);
+    encode_series_distributed(*s, o, c, tt, {});
+    EXPECT_TRUE(warnings.empty()) << "gof " << k.gof << ", smooth " << k.smooth;
+  }
+}
+
 // The setup message carries the whole Domain: weighted axes reach the workers too.
 TEST_F(DistributedEncode, AxisWeightsReachEveryRank) {
   EncodeOptions o = small_options(Temporal::DE, 3);

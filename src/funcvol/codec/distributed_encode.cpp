@@ -128,6 +128,10 @@ DistributedSummary encode_series_distributed(Series& series, const EncodeOptions
   if (callbacks.begin) callbacks.begin(info);
   warn_of_axis_spacing(*first, info, options, callbacks);
   const GroupPlan plan(steps, options.settings, ranks, distributed.assignment);
+  // (With --temporal ie there are no P-frames and one process smooths nothing either.)
+  if (options.smooth_iframes && options.settings.temporal != Temporal::IE &&
+      plan.groups().size() > 1 && callbacks.warning)
+    callbacks.warning(kUnsmoothedWarning);
   {
     ByteWriter w;
     w.u64(steps);

@@ -23,6 +23,12 @@
 
 namespace funcvol {
 
+// What callbacks.warning is told, once, when smooth_iframes is on, the encoding is DE and the
+// series has more than one group: the file is not the one a single process writes by default.
+inline constexpr const char* kUnsmoothedWarning =
+    "ranks encode groups apart, so no I-frame is smoothed towards the step before it: the file is "
+    "what one process writes with --no-smooth-iframes (its I-frames may jump more: D(t))";
+
 class RankTransport {
  public:
   struct Message {
