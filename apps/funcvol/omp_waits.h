@@ -4,9 +4,9 @@
 // encodes of the tornado at once on 2 cores took 69 s each instead of 5 alone
 // (bench/shared_cores.sh), since funcvol's loops are many short parallel regions. (mpirun binds
 // each rank to its cores, and libgomp spins briefly where it has more threads than those: 2 ranks
-// × 2 threads on 2 cores were not slowed.) Spinning 1,000 times and then sleeping costs
-// next to nothing alone and keeps two encodes near a fair share; sleeping at once
-// (OMP_WAIT_POLICY=passive) shares a little better and costs a few per cent alone.
+// × 2 threads on 2 cores were not slowed.) Spinning 1,000 times and then sleeping costs ~4 %
+// alone and keeps two encodes under a fair share; sleeping at once (OMP_WAIT_POLICY=passive)
+// shares a little better and costs 6–10 % alone.
 // The runtime reads its environment once, while the program loads, before main(); so where the
 // user chose nothing (neither OMP_WAIT_POLICY nor GOMP_SPINCOUNT is set) funcvol sets
 // GOMP_SPINCOUNT and executes itself again, once, with the same arguments. A user's setting is
