@@ -5,8 +5,14 @@ include(GoogleTest)
 # what they need and a broken test file in one module does not hide the others.
 set(FUNCVOL_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
 # The test programs fit in-process and ctest -j runs several at once: their OpenMP threads spin as
-# briefly as the funcvol executable's do (apps/funcvol/omp_waits.h, kOmpSpinCount).
-set(FUNCVOL_TEST_OMP_WAITS "GOMP_SPINCOUNT=1000")
+# briefly as the funcvol executable's do (kOmpSpinCount, read from its one definition).
+file(STRINGS ${PROJECT_SOURCE_DIR}/apps/funcvol/omp_waits.h FUNCVOL_SPIN_LINE
+     REGEX "kOmpSpinCount = \"[0-9]+\"")
+string(REGEX MATCH "[0-9]+" FUNCVOL_SPIN_COUNT "${FUNCVOL_SPIN_LINE}")
+if(NOT FUNCVOL_SPIN_COUNT)
+  message(FATAL_ERROR "tests: no kOmpSpinCount in apps/funcvol/omp_waits.h")
+endif()
+set(FUNCVOL_TEST_OMP_WAITS "GOMP_SPINCOUNT=${FUNCVOL_SPIN_COUNT}")
 file(GLOB FUNCVOL_TEST_MODULES LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir ${FUNCVOL_TEST_MODULES})
   if(IS_DIRECTORY ${dir})

@@ -68,9 +68,6 @@ class MpiEncode : public funcvol::testing::TempDirTest {
     ASSERT_EQ(one.code, 0) << one.err;
     const Result two = mpirun("encode " + input + " -o " + p("two.fvol") + " --stats " +
                               p("two.csv") + " --reproducible " + options);
-    // and say so, since smoothing is the default
-    const std::string said =
-        "\rfuncvol: warning: " + std::string(funcvol::kUnsmoothedWarning) + "\n";
     ASSERT_EQ(two.code, 0) << two.err;
     const std::string a = slurp(p("one.fvol")), b = slurp(p("two.fvol"));
     ASSERT_GT(a.size(), 100u);
@@ -78,6 +75,9 @@ class MpiEncode : public funcvol::testing::TempDirTest {
     EXPECT_EQ(untimed(one.out), untimed(two.out));
     EXPECT_NE(two.out.find("steps=10 "), std::string::npos) << two.out;
     EXPECT_EQ(without_seconds(slurp(p("one.csv"))), without_seconds(slurp(p("two.csv"))));
+    // Ranks say that they did not smooth (the default), where one process would have: DE.
+    const std::string said =
+        "\rfuncvol: warning: " + std::string(funcvol::kUnsmoothedWarning) + "\n";
     EXPECT_EQ(two.err, options.find("--temporal ie") == std::string::npos ? said : "");
     for (const char* f : {"one.fvol", "two.fvol", "one.csv", "two.csv"}) fs::remove(p(f));
   }

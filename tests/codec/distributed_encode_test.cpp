@@ -222,10 +222,12 @@ TEST_F(DistributedEncode, SmoothingAskedForIsReportedAsNotDone) {
     o.settings.gof = k.gof;
     o.settings.temporal = k.temporal;
     o.smooth_iframes = k.smooth;
+    EncodeCallbacks only_warnings;
+    only_warnings.warning = c.warning;
     auto s = generated_series(Generator::Gaussians, 9, 11);
     Hub h(1);
     ThreadTransport tt(h, 0, 1);
-    encode_series_distributed(*s, o, c, tt, {});
+    encode_series_distributed(*s, o, only_warnings, tt, {});
     EXPECT_TRUE(warnings.empty()) << "gof " << k.gof << ", smooth " << k.smooth;
   }
 }
